@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(visbuf LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+find_package(Vulkan REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+include(cmake/shaders.cmake)
+include(src/shaders/shaders.cmake)
+add_custom_target(visbuf_shaders ALL DEPENDS ${VB_SHADER_OUTPUTS})
+
+# Core + scene model: no Vulkan.
+file(GLOB VB_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/scene/*.cpp)
+add_library(visbuf_scene STATIC ${VB_CORE_SOURCES})
+target_include_directories(visbuf_scene PUBLIC src src/shaders)
+target_compile_definitions(visbuf_scene PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
+target_link_libraries(visbuf_scene PUBLIC fmt::fmt nlohmann_json::nlohmann_json PkgConfig::STB)
+
+# GPU layer and pipelines.
+file(GLOB_RECURSE VB_GPU_SOURCES CONFIGURE_DEPENDS src/gpu/*.cpp src/render/*.cpp)
+add_library(visbuf_gpu STATIC ${VB_GPU_SOURCES})
+target_link_libraries(visbuf_gpu PUBLIC visbuf_scene Vulkan::Vulkan)
+target_compile_definitions(visbuf_gpu PUBLIC VB_SHADER_DIR="${VB_SHADER_OUT}")
+add_dependencies(visbuf_gpu visbuf_shaders)
+
+file(GLOB VB_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(visbuf ${VB_APP_SOURCES})
+target_link_libraries(visbuf PRIVATE visbuf_gpu CLI11::CLI11)
+
+include(CTest)
+if(BUILD_TESTING)
+    add_subdirectory(tests)
+endif()

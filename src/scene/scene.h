@@ -1,0 +1,129 @@
+// The scene model shared by every pipeline: meshes, instances, materials
+// (a vertex shader, a surface shader and a BRDF from the shading fragments,
+// plus parameters and a texture), point lights and a pinhole camera.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace vb {
+
+// 32 bytes, the paper's "32-byte vertex" (§2). Layout matches the GPU buffer.
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+};
+static_assert(sizeof(Vertex) == 32);
+
+struct Mesh {
+    std::string name;
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;  // triangle list; triangle i = indices[3i..3i+2]
+    uint32_t triangleCount() const { return uint32_t(indices.size() / 3); }
+};
+
+// RGBA8 texture with its full mip chain (level 0 first), generated at load.
+struct Texture {
+    std::string name;
+    uint32_t width = 0, height = 0;
+    std::vector<std::vector<uint8_t>> mips;
+};
+
+// Shading-fragment selectors (src/shaders/fragments). Values are part of the
+// GPU interface: see src/shaders/shared/scene_types.h.
+enum class VertexShader : uint32_t { Static = 0, Foliage = 1 };
+enum class SurfaceShader : uint32_t {
+    Constant = 0,   // diffuse/specular from parameters
+    Textured = 1,   // diffuse * texture(uv * params.xy)
+    Checker = 2,    // procedural checkerboard, params.x = squares per uv unit
+    Brick = 3,      // procedural bricks, params.xy = bricks per uv unit
+    Stripes = 4,    // painted stripes along uv.x, params.x = frequency
+    Rings = 5,      // wood rings around the object-space y axis, params.x = frequency
+    Noise = 6,      // value noise mottling, params.x = scale
+    NormalTint = 7, // tint by the world normal (metal sheets)
+    Leaf = 8,       // textured leaf with vein darkening
+    Count
+};
+enum class Brdf : uint32_t { BlinnPhong = 0 };
+
+struct Material {
+    std::string name;
+    VertexShader vertex = VertexShader::Static;
+    SurfaceShader surface = SurfaceShader::Constant;
+    Brdf brdf = Brdf::BlinnPhong;
+    glm::vec3 diffuse{0.8f};
+    glm::vec3 specular{0.04f};
+    float exponent = 32.0f;     // Blinn-Phong exponent
+    glm::vec4 params{1.0f};     // surface-shader parameters (see SurfaceShader)
+    glm::vec2 vertexParams{0};  // foliage: amplitude, frequency
+    int32_t texture = -1;       // index into Scene::textures, or -1
+};
+
+struct Instance {
+    glm::mat4 transform{1.0f};  // object to world
+    uint32_t mesh = 0;
+    uint32_t material = 0;
+};
+
+struct Light {
+    glm::vec3 position{0};
+    float radius = 10.0f;  // influence ends here; light lists cull with it
+    glm::vec3 color{1.0f};
+};
+
+// Pinhole camera; image row 0 is the top. Same fields as the camera JSON file.
+struct Camera {
+    glm::vec3 position{0, 0, 5};
+    glm::vec3 target{0};
+    glm::vec3 up{0, 1, 0};
+    float fovYDegrees = 60.0f;
+    float nearPlane = 0.1f;
+    float farPlane = 1000.0f;
+};
+
+struct Scene {
+    std::string name;
+    std::vector<Mesh> meshes;
+    std::vector<Instance> instances;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Light> lights;
+    Camera camera;
+    glm::vec3 clearColor{0.02f, 0.02f, 0.03f};
+};
+
+struct SceneStats {
+    uint64_t uniqueVertices = 0;
+    uint64_t uniqueTriangles = 0;
+    uint64_t rasterizedTriangles = 0;
+    uint64_t instances = 0;
+    uint64_t materials = 0;
+    uint64_t textures = 0;
+    uint64_t lights = 0;
+    uint32_t maxMeshTriangles = 0;
+};
+SceneStats computeStats(const Scene& scene);
+
+// Paper Table 1 values for the procedural scenes (nullopt for other names).
+struct PaperStats {
+    uint64_t uniqueVertices, uniqueTriangles, rasterizedTriangles;
+    double lightsPerPixel, shadingSamplesPerCoveredPixel;
+};
+std::optional<PaperStats> paperStats(const std::string& sceneName);
+
+// Checks indices, NaNs, material/mesh/texture references. Throws vb::Error.
+void validateScene(const Scene& scene);
+
+// World-space position of a vertex of an instance at `time`, running the
+// material's vertex shader on the CPU (same code as the GPU, foliage.h).
+glm::vec3 worldPosition(const Scene& scene, const Instance& inst, const Vertex& v, float time);
+
+// Box-filtered mip chain for an RGBA8 level-0 image (fills tex.mips[1..]).
+void generateMips(Texture& tex);
+
+}  // namespace vb

@@ -1,0 +1,21 @@
+// Camera JSON files and OBJ export.
+//   camera: {"position":[x,y,z], "target":[x,y,z], "up":[x,y,z],
+//            "fov_y_degrees":f, "near":n, "far":f}
+#pragma once
+
+#include <string>
+
+#include "scene/scene.h"
+
+namespace vb {
+
+Camera readCameraFile(const std::string& path);  // throws vb::Error naming file and problem
+void writeCameraFile(const std::string& path, const Camera& camera);
+
+// World-space geometry at `time`: one object per instance named by its
+// instance ID ("o instance_<id>"), faces in the mesh's triangle order (face i
+// of an object is triangle ID i of that instance), usemtl with material names.
+// Writes the default camera to <path>.camera.json beside it... see README.
+void exportObj(const Scene& scene, float time, const std::string& objPath);
+
+}  // namespace vb

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+find_package(embree 3 REQUIRED)
+include(GoogleTest)
+
+# CPU ray-casting oracle (Embree) and test helpers.
+file(GLOB VB_TEST_SUPPORT CONFIGURE_DEPENDS support/*.cpp)
+add_library(visbuf_test_support STATIC ${VB_TEST_SUPPORT})
+target_include_directories(visbuf_test_support PUBLIC support)
+target_link_libraries(visbuf_test_support PUBLIC visbuf_scene embree GTest::gtest)
+
+# Unit tests: no GPU.
+file(GLOB VB_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(visbuf_unit_tests ${VB_UNIT_TESTS})
+target_link_libraries(visbuf_unit_tests PRIVATE visbuf_test_support GTest::gtest_main)
+target_compile_definitions(visbuf_unit_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(visbuf_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# GPU tests: lavapipe or a GPU, always under the Khronos validation layer.
+file(GLOB VB_GPU_TESTS CONFIGURE_DEPENDS gpu/*.cpp)
+if(VB_GPU_TESTS)
+    add_executable(visbuf_gpu_tests ${VB_GPU_TESTS})
+    target_link_libraries(visbuf_gpu_tests PRIVATE visbuf_gpu visbuf_test_support GTest::gtest_main)
+    target_compile_definitions(visbuf_gpu_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+        VB_VISBUF_EXE="$<TARGET_FILE:visbuf>")
+    add_dependencies(visbuf_gpu_tests visbuf)
+    gtest_discover_tests(visbuf_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu TIMEOUT 600)
+endif()
