@@ -1,2 +1,8 @@
-# Every shader of every pass. Variants: MS=1 reads a multisampled visibility
+# Every shader of every pass. Variants: ms1 reads a multisampled visibility
 # buffer (Vulkan forbids binding a 1-sample image to a 2DMS declaration).
+vb_shader(visibility_pass.vert.glsl)
+vb_shader(visibility_pass.frag.glsl)
+foreach(s light_cull_pass worklist_build shading_pass vis_readback)
+    vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
+endforeach()
+vb_shader(worklist_sort.comp.glsl)

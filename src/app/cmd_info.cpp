@@ -1,0 +1,53 @@
+#include <cstdio>
+
+#include <fmt/core.h>
+
+#include "app/commands.h"
+
+namespace vb::app {
+
+ContextOptions contextOptions(const CommonOptions& common) {
+    ContextOptions o;
+    o.device = common.device;
+    o.validation = common.validate;
+    return o;
+}
+
+int runInfo(const CommonOptions&) {
+    auto devices = enumerateDevices();
+    if (devices.empty()) throw Error("no Vulkan device found (install mesa-vulkan-drivers for lavapipe)");
+    for (auto& d : devices) {
+        std::string samples;
+        for (uint32_t n : d.supportedSampleCounts()) samples += (samples.empty() ? "" : ", ") + std::to_string(n);
+        fmt::print("device {}: {} ({})\n", d.index, d.name, d.typeName);
+        fmt::print("  Vulkan {}.{}.{}, driver {} {}\n", VK_API_VERSION_MAJOR(d.apiVersion), VK_API_VERSION_MINOR(d.apiVersion),
+                   VK_API_VERSION_PATCH(d.apiVersion), d.driverName, d.driverInfo);
+        fmt::print("  MSAA sample counts (R32_UINT, R32G32_UINT, D32_SFLOAT, RGBA16F; attachment + sampled): {}\n",
+                   samples.empty() ? "none" : samples);
+        fmt::print("  timestamps: {} (period {} ns)\n", d.timestamps ? "yes" : "no", d.timestampPeriodNs);
+        fmt::print("  maxStorageBufferRange: {} bytes ({} MiB)\n", d.maxStorageBufferRange, d.maxStorageBufferRange >> 20);
+        fmt::print("  subgroup size: {}\n", d.subgroupSize);
+        fmt::print("  compute shared memory: {} bytes, max workgroup invocations: {}\n", d.maxComputeSharedMemory,
+                   d.maxComputeWorkGroupInvocations);
+        fmt::print("  sampled images per stage: {}\n", d.maxPerStageSampledImages);
+        fmt::print("  robustBufferAccess2: {}, multiDrawIndirect: {}\n", d.robustness2 ? "yes" : "no",
+                   d.multiDrawIndirect ? "yes" : "no");
+        if (d.missing.empty()) {
+            fmt::print("  usable: yes\n");
+        } else {
+            std::string m;
+            for (auto& x : d.missing) m += (m.empty() ? "" : ", ") + x;
+            fmt::print("  usable: no (missing {})\n", m);
+        }
+    }
+    // The default device: what `render` picks without --device.
+    try {
+        Context ctx;
+        fmt::print("default device: {}: {}\n", ctx.info().index, ctx.info().name);
+    } catch (const Error& e) {
+        fmt::print("default device: none ({})\n", e.what());
+    }
+    return 0;
+}
+
+}  // namespace vb::app

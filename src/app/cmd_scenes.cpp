@@ -1,0 +1,49 @@
+#include <fmt/core.h>
+
+#include "app/commands.h"
+#include "scene/id_layout.h"
+#include "scene/load.h"
+#include "scene/procedural.h"
+
+namespace vb::app {
+
+namespace {
+std::string versus(uint64_t ours, std::optional<uint64_t> paper) {
+    if (!paper) return fmt::format("{:>12}", ours);
+    double dev = *paper ? 100.0 * (double(ours) - double(*paper)) / double(*paper) : 0.0;
+    return fmt::format("{:>12} {:>12} {:>+7.1f}%", ours, *paper, dev);
+}
+}  // namespace
+
+int runScenes(const CommonOptions&, const std::vector<std::string>& names) {
+    const std::vector<std::string>& list = names.empty() ? proceduralSceneNames() : names;
+    for (const std::string& name : list) {
+        Scene scene = loadScene(name);
+        validateScene(scene);
+        SceneStats s = computeStats(scene);
+        auto paper = paperStats(scene.name);
+        IdLayout ids = chooseIdLayout(s.instances, s.maxMeshTriangles);
+        auto opt = [&](uint64_t PaperStats::*field) -> std::optional<uint64_t> {
+            if (!paper) return std::nullopt;
+            return (*paper).*field;
+        };
+        fmt::print("{}\n", scene.name);
+        fmt::print("  {:<22} {:>12} {:>12} {:>8}\n", "", "visbuf", paper ? "paper" : "", paper ? "diff" : "");
+        fmt::print("  {:<22} {}\n", "unique vertices", versus(s.uniqueVertices, opt(&PaperStats::uniqueVertices)));
+        fmt::print("  {:<22} {}\n", "unique triangles", versus(s.uniqueTriangles, opt(&PaperStats::uniqueTriangles)));
+        fmt::print("  {:<22} {}\n", "rasterized triangles", versus(s.rasterizedTriangles, opt(&PaperStats::rasterizedTriangles)));
+        fmt::print("  {:<22} {:>12}\n", "instances", s.instances);
+        fmt::print("  {:<22} {:>12}\n", "materials", s.materials);
+        fmt::print("  {:<22} {:>12}\n", "textures", s.textures);
+        if (paper)
+            fmt::print("  {:<22} {:>12} {:>12}  (lights per covered pixel: measure with `visbuf render --stats`)\n",
+                       "lights", s.lights, fmt::format("{} / px", paper->lightsPerPixel));
+        else
+            fmt::print("  {:<22} {:>12}\n", "lights", s.lights);
+        fmt::print("  {:<22} {}{}\n", "visibility ID", ids.describe(),
+                   ids.wide ? " -- too many instances x triangles for 32 bits, switched to 64-bit IDs" : "");
+    }
+    return 0;
+}
+
+}  // namespace vb::app

@@ -1,0 +1,76 @@
+// visbuf: the visibility buffer (Burns & Hunt 2013) beside its alternatives.
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "app/commands.h"
+
+using namespace vb::app;
+
+int main(int argc, char** argv) {
+    CLI::App app{"visbuf: the visibility buffer (Burns & Hunt, JCGT 2013) on Vulkan"};
+    app.require_subcommand(1);
+    CommonOptions common;
+    auto addCommon = [&](CLI::App* cmd, bool gpu) {
+        if (gpu) {
+            cmd->add_option("--device", common.device, "Vulkan device: index or name substring (see `visbuf info`)");
+            cmd->add_flag("--validate", common.validate, "enable the Khronos validation layer; fail on any error");
+        }
+        cmd->add_option("--time", common.time, "animation time in seconds (foliage wind)")->check(CLI::NonNegativeNumber);
+    };
+
+    auto* info = app.add_subcommand("info", "list Vulkan devices and the limits that matter here");
+    info->add_option("--device", common.device, "unused; devices are listed with their indices");
+
+    std::vector<std::string> sceneNames;
+    auto* scenes = app.add_subcommand("scenes", "print scene statistics beside the paper's Table 1");
+    scenes->add_option("names", sceneNames, "scenes (default: the paper's three)");
+    addCommon(scenes, false);
+
+    RenderOptions ro;
+    auto* render = app.add_subcommand("render", "render a scene to a PNG");
+    addCommon(render, true);
+    render->add_option("--scene", ro.scene, "scene name")->capture_default_str();
+    render->add_option("--pipeline", ro.pipeline, "rendering pipeline")->check(CLI::IsMember({"visibility"}))->capture_default_str();
+    render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
+    render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
+    render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
+    render->add_option("--out", ro.out, "output PNG")->required();
+    render->add_option("--camera", ro.camera, "camera JSON file (overrides the scene's camera)");
+    render->add_option("--view", ro.view, "false-color debug view: ids|instances|materials|tiles|samples")
+        ->check(CLI::IsMember({"ids", "instances", "materials", "tiles", "samples"}));
+    render->add_option("--dump-ids", ro.dumpIds, "write decoded (instance, triangle) per sample as uint32 pairs");
+    render->add_option("--stats", ro.stats, "write per-pass GPU times, memory and scene statistics as JSON");
+    render->add_option("--warmup", ro.warmup, "untimed frames first (llvmpipe compiles shaders at first use)")->capture_default_str();
+    render->add_option("--frames", ro.frames, "timed frames; medians are reported")->check(CLI::Range(1u, 10000u))->capture_default_str();
+
+    std::string exportScene, exportOut;
+    auto* exp = app.add_subcommand("export", "write a scene's world-space geometry as OBJ and its camera as JSON");
+    addCommon(exp, false);
+    exp->add_option("--scene", exportScene, "scene name")->required();
+    exp->add_option("--out", exportOut, "output .obj (camera goes to <name>.camera.json)")->required();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "visbuf: error: %s (see --help)\n", e.what());
+        return 2;
+    }
+    try {
+        if (*info) return runInfo(common);
+        if (*scenes) return runScenes(common, sceneNames);
+        if (*render) return runRender(common, ro);
+        if (*exp) return runExport(common, exportScene, exportOut);
+    } catch (const vb::Error& e) {
+        std::fprintf(stderr, "visbuf: error: %s\n", e.what());
+        return e.exitCode;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "visbuf: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

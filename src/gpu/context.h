@@ -1,0 +1,106 @@
+// Vulkan instance, device selection and the one queue every pass uses.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/error.h"
+
+#define VK_CHECK(expr)                                                              \
+    do {                                                                            \
+        VkResult vk_check_result_ = (expr);                                         \
+        if (vk_check_result_ != VK_SUCCESS) ::vb::vkFail(#expr, vk_check_result_, __FILE__, __LINE__); \
+    } while (0)
+
+namespace vb {
+
+[[noreturn]] void vkFail(const char* expr, VkResult result, const char* file, int line);
+const char* vkResultName(VkResult result);
+
+// What the renderer needs to know about a physical device. `sampleCounts` is
+// the intersection over every attachment format and usage the pipelines use
+// (ID color targets, depth, sampled integer and depth images).
+struct DeviceInfo {
+    uint32_t index = 0;
+    std::string name;
+    std::string typeName;
+    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+    uint32_t apiVersion = 0;
+    std::string driverName, driverInfo;
+    VkSampleCountFlags sampleCounts = 0;
+    bool timestamps = false;
+    float timestampPeriodNs = 0;
+    uint64_t maxStorageBufferRange = 0;
+    uint32_t maxComputeSharedMemory = 0;
+    uint32_t maxComputeWorkGroupInvocations = 0;
+    uint32_t maxPerStageSampledImages = 0;
+    uint32_t subgroupSize = 0;
+    bool robustness2 = false;
+    bool multiDrawIndirect = false;
+    std::vector<std::string> missing;  // required features or limits this device lacks
+
+    std::vector<uint32_t> supportedSampleCounts() const;
+    bool supportsSamples(uint32_t n) const { return (sampleCounts & n) != 0; }
+};
+
+struct ContextOptions {
+    std::string device;        // index or name substring; empty = best
+    bool validation = false;   // VK_LAYER_KHRONOS_validation, errors counted
+    bool syncValidation = false;
+    bool robust = false;       // require robustBufferAccess2 (else enabled when present)
+};
+
+class Context {
+public:
+    explicit Context(const ContextOptions& options = {});
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance() const { return instance_; }
+    VkPhysicalDevice physical() const { return physical_; }
+    VkDevice device() const { return device_; }
+    VkQueue queue() const { return queue_; }
+    uint32_t queueFamily() const { return queueFamily_; }
+    const DeviceInfo& info() const { return info_; }
+    const std::vector<DeviceInfo>& devices() const { return devices_; }
+    bool robustEnabled() const { return robustEnabled_; }
+
+    // Validation messages of error severity seen so far (0 when validation is off).
+    uint32_t validationErrors() const { return validationErrors_; }
+    const std::vector<std::string>& validationMessages() const { return validationMessages_; }
+
+    // Records with `record` into a fresh command buffer, submits and waits.
+    void submitAndWait(const std::function<void(VkCommandBuffer)>& record) const;
+
+    // Throws vb::Error (exit 2) naming the supported counts if `samples` is not one.
+    void requireSamples(uint32_t samples) const;
+
+    uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const;
+
+    static VkBool32 VKAPI_PTR debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                            VkDebugUtilsMessageTypeFlagsEXT types,
+                                            const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
+
+private:
+    VkInstance instance_ = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkQueue queue_ = VK_NULL_HANDLE;
+    uint32_t queueFamily_ = 0;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    DeviceInfo info_;
+    std::vector<DeviceInfo> devices_;
+    bool robustEnabled_ = false;
+    uint32_t validationErrors_ = 0;
+    std::vector<std::string> validationMessages_;
+};
+
+// Lists devices without creating one (for `visbuf info`).
+std::vector<DeviceInfo> enumerateDevices();
+
+}  // namespace vb

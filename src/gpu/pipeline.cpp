@@ -1,0 +1,230 @@
+#include "gpu/pipeline.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace vb {
+
+std::string shaderDir() {
+    const char* env = std::getenv("VISBUF_SHADER_DIR");
+    return env && *env ? env : VB_SHADER_DIR;
+}
+
+VkShaderModule loadShader(VkDevice device, const std::string& spvName) {
+    std::string path = shaderDir() + "/" + spvName;
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    if (!f) throw Error(fmt::format("{}: cannot open compiled shader (set VISBUF_SHADER_DIR?)", path), 1);
+    std::vector<uint32_t> code(size_t(f.tellg()) / 4);
+    f.seekg(0);
+    f.read(reinterpret_cast<char*>(code.data()), std::streamsize(code.size() * 4));
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = code.size() * 4;
+    ci.pCode = code.data();
+    VkShaderModule m;
+    VK_CHECK(vkCreateShaderModule(device, &ci, nullptr, &m));
+    return m;
+}
+
+Pipeline::Pipeline(VkDevice device, const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes)
+    : device_(device) {
+    for (auto& set : sets) {
+        std::vector<VkDescriptorSetLayoutBinding> bindings;
+        for (auto& b : set) bindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_ALL, nullptr});
+        VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+        ci.bindingCount = uint32_t(bindings.size());
+        ci.pBindings = bindings.data();
+        VkDescriptorSetLayout l;
+        VK_CHECK(vkCreateDescriptorSetLayout(device, &ci, nullptr, &l));
+        setLayouts_.push_back(l);
+    }
+    VkPushConstantRange range{VK_SHADER_STAGE_ALL, 0, pushBytes};
+    VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    ci.setLayoutCount = uint32_t(setLayouts_.size());
+    ci.pSetLayouts = setLayouts_.data();
+    ci.pushConstantRangeCount = pushBytes ? 1 : 0;
+    ci.pPushConstantRanges = &range;
+    VK_CHECK(vkCreatePipelineLayout(device, &ci, nullptr, &layout_));
+}
+
+Pipeline::~Pipeline() {
+    if (!device_) return;
+    if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
+    if (layout_) vkDestroyPipelineLayout(device_, layout_, nullptr);
+    for (auto l : setLayouts_) vkDestroyDescriptorSetLayout(device_, l, nullptr);
+}
+
+Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
+    std::swap(device_, o.device_);
+    std::swap(setLayouts_, o.setLayouts_);
+    std::swap(layout_, o.layout_);
+    std::swap(pipeline_, o.pipeline_);
+    std::swap(bindPoint_, o.bindPoint_);
+    return *this;
+}
+
+void Pipeline::createCompute(const std::string& spvName, const SpecConstants& spec) {
+    VkShaderModule module = loadShader(device_, spvName);
+    VkSpecializationInfo si = spec.info();
+    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    ci.stage.module = module;
+    ci.stage.pName = "main";
+    ci.stage.pSpecializationInfo = spec.entries.empty() ? nullptr : &si;
+    ci.layout = layout_;
+    VkResult r = vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_);
+    vkDestroyShaderModule(device_, module, nullptr);
+    VK_CHECK(r);
+    bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
+}
+
+void Pipeline::createGraphics(const GraphicsDesc& d) {
+    VkShaderModule vs = loadShader(device_, d.vertexSpv);
+    VkShaderModule fs = d.fragmentSpv.empty() ? VK_NULL_HANDLE : loadShader(device_, d.fragmentSpv);
+    VkSpecializationInfo si = d.spec.info();
+    VkPipelineShaderStageCreateInfo stages[2]{};
+    for (auto& s : stages) {
+        s.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        s.pName = "main";
+        s.pSpecializationInfo = d.spec.entries.empty() ? nullptr : &si;
+    }
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = vs;
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = fs;
+
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vi.vertexBindingDescriptionCount = uint32_t(d.vertexBindings.size());
+    vi.pVertexBindingDescriptions = d.vertexBindings.data();
+    vi.vertexAttributeDescriptionCount = uint32_t(d.vertexAttributes.size());
+    vi.pVertexAttributeDescriptions = d.vertexAttributes.data();
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = d.cull;
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = d.samples;
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = VK_TRUE;
+    ds.depthWriteEnable = d.depthWrite;
+    ds.depthCompareOp = d.depthCompare;
+    std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
+    for (auto& b : blends) b.colorWriteMask = 0xF;
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = uint32_t(blends.size());
+    cb.pAttachments = blends.data();
+    VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = 2;
+    dy.pDynamicStates = dyn;
+    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    ri.colorAttachmentCount = uint32_t(d.colorFormats.size());
+    ri.pColorAttachmentFormats = d.colorFormats.data();
+    ri.depthAttachmentFormat = d.depthFormat;
+
+    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
+    ci.stageCount = fs ? 2 : 1;
+    ci.pStages = stages;
+    ci.pVertexInputState = &vi;
+    ci.pInputAssemblyState = &ia;
+    ci.pViewportState = &vp;
+    ci.pRasterizationState = &rs;
+    ci.pMultisampleState = &ms;
+    ci.pDepthStencilState = &ds;
+    ci.pColorBlendState = &cb;
+    ci.pDynamicState = &dy;
+    ci.layout = layout_;
+    VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_);
+    vkDestroyShaderModule(device_, vs, nullptr);
+    if (fs) vkDestroyShaderModule(device_, fs, nullptr);
+    VK_CHECK(r);
+    bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
+}
+
+DescriptorPool::DescriptorPool(VkDevice device, uint32_t maxSets) : device_(device) {
+    VkDescriptorPoolSize sizes[] = {
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, maxSets * 16},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, maxSets * 2},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 4},
+        {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, maxSets * 4},
+    };
+    VkDescriptorPoolCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    ci.maxSets = maxSets;
+    ci.poolSizeCount = 4;
+    ci.pPoolSizes = sizes;
+    VK_CHECK(vkCreateDescriptorPool(device, &ci, nullptr, &pool_));
+}
+
+DescriptorPool::~DescriptorPool() {
+    if (pool_) vkDestroyDescriptorPool(device_, pool_, nullptr);
+}
+
+DescriptorPool& DescriptorPool::operator=(DescriptorPool&& o) noexcept {
+    std::swap(device_, o.device_);
+    std::swap(pool_, o.pool_);
+    return *this;
+}
+
+VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout) {
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = pool_;
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &layout;
+    VkDescriptorSet set;
+    VK_CHECK(vkAllocateDescriptorSets(device_, &ai, &set));
+    return set;
+}
+
+DescriptorWriter& DescriptorWriter::storage(uint32_t binding, const Buffer& b) {
+    buffers_.push_back({b.handle(), 0, VK_WHOLE_SIZE});
+    pending_.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers_.size() - 1});
+    return *this;
+}
+DescriptorWriter& DescriptorWriter::uniform(uint32_t binding, const Buffer& b) {
+    buffers_.push_back({b.handle(), 0, VK_WHOLE_SIZE});
+    pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, buffers_.size() - 1});
+    return *this;
+}
+DescriptorWriter& DescriptorWriter::sampled(uint32_t binding, VkImageView view, VkImageLayout layout, VkSampler sampler) {
+    images_.push_back({sampler, view, layout});
+    pending_.push_back({binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, images_.size() - 1});
+    return *this;
+}
+DescriptorWriter& DescriptorWriter::storageImage(uint32_t binding, VkImageView view) {
+    images_.push_back({VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL});
+    pending_.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, images_.size() - 1});
+    return *this;
+}
+
+void DescriptorWriter::update(VkDevice device) {
+    std::vector<VkWriteDescriptorSet> writes;
+    for (auto& p : pending_) {
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = set_;
+        w.dstBinding = p.binding;
+        w.descriptorCount = 1;
+        w.descriptorType = p.type;
+        if (p.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER || p.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)
+            w.pBufferInfo = &buffers_[p.index];
+        else
+            w.pImageInfo = &images_[p.index];
+        writes.push_back(w);
+    }
+    vkUpdateDescriptorSets(device, uint32_t(writes.size()), writes.data(), 0, nullptr);
+}
+
+void bindSets(VkCommandBuffer cmd, const Pipeline& p, std::initializer_list<VkDescriptorSet> sets) {
+    vkCmdBindPipeline(cmd, p.bindPoint(), p.handle());
+    vkCmdBindDescriptorSets(cmd, p.bindPoint(), p.layout(), 0, uint32_t(sets.size()), sets.begin(), 0, nullptr);
+}
+
+}  // namespace vb

@@ -1,0 +1,110 @@
+// Shader modules, descriptor sets and pipelines. SPIR-V is compiled at build
+// time into VB_SHADER_DIR (override with $VISBUF_SHADER_DIR).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gpu/resources.h"
+
+namespace vb {
+
+std::string shaderDir();
+VkShaderModule loadShader(VkDevice device, const std::string& spvName);
+
+struct SpecConstants {
+    std::vector<VkSpecializationMapEntry> entries;
+    std::vector<uint32_t> data;
+    SpecConstants& set(uint32_t id, uint32_t value) {
+        entries.push_back({id, uint32_t(data.size() * 4), 4});
+        data.push_back(value);
+        return *this;
+    }
+    VkSpecializationInfo info() const {
+        return {uint32_t(entries.size()), entries.data(), data.size() * 4, data.data()};
+    }
+};
+
+struct BindingDesc {
+    uint32_t binding;
+    VkDescriptorType type;
+};
+
+// A pipeline with its layout: set layouts (one per entry of `sets`) and one
+// push-constant range visible to every stage.
+class Pipeline {
+public:
+    Pipeline() = default;
+    Pipeline(VkDevice device, const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes);
+    ~Pipeline();
+    Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }
+    Pipeline& operator=(Pipeline&& o) noexcept;
+
+    void createCompute(const std::string& spvName, const SpecConstants& spec = {});
+    struct GraphicsDesc {
+        std::string vertexSpv, fragmentSpv;
+        std::vector<VkFormat> colorFormats;
+        VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+        VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+        VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
+        bool depthWrite = true;
+        VkCullModeFlags cull = VK_CULL_MODE_NONE;
+        std::vector<VkVertexInputBindingDescription> vertexBindings;
+        std::vector<VkVertexInputAttributeDescription> vertexAttributes;
+        SpecConstants spec;
+    };
+    void createGraphics(const GraphicsDesc& desc);
+
+    VkPipeline handle() const { return pipeline_; }
+    VkPipelineLayout layout() const { return layout_; }
+    VkDescriptorSetLayout setLayout(uint32_t i) const { return setLayouts_[i]; }
+    VkPipelineBindPoint bindPoint() const { return bindPoint_; }
+
+private:
+    VkDevice device_ = VK_NULL_HANDLE;
+    std::vector<VkDescriptorSetLayout> setLayouts_;
+    VkPipelineLayout layout_ = VK_NULL_HANDLE;
+    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkPipelineBindPoint bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
+};
+
+// Descriptor pool with room for everything a renderer allocates once.
+class DescriptorPool {
+public:
+    DescriptorPool() = default;
+    DescriptorPool(VkDevice device, uint32_t maxSets);
+    ~DescriptorPool();
+    DescriptorPool(DescriptorPool&& o) noexcept { *this = std::move(o); }
+    DescriptorPool& operator=(DescriptorPool&& o) noexcept;
+    VkDescriptorSet allocate(VkDescriptorSetLayout layout);
+
+private:
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkDescriptorPool pool_ = VK_NULL_HANDLE;
+};
+
+// Batches descriptor writes for one set.
+class DescriptorWriter {
+public:
+    explicit DescriptorWriter(VkDescriptorSet set) : set_(set) {}
+    DescriptorWriter& storage(uint32_t binding, const Buffer& buffer);
+    DescriptorWriter& uniform(uint32_t binding, const Buffer& buffer);
+    DescriptorWriter& sampled(uint32_t binding, VkImageView view, VkImageLayout layout, VkSampler sampler);
+    DescriptorWriter& storageImage(uint32_t binding, VkImageView view);
+    void update(VkDevice device);
+
+private:
+    VkDescriptorSet set_;
+    std::vector<VkDescriptorBufferInfo> buffers_;
+    std::vector<VkDescriptorImageInfo> images_;
+    struct Pending { uint32_t binding; VkDescriptorType type; size_t index; };
+    std::vector<Pending> pending_;
+};
+
+void bindSets(VkCommandBuffer cmd, const Pipeline& p, std::initializer_list<VkDescriptorSet> sets);
+template <class T>
+void pushConstants(VkCommandBuffer cmd, const Pipeline& p, const T& value) {
+    vkCmdPushConstants(cmd, p.layout(), VK_SHADER_STAGE_ALL, 0, sizeof(T), &value);
+}
+
+}  // namespace vb

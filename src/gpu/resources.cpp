@@ -1,0 +1,164 @@
+#include "gpu/resources.h"
+
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace vb {
+
+Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, std::string name)
+    : device_(ctx.device()), size_(size), name_(std::move(name)) {
+    if (size > ctx.info().maxStorageBufferRange && (usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT))
+        throw Error(fmt::format("buffer '{}' needs {} bytes, more than the device's maxStorageBufferRange ({} bytes)",
+                                name_, size, ctx.info().maxStorageBufferRange));
+    VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    ci.size = size;
+    ci.usage = usage;
+    ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    VK_CHECK(vkCreateBuffer(device_, &ci, nullptr, &buffer_));
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device_, buffer_, &req);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, hostVisible
+        ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+        : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VkResult r = vkAllocateMemory(device_, &ai, nullptr, &memory_);
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw Error(fmt::format("out of memory allocating buffer '{}' ({} bytes)", name_, size));
+    VK_CHECK(r);
+    VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
+    if (hostVisible) VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+}
+
+Buffer::~Buffer() {
+    if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
+    if (memory_) vkFreeMemory(device_, memory_, nullptr);
+}
+
+Buffer& Buffer::operator=(Buffer&& o) noexcept {
+    std::swap(device_, o.device_);
+    std::swap(buffer_, o.buffer_);
+    std::swap(memory_, o.memory_);
+    std::swap(size_, o.size_);
+    std::swap(mapped_, o.mapped_);
+    std::swap(name_, o.name_);
+    return *this;
+}
+
+uint32_t formatBytes(VkFormat f) {
+    switch (f) {
+        case VK_FORMAT_R8G8B8A8_UNORM: case VK_FORMAT_R8G8B8A8_SRGB: case VK_FORMAT_R32_UINT:
+        case VK_FORMAT_D32_SFLOAT: case VK_FORMAT_R32_SFLOAT: case VK_FORMAT_R16G16_SFLOAT: return 4;
+        case VK_FORMAT_R32G32_UINT: case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
+        case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+        default: throw Error("formatBytes: format not used by visbuf", 1);
+    }
+}
+
+VkImageAspectFlags Image::aspect() const {
+    return desc_.format == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+}
+
+Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()), desc_(desc) {
+    VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ci.imageType = VK_IMAGE_TYPE_2D;
+    ci.format = desc.format;
+    ci.extent = {desc.width, desc.height, 1};
+    ci.mipLevels = desc.mipLevels;
+    ci.arrayLayers = 1;
+    ci.samples = desc.samples;
+    ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ci.usage = desc.usage;
+    ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VK_CHECK(vkCreateImage(device_, &ci, nullptr, &image_));
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(device_, image_, &req);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VkResult r = vkAllocateMemory(device_, &ai, nullptr, &memory_);
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw Error(fmt::format("out of memory allocating image '{}' ({} bytes)", desc.name, req.size));
+    VK_CHECK(r);
+    bytes_ = req.size;
+    VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = image_;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = desc.format;
+    vi.subresourceRange = {aspect(), 0, desc.mipLevels, 0, 1};
+    VK_CHECK(vkCreateImageView(device_, &vi, nullptr, &view_));
+}
+
+Image::~Image() {
+    if (view_) vkDestroyImageView(device_, view_, nullptr);
+    if (image_) vkDestroyImage(device_, image_, nullptr);
+    if (memory_) vkFreeMemory(device_, memory_, nullptr);
+}
+
+Image& Image::operator=(Image&& o) noexcept {
+    std::swap(device_, o.device_);
+    std::swap(image_, o.image_);
+    std::swap(view_, o.view_);
+    std::swap(memory_, o.memory_);
+    std::swap(bytes_, o.bytes_);
+    std::swap(desc_, o.desc_);
+    return *this;
+}
+
+Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkBufferUsageFlags usage, std::string name) {
+    Buffer staging(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, name + " (staging)");
+    std::memcpy(staging.mapped(), data, size);
+    Buffer dst(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false, std::move(name));
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        VkBufferCopy region{0, 0, size};
+        vkCmdCopyBuffer(cmd, staging.handle(), dst.handle(), 1, &region);
+    });
+    return dst;
+}
+
+std::vector<uint8_t> readBuffer(const Context& ctx, const Buffer& buffer) {
+    Buffer host(ctx, buffer.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, buffer.name() + " (readback)");
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        VkBufferCopy region{0, 0, buffer.size()};
+        vkCmdCopyBuffer(cmd, buffer.handle(), host.handle(), 1, &region);
+    });
+    std::vector<uint8_t> out(buffer.size());
+    std::memcpy(out.data(), host.mapped(), out.size());
+    return out;
+}
+
+void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                  VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                  VkAccessFlags2 dstAccess, uint32_t mipLevels) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = srcStage;
+    b.srcAccessMask = srcAccess;
+    b.dstStageMask = dstStage;
+    b.dstAccessMask = dstAccess;
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = {aspect, 0, mipLevels, 0, 1};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    b.srcStageMask = srcStage;
+    b.srcAccessMask = srcAccess;
+    b.dstStageMask = dstStage;
+    b.dstAccessMask = dstAccess;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+}  // namespace vb

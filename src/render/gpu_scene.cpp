@@ -1,0 +1,220 @@
+#include "render/gpu_scene.h"
+
+#include <algorithm>
+#include <set>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace vb {
+
+std::vector<BindingDesc> sceneSetBindings() {
+    return {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+            {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+            {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+}
+
+std::vector<BindingDesc> materialSetBindings() { return {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}; }
+
+namespace {
+
+VkDescriptorSetLayout makeLayout(VkDevice device, const std::vector<BindingDesc>& descs) {
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    for (auto& b : descs) bindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_ALL, nullptr});
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.bindingCount = uint32_t(bindings.size());
+    ci.pBindings = bindings.data();
+    VkDescriptorSetLayout layout;
+    VK_CHECK(vkCreateDescriptorSetLayout(device, &ci, nullptr, &layout));
+    return layout;
+}
+
+VkSampler makeSampler(VkDevice device, VkFilter filter, VkSamplerMipmapMode mip) {
+    VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    ci.magFilter = ci.minFilter = filter;
+    ci.mipmapMode = mip;
+    ci.addressModeU = ci.addressModeV = ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    ci.maxLod = VK_LOD_CLAMP_NONE;
+    VkSampler s;
+    VK_CHECK(vkCreateSampler(device, &ci, nullptr, &s));
+    return s;
+}
+
+// RGBA8 sRGB texture with all its mips, left in SHADER_READ_ONLY_OPTIMAL.
+Image uploadTexture(const Context& ctx, const Texture& tex) {
+    VkDeviceSize total = 0;
+    for (auto& m : tex.mips) total += m.size();
+    Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, tex.name + " (staging)");
+    Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, tex.width, tex.height, uint32_t(tex.mips.size()), VK_SAMPLE_COUNT_1_BIT,
+                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, tex.name});
+    std::vector<VkBufferImageCopy> regions;
+    VkDeviceSize offset = 0;
+    for (uint32_t level = 0; level < tex.mips.size(); ++level) {
+        std::memcpy(static_cast<uint8_t*>(staging.mapped()) + offset, tex.mips[level].data(), tex.mips[level].size());
+        VkBufferImageCopy r{};
+        r.bufferOffset = offset;
+        r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
+        r.imageExtent = {std::max(1u, tex.width >> level), std::max(1u, tex.height >> level), 1};
+        regions.push_back(r);
+        offset += tex.mips[level].size();
+    }
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        imageBarrier(cmd, image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               uint32_t(regions.size()), regions.data());
+        imageBarrier(cmd, image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_READ_BIT);
+    });
+    return image;
+}
+
+}  // namespace
+
+GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(scene) {
+    validateScene(scene);
+    stats_ = computeStats(scene);
+    ids_ = chooseIdLayout(stats_.instances, stats_.maxMeshTriangles);
+    if (scene.lights.size() > kMaxLights)
+        throw Error(fmt::format("scene '{}' has {} lights; light lists support at most {}", scene.name,
+                                scene.lights.size(), kMaxLights));
+    if (scene.materials.size() > kMaxMaterials)
+        throw Error(fmt::format("scene '{}' has {} materials; worklists support at most {}", scene.name,
+                                scene.materials.size(), kMaxMaterials));
+
+    // One vertex and one index buffer for all meshes; instances point into them.
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    std::vector<uint32_t> vertexBase, indexBase;
+    uint64_t vcount = 0, icount = 0;
+    for (auto& m : scene.meshes) vcount += m.vertices.size(), icount += m.indices.size();
+    if (vcount > 0xFFFFFFFFull || icount > 0xFFFFFFFFull)
+        throw Error(fmt::format("scene '{}' has more than 2^32 vertices or indices", scene.name));
+    vertices.reserve(vcount);
+    indices.reserve(icount);
+    for (auto& m : scene.meshes) {
+        vertexBase.push_back(uint32_t(vertices.size()));
+        indexBase.push_back(uint32_t(indices.size()));
+        vertices.insert(vertices.end(), m.vertices.begin(), m.vertices.end());
+        indices.insert(indices.end(), m.indices.begin(), m.indices.end());
+    }
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    vertices_ = uploadVector(ctx, vertices, storage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "vertices");
+    indices_ = uploadVector(ctx, indices, storage | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "indices");
+
+    std::vector<GpuInstance> instances;
+    std::set<uint32_t> used;
+    for (uint32_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& in = scene.instances[i];
+        GpuInstance g{};
+        g.objectToWorld = in.transform;
+        g.normalToWorld = glm::transpose(glm::inverse(in.transform));
+        g.vertexBase = vertexBase[in.mesh];
+        g.indexBase = indexBase[in.mesh];
+        g.triangleCount = scene.meshes[in.mesh].triangleCount();
+        g.material = in.material;
+        instances.push_back(g);
+        used.insert(in.material);
+        draws_.push_back({g.triangleCount * 3, g.indexBase, int32_t(g.vertexBase), i});
+    }
+    usedMaterials_.assign(used.begin(), used.end());
+    instances_ = uploadVector(ctx, instances, storage, "instances");
+
+    std::vector<GpuMaterial> materials;
+    for (auto& m : scene.materials) {
+        GpuMaterial g{};
+        g.diffuse = m.diffuse;
+        g.exponent = m.exponent;
+        g.specular = m.specular;
+        g.surfaceShader = uint32_t(m.surface);
+        g.params = m.params;
+        g.vertexParams = m.vertexParams;
+        g.vertexShader = uint32_t(m.vertex);
+        g.textured = m.texture >= 0;
+        materials.push_back(g);
+    }
+    materials_ = uploadVector(ctx, materials, storage, "materials");
+
+    std::vector<GpuLight> lights;
+    for (auto& l : scene.lights) lights.push_back({l.position, l.radius, l.color, 0.0f});
+    lights_ = uploadVector(ctx, lights, storage, "lights");
+    frame_ = Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame constants");
+
+    for (auto& t : scene.textures) textures_.push_back(uploadTexture(ctx, t));
+    Texture white{"white", 1, 1, {{255, 255, 255, 255}}};
+    white_ = uploadTexture(ctx, white);
+    linear_ = makeSampler(ctx.device(), VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_LINEAR);
+    nearest_ = makeSampler(ctx.device(), VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST);
+
+    sceneLayout_ = makeLayout(ctx.device(), sceneSetBindings());
+    materialLayout_ = makeLayout(ctx.device(), materialSetBindings());
+    pool_ = DescriptorPool(ctx.device(), uint32_t(scene.materials.size()) + 1);
+    sceneSet_ = pool_.allocate(sceneLayout_);
+    DescriptorWriter(sceneSet_)
+        .uniform(0, frame_).storage(1, instances_).storage(2, materials_)
+        .storage(3, vertices_).storage(4, indices_).storage(5, lights_)
+        .update(ctx.device());
+    for (auto& m : scene.materials) {
+        VkDescriptorSet set = pool_.allocate(materialLayout_);
+        const Image& tex = m.texture >= 0 ? textures_[m.texture] : white_;
+        DescriptorWriter(set).sampled(0, tex.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, linear_).update(ctx.device());
+        materialSets_.push_back(set);
+    }
+}
+
+GpuScene::~GpuScene() {
+    VkDevice d = ctx_.device();
+    vkDestroySampler(d, linear_, nullptr);
+    vkDestroySampler(d, nearest_, nullptr);
+    vkDestroyDescriptorSetLayout(d, sceneLayout_, nullptr);
+    vkDestroyDescriptorSetLayout(d, materialLayout_, nullptr);
+}
+
+FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
+    const Camera& cam = s.camera;
+    FrameConstants f{};
+    float aspect = float(s.width) / float(s.height);
+    f.view = glm::lookAt(cam.position, cam.target, cam.up);
+    f.proj = glm::perspective(glm::radians(cam.fovYDegrees), aspect, cam.nearPlane, cam.farPlane);
+    f.proj[1][1] *= -1.0f;  // Vulkan's framebuffer y points down: keep row 0 at the top
+    f.viewProj = f.proj * f.view;
+    f.cameraPos = cam.position;
+    f.time = s.time;
+    glm::vec3 forward = glm::normalize(cam.target - cam.position);
+    glm::vec3 right = glm::normalize(glm::cross(forward, cam.up));
+    glm::vec3 up = glm::cross(right, forward);
+    float tanHalf = std::tan(glm::radians(cam.fovYDegrees) * 0.5f);
+    f.cameraForward = forward;
+    f.cameraRight = right * tanHalf * aspect;
+    f.cameraDown = -up * tanHalf;
+    f.nearPlane = cam.nearPlane;
+    f.farPlane = cam.farPlane;
+    f.clearColor = glm::vec4(scene_.clearColor, 1.0f);
+    f.width = s.width;
+    f.height = s.height;
+    f.samples = s.samples;
+    f.tilesX = (s.width + kTileWidth - 1) / kTileWidth;
+    f.tilesY = (s.height + kTileHeight - 1) / kTileHeight;
+    f.lightCount = uint32_t(scene_.lights.size());
+    f.triBits = ids_.triangleBits;
+    f.wideIds = ids_.wide;
+    f.materialCount = uint32_t(scene_.materials.size());
+    f.instanceCount = uint32_t(scene_.instances.size());
+    f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u);
+    return f;
+}
+
+void GpuScene::setFrame(const FrameConstants& constants) { std::memcpy(frame_.mapped(), &constants, sizeof constants); }
+
+std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
+    std::vector<std::pair<std::string, uint64_t>> out;
+    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_}) out.push_back({b->name(), b->size()});
+    uint64_t tex = 0;
+    for (auto& t : textures_) tex += t.bytes();
+    out.push_back({"textures", tex});
+    return out;
+}
+
+}  // namespace vb

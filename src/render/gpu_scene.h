@@ -1,0 +1,81 @@
+// A scene uploaded for every pipeline: vertex/index buffers, instances,
+// materials, lights, textures, the frame constants, and the descriptor sets
+// that bind them (set 0: scene, set 2: one per material for its texture).
+#pragma once
+
+#include <vector>
+
+#include "gpu/pipeline.h"
+#include "scene/id_layout.h"
+#include "scene/scene.h"
+#include "shared/gpu_types.h"
+#include "shared/id_encoding.h"
+
+namespace vb {
+
+using vbgl::FrameConstants;
+using vbgl::GpuInstance;
+using vbgl::GpuLight;
+using vbgl::GpuMaterial;
+using vbgl::kMaxLights;
+using vbgl::kMaxMaterials;
+using vbgl::kTileHeight;
+using vbgl::kTileWidth;
+
+struct FrameSettings {
+    uint32_t width = 1920, height = 1080, samples = 1;
+    float time = 0;
+    Camera camera;
+    bool shadingStats = false;   // per-pixel shading-sample counts
+    bool barycentrics = false;   // per-pixel barycentrics (1 sample per pixel)
+};
+
+// Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).
+std::vector<BindingDesc> sceneSetBindings();
+std::vector<BindingDesc> materialSetBindings();
+
+class GpuScene {
+public:
+    GpuScene(const Context& ctx, const Scene& scene);
+    ~GpuScene();
+    GpuScene(const GpuScene&) = delete;
+    GpuScene& operator=(const GpuScene&) = delete;
+
+    const Scene& scene() const { return scene_; }
+    const SceneStats& stats() const { return stats_; }
+    const IdLayout& ids() const { return ids_; }
+    const std::vector<uint32_t>& usedMaterials() const { return usedMaterials_; }
+
+    // Fills and uploads the frame constants for `settings`.
+    FrameConstants frameConstants(const FrameSettings& settings) const;
+    void setFrame(const FrameConstants& constants);
+
+    VkDescriptorSet sceneSet() const { return sceneSet_; }
+    VkDescriptorSet materialSet(uint32_t material) const { return materialSets_[material]; }
+    VkSampler nearestSampler() const { return nearest_; }
+
+    const Buffer& vertexBuffer() const { return vertices_; }
+    const Buffer& indexBuffer() const { return indices_; }
+    struct Draw { uint32_t indexCount, firstIndex; int32_t vertexOffset; uint32_t instance; };
+    const std::vector<Draw>& draws() const { return draws_; }
+    // Bytes of every scene buffer and texture, by name.
+    std::vector<std::pair<std::string, uint64_t>> resourceBytes() const;
+
+private:
+    const Context& ctx_;
+    const Scene& scene_;
+    SceneStats stats_;
+    IdLayout ids_;
+    std::vector<uint32_t> usedMaterials_;
+    Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
+    std::vector<Image> textures_;
+    Image white_;
+    VkSampler linear_ = VK_NULL_HANDLE, nearest_ = VK_NULL_HANDLE;
+    VkDescriptorSetLayout sceneLayout_ = VK_NULL_HANDLE, materialLayout_ = VK_NULL_HANDLE;
+    DescriptorPool pool_;
+    VkDescriptorSet sceneSet_ = VK_NULL_HANDLE;
+    std::vector<VkDescriptorSet> materialSets_;
+    std::vector<Draw> draws_;
+};
+
+}  // namespace vb

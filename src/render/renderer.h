@@ -1,0 +1,38 @@
+// What every pipeline (visibility, and later G-buffer, forward, depth) offers
+// the CLI, the tests and the benchmark, so they swap only the pipeline.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gpu/timer.h"
+#include "render/gpu_scene.h"
+
+namespace vb {
+
+struct FrameResult {
+    std::vector<PassTime> passes;  // per pass, in submission order; "frame" is the whole frame
+    double frameMs = 0;
+};
+
+struct ResourceInfo {
+    std::string name;
+    uint64_t bytes = 0;  // bytes the resource holds (width x height x samples x texel size for targets)
+};
+
+class Renderer {
+public:
+    virtual ~Renderer() = default;
+    virtual std::string name() const = 0;
+    // Records, submits and waits for one frame; returns its GPU timings.
+    virtual FrameResult render() = 0;
+    virtual std::vector<ResourceInfo> resources() const = 0;
+    // The resolved linear color, RGBA16F, one sample per pixel.
+    virtual const Image& color() const = 0;
+};
+
+// sRGB-encoded RGBA8 pixels of a color target, row-major, row 0 at the top.
+std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color);
+
+}  // namespace vb

@@ -1,0 +1,49 @@
+// Host copies of the visibility pipeline's intermediate buffers, for tests,
+// --dump-ids, statistics and the false-color debug views.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/image_io.h"
+#include "render/visibility/visibility_pipeline.h"
+
+namespace vb {
+
+struct WorklistReadback {
+    uint32_t recordCount = 0;
+    std::vector<uint32_t> tileCount, tileOffset;  // per material
+    std::vector<uint32_t> dispatchX;              // per material (y = z = 1 checked on read)
+    std::vector<std::pair<uint32_t, uint32_t>> records;  // (tile, material), in emission order
+    std::vector<uint32_t> tileList;                      // packed, recordCount entries
+    bool dispatchYZOk = true;
+};
+
+struct FrameReadback {
+    uint32_t width = 0, height = 0, samples = 0, tilesX = 0, tilesY = 0;
+    std::vector<glm::uvec2> ids;          // decoded (instance, triangle) per sample; background = all ones
+    std::vector<uint32_t> instanceMaterial;
+    WorklistReadback worklist;
+    std::vector<uint32_t> shadingCounts;  // per pixel, when FrameSettings::shadingStats
+    std::vector<glm::vec2> barycentrics;  // per pixel, when FrameSettings::barycentrics
+    std::vector<uint32_t> tileLightCount; // per tile
+    uint32_t droppedLights = 0;
+
+    glm::uvec2 id(uint32_t x, uint32_t y, uint32_t s) const { return ids[(size_t(y) * width + x) * samples + s]; }
+    // Average lights in the tile of each covered pixel; shading records per covered pixel.
+    double lightsPerCoveredPixel() const;
+    double shadingSamplesPerCoveredPixel() const;
+    uint64_t coveredPixels() const;
+};
+
+FrameReadback readFrame(const Context& ctx, VisibilityPipeline& pipeline);
+
+enum class DebugView { Ids, Instances, Materials, Tiles, Samples };
+DebugView parseDebugView(const std::string& name);  // throws vb::Error listing the views
+Rgba8Image renderDebugView(const FrameReadback& frame, DebugView view);
+
+// --dump-ids: (instance, triangle) of every sample as little-endian uint32
+// pairs, row-major, sample-major within a pixel, background 0xFFFFFFFF twice.
+void writeIdDump(const std::string& path, const FrameReadback& frame);
+
+}  // namespace vb

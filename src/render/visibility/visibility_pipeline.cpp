@@ -1,0 +1,85 @@
+#include "render/visibility/visibility_pipeline.h"
+
+namespace vb {
+
+VisibilityPipeline::VisibilityPipeline(const Context& ctx, GpuScene& scene, const FrameSettings& s)
+    : ctx_(ctx), scene_(scene), settings_(s), timer_(ctx, 8 + uint32_t(scene.usedMaterials().size())) {
+    ctx.requireSamples(s.samples);
+    const auto samples = VkSampleCountFlagBits(s.samples);
+    const VkImageUsageFlags sampled = VK_IMAGE_USAGE_SAMPLED_BIT;
+    targets_.depth = Image(ctx, {VK_FORMAT_D32_SFLOAT, s.width, s.height, 1, samples,
+                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | sampled, "depth"});
+    targets_.ids = Image(ctx, {scene.ids().wide ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT, s.width, s.height, 1,
+                               samples, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | sampled, "visibility IDs"});
+    targets_.color = Image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, s.width, s.height, 1, VK_SAMPLE_COUNT_1_BIT,
+                                 VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                                     VK_IMAGE_USAGE_TRANSFER_DST_BIT, "color"});
+    targets_.tilesX = (s.width + kTileWidth - 1) / kTileWidth;
+    targets_.tilesY = (s.height + kTileHeight - 1) / kTileHeight;
+    visibility_ = std::make_unique<VisibilityPass>(ctx, scene, s, targets_);
+    lights_ = std::make_unique<LightCullPass>(ctx, scene, s, targets_.depth);
+    worklist_ = std::make_unique<WorklistPass>(ctx, scene, s, targets_);
+    shading_ = std::make_unique<ShadingPass>(ctx, scene, s, targets_, *worklist_, lights_->tileLights());
+}
+
+VisibilityPipeline::~VisibilityPipeline() = default;
+
+FrameResult VisibilityPipeline::render() {
+    scene_.setFrame(scene_.frameConstants(settings_));
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+        timer_.reset(cmd);
+        uint32_t frame = timer_.begin(cmd, "frame");
+        visibility_->record(cmd, timer_);
+        lights_->record(cmd, timer_);
+        worklist_->record(cmd, timer_);
+        shading_->record(cmd, timer_);
+        timer_.end(cmd, frame);
+    });
+    FrameResult r;
+    r.passes = timer_.results();
+    for (auto& p : r.passes)
+        if (p.name == "frame") r.frameMs = p.ms;
+    return r;
+}
+
+std::vector<ResourceInfo> VisibilityPipeline::resources() const {
+    const uint64_t samples = uint64_t(settings_.width) * settings_.height * settings_.samples;
+    const uint64_t pixels = uint64_t(settings_.width) * settings_.height;
+    std::vector<ResourceInfo> out = {
+        {"visibility IDs", samples * formatBytes(targets_.ids.desc().format)},
+        {"depth", samples * 4},
+        {"color", pixels * 8},
+        {"tile light lists", lights_->tileLights().size()},
+        {"worklist records", worklist_->records().size()},
+        {"tile list", worklist_->tileList().size()},
+        {"worklist counters", worklist_->work().size() + worklist_->dispatchArgs().size()},
+    };
+    return out;
+}
+
+std::vector<uint32_t> VisibilityPipeline::readRawIds() {
+    const uint32_t words = scene_.ids().wide ? 2 : 1;
+    const uint64_t samples = uint64_t(settings_.width) * settings_.height * settings_.samples;
+    Buffer out(ctx_, samples * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false,
+               "id readback");
+    Pipeline p(ctx_.device(),
+               {sceneSetBindings(), {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}}, 0);
+    p.createCompute(settings_.samples > 1 ? "vis_readback.comp.ms1.spv" : "vis_readback.comp.ms0.spv");
+    DescriptorPool pool(ctx_.device(), 1);
+    VkDescriptorSet set = pool.allocate(p.setLayout(1));
+    DescriptorWriter(set)
+        .sampled(0, targets_.ids.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, scene_.nearestSampler())
+        .storage(1, out)
+        .update(ctx_.device());
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+        bindSets(cmd, p, {scene_.sceneSet(), set});
+        vkCmdDispatch(cmd, targets_.tilesX, targets_.tilesY, 1);
+    });
+    auto pairs = readBufferAs<uint32_t>(ctx_, out);
+    if (words == 2) return pairs;
+    std::vector<uint32_t> single(samples);
+    for (uint64_t i = 0; i < samples; ++i) single[i] = pairs[2 * i];
+    return single;
+}
+
+}  // namespace vb

@@ -1,0 +1,29 @@
+#include "scene/id_layout.h"
+
+#include <bit>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace vb {
+
+std::string IdLayout::describe() const {
+    if (wide) return "64-bit (32-bit instance, 32-bit triangle)";
+    return fmt::format("32-bit ({}-bit instance, {}-bit triangle)", instanceBits(), triangleBits);
+}
+
+IdLayout chooseIdLayout(uint64_t instanceCount, uint64_t maxMeshTriangles) {
+    // Largest values stored are count-1; in each field all ones stays reserved.
+    if (instanceCount >= 0xFFFFFFFFull || maxMeshTriangles >= 0xFFFFFFFFull)
+        throw Error(fmt::format("scene too large for 64-bit visibility IDs ({} instances, {} triangles in one mesh)",
+                                instanceCount, maxMeshTriangles));
+    uint32_t triBits = maxMeshTriangles <= 1 ? 0 : uint32_t(std::bit_width(maxMeshTriangles - 1));
+    if (triBits < 32) {
+        uint64_t instanceLimit = (1ull << (32 - triBits)) - 1;  // top instance value kept for the background
+        if (instanceCount <= instanceLimit) return {triBits, false};
+    }
+    return {0, true};
+}
+
+}  // namespace vb

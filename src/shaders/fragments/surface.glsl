@@ -1,0 +1,89 @@
+// ShadeSurface (paper Figure 3): the material's surface shader. Texture
+// lookups take explicit uv gradients so every pipeline samples the same mip:
+// analytic ray differentials in the visibility pipeline, hardware dFdx/dFdy
+// in raster pipelines.
+#ifndef VB_FRAGMENT_SURFACE
+#define VB_FRAGMENT_SURFACE
+
+// Per-material texture (set 2), a 1x1 white texture for untextured materials.
+layout(set = 2, binding = 0) uniform sampler2D materialTexture;
+
+// Matches vb::SurfaceShader.
+const uint kSurfaceConstant = 0u;
+const uint kSurfaceTextured = 1u;
+const uint kSurfaceChecker = 2u;
+const uint kSurfaceBrick = 3u;
+const uint kSurfaceStripes = 4u;
+const uint kSurfaceRings = 5u;
+const uint kSurfaceNoise = 6u;
+const uint kSurfaceNormalTint = 7u;
+const uint kSurfaceLeaf = 8u;
+
+struct Surface {
+    vec3 position;
+    vec3 normal;     // normalized, facing the viewer
+    vec3 diffuse;
+    vec3 specular;
+    float exponent;
+};
+
+float hash12(vec2 p) {
+    vec3 p3 = fract(vec3(p.xyx) * 0.1031);
+    p3 += dot(p3, p3.yzx + 33.33);
+    return fract((p3.x + p3.y) * p3.z);
+}
+
+float valueNoise(vec2 p) {
+    vec2 i = floor(p), f = fract(p);
+    vec2 u = f * f * (3.0 - 2.0 * f);
+    return mix(mix(hash12(i), hash12(i + vec2(1, 0)), u.x), mix(hash12(i + vec2(0, 1)), hash12(i + vec2(1, 1)), u.x), u.y);
+}
+
+// Box-filtered checker: fades to grey as the footprint grows, so it does not alias.
+float filteredChecker(vec2 p, vec2 dpdx, vec2 dpdy) {
+    vec2 w = max(abs(dpdx), abs(dpdy)) + 1e-5;
+    vec2 i = 2.0 * (abs(fract((p - 0.5 * w) * 0.5) - 0.5) - abs(fract((p + 0.5 * w) * 0.5) - 0.5)) / w;
+    return 0.5 - 0.5 * i.x * i.y;
+}
+
+Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, vec2 dUVdx, vec2 dUVdy) {
+    Surface s;
+    s.position = v.position;
+    vec3 n = normalize(v.normal);
+    s.normal = dot(n, viewDir) < 0.0 ? -n : n;  // two-sided lighting
+    s.diffuse = m.diffuse;
+    s.specular = m.specular;
+    s.exponent = m.exponent;
+    vec2 uv = v.uv * m.params.xy;
+    vec2 dx = dUVdx * m.params.xy, dy = dUVdy * m.params.xy;
+    if (shader == kSurfaceTextured) {
+        s.diffuse *= textureGrad(materialTexture, uv, dx, dy).rgb;
+    } else if (shader == kSurfaceChecker) {
+        s.diffuse *= mix(0.25, 1.0, filteredChecker(uv, dx, dy));
+    } else if (shader == kSurfaceBrick) {
+        vec2 b = uv;
+        b.x += 0.5 * step(1.0, mod(floor(b.y), 2.0));
+        vec2 f = fract(b);
+        float mortar = step(0.06, f.x) * step(0.1, f.y);
+        float tone = 0.8 + 0.4 * hash12(floor(b));
+        s.diffuse = mix(vec3(0.55), m.diffuse * tone, mortar);
+    } else if (shader == kSurfaceStripes) {
+        float stripe = smoothstep(0.4, 0.5, abs(fract(uv.x) - 0.5));
+        s.diffuse = mix(m.diffuse, vec3(0.9, 0.75, 0.1), stripe);
+    } else if (shader == kSurfaceRings) {
+        float r = length(v.position.xz * m.params.z);
+        float ring = 0.5 + 0.5 * sin(r * m.params.x * 6.2831853 + 3.0 * valueNoise(uv * 4.0));
+        s.diffuse *= mix(0.6, 1.0, ring);
+    } else if (shader == kSurfaceNoise) {
+        float nz = 0.5 * valueNoise(uv) + 0.25 * valueNoise(uv * 2.03) + 0.125 * valueNoise(uv * 4.01);
+        s.diffuse *= 0.5 + nz;
+    } else if (shader == kSurfaceNormalTint) {
+        s.diffuse *= 0.75 + 0.25 * abs(n);
+    } else if (shader == kSurfaceLeaf) {
+        vec4 t = textureGrad(materialTexture, uv, dx, dy);
+        s.diffuse *= t.rgb;
+        s.specular *= t.a;
+    }
+    return s;
+}
+#endif

@@ -1,0 +1,132 @@
+#version 460
+// Shading pass (paper Figure 3, §3.3): one indirect dispatch per material,
+// one workgroup per tile of that material's worklist, one thread per pixel.
+// Each pixel makes one shading record per unique visibility ID among its
+// samples (weighted by sample count); records are packed in group-shared
+// memory and redistributed over all threads, shaded once at the pixel centre,
+// and blended into the color target.
+#include "common.glsl"
+#include "vis_sampling.glsl"
+#include "intersect.glsl"
+#include "fragments/vertex.glsl"
+#include "fragments/surface.glsl"
+#include "fragments/light.glsl"
+#include "fragments/brdf.glsl"
+
+layout(local_size_x = 16, local_size_y = 8) in;
+layout(constant_id = 0) const uint SURFACE_SHADER = 0;
+layout(constant_id = 1) const uint VERTEX_SHADER = 0;
+layout(constant_id = 2) const uint SAMPLES = 1;
+
+layout(set = 1, binding = 0) uniform VB_USAMPLER visIds;
+layout(set = 1, binding = 1, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = 1, binding = 2, scalar) readonly buffer TileList { uint tileList[]; };
+layout(set = 1, binding = 3, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = 1, binding = 4, rgba16f) uniform image2D colorImage;
+layout(set = 1, binding = 5, scalar) buffer ShadingCounts { uint shadingCounts[]; };
+layout(set = 1, binding = 6, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
+layout(push_constant) uniform Push { uint material; } pc;
+
+shared uint sRecordCount;
+shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
+shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
+
+VertexData loadVertex(GpuInstance inst, uint corner, uint triangle) {
+    return vertices[inst.vertexBase + indices[inst.indexBase + 3u * triangle + corner]];
+}
+
+vec3 shadeRecord(uvec2 id, ivec2 pixel, uint tile) {
+    GpuInstance inst = instances[id.x];
+    GpuMaterial mat = materials[inst.material];
+    // Reload the triangle and rerun the vertex shader on its corners, so the
+    // intersection sees the triangle the rasterizer saw (animated foliage too).
+    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 0u, id.y));
+    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 1u, id.y));
+    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 2u, id.y));
+    vec3 origin = frame.cameraPos;
+    vec2 centre = vec2(pixel) + 0.5;
+    vec3 b = rayBarycentrics(v0.position, v1.position, v2.position, origin, primaryRay(centre));
+    // Texture-coordinate differentials from the rays through the neighbouring
+    // pixel centres on the same plane: what a 2x2 quad's finite differences see.
+    vec3 bx = rayBarycentrics(v0.position, v1.position, v2.position, origin, primaryRay(centre + vec2(1, 0)));
+    vec3 by = rayBarycentrics(v0.position, v1.position, v2.position, origin, primaryRay(centre + vec2(0, 1)));
+    ShadedVertex v;
+    v.position = b.x * v0.position + b.y * v1.position + b.z * v2.position;
+    v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
+    v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
+    vec2 dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
+    vec2 dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
+    if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
+
+    vec3 viewDir = normalize(origin - v.position);
+    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, dUVdx, dUVdy);
+    vec3 color = ShadeAmbient(s);
+    uint base = tile * (kMaxTileLights + 1u);
+    uint count = tileLights[base];
+    for (uint i = 0; i < count; ++i) {
+        Radiance r = ShadeLightSource(s, lights[tileLights[base + 1u + i]]);
+        color += ShadeBRDF(s, r, viewDir);
+    }
+    return color;
+}
+
+void main() {
+    uint local = gl_LocalInvocationIndex;
+    if (local == 0) sRecordCount = 0u;
+    barrier();
+
+    uint tile = tileList[work[pc.material].tileOffset + gl_WorkGroupID.x];
+    uvec2 tileOrigin = uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight);
+    ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
+    bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
+
+    // §3.3: unique IDs of this pixel's samples and how many samples hold each.
+    uint slots[kMaxSamples];
+    uint recordCount = 0u;
+    if (inside) {
+        uvec2 ids[kMaxSamples];
+        uint weights[kMaxSamples];
+        uint unique = 0u;
+        for (uint s = 0; s < SAMPLES; ++s) {
+            uvec2 id = decodeSample(VB_FETCH(visIds, pixel, s).xy);
+            if (id.x == kBackgroundId) continue;
+            uint j = 0u;
+            while (j < unique && ids[j] != id) ++j;
+            if (j == unique) { ids[unique] = id; weights[unique] = 0u; ++unique; }
+            weights[j]++;
+        }
+        for (uint j = 0; j < unique; ++j) {
+            if (instances[ids[j].x].material != pc.material) continue;  // another material's dispatch shades it
+            uint slot = atomicAdd(sRecordCount, 1u);
+            sRecordData[slot] = ids[j];
+            sRecordPixel[slot] = local | (weights[j] << 8u);
+            slots[recordCount++] = slot;
+        }
+    }
+    barrier();
+
+    // Packed records, redistributed over the whole workgroup.
+    uint n = sRecordCount;
+    for (uint r = local; r < n; r += kTilePixels) {
+        uint lp = sRecordPixel[r] & 0xFFu;
+        ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
+        vec3 c = shadeRecord(sRecordData[r], p, tile);
+        sRecordData[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
+    }
+    barrier();
+
+    // Blend: the target starts as the clear color, i.e. all samples
+    // background; each record replaces its share of background samples.
+    if (recordCount > 0u) {
+        vec3 sum = vec3(0.0);
+        for (uint i = 0; i < recordCount; ++i) {
+            uvec2 packed = sRecordData[slots[i]];
+            vec3 c = vec3(unpackHalf2x16(packed.x), unpackHalf2x16(packed.y).x);
+            sum += float(sRecordPixel[slots[i]] >> 8u) * (c - frame.clearColor.rgb);
+        }
+        vec4 acc = imageLoad(colorImage, pixel);
+        acc.rgb += sum / float(SAMPLES);
+        imageStore(colorImage, pixel, acc);
+        if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += recordCount;
+    }
+}

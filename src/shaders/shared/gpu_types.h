@@ -1,0 +1,101 @@
+// Every struct shared by the host and the shaders, defined once. Scalar block
+// layout on the GPU (GL_EXT_scalar_block_layout); sizes pinned on the host.
+#ifndef VB_GPU_TYPES_H
+#define VB_GPU_TYPES_H
+#include "prelude.h"
+
+VB_NAMESPACE_BEGIN
+
+// Paper §3.1/§3.2: 16x8 pixel tiles for worklists, light lists and lighting.
+VB_CONST uint kTileWidth = 16u;
+VB_CONST uint kTileHeight = 8u;
+VB_CONST uint kTilePixels = kTileWidth * kTileHeight;
+VB_CONST uint kMaxSamples = 8u;
+VB_CONST uint kMaxLights = 1024u;       // per scene: light lists use a bitmask of this many bits
+VB_CONST uint kMaxTileLights = 256u;    // per tile list; more are dropped and counted
+VB_CONST uint kMaxMaterials = 1024u;    // per scene: worklist build uses a bitmask of this many bits
+
+// FrameConstants.flags
+VB_CONST uint kFlagShadingStats = 1u;   // write per-pixel shading-sample counts
+VB_CONST uint kFlagBarycentrics = 2u;   // write per-pixel barycentrics (1 sample per pixel)
+
+struct GpuInstance {
+    mat4 objectToWorld;
+    mat4 normalToWorld;  // inverse transpose of objectToWorld
+    uint vertexBase;     // first vertex of the mesh in the vertex buffer
+    uint indexBase;      // first index of the mesh in the index buffer
+    uint triangleCount;
+    uint material;
+};
+
+struct GpuMaterial {
+    vec3 diffuse;
+    float exponent;
+    vec3 specular;
+    uint surfaceShader;
+    vec4 params;
+    vec2 vertexParams;
+    uint vertexShader;
+    uint textured;
+};
+
+struct GpuLight {
+    vec3 position;
+    float radius;
+    vec3 color;
+    float pad;
+};
+
+struct FrameConstants {
+    mat4 viewProj;       // Vulkan clip space, y flipped so image row 0 is the top
+    mat4 view;
+    mat4 proj;
+    vec3 cameraPos;
+    float time;
+    vec3 cameraForward;  // primary ray through NDC (x,y): forward + x*cameraRight + y*cameraDown
+    float nearPlane;
+    vec3 cameraRight;    // scaled by tan(fov/2)*aspect
+    float farPlane;
+    vec3 cameraDown;     // scaled by tan(fov/2); NDC y grows downwards in Vulkan
+    float pad0;
+    vec4 clearColor;     // linear
+    uint width;
+    uint height;
+    uint samples;
+    uint tilesX;
+    uint tilesY;
+    uint lightCount;
+    uint triBits;        // ID split (id_encoding.h)
+    uint wideIds;        // 1: 64-bit IDs
+    uint materialCount;
+    uint instanceCount;
+    uint flags;
+    uint pad1;
+};
+
+// Worklist pass (§3.2): per material, its tile count, where its tiles start in
+// the packed tile list, and a scatter cursor used while sorting.
+struct MaterialWork {
+    uint tileCount;
+    uint tileOffset;
+    uint cursor;
+    uint pad;
+};
+
+struct WorklistHeader {
+    uint recordCount;
+    uint pad0;
+    uint pad1;
+    uint pad2;
+};
+
+VB_NAMESPACE_END
+
+#ifdef __cplusplus
+static_assert(sizeof(vbgl::GpuInstance) == 144);
+static_assert(sizeof(vbgl::GpuMaterial) == 64);
+static_assert(sizeof(vbgl::GpuLight) == 32);
+static_assert(sizeof(vbgl::FrameConstants) == 320);
+static_assert(sizeof(vbgl::MaterialWork) == 16);
+#endif
+#endif

@@ -1,0 +1,11 @@
+#version 460
+// Visibility pass (paper §2, §3.2), fragment stage: writes the packed
+// (instance, triangle) ID and, implicitly, depth. Nothing else is computed.
+#include "common.glsl"
+
+layout(location = 0) flat in uint inInstance;
+layout(location = 0) out uvec4 outId;  // R32_UINT, or R32G32_UINT for 64-bit IDs
+
+void main() {
+    outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), frame.triBits, frame.wideIds), 0u, 0u);
+}

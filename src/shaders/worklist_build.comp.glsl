@@ -1,0 +1,45 @@
+#version 460
+// Worklist pass, phase 1 (paper §3.2): one workgroup per 16x8 tile reads the
+// visibility buffer and emits one (tile, material) record, eight bytes, for
+// every material with at least one sample in the tile.
+#include "common.glsl"
+#include "vis_sampling.glsl"
+
+layout(local_size_x = 16, local_size_y = 8) in;
+layout(set = 1, binding = 0) uniform VB_USAMPLER visIds;
+layout(set = 1, binding = 1, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = 1, binding = 2, scalar) writeonly buffer Records { uvec2 records[]; };
+layout(push_constant) uniform Push { uint recordCapacity; } pc;
+
+shared uint sMask[kMaxMaterials / 32];
+
+void main() {
+    uint local = gl_LocalInvocationIndex;
+    for (uint w = local; w < kMaxMaterials / 32; w += kTilePixels) sMask[w] = 0u;
+    barrier();
+    ivec2 pixel = ivec2(gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight) + gl_LocalInvocationID.xy);
+    if (all(lessThan(pixel, ivec2(frame.width, frame.height)))) {
+        uint last = kBackgroundId;
+        for (uint s = 0; s < frame.samples; ++s) {
+            uvec2 id = decodeSample(VB_FETCH(visIds, pixel, s).xy);
+            if (id.x == kBackgroundId || id.x == last) continue;
+            last = id.x;
+            uint m = instances[id.x].material;
+            atomicOr(sMask[m >> 5], 1u << (m & 31u));
+        }
+    }
+    barrier();
+    uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
+    for (uint w = local; w < (frame.materialCount + 31u) / 32u; w += kTilePixels) {
+        uint bits = sMask[w];
+        while (bits != 0u) {
+            uint m = w * 32u + uint(findLSB(bits));
+            bits &= bits - 1u;
+            uint slot = atomicAdd(header.recordCount, 1u);
+            if (slot < pc.recordCapacity) {  // capacity is the worst case: never taken
+                records[slot] = uvec2(tile, m);
+                atomicAdd(work[m].tileCount, 1u);
+            }
+        }
+    }
+}

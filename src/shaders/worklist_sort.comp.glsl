@@ -1,0 +1,50 @@
+#version 460
+// Worklist pass, phase 2 (paper §3.2): a counting sort of the records by
+// material into one packed tile list, the per-material offsets into it, and
+// the indirect dispatch arguments of the shading pass. No CPU readback.
+#include "common.glsl"
+
+layout(local_size_x = 256) in;
+layout(set = 1, binding = 1, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = 1, binding = 2, scalar) readonly buffer Records { uvec2 records[]; };
+layout(set = 1, binding = 3, scalar) writeonly buffer TileList { uint tileList[]; };
+layout(set = 1, binding = 4, scalar) writeonly buffer DispatchArgs { uint dispatchArgs[]; };
+layout(push_constant) uniform Push { uint recordCapacity; } pc;
+
+shared uint sPartial[256];
+
+void main() {
+    uint t = gl_LocalInvocationIndex;
+    // Exclusive prefix sum of tile counts: each thread sums a contiguous run of
+    // materials, then the 256 partial sums are scanned.
+    uint perThread = (frame.materialCount + 255u) / 256u;
+    uint first = t * perThread, end = min(first + perThread, frame.materialCount);
+    uint sum = 0;
+    for (uint m = first; m < end; ++m) sum += work[m].tileCount;
+    sPartial[t] = sum;
+    barrier();
+    for (uint stride = 1u; stride < 256u; stride <<= 1u) {
+        uint v = t >= stride ? sPartial[t - stride] : 0u;
+        barrier();
+        sPartial[t] += v;
+        barrier();
+    }
+    uint running = sPartial[t] - sum;
+    for (uint m = first; m < end; ++m) {
+        uint count = work[m].tileCount;
+        work[m].tileOffset = running;
+        work[m].cursor = 0u;
+        dispatchArgs[3u * m + 0u] = count;
+        dispatchArgs[3u * m + 1u] = 1u;
+        dispatchArgs[3u * m + 2u] = 1u;
+        running += count;
+    }
+    memoryBarrierBuffer();
+    barrier();
+    uint n = min(header.recordCount, pc.recordCapacity);
+    for (uint i = t; i < n; i += 256u) {
+        uvec2 r = records[i];
+        uint pos = work[r.y].tileOffset + atomicAdd(work[r.y].cursor, 1u);
+        tileList[pos] = r.x;
+    }
+}

@@ -1,0 +1,171 @@
+// The visbuf program as a user runs it: outputs, formats, and one clear error
+// line with a non-zero status for bad requests. Every GPU command runs with
+// --validate, which turns any validation error into a failure.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/image_io.h"
+#include "gpu_test.h"
+#include "scene/scene_io.h"
+
+namespace vb::test {
+namespace {
+
+struct CliRun {
+    int status = -1;
+    std::string out, err;
+};
+
+CliRun visbuf(const std::string& args) {
+    auto dir = std::filesystem::temp_directory_path();
+    std::string errPath = dir / ("visbuf_cli_err_" + std::to_string(::getpid()));
+    std::string cmd = std::string(VB_VISBUF_EXE) + " " + args + " 2>" + errPath;
+    CliRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+    int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::ifstream e(errPath);
+    std::stringstream ss;
+    ss << e.rdbuf();
+    r.err = ss.str();
+    std::filesystem::remove(errPath);
+    return r;
+}
+
+std::string tmp(const std::string& name) { return std::filesystem::temp_directory_path() / ("visbuf_cli_" + name); }
+
+size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+
+TEST(Cli, InfoListsDevicesAndLimits) {
+    CliRun r = visbuf("info");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("MSAA sample counts"), std::string::npos);
+    EXPECT_NE(r.out.find("maxStorageBufferRange"), std::string::npos);
+    EXPECT_NE(r.out.find("subgroup size"), std::string::npos);
+    EXPECT_NE(r.out.find("timestamps: yes"), std::string::npos);
+    EXPECT_NE(r.out.find("default device"), std::string::npos);
+}
+
+TEST(Cli, ScenesPrintsPaperStatistics) {
+    CliRun r = visbuf("scenes spheres");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("92720"), std::string::npos) << r.out;  // ours and the paper's rasterized triangles
+    EXPECT_NE(r.out.find("32-bit"), std::string::npos) << r.out;
+}
+
+TEST(Cli, RenderWritesImageStatsAndIdDump) {
+    std::string png = tmp("spheres.png"), stats = tmp("spheres.json"), ids = tmp("spheres.ids");
+    CliRun r = visbuf("render --validate --scene spheres --samples 4 --width 96 --height 64 --out " + png + " --stats " +
+                   stats + " --dump-ids " + ids);
+    ASSERT_EQ(r.status, 0) << r.err;
+    Rgba8Image img = readPng(png);
+    EXPECT_EQ(img.width, 96u);
+    EXPECT_EQ(img.height, 64u);
+    EXPECT_EQ(std::filesystem::file_size(ids), 96u * 64u * 4u * 8u);
+    std::ifstream f(stats);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    EXPECT_NE(ss.str().find("\"shading_samples_per_covered_pixel\""), std::string::npos);
+    EXPECT_NE(ss.str().find("\"visibility IDs\""), std::string::npos);
+
+    // The dump decodes to valid IDs or the background pair.
+    const Scene& scene = paperScene("spheres");
+    std::ifstream d(ids, std::ios::binary);
+    std::vector<uint32_t> words(96 * 64 * 4 * 2);
+    d.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * 4));
+    size_t covered = 0;
+    for (size_t i = 0; i < words.size(); i += 2) {
+        if (words[i] == 0xFFFFFFFFu) {
+            EXPECT_EQ(words[i + 1], 0xFFFFFFFFu);
+            continue;
+        }
+        ASSERT_LT(words[i], scene.instances.size());
+        ASSERT_LT(words[i + 1], 760u);
+        ++covered;
+    }
+    EXPECT_GT(covered, words.size() / 8);
+}
+
+TEST(Cli, DebugViewsRender) {
+    for (std::string view : {"ids", "instances", "materials", "tiles", "samples"}) {
+        std::string png = tmp("view_" + view + ".png");
+        CliRun r = visbuf("render --validate --scene spheres --samples 4 --width 64 --height 48 --view " + view + " --out " + png);
+        ASSERT_EQ(r.status, 0) << view << ": " << r.err;
+        Rgba8Image img = readPng(png);
+        bool colored = false;
+        for (size_t i = 0; i < img.pixels.size(); i += 4) colored |= img.pixels[i] > 40 || img.pixels[i + 1] > 40;
+        EXPECT_TRUE(colored) << view;
+    }
+}
+
+TEST(Cli, CameraFileOverridesCamera) {
+    std::string cam = tmp("cam.json"), a = tmp("cam_a.png"), b = tmp("cam_b.png");
+    Camera c = paperScene("spheres").camera;
+    writeCameraFile(cam, c);
+    ASSERT_EQ(visbuf("render --scene spheres --width 64 --height 48 --out " + a).status, 0);
+    ASSERT_EQ(visbuf("render --scene spheres --width 64 --height 48 --camera " + cam + " --out " + b).status, 0);
+    EXPECT_EQ(readPng(a).pixels, readPng(b).pixels);  // the default camera, through a file
+    c.position = c.position * 2.0f;
+    writeCameraFile(cam, c);
+    ASSERT_EQ(visbuf("render --scene spheres --width 64 --height 48 --camera " + cam + " --out " + b).status, 0);
+    EXPECT_NE(readPng(a).pixels, readPng(b).pixels);
+}
+
+TEST(Cli, ExportWritesObjAndCamera) {
+    std::string obj = tmp("export.obj");
+    CliRun r = visbuf("export --scene spheres --out " + obj);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::string cam = obj.substr(0, obj.size() - 4) + ".camera.json";
+    EXPECT_TRUE(std::filesystem::exists(cam));
+    Camera c = readCameraFile(cam);
+    EXPECT_EQ(c.position, paperScene("spheres").camera.position);
+    std::ifstream f(obj);
+    std::string line;
+    size_t objects = 0, faces = 0;
+    while (std::getline(f, line)) {
+        objects += line.rfind("o ", 0) == 0;
+        faces += line.rfind("f ", 0) == 0;
+    }
+    EXPECT_EQ(objects, 122u);
+    EXPECT_EQ(faces, 92720u);
+}
+
+// Bad requests: one line on stderr naming the problem, non-zero status.
+void expectCleanError(const CliRun& r, int status, const std::string& needle) {
+    EXPECT_EQ(r.status, status) << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+TEST(Cli, UnsupportedSampleCountNamesSupportedOnes) {
+    const DeviceInfo& d = gpu().info();
+    for (uint32_t n : {2u, 8u}) {
+        if (d.supportsSamples(n)) continue;
+        std::string supported;
+        for (uint32_t s : d.supportedSampleCounts()) supported += (supported.empty() ? "" : ", ") + std::to_string(s);
+        CliRun r = visbuf("render --scene spheres --samples " + std::to_string(n) + " --width 32 --height 32 --out " + tmp("x.png"));
+        expectCleanError(r, 2, "supported: " + supported);
+    }
+    expectCleanError(visbuf("render --scene spheres --samples 3 --out " + tmp("x.png")), 2, "must be 1, 2, 4 or 8");
+}
+
+TEST(Cli, BadInputGetsOneClearLine) {
+    expectCleanError(visbuf("render --scene nosuch --out " + tmp("x.png")), 2, "unknown scene 'nosuch'");
+    expectCleanError(visbuf("render --scene spheres --width 0 --out " + tmp("x.png")), 2, "--width");
+    expectCleanError(visbuf("render --scene spheres --out /nonexistent-dir/x.png"), 2, "does not exist");
+    expectCleanError(visbuf("render --scene spheres --device nosuchgpu --out " + tmp("x.png")), 2, "no Vulkan device matches");
+    std::string cam = tmp("bad_cam.json");
+    std::ofstream(cam) << "{\"position\": [0, 0, 1]}";
+    expectCleanError(visbuf("render --scene spheres --camera " + cam + " --out " + tmp("x.png")), 2, cam);
+    expectCleanError(visbuf("render --scene spheres --view nosuch --out " + tmp("x.png")), 2, "--view");
+    expectCleanError(visbuf("export --scene nosuch --out " + tmp("x.obj")), 2, "unknown scene");
+}
+
+}  // namespace
+}  // namespace vb::test

@@ -1,0 +1,72 @@
+// Golden images of the paper's scenes at 1 and 4 samples per pixel, and
+// determinism (two renders are byte-identical).
+//
+// Tolerance: a pixel differs when any channel differs by more than 5/255; at
+// most 0.1% of pixels may differ. Renders are deterministic on one driver, so
+// the tolerance only absorbs driver/rasterizer differences (edge coverage,
+// transcendental precision). Regenerate with VISBUF_UPDATE_GOLDEN=1 after an
+// intended change, and look at the images before committing them.
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/image_io.h"
+#include "gpu_test.h"
+
+namespace vb::test {
+namespace {
+
+constexpr int kChannelTolerance = 5;
+constexpr double kMaxDifferingFraction = 0.001;
+
+struct Case {
+    std::string scene;
+    uint32_t samples;
+};
+
+class GoldenTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(GoldenTest, MatchesGoldenImage) {
+    const Case c = GetParam();
+    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
+    const Scene& scene = paperScene(c.scene);
+    FrameSettings s = smallFrame(scene, c.samples);
+    s.shadingStats = false;
+    RenderedFrame a = renderVisibility(scene, s);
+    RenderedFrame b = renderVisibility(scene, s);
+    EXPECT_EQ(a.color, b.color) << "two renders differ";
+
+    std::string golden = std::string(VB_SOURCE_DIR) + "/tests/golden/" + c.scene + "_" + std::to_string(c.samples) + "spp.png";
+    Rgba8Image img{s.width, s.height, a.color};
+    if (std::getenv("VISBUF_UPDATE_GOLDEN")) {
+        writePng(golden, img);
+        GTEST_SKIP() << "wrote " << golden;
+    }
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing (VISBUF_UPDATE_GOLDEN=1 writes it)";
+    Rgba8Image ref = readPng(golden);
+    ASSERT_EQ(ref.width, s.width);
+    ASSERT_EQ(ref.height, s.height);
+    uint64_t differing = 0;
+    int maxDiff = 0;
+    for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
+        int d = 0;
+        for (int ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(int(img.pixels[4 * i + ch]) - int(ref.pixels[4 * i + ch])));
+        differing += d > kChannelTolerance;
+        maxDiff = std::max(maxDiff, d);
+    }
+    double fraction = double(differing) / double(s.width * s.height);
+    EXPECT_LE(fraction, kMaxDifferingFraction) << differing << " pixels differ by more than " << kChannelTolerance
+                                              << "/255 (max " << maxDiff << ")";
+    if (fraction > kMaxDifferingFraction) {
+        std::string out = std::filesystem::temp_directory_path() / (c.scene + "_" + std::to_string(c.samples) + "spp_actual.png");
+        writePng(out, img);
+        ADD_FAILURE() << "actual image written to " << out;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
+                         ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
+                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
+                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+
+}  // namespace
+}  // namespace vb::test

@@ -1,0 +1,111 @@
+// Independent oracle: visibility IDs decoded from the GPU buffer agree with an
+// Embree primary-ray cast at pixel centres, and the shading pass's
+// barycentrics agree with Embree's where both hit the same triangle.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gpu_test.h"
+#include "raycast.h"
+
+namespace vb::test {
+namespace {
+
+struct OracleResult {
+    double agreement = 0;
+    double maxBaryError = 0;
+    uint64_t hits = 0;
+};
+
+OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float time, uint32_t w = 320, uint32_t h = 180) {
+    FrameSettings s = smallFrame(scene, 1, w, h);
+    s.camera = camera;
+    s.time = time;
+    s.barycentrics = true;
+    RenderedFrame f = renderVisibility(scene, s);
+    RayCaster caster(scene, time);
+    auto hits = caster.castPrimary(camera, w, h);
+    OracleResult out;
+    uint64_t agree = 0;
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            const RayHit& e = hits[size_t(y) * w + x];
+            glm::uvec2 id = f.readback.id(x, y, 0);
+            bool same = e.hit() ? (id.x == e.instance && id.y == e.triangle) : id.x == vbgl::kBackgroundId;
+            agree += same;
+            if (same && e.hit()) {
+                glm::vec2 b = f.readback.barycentrics[size_t(y) * w + x];
+                out.maxBaryError = std::max({out.maxBaryError, double(std::abs(b.x - e.u)), double(std::abs(b.y - e.v))});
+                out.hits++;
+            }
+        }
+    out.agreement = double(agree) / double(w * h);
+    return out;
+}
+
+Camera orbit(const Camera& c, float radians, float scale) {
+    Camera o = c;
+    glm::vec3 d = c.position - c.target;
+    o.position = c.target + scale * glm::vec3(glm::rotate(glm::mat4(1.0f), radians, c.up) * glm::vec4(d, 0.0f));
+    return o;
+}
+
+class OracleTest : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(OracleTest, IdsAndBarycentricsMatchEmbree) {
+    const Scene& scene = paperScene(GetParam());
+    struct View { Camera camera; float time; };
+    std::vector<View> views = {{scene.camera, 0.0f}, {orbit(scene.camera, 0.5f, 0.8f), 2.5f}};
+    for (size_t i = 0; i < views.size(); ++i) {
+        OracleResult r = compareWithEmbree(scene, views[i].camera, views[i].time);
+        SCOPED_TRACE("camera " + std::to_string(i));
+        EXPECT_GE(r.agreement, 0.995);
+        EXPECT_GT(r.hits, 320u * 180u / 4) << "camera sees too little geometry to be a useful check";
+        EXPECT_LE(r.maxBaryError, 1e-3);
+        std::printf("[oracle] %s camera %zu: %.4f%% of pixels agree, max barycentric error %.2e over %llu hits\n",
+                    GetParam().c_str(), i, 100.0 * r.agreement, r.maxBaryError, (unsigned long long)r.hits);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, OracleTest, ::testing::Values("warehouse", "ecosystem", "spheres"));
+
+// A scene whose instances x triangles overflow 32 bits switches to 64-bit IDs
+// and still decodes to what Embree sees.
+TEST_F(GpuTest, WideIdsMatchEmbree) {
+    Scene scene;
+    scene.name = "wide-ids";
+    Mesh grid;  // 256 x 256 x 2 = 2^17 triangles: 17 triangle bits, 15 instance bits
+    const uint32_t n = 256;
+    for (uint32_t y = 0; y <= n; ++y)
+        for (uint32_t x = 0; x <= n; ++x)
+            grid.vertices.push_back({{float(x) / n - 0.5f, float(y) / n - 0.5f, 0.0f}, {0, 0, 1}, {float(x) / n, float(y) / n}});
+    for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+            uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
+            grid.indices.insert(grid.indices.end(), {a, b, d, a, d, c});
+        }
+    Mesh tri;
+    tri.vertices = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{0, 1, 0}, {0, 0, 1}, {0, 1}}};
+    tri.indices = {0, 1, 2};
+    scene.meshes = {grid, tri};
+    scene.materials.resize(2);
+    scene.materials[1].diffuse = {0.9f, 0.3f, 0.2f};
+    scene.instances.push_back({glm::scale(glm::mat4(1.0f), glm::vec3(4.0f)), 0, 0});
+    // 40000 small triangles in front of the grid: more instances than 15 bits hold.
+    for (uint32_t i = 0; i < 40000; ++i) {
+        float x = float(i % 200) / 200.0f * 3.0f - 1.5f, y = float(i / 200) / 200.0f * 3.0f - 1.5f;
+        glm::mat4 t = glm::translate(glm::mat4(1.0f), {x, y, 0.5f}) * glm::scale(glm::mat4(1.0f), glm::vec3(0.01f));
+        scene.instances.push_back({t, 1, 1});
+    }
+    scene.lights.push_back({{0, 0, 3}, 20.0f, {5, 5, 5}});
+    scene.camera.position = {0, 0, 3};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 70;
+
+    GpuScene probe(gpu(), scene);
+    ASSERT_TRUE(probe.ids().wide) << probe.ids().describe();
+    OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
+    EXPECT_GE(r.agreement, 0.995);
+    EXPECT_LE(r.maxBaryError, 1e-3);
+}
+
+}  // namespace
+}  // namespace vb::test

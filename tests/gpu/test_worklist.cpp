@@ -1,0 +1,95 @@
+// The worklist read back equals a CPU recomputation from the read-back
+// visibility buffer (paper §3.2), and the per-pixel shading-sample counts of
+// the shading pass equal a CPU count of unique IDs (§3.3).
+#include <set>
+
+#include "gpu_test.h"
+
+namespace vb::test {
+namespace {
+
+struct Case {
+    std::string scene;
+    uint32_t samples;
+};
+
+class WorklistTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(WorklistTest, MatchesCpuRecomputation) {
+    const Case c = GetParam();
+    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported on " << gpu().info().name;
+    const Scene& scene = paperScene(c.scene);
+    RenderedFrame f = renderVisibility(scene, smallFrame(scene, c.samples));
+    const FrameReadback& r = f.readback;
+    const uint32_t materials = uint32_t(scene.materials.size());
+
+    // CPU: the set of (tile, material) with at least one sample.
+    std::set<std::pair<uint32_t, uint32_t>> expected;
+    for (uint32_t y = 0; y < r.height; ++y)
+        for (uint32_t x = 0; x < r.width; ++x)
+            for (uint32_t s = 0; s < r.samples; ++s) {
+                glm::uvec2 id = r.id(x, y, s);
+                if (id.x == vbgl::kBackgroundId) continue;
+                ASSERT_LT(id.x, scene.instances.size());
+                ASSERT_LT(id.y, scene.meshes[scene.instances[id.x].mesh].triangleCount());
+                uint32_t tile = (y / vbgl::kTileHeight) * r.tilesX + x / vbgl::kTileWidth;
+                expected.insert({tile, scene.instances[id.x].material});
+            }
+    ASSERT_FALSE(expected.empty());
+
+    const WorklistReadback& w = r.worklist;
+    ASSERT_EQ(w.recordCount, expected.size());
+    std::multiset<std::pair<uint32_t, uint32_t>> got(w.records.begin(), w.records.end());
+    EXPECT_EQ(got.size(), expected.size());
+    EXPECT_TRUE(std::equal(got.begin(), got.end(), expected.begin(), expected.end())) << "records differ";
+
+    // Sorted list: per material, offset = exclusive prefix sum, its tiles exactly, dispatch = count.
+    uint32_t offset = 0;
+    EXPECT_TRUE(w.dispatchYZOk);
+    for (uint32_t m = 0; m < materials; ++m) {
+        std::set<uint32_t> tiles;
+        for (auto& [t, mm] : expected)
+            if (mm == m) tiles.insert(t);
+        EXPECT_EQ(w.tileCount[m], tiles.size()) << "material " << m;
+        EXPECT_EQ(w.tileOffset[m], offset) << "material " << m;
+        EXPECT_EQ(w.dispatchX[m], tiles.size()) << "material " << m;
+        std::multiset<uint32_t> listed(w.tileList.begin() + offset, w.tileList.begin() + offset + w.tileCount[m]);
+        EXPECT_TRUE(std::equal(listed.begin(), listed.end(), tiles.begin(), tiles.end())) << "material " << m;
+        offset += w.tileCount[m];
+    }
+    EXPECT_EQ(offset, w.recordCount);
+}
+
+TEST_P(WorklistTest, ShadingSamplesMatchUniqueIds) {
+    const Case c = GetParam();
+    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported on " << gpu().info().name;
+    const Scene& scene = paperScene(c.scene);
+    RenderedFrame f = renderVisibility(scene, smallFrame(scene, c.samples));
+    const FrameReadback& r = f.readback;
+    ASSERT_EQ(r.shadingCounts.size(), size_t(r.width) * r.height);
+    uint64_t mismatches = 0, total = 0, multi = 0;
+    for (uint32_t y = 0; y < r.height; ++y)
+        for (uint32_t x = 0; x < r.width; ++x) {
+            std::set<std::pair<uint32_t, uint32_t>> unique;
+            for (uint32_t s = 0; s < r.samples; ++s) {
+                glm::uvec2 id = r.id(x, y, s);
+                if (id.x != vbgl::kBackgroundId) unique.insert({id.x, id.y});
+            }
+            uint32_t gpuCount = r.shadingCounts[size_t(y) * r.width + x];
+            mismatches += gpuCount != unique.size();
+            total += unique.size();
+            multi += unique.size() > 1;
+        }
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(total, 0u);
+    if (c.samples > 1) EXPECT_GT(multi, 0u) << "no pixel with more than one shading sample at " << c.samples << " spp";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, WorklistTest,
+                         ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
+                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4},
+                                           Case{"spheres", 2}, Case{"spheres", 8}),
+                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+
+}  // namespace
+}  // namespace vb::test

@@ -1,0 +1,70 @@
+// ID encoding (paper §2) round-trips at the extremes, and the 64-bit switch.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "scene/id_layout.h"
+#include "shared/id_encoding.h"
+
+namespace vb {
+namespace {
+
+glm::uvec2 roundTrip(const IdLayout& l, uint32_t instance, uint32_t triangle) {
+    glm::uvec2 raw = vbgl::encodeVisId(instance, triangle, l.triangleBits, l.wide);
+    return vbgl::decodeVisId(raw, l.triangleBits, l.wide);
+}
+
+TEST(IdLayout, SplitFollowsLargestMesh) {
+    EXPECT_EQ(chooseIdLayout(1, 1).triangleBits, 0u);
+    EXPECT_EQ(chooseIdLayout(1, 2).triangleBits, 1u);
+    EXPECT_EQ(chooseIdLayout(122, 760).triangleBits, 10u);   // spheres
+    EXPECT_EQ(chooseIdLayout(10, 1024).triangleBits, 10u);
+    EXPECT_EQ(chooseIdLayout(10, 1025).triangleBits, 11u);
+    EXPECT_FALSE(chooseIdLayout(122, 760).wide);
+    EXPECT_EQ(chooseIdLayout(122, 760).bytesPerSample(), 4u);
+}
+
+TEST(IdLayout, ExtremesRoundTrip) {
+    for (uint32_t triBits : {0u, 1u, 10u, 17u, 24u, 31u}) {
+        IdLayout l{triBits, false};
+        uint32_t maxTri = triBits ? (1u << triBits) - 1 : 0;
+        uint32_t maxInstance = uint32_t((1ull << (32 - triBits)) - 2);  // all ones is background
+        for (uint32_t inst : {0u, 1u, maxInstance}) {
+            if (inst > maxInstance) continue;
+            for (uint32_t tri : {0u, maxTri}) {
+                glm::uvec2 d = roundTrip(l, inst, tri);
+                EXPECT_EQ(d.x, inst) << triBits;
+                EXPECT_EQ(d.y, tri) << triBits;
+                EXPECT_NE(vbgl::encodeVisId(inst, tri, triBits, 0).x, vbgl::kBackgroundId);
+            }
+        }
+        // The chooser accepts exactly up to maxInstance + 1 instances for this split.
+        uint64_t meshTris = triBits ? (1ull << triBits) : 1;
+        EXPECT_FALSE(chooseIdLayout(uint64_t(maxInstance) + 1, meshTris).wide) << triBits;
+        if (triBits > 0) EXPECT_TRUE(chooseIdLayout(uint64_t(maxInstance) + 2, meshTris).wide) << triBits;
+    }
+}
+
+TEST(IdLayout, BackgroundDecodes) {
+    glm::uvec2 bg = vbgl::decodeVisId({vbgl::kBackgroundId, 0}, 10, 0);
+    EXPECT_EQ(bg.x, vbgl::kBackgroundId);
+    EXPECT_EQ(bg.y, vbgl::kBackgroundId);
+    bg = vbgl::decodeVisId({vbgl::kBackgroundId, vbgl::kBackgroundId}, 0, 1);
+    EXPECT_EQ(bg.x, vbgl::kBackgroundId);
+    EXPECT_EQ(bg.y, vbgl::kBackgroundId);
+}
+
+TEST(IdLayout, WideSwitchAndRoundTrip) {
+    IdLayout l = chooseIdLayout(40001, 1u << 17);  // 17 triangle bits leave 15 for 40001 instances: no
+    EXPECT_TRUE(l.wide);
+    EXPECT_EQ(l.bytesPerSample(), 8u);
+    glm::uvec2 d = roundTrip(l, 0xFFFFFFFEu, 0xFFFFFFFEu);
+    EXPECT_EQ(d.x, 0xFFFFFFFEu);
+    EXPECT_EQ(d.y, 0xFFFFFFFEu);
+    EXPECT_FALSE(chooseIdLayout(32767, 1u << 17).wide);
+    EXPECT_TRUE(chooseIdLayout(32768, 1u << 17).wide);
+    EXPECT_THROW(chooseIdLayout(0xFFFFFFFFull, 1), Error);
+    EXPECT_THROW(chooseIdLayout(1, 0xFFFFFFFFull), Error);
+}
+
+}  // namespace
+}  // namespace vb
