@@ -10,6 +10,7 @@ ContextOptions contextOptions(const CommonOptions& common) {
     ContextOptions o;
     o.device = common.device;
     o.validation = common.validate;
+    o.robust = common.robust;
     return o;
 }
 

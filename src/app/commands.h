@@ -12,6 +12,7 @@ namespace vb::app {
 struct CommonOptions {
     std::string device;
     bool validate = false;
+    bool robust = false;
     float time = 0;
 };
 

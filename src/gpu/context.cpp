@@ -282,8 +282,12 @@ Context::Context(const ContextOptions& options) {
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
     std::vector<const char*> exts;
-    // robustBufferAccess2 is a second line of defence behind CPU validation.
-    if (info_.robustness2) {
+    // robustBufferAccess2 is a second line of defence behind the CPU's scene
+    // validation and the shaders' ID checks. On by default where it is cheap;
+    // on CPU devices (llvmpipe) it doubled every pass's time, so there it is
+    // on only with --robust.
+    bool wantRobust = options.robust || (info_.type != VK_PHYSICAL_DEVICE_TYPE_CPU);
+    if (info_.robustness2 && wantRobust) {
         rob.robustBufferAccess2 = VK_TRUE;
         f.features.robustBufferAccess = VK_TRUE;
         f13.pNext = &rob;

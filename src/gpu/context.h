@@ -50,7 +50,7 @@ struct ContextOptions {
     std::string device;        // index or name substring; empty = best
     bool validation = false;   // VK_LAYER_KHRONOS_validation, errors counted
     bool syncValidation = false;
-    bool robust = false;       // require robustBufferAccess2 (else enabled when present)
+    bool robust = false;       // require robustBufferAccess2 (default: enabled when present, except on CPU devices)
 };
 
 class Context {

@@ -28,6 +28,8 @@ layout(set = 1, binding = 6, scalar) writeonly buffer Barycentrics { vec2 baryce
 layout(push_constant) uniform Push { uint material; } pc;
 
 shared uint sRecordCount;
+shared uint sLightCount;
+shared GpuLight sLights[kMaxTileLights];  // the tile's light list, loaded once per workgroup
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
@@ -35,7 +37,7 @@ VertexData loadVertex(GpuInstance inst, uint corner, uint triangle) {
     return vertices[inst.vertexBase + indices[inst.indexBase + 3u * triangle + corner]];
 }
 
-vec3 shadeRecord(uvec2 id, ivec2 pixel, uint tile) {
+vec3 shadeRecord(uvec2 id, ivec2 pixel) {
     GpuInstance inst = instances[id.x];
     GpuMaterial mat = materials[inst.material];
     // Reload the triangle and rerun the vertex shader on its corners, so the
@@ -61,21 +63,19 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint tile) {
     vec3 viewDir = normalize(origin - v.position);
     Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, dUVdx, dUVdy);
     vec3 color = ShadeAmbient(s);
-    uint base = tile * (kMaxTileLights + 1u);
-    uint count = tileLights[base];
-    for (uint i = 0; i < count; ++i) {
-        Radiance r = ShadeLightSource(s, lights[tileLights[base + 1u + i]]);
-        color += ShadeBRDF(s, r, viewDir);
-    }
+    for (uint i = 0; i < sLightCount; ++i) color += ShadeBRDF(s, ShadeLightSource(s, sLights[i]), viewDir);
     return color;
 }
 
 void main() {
     uint local = gl_LocalInvocationIndex;
-    if (local == 0) sRecordCount = 0u;
+    uint tile = tileList[work[pc.material].tileOffset + gl_WorkGroupID.x];
+    uint lightBase = tile * (kMaxTileLights + 1u);
+    uint lightCount = min(tileLights[lightBase], kMaxTileLights);
+    if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }
+    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + 1u + i]];
     barrier();
 
-    uint tile = tileList[work[pc.material].tileOffset + gl_WorkGroupID.x];
     uvec2 tileOrigin = uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight);
     ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
     bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
@@ -110,7 +110,7 @@ void main() {
     for (uint r = local; r < n; r += kTilePixels) {
         uint lp = sRecordPixel[r] & 0xFFu;
         ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
-        vec3 c = shadeRecord(sRecordData[r], p, tile);
+        vec3 c = shadeRecord(sRecordData[r], p);
         sRecordData[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
     }
     barrier();

@@ -65,7 +65,8 @@ TEST_P(OracleTest, IdsAndBarycentricsMatchEmbree) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, OracleTest, ::testing::Values("warehouse", "ecosystem", "spheres"));
+INSTANTIATE_TEST_SUITE_P(Scenes, OracleTest, ::testing::Values("warehouse", "ecosystem", "spheres"),
+                         [](const auto& info) { return info.param; });
 
 // A scene whose instances x triangles overflow 32 bits switches to 64-bit IDs
 // and still decodes to what Embree sees.

@@ -10,8 +10,11 @@ namespace {
 struct ShadingPush {
     uint32_t material;
 };
-// Shared memory of shading_pass.comp.glsl: per record an 8-byte ID/color and a 4-byte pixel/weight.
-uint32_t sharedBytes(uint32_t samples) { return vbgl::kTilePixels * samples * 12 + 16; }
+// Shared memory of shading_pass.comp.glsl: per record an 8-byte ID/color and a
+// 4-byte pixel/weight, and the tile's light list.
+uint32_t sharedBytes(uint32_t samples) {
+    return vbgl::kTilePixels * samples * 12 + vbgl::kMaxTileLights * sizeof(vbgl::GpuLight) + 16;
+}
 }  // namespace
 
 ShadingPass::ShadingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, const VisibilityTargets& t,
