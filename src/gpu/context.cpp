@@ -162,6 +162,7 @@ VkInstance createInstance(bool validation, bool sync, bool& debugUtils) {
         if (!found) throw Error("validation requested but VK_LAYER_KHRONOS_validation is not installed (Debian: vulkan-validationlayers)");
         layers.push_back("VK_LAYER_KHRONOS_validation");
         exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        if (sync) exts.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);  // provided by the layer
         debugUtils = true;
     }
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};

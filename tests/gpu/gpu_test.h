@@ -21,6 +21,7 @@ inline Context& gpu() {
     static std::unique_ptr<Context> ctx = [] {
         ContextOptions o;
         o.validation = true;
+        o.syncValidation = std::getenv("VISBUF_SYNC_VALIDATION") != nullptr;
         if (const char* d = std::getenv("VISBUF_TEST_DEVICE")) o.device = d;
         return std::make_unique<Context>(o);
     }();
