@@ -1,17 +1,17 @@
 #version 460
 // Visibility pass (paper §2, §3.2), vertex stage: position only. The
 // material's vertex shader runs here just far enough to place the vertex.
+// Per-draw instance data comes in push constants, so no vertex loads an
+// instance or material record.
 #include "common.glsl"
 #include "fragments/vertex.glsl"
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 0) flat out uint outInstance;
+layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
 void main() {
-    uint instance = gl_InstanceIndex;  // firstInstance of the draw = instance ID
-    GpuInstance inst = instances[instance];
-    GpuMaterial mat = materials[inst.material];
-    vec3 world = ShadeVertexPosition(mat.vertexShader, inst, mat, inPosition);
+    vec3 world = ShadeVertexPosition(draw.vertexShader, draw.objectToWorld, draw.vertexParams, inPosition);
     gl_Position = frame.viewProj * vec4(world, 1.0);
-    outInstance = instance;
+    outInstance = draw.instance;
 }

@@ -7,7 +7,7 @@ namespace vb {
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
                                const VisibilityTargets& t)
     : scene_(scene), targets_(t), settings_(settings) {
-    pipeline_ = Pipeline(ctx.device(), {sceneSetBindings()}, 0);
+    pipeline_ = Pipeline(ctx.device(), {sceneSetBindings()}, sizeof(vbgl::VisibilityDraw));
     Pipeline::GraphicsDesc d;
     d.vertexSpv = "visibility_pass.vert.spv";
     d.fragmentSpv = "visibility_pass.frag.spv";
@@ -58,8 +58,14 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
     VkBuffer vb = scene_.vertexBuffer().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
-    // firstInstance carries the instance ID into gl_InstanceIndex.
-    for (auto& d : scene_.draws()) vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, d.instance);
+    const Scene& scene = scene_.scene();
+    for (auto& d : scene_.draws()) {
+        const Instance& inst = scene.instances[d.instance];
+        const Material& mat = scene.materials[inst.material];
+        vbgl::VisibilityDraw push{inst.transform, d.instance, uint32_t(mat.vertex), mat.vertexParams};
+        pushConstants(cmd, pipeline_, push);
+        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    }
     vkCmdEndRendering(cmd);
 
     const VkPipelineStageFlags2 readers = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;

@@ -13,16 +13,16 @@ struct ShadedVertex {
     vec2 uv;
 };
 
-vec3 ShadeVertexPosition(uint shader, GpuInstance inst, GpuMaterial mat, vec3 objPos) {
-    vec3 world = (inst.objectToWorld * vec4(objPos, 1.0)).xyz;
+vec3 ShadeVertexPosition(uint shader, mat4 objectToWorld, vec2 vertexParams, vec3 objPos) {
+    vec3 world = (objectToWorld * vec4(objPos, 1.0)).xyz;
     if (shader == kVertexFoliage)
-        world += foliageOffset(world, objPos.y, frame.time, mat.vertexParams.x, mat.vertexParams.y);
+        world += foliageOffset(world, objPos.y, frame.time, vertexParams.x, vertexParams.y);
     return world;
 }
 
 ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, VertexData v) {
     ShadedVertex o;
-    o.position = ShadeVertexPosition(shader, inst, mat, v.position);
+    o.position = ShadeVertexPosition(shader, inst.objectToWorld, mat.vertexParams, v.position);
     o.normal = mat3(inst.normalToWorld) * v.normal;
     o.uv = v.uv;
     return o;

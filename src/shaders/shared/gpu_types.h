@@ -73,6 +73,14 @@ struct FrameConstants {
     uint pad1;
 };
 
+// Push constants of one visibility-pass draw (one instance).
+struct VisibilityDraw {
+    mat4 objectToWorld;
+    uint instance;
+    uint vertexShader;
+    vec2 vertexParams;
+};
+
 // Worklist pass (§3.2): per material, its tile count, where its tiles start in
 // the packed tile list, and a scatter cursor used while sorting.
 struct MaterialWork {
@@ -97,5 +105,6 @@ static_assert(sizeof(vbgl::GpuMaterial) == 64);
 static_assert(sizeof(vbgl::GpuLight) == 32);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
+static_assert(sizeof(vbgl::VisibilityDraw) == 80);
 #endif
 #endif
