@@ -116,12 +116,20 @@ struct PaperStats {
 };
 std::optional<PaperStats> paperStats(const std::string& sceneName);
 
-// Checks indices, NaNs, material/mesh/texture references. Throws vb::Error.
+// Checks indices, NaNs, material/mesh/texture references, mip chains and the
+// camera. Throws vb::Error with one line naming the first problem.
 void validateScene(const Scene& scene);
+
+// Finite values, 0 < fov < 180, 0 < near < far, position != target, up not
+// parallel to the view direction. Throws vb::Error naming the problem.
+void validateCamera(const Camera& camera);
 
 // World-space position of a vertex of an instance at `time`, running the
 // material's vertex shader on the CPU (same code as the GPU, foliage.h).
 glm::vec3 worldPosition(const Scene& scene, const Instance& inst, const Vertex& v, float time);
+
+// Levels of a full mip chain down to 1x1: floor(log2(max(w, h))) + 1.
+uint32_t mipLevelCount(uint32_t width, uint32_t height);
 
 // Box-filtered mip chain for an RGBA8 level-0 image (fills tex.mips[1..]).
 void generateMips(Texture& tex);

@@ -15,7 +15,9 @@ void writeCameraFile(const std::string& path, const Camera& camera);
 // World-space geometry at `time`: one object per instance named by its
 // instance ID ("o instance_<id>"), faces in the mesh's triangle order (face i
 // of an object is triangle ID i of that instance), usemtl with material names.
-// Writes the default camera to <path>.camera.json beside it... see README.
+// Also writes the scene's default camera beside it: FILE.obj gives
+// FILE.camera.json (the .obj extension replaced). Throws vb::Error naming the
+// path that cannot be written.
 void exportObj(const Scene& scene, float time, const std::string& objPath);
 
 }  // namespace vb

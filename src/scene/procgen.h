@@ -1,0 +1,103 @@
+// Internal toolkit of the procedural scenes (procedural.h): a portable PRNG,
+// value noise, a mesh builder for flat-shaded geometry and texture makers.
+// Everything is deterministic: same binary, same bytes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "scene/scene.h"
+
+namespace vb::procgen {
+
+// splitmix64. Not a std:: distribution: those differ between standard
+// libraries, and the scenes must be identical everywhere.
+struct Rng {
+    uint64_t state;
+    explicit Rng(uint64_t seed) : state(seed) {}
+    uint64_t next() {
+        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    float uniform() { return float(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1)
+    float range(float lo, float hi) { return lo + (hi - lo) * uniform(); }
+    uint32_t below(uint32_t n) { return uint32_t(((next() >> 32) * n) >> 32); }  // [0, n)
+    bool chance(float p) { return uniform() < p; }
+    glm::vec3 unitVector();
+    glm::vec2 inDisk(float radius);
+};
+
+// Value noise in [0, 1] on an integer lattice that repeats every `period`
+// cells (textures tile); fbm sums octaves, doubling frequency and period.
+float valueNoise(float x, float y, int period, uint32_t seed);
+float fbm(float x, float y, int period, int octaves, uint32_t seed);
+
+// Flat-shaded geometry. Every primitive takes the side its front face must
+// look at: the winding is made counter-clockwise seen from there, so winding,
+// normal and outside always agree.
+class MeshBuilder {
+public:
+    explicit MeshBuilder(std::string name, bool soup = false);
+    // soup: quads become two independent triangles (3 vertices per triangle).
+    void reserve(size_t vertices, size_t triangles);
+    void triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec2 ua, glm::vec2 ub, glm::vec2 uc,
+                  const glm::vec3& front);
+    // Triangle with planar UVs (world metres * uvScale) along its dominant axis.
+    void triangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& front, float uvScale);
+    void quad(const glm::vec3 p[4], const glm::vec2 uv[4], const glm::vec3& front);
+    // Box of half extents `half` in the rigid frame `frame`: 24 vertices, 12
+    // triangles. UVs in metres * uvScale; side faces have v up the frame's y.
+    void box(const glm::mat4& frame, const glm::vec3& half, float uvScale = 1.0f);
+    // Axis-aligned box from min to max corner.
+    void box(const glm::vec3& lo, const glm::vec3& hi, float uvScale = 1.0f);
+    // Bar of cross-section `width` x `height` from p0 to p1; its width runs
+    // along `side` (made perpendicular to the bar).
+    void bar(const glm::vec3& p0, const glm::vec3& p1, float width, float height, const glm::vec3& side,
+             float uvScale = 1.0f);
+    // Tapered tube from a to b with `sides` flat sides and optional end caps;
+    // u = arc length, v = length along the axis (metres * uvScale).
+    void tube(const glm::vec3& a, const glm::vec3& b, float ra, float rb, int sides, bool capA, bool capB,
+              float uvScale, float twist = 0.0f);
+    // Faceted rock: icosphere with `subdivisions`, radially jittered, scaled
+    // by `radii` and placed by `frame`. Always triangle soup.
+    void rock(const glm::mat4& frame, const glm::vec3& radii, int subdivisions, float jitter, Rng& rng,
+              float uvScale = 1.0f);
+
+    size_t vertexCount() const { return mesh_.vertices.size(); }
+    size_t triangleCount() const { return mesh_.indices.size() / 3; }
+    bool empty() const { return mesh_.indices.empty(); }
+    Mesh take() { return std::move(mesh_); }
+
+private:
+    uint32_t vertex(const glm::vec3& p, const glm::vec3& n, const glm::vec2& uv);
+    Mesh mesh_;
+    bool soup_;
+};
+
+// Rigid frame: translation, then rotation by `yaw` about +y, then `tilt`
+// radians about the rotated +x.
+glm::mat4 frame(const glm::vec3& position, float yaw = 0.0f, float tilt = 0.0f);
+
+// Procedural RGBA8 256x256 textures with full mip chains; seeds fixed inside.
+Texture concreteTexture();
+Texture woodPlankTexture();
+Texture cardboardTexture();
+Texture leafTexture();
+Texture barkTexture();
+Texture groundTexture();
+
+// Scene helpers: append and return the index.
+uint32_t add(Scene& scene, Material material);
+uint32_t add(Scene& scene, Mesh mesh);
+uint32_t add(Scene& scene, Texture texture);
+void addInstance(Scene& scene, uint32_t mesh, uint32_t material, const glm::mat4& transform = glm::mat4(1.0f));
+
+Scene makeWarehouse();
+Scene makeEcosystem();
+Scene makeSpheres();
+
+}  // namespace vb::procgen

@@ -1,0 +1,204 @@
+#include "scene/scene.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "shared/foliage.h"
+
+namespace vb {
+
+SceneStats computeStats(const Scene& scene) {
+    SceneStats s;
+    s.instances = scene.instances.size();
+    s.materials = scene.materials.size();
+    s.textures = scene.textures.size();
+    s.lights = scene.lights.size();
+    // Table 1 counts unique geometry once per mesh that is actually drawn.
+    std::vector<bool> used(scene.meshes.size(), false);
+    for (const Instance& inst : scene.instances) {
+        if (inst.mesh >= scene.meshes.size()) continue;
+        used[inst.mesh] = true;
+        s.rasterizedTriangles += scene.meshes[inst.mesh].triangleCount();
+    }
+    for (size_t m = 0; m < scene.meshes.size(); ++m) {
+        if (!used[m]) continue;
+        s.uniqueVertices += scene.meshes[m].vertices.size();
+        s.uniqueTriangles += scene.meshes[m].triangleCount();
+        s.maxMeshTriangles = std::max(s.maxMeshTriangles, scene.meshes[m].triangleCount());
+    }
+    return s;
+}
+
+std::optional<PaperStats> paperStats(const std::string& sceneName) {
+    // Burns & Hunt 2013, Table 1.
+    if (sceneName == "warehouse") return PaperStats{1'422'012, 559'604, 559'604, 24, 1.2};
+    if (sceneName == "ecosystem") return PaperStats{1'293'435, 431'145, 1'744'380, 8, 1.5};
+    if (sceneName == "spheres") return PaperStats{439, 760, 92'720, 32, 1.5};
+    return std::nullopt;
+}
+
+namespace {
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+std::string vec(const glm::vec3& v) { return fmt::format("({}, {}, {})", v.x, v.y, v.z); }
+
+void validateMesh(const Mesh& mesh, size_t index) {
+    std::string who = fmt::format("mesh {} '{}'", index, mesh.name);
+    if (mesh.indices.size() % 3 != 0)
+        throw Error(fmt::format("{}: index count {} is not a multiple of 3", who, mesh.indices.size()));
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+        const Vertex& v = mesh.vertices[i];
+        if (!finite(v.position))
+            throw Error(fmt::format("{}: vertex {} has a non-finite position {}", who, i, vec(v.position)));
+        if (!finite(v.normal))
+            throw Error(fmt::format("{}: vertex {} has a non-finite normal {}", who, i, vec(v.normal)));
+        if (!std::isfinite(v.uv.x) || !std::isfinite(v.uv.y))
+            throw Error(fmt::format("{}: vertex {} has a non-finite uv ({}, {})", who, i, v.uv.x, v.uv.y));
+    }
+    for (size_t i = 0; i < mesh.indices.size(); ++i)
+        if (mesh.indices[i] >= mesh.vertices.size())
+            throw Error(fmt::format("{}: triangle {} uses vertex index {} but the mesh has {} vertices", who, i / 3,
+                                    mesh.indices[i], mesh.vertices.size()));
+}
+
+void validateTexture(const Texture& tex, size_t index) {
+    std::string who = fmt::format("texture {} '{}'", index, tex.name);
+    if (tex.width == 0 || tex.height == 0)
+        throw Error(fmt::format("{}: size {}x{} is empty", who, tex.width, tex.height));
+    uint32_t levels = mipLevelCount(tex.width, tex.height);
+    if (tex.mips.size() != levels)
+        throw Error(fmt::format("{}: has {} mip levels, a {}x{} texture needs {}", who, tex.mips.size(), tex.width,
+                                tex.height, levels));
+    for (uint32_t l = 0; l < levels; ++l) {
+        size_t w = std::max(1u, tex.width >> l), h = std::max(1u, tex.height >> l);
+        if (tex.mips[l].size() != w * h * 4)
+            throw Error(fmt::format("{}: mip level {} holds {} bytes, expected {} ({}x{} RGBA8)", who, l,
+                                    tex.mips[l].size(), w * h * 4, w, h));
+    }
+}
+
+void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
+    std::string who = fmt::format("material {} '{}'", index, mat.name);
+    if (uint32_t(mat.vertex) > uint32_t(VertexShader::Foliage))
+        throw Error(fmt::format("{}: unknown vertex shader {}", who, uint32_t(mat.vertex)));
+    if (uint32_t(mat.surface) >= uint32_t(SurfaceShader::Count))
+        throw Error(fmt::format("{}: unknown surface shader {}", who, uint32_t(mat.surface)));
+    if (mat.brdf != Brdf::BlinnPhong) throw Error(fmt::format("{}: unknown BRDF {}", who, uint32_t(mat.brdf)));
+    if (mat.texture < -1 || (mat.texture >= 0 && size_t(mat.texture) >= textureCount))
+        throw Error(
+            fmt::format("{}: texture index {} out of range (scene has {} textures)", who, mat.texture, textureCount));
+    // These shaders sample the texture unconditionally.
+    bool needsTexture = mat.surface == SurfaceShader::Textured || mat.surface == SurfaceShader::Leaf;
+    if (needsTexture && mat.texture < 0)
+        throw Error(fmt::format("{}: surface shader samples a texture but has none", who));
+    if (!finite(mat.diffuse) || !finite(mat.specular) || !std::isfinite(mat.exponent) || !std::isfinite(mat.params.x) ||
+        !std::isfinite(mat.params.y) || !std::isfinite(mat.params.z) || !std::isfinite(mat.params.w) ||
+        !std::isfinite(mat.vertexParams.x) || !std::isfinite(mat.vertexParams.y))
+        throw Error(fmt::format("{}: has a non-finite parameter", who));
+}
+
+}  // namespace
+
+void validateCamera(const Camera& c) {
+    if (!finite(c.position) || !finite(c.target) || !finite(c.up) || !std::isfinite(c.fovYDegrees) ||
+        !std::isfinite(c.nearPlane) || !std::isfinite(c.farPlane))
+        throw Error("camera has a non-finite value");
+    if (!(c.fovYDegrees > 0.0f && c.fovYDegrees < 180.0f))
+        throw Error(fmt::format("camera fov_y_degrees {} is outside (0, 180)", c.fovYDegrees));
+    if (!(c.nearPlane > 0.0f)) throw Error(fmt::format("camera near {} must be > 0", c.nearPlane));
+    if (!(c.farPlane > c.nearPlane))
+        throw Error(fmt::format("camera far {} must be greater than near {}", c.farPlane, c.nearPlane));
+    glm::vec3 dir = c.target - c.position;
+    if (glm::length(dir) == 0.0f) throw Error("camera position equals target");
+    if (glm::length(c.up) == 0.0f) throw Error("camera up is the zero vector");
+    // Relative test: a near-parallel up gives a degenerate view basis.
+    glm::vec3 side = glm::cross(glm::normalize(dir), glm::normalize(c.up));
+    if (glm::length(side) < 1e-4f) throw Error("camera up is parallel to the view direction");
+}
+
+void validateScene(const Scene& scene) {
+    std::string prefix = fmt::format("scene '{}': ", scene.name);
+    try {
+        if (scene.instances.empty() || scene.meshes.empty()) throw Error("is empty (no meshes or no instances)");
+        for (size_t m = 0; m < scene.meshes.size(); ++m) validateMesh(scene.meshes[m], m);
+        for (size_t t = 0; t < scene.textures.size(); ++t) validateTexture(scene.textures[t], t);
+        for (size_t m = 0; m < scene.materials.size(); ++m)
+            validateMaterial(scene.materials[m], m, scene.textures.size());
+        for (size_t i = 0; i < scene.instances.size(); ++i) {
+            const Instance& inst = scene.instances[i];
+            if (inst.mesh >= scene.meshes.size())
+                throw Error(fmt::format("instance {}: mesh index {} out of range (scene has {} meshes)", i, inst.mesh,
+                                        scene.meshes.size()));
+            if (inst.material >= scene.materials.size())
+                throw Error(fmt::format("instance {}: material index {} out of range (scene has {} materials)", i,
+                                        inst.material, scene.materials.size()));
+            if (!finite(inst.transform)) throw Error(fmt::format("instance {}: transform is not finite", i));
+        }
+        for (size_t l = 0; l < scene.lights.size(); ++l) {
+            const Light& light = scene.lights[l];
+            if (!finite(light.position) || !finite(light.color) || !std::isfinite(light.radius) || light.radius <= 0)
+                throw Error(fmt::format("light {}: needs a finite position and color and a radius > 0", l));
+        }
+        validateCamera(scene.camera);
+    } catch (const Error& e) {
+        throw Error(prefix + e.what(), e.exitCode);
+    }
+}
+
+glm::vec3 worldPosition(const Scene& scene, const Instance& inst, const Vertex& v, float time) {
+    glm::vec3 world = glm::vec3(inst.transform * glm::vec4(v.position, 1.0f));
+    const Material& mat = scene.materials[inst.material];
+    if (mat.vertex == VertexShader::Foliage)
+        world += vbgl::foliageOffset(world, v.position.y, time, mat.vertexParams.x, mat.vertexParams.y);
+    return world;
+}
+
+uint32_t mipLevelCount(uint32_t width, uint32_t height) {
+    uint32_t levels = 1;
+    for (uint32_t size = std::max(width, height); size > 1; size >>= 1) ++levels;
+    return levels;
+}
+
+void generateMips(Texture& tex) {
+    if (tex.mips.empty() || tex.width == 0 || tex.height == 0 ||
+        tex.mips[0].size() != size_t(tex.width) * tex.height * 4)
+        throw Error(
+            fmt::format("texture '{}': level 0 does not hold {}x{} RGBA8 pixels", tex.name, tex.width, tex.height));
+    tex.mips.resize(1);
+    uint32_t sw = tex.width, sh = tex.height;
+    while (sw > 1 || sh > 1) {
+        uint32_t dw = std::max(1u, sw / 2), dh = std::max(1u, sh / 2);
+        const std::vector<uint8_t>& src = tex.mips.back();
+        std::vector<uint8_t> dst(size_t(dw) * dh * 4);
+        // Destination texel i covers source [i*s/d, (i+1)*s/d): 2 texels, 3 at
+        // the end of an odd row, so every source texel contributes.
+        for (uint32_t y = 0; y < dh; ++y) {
+            uint32_t y0 = y * sh / dh, y1 = (y + 1) * sh / dh;
+            for (uint32_t x = 0; x < dw; ++x) {
+                uint32_t x0 = x * sw / dw, x1 = (x + 1) * sw / dw;
+                uint32_t n = (x1 - x0) * (y1 - y0);
+                for (int c = 0; c < 4; ++c) {
+                    uint32_t sum = 0;
+                    for (uint32_t sy = y0; sy < y1; ++sy)
+                        for (uint32_t sx = x0; sx < x1; ++sx) sum += src[(size_t(sy) * sw + sx) * 4 + c];
+                    dst[(size_t(y) * dw + x) * 4 + c] = uint8_t((sum + n / 2) / n);
+                }
+            }
+        }
+        tex.mips.push_back(std::move(dst));
+        sw = dw;
+        sh = dh;
+    }
+}
+
+}  // namespace vb

@@ -1,0 +1,510 @@
+// CPU scene layer: procedural scenes against the paper's Table 1, validation,
+// the foliage vertex shader on the CPU, mips, camera files and OBJ export.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/error.h"
+#include "scene/procedural.h"
+#include "scene/scene.h"
+#include "scene/scene_io.h"
+#include "shared/foliage.h"
+
+namespace vb {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Generated {
+    Scene scene;
+    double milliseconds;
+};
+
+// One generation per scene per process (ctest runs each test alone, so most
+// tests generate at most one scene).
+const Generated& generated(const std::string& name) {
+    static std::map<std::string, Generated> scenes;
+    auto it = scenes.find(name);
+    if (it == scenes.end()) {
+        auto t0 = std::chrono::steady_clock::now();
+        Scene s = makeProceduralScene(name);
+        double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        it = scenes.emplace(name, Generated{std::move(s), ms}).first;
+    }
+    return it->second;
+}
+
+const Scene& cached(const std::string& name) { return generated(name).scene; }
+
+uint64_t fnv(uint64_t h, const void* data, size_t size) {
+    const auto* p = static_cast<const uint8_t*>(data);
+    for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
+    return h;
+}
+
+uint64_t sceneHash(const Scene& s) {
+    uint64_t h = 0xCBF29CE484222325ull;
+    for (const Mesh& m : s.meshes) {
+        h = fnv(h, m.vertices.data(), m.vertices.size() * sizeof(Vertex));
+        h = fnv(h, m.indices.data(), m.indices.size() * sizeof(uint32_t));
+    }
+    for (const Instance& i : s.instances) h = fnv(h, &i, sizeof(Instance));
+    for (const Texture& t : s.textures)
+        for (const auto& level : t.mips) h = fnv(h, level.data(), level.size());
+    for (const Light& l : s.lights) h = fnv(h, &l, sizeof(Light));
+    return h;
+}
+
+// A scratch directory per test, removed afterwards.
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path = fs::temp_directory_path() / fmt::format("visbuf_{}_{}_{}", info->test_suite_name(), info->name(),
+                                                       std::chrono::steady_clock::now().time_since_epoch().count());
+        fs::create_directories(path);
+    }
+    ~TempDir() { fs::remove_all(path); }
+    std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+template <class F>
+std::string errorOf(F&& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "<no vb::Error thrown>";
+}
+
+// ------------------------------------------------------------ Table 1
+
+class ProceduralScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ProceduralScene, StatsMatchTable1) {
+    const Scene& s = cached(GetParam());
+    double ms = generated(GetParam()).milliseconds;
+    SceneStats st = computeStats(s);
+    PaperStats paper = paperStats(GetParam()).value();
+    std::printf(
+        "%-9s generated in %.0f ms: vertices %lu (paper %lu), unique triangles %lu (%lu), rasterized %lu (%lu), "
+        "%lu instances, %lu materials, %lu lights\n",
+        GetParam().c_str(), ms, (unsigned long)st.uniqueVertices, (unsigned long)paper.uniqueVertices,
+        (unsigned long)st.uniqueTriangles, (unsigned long)paper.uniqueTriangles, (unsigned long)st.rasterizedTriangles,
+        (unsigned long)paper.rasterizedTriangles, (unsigned long)st.instances, (unsigned long)st.materials,
+        (unsigned long)st.lights);
+    auto near = [](uint64_t got, uint64_t want) { return std::abs(double(got) / double(want) - 1.0) <= 0.10; };
+    EXPECT_TRUE(near(st.uniqueVertices, paper.uniqueVertices)) << st.uniqueVertices;
+    EXPECT_TRUE(near(st.uniqueTriangles, paper.uniqueTriangles)) << st.uniqueTriangles;
+    EXPECT_TRUE(near(st.rasterizedTriangles, paper.rasterizedTriangles)) << st.rasterizedTriangles;
+    EXPECT_EQ(st.instances, s.instances.size());
+    EXPECT_GT(st.lights, 0u);
+}
+
+TEST_P(ProceduralScene, Validates) { EXPECT_NO_THROW(validateScene(cached(GetParam()))); }
+
+TEST_P(ProceduralScene, Deterministic) {
+    Scene again = makeProceduralScene(GetParam());
+    EXPECT_EQ(sceneHash(again), sceneHash(cached(GetParam())));
+}
+
+// Counter-clockwise winding agrees with the vertex normals, on every triangle.
+TEST_P(ProceduralScene, WindingMatchesNormals) {
+    const Scene& s = cached(GetParam());
+    for (const Mesh& m : s.meshes) {
+        size_t bad = 0;
+        for (size_t i = 0; i < m.indices.size(); i += 3) {
+            const Vertex &a = m.vertices[m.indices[i]], &b = m.vertices[m.indices[i + 1]],
+                         &c = m.vertices[m.indices[i + 2]];
+            glm::vec3 face = glm::cross(b.position - a.position, c.position - a.position);
+            if (glm::length(face) < 1e-12f) continue;
+            if (glm::dot(face, a.normal + b.normal + c.normal) <= 0.0f) ++bad;
+        }
+        EXPECT_EQ(bad, 0u) << m.name;
+    }
+}
+
+TEST_P(ProceduralScene, CameraIsValid) { EXPECT_NO_THROW(validateCamera(cached(GetParam()).camera)); }
+
+INSTANTIATE_TEST_SUITE_P(Table1, ProceduralScene, ::testing::Values("warehouse", "ecosystem", "spheres"),
+                         [](const auto& info) { return info.param; });
+
+TEST(Procedural, NamesAndUnknownScene) {
+    EXPECT_EQ(proceduralSceneNames(), (std::vector<std::string>{"warehouse", "ecosystem", "spheres"}));
+    EXPECT_TRUE(isProceduralScene("spheres"));
+    EXPECT_FALSE(isProceduralScene("Spheres"));
+    EXPECT_EQ(errorOf([] { makeProceduralScene("x"); }), "unknown scene 'x' (known: warehouse, ecosystem, spheres)");
+    EXPECT_FALSE(paperStats("x").has_value());
+}
+
+TEST(Procedural, SpheresExactlyTable1) {
+    const Scene& s = cached("spheres");
+    ASSERT_EQ(s.meshes.size(), 1u);
+    EXPECT_EQ(s.meshes[0].vertices.size(), 439u);
+    EXPECT_EQ(s.meshes[0].triangleCount(), 760u);
+    SceneStats st = computeStats(s);
+    EXPECT_EQ(st.uniqueVertices, 439u);
+    EXPECT_EQ(st.uniqueTriangles, 760u);
+    EXPECT_EQ(st.rasterizedTriangles, 92720u);
+    EXPECT_EQ(st.maxMeshTriangles, 760u);
+    std::set<SurfaceShader> shaders;
+    for (const Material& m : s.materials) shaders.insert(m.surface);
+    EXPECT_EQ(shaders.size(), 4u);
+    // Faces point away from the sphere centre.
+    const Mesh& m = s.meshes[0];
+    for (size_t i = 0; i < m.indices.size(); i += 3) {
+        glm::vec3 a = m.vertices[m.indices[i]].position, b = m.vertices[m.indices[i + 1]].position,
+                  c = m.vertices[m.indices[i + 2]].position;
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a), a + b + c), 0.0f) << "triangle " << i / 3;
+    }
+}
+
+// Table 1: 32 lights per pixel. Every light reaches every sphere entirely.
+TEST(Procedural, SpheresLitByAll32Lights) {
+    const Scene& s = cached("spheres");
+    ASSERT_EQ(s.lights.size(), 32u);
+    for (const Light& l : s.lights)
+        for (const Instance& i : s.instances) {
+            glm::vec3 center(i.transform[3]);
+            float radius = glm::length(glm::vec3(i.transform[0]));
+            EXPECT_LE(glm::distance(l.position, center) + radius, l.radius);
+        }
+}
+
+TEST(Procedural, WarehouseMaterialsAndNoReuse) {
+    const Scene& s = cached("warehouse");
+    std::set<SurfaceShader> shaders;
+    for (const Material& m : s.materials) shaders.insert(m.surface);
+    for (SurfaceShader want :
+         {SurfaceShader::Constant, SurfaceShader::Textured, SurfaceShader::Checker, SurfaceShader::Brick,
+          SurfaceShader::Stripes, SurfaceShader::Rings, SurfaceShader::Noise, SurfaceShader::NormalTint})
+        EXPECT_TRUE(shaders.count(want)) << "missing surface shader " << uint32_t(want);
+    EXPECT_GE(shaders.size(), 8u);
+
+    int texturedWithMips = 0;
+    for (const Material& m : s.materials) {
+        if (m.surface != SurfaceShader::Textured) continue;
+        ASSERT_GE(m.texture, 0);
+        const Texture& t = s.textures[size_t(m.texture)];
+        if (t.mips.size() == mipLevelCount(t.width, t.height) && t.mips.back().size() == 4) ++texturedWithMips;
+    }
+    EXPECT_GE(texturedWithMips, 1);
+
+    // No instancing: each mesh drawn exactly once.
+    std::vector<int> uses(s.meshes.size(), 0);
+    for (const Instance& i : s.instances) ++uses[i.mesh];
+    for (size_t m = 0; m < uses.size(); ++m) EXPECT_EQ(uses[m], 1) << s.meshes[m].name;
+}
+
+TEST(Procedural, EcosystemFoliageIsInstanced) {
+    const Scene& s = cached("ecosystem");
+    size_t foliageInstances = 0;
+    for (const Instance& i : s.instances) {
+        const Material& m = s.materials[i.material];
+        if (m.vertex != VertexShader::Foliage) continue;
+        ++foliageInstances;
+        EXPECT_EQ(m.surface, SurfaceShader::Leaf);
+        ASSERT_GE(m.texture, 0);
+        const Texture& t = s.textures[size_t(m.texture)];
+        EXPECT_EQ(t.mips.size(), mipLevelCount(t.width, t.height));
+        EXPECT_GT(m.vertexParams.x, 0.0f);
+        EXPECT_LE(m.vertexParams.x, 0.3f);
+        EXPECT_NEAR(m.vertexParams.y, 1.7f, 0.5f);
+    }
+    EXPECT_GT(foliageInstances, 100u);
+    // Everything is triangle soup: 3 vertices per triangle.
+    SceneStats st = computeStats(s);
+    EXPECT_EQ(st.uniqueVertices, 3 * st.uniqueTriangles);
+}
+
+// ------------------------------------------------------------ validation
+
+Scene smallScene() {
+    Scene s = makeProceduralScene("spheres");
+    s.instances.resize(2);
+    return s;
+}
+
+TEST(Validate, RejectsBrokenScenes) {
+    {
+        Scene s = smallScene();
+        s.meshes[0].indices[7] = 439;
+        std::string e = errorOf([&] { validateScene(s); });
+        EXPECT_NE(e.find("mesh 0 'sphere'"), std::string::npos) << e;
+        EXPECT_NE(e.find("triangle 2"), std::string::npos) << e;
+        EXPECT_NE(e.find("439"), std::string::npos) << e;
+    }
+    {
+        Scene s = smallScene();
+        s.meshes[0].vertices[5].position.y = std::nanf("");
+        std::string e = errorOf([&] { validateScene(s); });
+        EXPECT_NE(e.find("vertex 5 has a non-finite position"), std::string::npos) << e;
+    }
+    {
+        Scene s = smallScene();
+        s.meshes[0].vertices[3].position.x = INFINITY;
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("non-finite position"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        s.instances[1].material = 4;
+        std::string e = errorOf([&] { validateScene(s); });
+        EXPECT_NE(e.find("instance 1: material index 4 out of range"), std::string::npos) << e;
+    }
+    {
+        Scene s = smallScene();
+        s.instances[0].mesh = 1;
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("instance 0: mesh index 1 out of range"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        s.meshes[0].indices.pop_back();
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("not a multiple of 3"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        s.materials[0].texture = 0;
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("texture index 0 out of range"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        s.materials[0].surface = SurfaceShader::Textured;
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("samples a texture but has none"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        s.instances.clear();
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("empty"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        Texture t{"t", 4, 2, {std::vector<uint8_t>(4 * 2 * 4, 0)}};
+        generateMips(t);
+        t.mips[1].pop_back();
+        s.textures.push_back(t);
+        std::string e = errorOf([&] { validateScene(s); });
+        EXPECT_NE(e.find("texture 0 't': mip level 1"), std::string::npos) << e;
+        s.textures[0].mips.pop_back();
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("has 2 mip levels"), std::string::npos);
+    }
+    {
+        Scene s = smallScene();
+        s.camera.target = s.camera.position;
+        EXPECT_NE(errorOf([&] { validateScene(s); }).find("position equals target"), std::string::npos);
+    }
+}
+
+// ------------------------------------------------------------ foliage
+
+TEST(WorldPosition, FoliageSwaysStaticDoesNot) {
+    Scene s;
+    s.name = "sway";
+    Mesh m;
+    m.vertices = {{{0.3f, 0.0f, -0.2f}, {0, 1, 0}, {0, 0}}, {{0.1f, 1.0f, 0.2f}, {0, 1, 0}, {0, 1}}};
+    s.meshes.push_back(m);
+    s.materials.push_back({.name = "static"});
+    s.materials.push_back({.name = "leaves", .vertex = VertexShader::Foliage, .vertexParams = {0.15f, 1.7f}});
+    glm::mat4 t =
+        glm::scale(glm::rotate(glm::translate(glm::mat4(1.0f), {5, 1, -3}), 0.7f, {0, 1, 0}), glm::vec3(12.0f));
+    Instance leaves{t, 0, 1}, still{t, 0, 0};
+    const Vertex &root = s.meshes[0].vertices[0], &top = s.meshes[0].vertices[1];
+
+    glm::vec3 rootWorld(t * glm::vec4(root.position, 1.0f)), topWorld(t * glm::vec4(top.position, 1.0f));
+    // Sway 0 (object-space y = 0): exactly the transformed position, at any time.
+    for (float time : {0.0f, 0.8f, 3.1f}) EXPECT_EQ(worldPosition(s, leaves, root, time), rootWorld);
+    // Static material ignores time.
+    EXPECT_EQ(worldPosition(s, still, top, 2.0f), topWorld);
+    // Foliage at sway 1 moves with time, by at most the amplitude, never vertically.
+    glm::vec3 a = worldPosition(s, leaves, top, 0.0f), b = worldPosition(s, leaves, top, 1.3f);
+    EXPECT_GT(glm::distance(a, b), 1e-3f);
+    for (glm::vec3 p : {a, b}) {
+        EXPECT_FLOAT_EQ(p.y, topWorld.y);
+        EXPECT_LE(glm::distance(p, topWorld), 0.15f * std::sqrt(1.0f + 0.36f) + 1e-5f);
+    }
+    EXPECT_EQ(b, topWorld + vbgl::foliageOffset(topWorld, 1.0f, 1.3f, 0.15f, 1.7f));
+}
+
+// ------------------------------------------------------------ mips
+
+TEST(Mips, FullChainSizes) {
+    Texture t{"square", 256, 256, {std::vector<uint8_t>(256 * 256 * 4, 77)}};
+    generateMips(t);
+    ASSERT_EQ(t.mips.size(), 9u);
+    for (size_t l = 0; l < 9; ++l) EXPECT_EQ(t.mips[l].size(), size_t(256 >> l) * (256 >> l) * 4);
+    for (uint8_t v : t.mips[8]) EXPECT_EQ(v, 77);  // a constant image stays constant
+
+    Texture odd{"odd", 5, 3, {std::vector<uint8_t>(5 * 3 * 4)}};
+    for (size_t i = 0; i < odd.mips[0].size(); ++i) odd.mips[0][i] = uint8_t(i % 4 == 3 ? 255 : (i / 4) * 10);
+    generateMips(odd);
+    ASSERT_EQ(odd.mips.size(), 3u);  // 5x3, 2x1, 1x1
+    EXPECT_EQ(odd.mips[1].size(), 2u * 1 * 4);
+    EXPECT_EQ(odd.mips[2].size(), 4u);
+    EXPECT_EQ(mipLevelCount(5, 3), 3u);
+    EXPECT_EQ(mipLevelCount(1, 1), 1u);
+    EXPECT_EQ(mipLevelCount(1, 16), 5u);
+    // Every texel contributes: level 1 texel 0 covers columns 0-1, texel 1
+    // columns 2-4 (the odd one out included), all three rows.
+    EXPECT_EQ(odd.mips[1][0], (0 + 10 + 50 + 60 + 100 + 110 + 3) / 6);
+    EXPECT_EQ(odd.mips[1][4], (20 + 30 + 40 + 70 + 80 + 90 + 120 + 130 + 140 + 4) / 9);
+    EXPECT_EQ(odd.mips[2][0], (odd.mips[1][0] + odd.mips[1][4] + 1) / 2);
+    EXPECT_EQ(odd.mips[2][3], 255);
+
+    Texture tall{"tall", 1, 4, {std::vector<uint8_t>(16, 9)}};
+    generateMips(tall);
+    EXPECT_EQ(tall.mips.size(), 3u);
+    Texture bad{"bad", 4, 4, {std::vector<uint8_t>(10)}};
+    EXPECT_THROW(generateMips(bad), Error);
+}
+
+// ------------------------------------------------------------ camera files
+
+TEST(CameraFile, RoundTrip) {
+    TempDir dir;
+    Camera c{.position = {1.5f, -2.25f, 0.1f},
+             .target = {3, 4, 5},
+             .up = {0, 0, 1},
+             .fovYDegrees = 47.5f,
+             .nearPlane = 0.05f,
+             .farPlane = 1234.5f};
+    writeCameraFile(dir.file("c.json"), c);
+    Camera r = readCameraFile(dir.file("c.json"));
+    EXPECT_EQ(r.position, c.position);
+    EXPECT_EQ(r.target, c.target);
+    EXPECT_EQ(r.up, c.up);
+    EXPECT_EQ(r.fovYDegrees, c.fovYDegrees);
+    EXPECT_EQ(r.nearPlane, c.nearPlane);
+    EXPECT_EQ(r.farPlane, c.farPlane);
+}
+
+TEST(CameraFile, Errors) {
+    TempDir dir;
+    const std::string good =
+        R"({"position":[0,1,5],"target":[0,0,0],"up":[0,1,0],"fov_y_degrees":60,"near":0.1,"far":100})";
+    auto errorFor = [&](const std::string& text) {
+        std::string path = dir.file("camera.json");
+        std::ofstream(path) << text;
+        std::string e = errorOf([&] { readCameraFile(path); });
+        EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << "error must start with the path: " << e;
+        return e;
+    };
+    auto replace = [&](const std::string& from, const std::string& to) {
+        std::string s = good;
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    EXPECT_NO_THROW({
+        std::ofstream(dir.file("ok.json")) << good;
+        readCameraFile(dir.file("ok.json"));
+    });
+    EXPECT_NE(errorOf([&] { readCameraFile(dir.file("absent.json")); }).find("absent.json: cannot open"),
+              std::string::npos);
+    EXPECT_NE(errorFor("{\"position\": [0,1").find("not valid JSON: "), std::string::npos);
+    EXPECT_NE(errorFor(replace(R"("target":[0,0,0],)", "")).find("missing field 'target'"), std::string::npos);
+    EXPECT_NE(errorFor(replace("[0,1,5]", "[0,1]")).find("'position' must be an array of 3 numbers"),
+              std::string::npos);
+    EXPECT_NE(errorFor(replace("[0,1,5]", R"([0,"1",5])")).find("array of 3 numbers"), std::string::npos);
+    EXPECT_NE(errorFor(replace("60", R"("60")")).find("'fov_y_degrees' must be a number"), std::string::npos);
+    EXPECT_NE(errorFor(replace("[0,1,5]", "[0,1e999,5]")).find("not valid JSON: "), std::string::npos);
+    EXPECT_NE(errorFor(replace("[0,1,5]", "[0,1e39,5]")).find("'position' is not finite"), std::string::npos);
+    EXPECT_NE(errorFor(replace("100", "1e39")).find("'far' is not finite"), std::string::npos);
+    EXPECT_NE(errorFor(replace("60", "0")).find("outside (0, 180)"), std::string::npos);
+    EXPECT_NE(errorFor(replace("60", "180")).find("outside (0, 180)"), std::string::npos);
+    EXPECT_NE(errorFor(replace("0.1", "0")).find("near 0 must be > 0"), std::string::npos);
+    EXPECT_NE(errorFor(replace("0.1", "-1")).find("must be > 0"), std::string::npos);
+    EXPECT_NE(errorFor(replace("100", "0.1")).find("far 0.1 must be greater than near 0.1"), std::string::npos);
+    EXPECT_NE(errorFor(replace("[0,0,0]", "[0,1,5]")).find("position equals target"), std::string::npos);
+    EXPECT_NE(errorFor(replace(R"("up":[0,1,0])", R"("up":[0,2,10])")).find("parallel to the view direction"),
+              std::string::npos);
+    EXPECT_NE(errorFor(replace(R"("up":[0,1,0])", R"("up":[0,0,0])")).find("zero vector"), std::string::npos);
+    EXPECT_NE(errorFor(replace("\"near\"", "\"nearr\"")).find("unknown field 'nearr'"), std::string::npos);
+    EXPECT_NE(errorFor("[1,2,3]").find("must be a JSON object"), std::string::npos);
+    EXPECT_NE(errorOf([&] { writeCameraFile(dir.file("no/such/dir/c.json"), Camera{}); }).find("cannot write"),
+              std::string::npos);
+}
+
+// ------------------------------------------------------------ OBJ export
+
+TEST(ObjExport, SpheresReadBack) {
+    TempDir dir;
+    const Scene& s = cached("spheres");
+    std::string obj = dir.file("out.obj");
+    exportObj(s, 0.5f, obj);
+
+    std::ifstream in(obj);
+    std::string line;
+    std::vector<glm::vec3> v;
+    size_t objects = 0, faces = 0, normals = 0, uvs = 0;
+    std::vector<std::string> firstFace;  // first face line of each object
+    std::vector<std::string> usemtl;
+    bool wantFace = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("o ", 0) == 0) {
+            EXPECT_EQ(line, fmt::format("o instance_{}", objects));
+            ++objects;
+            wantFace = true;
+        } else if (line.rfind("usemtl ", 0) == 0) {
+            usemtl.push_back(line.substr(7));
+        } else if (line.rfind("v ", 0) == 0) {
+            glm::vec3 p;
+            std::istringstream(line.substr(2)) >> p.x >> p.y >> p.z;
+            v.push_back(p);
+        } else if (line.rfind("vn ", 0) == 0) {
+            ++normals;
+        } else if (line.rfind("vt ", 0) == 0) {
+            ++uvs;
+        } else if (line.rfind("f ", 0) == 0) {
+            ++faces;
+            if (wantFace) firstFace.push_back(line);
+            wantFace = false;
+        }
+    }
+    ASSERT_EQ(objects, s.instances.size());
+    EXPECT_EQ(faces, computeStats(s).rasterizedTriangles);
+    EXPECT_EQ(v.size(), s.instances.size() * 439);
+    EXPECT_EQ(normals, v.size());
+    EXPECT_EQ(uvs, v.size());
+    ASSERT_EQ(firstFace.size(), s.instances.size());
+    for (size_t k = 0; k < s.instances.size(); ++k) {
+        const Instance& inst = s.instances[k];
+        const Mesh& mesh = s.meshes[inst.mesh];
+        EXPECT_EQ(usemtl[k], s.materials[inst.material].name);
+        std::istringstream f(firstFace[k].substr(2));
+        for (int corner = 0; corner < 3; ++corner) {
+            std::string ref;
+            f >> ref;
+            size_t a = std::stoul(ref);
+            EXPECT_EQ(ref, fmt::format("{0}/{0}/{0}", a));
+            ASSERT_GE(a, 1u);
+            ASSERT_LE(a, v.size());
+            glm::vec3 want = worldPosition(s, inst, mesh.vertices[mesh.indices[size_t(corner)]], 0.5f);
+            EXPECT_LT(glm::distance(v[a - 1], want), 1e-5f) << "instance " << k << " corner " << corner;
+        }
+    }
+
+    std::string cameraPath = dir.file("out.camera.json");
+    ASSERT_TRUE(fs::exists(cameraPath));
+    Camera c = readCameraFile(cameraPath);
+    EXPECT_EQ(c.position, s.camera.position);
+    EXPECT_EQ(c.target, s.camera.target);
+    EXPECT_EQ(c.fovYDegrees, s.camera.fovYDegrees);
+}
+
+TEST(ObjExport, UnwritablePathNamed) {
+    TempDir dir;
+    std::string path = dir.file("missing/out.obj");
+    std::string e = errorOf([&] { exportObj(smallScene(), 0.0f, path); });
+    EXPECT_NE(e.find(path), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace vb
