@@ -14,15 +14,15 @@ std::string IdLayout::describe() const {
 }
 
 IdLayout chooseIdLayout(uint64_t instanceCount, uint64_t maxMeshTriangles) {
-    // Largest values stored are count-1; in each field all ones stays reserved.
-    if (instanceCount >= 0xFFFFFFFFull || maxMeshTriangles >= 0xFFFFFFFFull)
-        throw Error(fmt::format("scene too large for 64-bit visibility IDs ({} instances, {} triangles in one mesh)",
-                                instanceCount, maxMeshTriangles));
+    // Largest values stored are count-1; all ones stays reserved for the background.
     uint32_t triBits = maxMeshTriangles <= 1 ? 0 : uint32_t(std::bit_width(maxMeshTriangles - 1));
     if (triBits < 32) {
         uint64_t instanceLimit = (1ull << (32 - triBits)) - 1;  // top instance value kept for the background
         if (instanceCount <= instanceLimit) return {triBits, false};
     }
+    if (instanceCount >= 0xFFFFFFFFull || maxMeshTriangles >= 0xFFFFFFFFull)
+        throw Error(fmt::format("scene too large for 64-bit visibility IDs ({} instances, {} triangles in one mesh)",
+                                instanceCount, maxMeshTriangles));
     return {0, true};
 }
 

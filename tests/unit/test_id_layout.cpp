@@ -62,7 +62,8 @@ TEST(IdLayout, WideSwitchAndRoundTrip) {
     EXPECT_EQ(d.y, 0xFFFFFFFEu);
     EXPECT_FALSE(chooseIdLayout(32767, 1u << 17).wide);
     EXPECT_TRUE(chooseIdLayout(32768, 1u << 17).wide);
-    EXPECT_THROW(chooseIdLayout(0xFFFFFFFFull, 1), Error);
+    EXPECT_FALSE(chooseIdLayout(0xFFFFFFFFull, 1).wide);  // 0 triangle bits: instances 0..2^32-2
+    EXPECT_THROW(chooseIdLayout(0xFFFFFFFFull, 2), Error);
     EXPECT_THROW(chooseIdLayout(1, 0xFFFFFFFFull), Error);
 }
 
