@@ -19,10 +19,10 @@ namespace vb::procgen {
 
 namespace {
 
-// Lights on a grid above the canopy; tuned so a covered pixel lies inside
-// about 8 light spheres (Table 1: 8 lights per pixel).
+// Lights on a grid above the canopy; the radius is tuned so the GPU's per-tile light lists
+// average 8 lights per covered pixel at 1920x1080 (Table 1: 8 lights per pixel).
 constexpr int kEcosystemLightCount = 64;
-constexpr float kEcosystemLightRadius = 37.0f;
+constexpr float kEcosystemLightRadius = 30.5f;
 // Scales the windowed inverse-square falloff (fragments/light.glsl) so a
 // typical covered pixel receives an irradiance of about 1.
 constexpr float kEcosystemLightIntensity = 385.0f;

@@ -15,10 +15,10 @@ namespace vb::procgen {
 
 namespace {
 
-// Lights on a grid under the roof; tuned so a covered pixel lies inside about
-// 24 light spheres (Table 1: 24 lights per pixel).
+// Lights on a grid under the roof; the radius is tuned so the GPU's per-tile light lists
+// average 24 lights per covered pixel at 1920x1080 (Table 1: 24 lights per pixel).
 constexpr int kWarehouseLightCount = 160;
-constexpr float kWarehouseLightRadius = 18.4f;
+constexpr float kWarehouseLightRadius = 17.1f;
 // Scales the windowed inverse-square falloff (fragments/light.glsl) so a
 // typical covered pixel receives an irradiance of about 1.
 constexpr float kWarehouseLightIntensity = 55.0f;
