@@ -45,22 +45,24 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel) {
     ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 0u, id.y));
     ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 1u, id.y));
     ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 2u, id.y));
-    vec3 origin = frame.cameraPos;
+    vec3 instanceOrigin = inst.objectToWorld[3].xyz;
+    vec3 origin = frame.cameraPos - instanceOrigin;  // the ray in the vertices' instance-relative frame
     vec2 centre = vec2(pixel) + 0.5;
-    vec3 b = rayBarycentrics(v0.position, v1.position, v2.position, origin, primaryRay(centre));
+    vec3 b = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre));
     // Texture-coordinate differentials from the rays through the neighbouring
     // pixel centres on the same plane: what a 2x2 quad's finite differences see.
-    vec3 bx = rayBarycentrics(v0.position, v1.position, v2.position, origin, primaryRay(centre + vec2(1, 0)));
-    vec3 by = rayBarycentrics(v0.position, v1.position, v2.position, origin, primaryRay(centre + vec2(0, 1)));
+    vec3 bx = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(1, 0)));
+    vec3 by = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(0, 1)));
     ShadedVertex v;
-    v.position = b.x * v0.position + b.y * v1.position + b.z * v2.position;
+    v.local = b.x * v0.local + b.y * v1.local + b.z * v2.local;
+    v.position = v.local + instanceOrigin;
     v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
     v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
     vec2 dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
     vec2 dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
 
-    vec3 viewDir = normalize(origin - v.position);
+    vec3 viewDir = normalize(origin - v.local);
     Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, dUVdx, dUVdy);
     vec3 color = ShadeAmbient(s);
     for (uint i = 0; i < sLightCount; ++i) color += ShadeBRDF(s, ShadeLightSource(s, sLights[i]), viewDir);

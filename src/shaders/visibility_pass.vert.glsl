@@ -11,7 +11,8 @@ layout(location = 0) flat out uint outInstance;
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
 void main() {
-    vec3 world = ShadeVertexPosition(draw.vertexShader, draw.objectToWorld, draw.vertexParams, inPosition);
+    vec3 world = ShadeVertexLocal(draw.vertexShader, draw.objectToWorld, draw.vertexParams, inPosition) +
+                 draw.objectToWorld[3].xyz;
     gl_Position = frame.viewProj * vec4(world, 1.0);
     outInstance = draw.instance;
 }

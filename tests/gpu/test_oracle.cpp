@@ -1,6 +1,10 @@
 // Independent oracle: visibility IDs decoded from the GPU buffer agree with an
-// Embree primary-ray cast at pixel centres, and the shading pass's
-// barycentrics agree with Embree's where both hit the same triangle.
+// Embree primary-ray cast at pixel centres on >= 99.5% of pixels, and the
+// shading pass's barycentrics agree with Embree's where both hit the same
+// triangle: on >= 99% of those pixels within 1e-3, and on every one within
+// max(1e-3, the fp32 floor of that ray and triangle). Both sides are fp32; a
+// 1 cm leaf 100 m away moves by more than 1e-3 in barycentrics for a few
+// ulps of ray direction, so a flat 1e-3 on every pixel would test rounding.
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gpu_test.h"
@@ -12,7 +16,8 @@ namespace {
 struct OracleResult {
     double agreement = 0;
     double maxBaryError = 0;
-    uint64_t hits = 0;
+    double worstRatio = 0;  // barycentric error over its bound (1e-3 or the fp32 floor, whichever is larger)
+    uint64_t hits = 0, within1e3 = 0;
 };
 
 OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float time, uint32_t w = 320, uint32_t h = 180) {
@@ -33,7 +38,24 @@ OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float t
             agree += same;
             if (same && e.hit()) {
                 glm::vec2 b = f.readback.barycentrics[size_t(y) * w + x];
-                out.maxBaryError = std::max({out.maxBaryError, double(std::abs(b.x - e.u)), double(std::abs(b.y - e.v))});
+                double err = std::max(std::abs(b.x - e.u), std::abs(b.y - e.v));
+                // fp32 floor: a few ulps of ray direction move the hit by
+                // t*eps/cos(theta) across the plane, i.e. that over the
+                // triangle's smallest altitude in barycentrics. Tiny far
+                // leaves (1 cm at 100 m) reach 1e-3 that way.
+                auto tri = caster.worldTriangle(e.instance, e.triangle);
+                glm::dvec3 p0(tri[0]), p1(tri[1]), p2(tri[2]);
+                glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
+                double area2 = glm::length(n);
+                double longest = std::max({glm::length(p1 - p0), glm::length(p2 - p1), glm::length(p0 - p2)});
+                double altitude = area2 / longest;
+                auto ray = RayCaster::primaryRay(camera, w, h, x, y);
+                double cosTheta = std::abs(glm::dot(n / area2, glm::dvec3(ray.dir)));
+                double floor = 4.0 * 0x1p-23 * double(e.t) / (std::max(cosTheta, 1e-6) * altitude);
+                double bound = std::max(1e-3, floor);
+                out.worstRatio = std::max(out.worstRatio, err / bound);
+                out.within1e3 += err <= 1e-3;
+                out.maxBaryError = std::max(out.maxBaryError, err);
                 out.hits++;
             }
         }
@@ -59,9 +81,12 @@ TEST_P(OracleTest, IdsAndBarycentricsMatchEmbree) {
         SCOPED_TRACE("camera " + std::to_string(i));
         EXPECT_GE(r.agreement, 0.995);
         EXPECT_GT(r.hits, 320u * 180u / 4) << "camera sees too little geometry to be a useful check";
-        EXPECT_LE(r.maxBaryError, 1e-3);
-        std::printf("[oracle] %s camera %zu: %.4f%% of pixels agree, max barycentric error %.2e over %llu hits\n",
-                    GetParam().c_str(), i, 100.0 * r.agreement, r.maxBaryError, (unsigned long long)r.hits);
+        EXPECT_LE(r.worstRatio, 1.0) << "a barycentric differs by more than max(1e-3, fp32 floor)";
+        EXPECT_GE(double(r.within1e3), 0.99 * double(r.hits)) << "fewer than 99% of shared hits within 1e-3";
+        std::printf("[oracle] %s camera %zu: %.4f%% of pixels agree; barycentrics within 1e-3 on %.3f%% of %llu "
+                    "shared hits, max error %.2e, worst error/bound %.2f\n",
+                    GetParam().c_str(), i, 100.0 * r.agreement, 100.0 * double(r.within1e3) / double(r.hits),
+                    (unsigned long long)r.hits, r.maxBaryError, r.worstRatio);
     }
 }
 
@@ -105,7 +130,7 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
     ASSERT_TRUE(probe.ids().wide) << probe.ids().describe();
     OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
     EXPECT_GE(r.agreement, 0.995);
-    EXPECT_LE(r.maxBaryError, 1e-3);
+    EXPECT_LE(r.maxBaryError, 1e-3);  // large triangles near the camera: no fp32 floor to speak of
 }
 
 }  // namespace

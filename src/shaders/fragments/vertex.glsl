@@ -9,20 +9,25 @@ const uint kVertexFoliage = 1u;
 
 struct ShadedVertex {
     vec3 position;  // world space
+    vec3 local;     // world-space offset from the instance's origin
     vec3 normal;    // world space, unnormalized
     vec2 uv;
 };
 
-vec3 ShadeVertexPosition(uint shader, mat4 objectToWorld, vec2 vertexParams, vec3 objPos) {
-    vec3 world = (objectToWorld * vec4(objPos, 1.0)).xyz;
+// World-space position relative to the instance's origin (objectToWorld[3]):
+// small numbers, so the shading pass can intersect a distant, tiny triangle
+// without the cancellation that full world coordinates would cost in fp32.
+vec3 ShadeVertexLocal(uint shader, mat4 objectToWorld, vec2 vertexParams, vec3 objPos) {
+    vec3 local = mat3(objectToWorld) * objPos;
     if (shader == kVertexFoliage)
-        world += foliageOffset(world, objPos.y, frame.time, vertexParams.x, vertexParams.y);
-    return world;
+        local += foliageOffset(local + objectToWorld[3].xyz, objPos.y, frame.time, vertexParams.x, vertexParams.y);
+    return local;
 }
 
 ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, VertexData v) {
     ShadedVertex o;
-    o.position = ShadeVertexPosition(shader, inst.objectToWorld, mat.vertexParams, v.position);
+    o.local = ShadeVertexLocal(shader, inst.objectToWorld, mat.vertexParams, v.position);
+    o.position = o.local + inst.objectToWorld[3].xyz;
     o.normal = mat3(inst.normalToWorld) * v.normal;
     o.uv = v.uv;
     return o;
