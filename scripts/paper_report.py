@@ -7,7 +7,9 @@ import sys
 
 def main(folder: str) -> None:
     out = pathlib.Path(folder)
-    runs = [json.loads(p.read_text()) for p in sorted(out.glob("*spp.json"))]
+    order = {"warehouse": 0, "ecosystem": 1, "spheres": 2}
+    runs = [json.loads(p.read_text()) for p in out.glob("*spp.json")]
+    runs.sort(key=lambda r: (order.get(r["scene"], 9), r["scene"], r["samples"]))
     if not runs:
         sys.exit(f"paper_report: no *spp.json in {out}")
     dev = runs[0]["device"]

@@ -27,13 +27,16 @@ void main() {
 
     ivec2 pixel = ivec2(gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight) + gl_LocalInvocationID.xy);
     bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
+    // Reduce this pixel's samples first: one shared atomic per thread, not per sample.
     float depths[kMaxSamples];
+    float dMin = 1.0, dMax = 0.0;
     for (uint s = 0; s < frame.samples; ++s) {
         depths[s] = inside ? VB_FETCH(depthTex, pixel, s).r : 1.0;
-        if (depths[s] < 1.0) {  // non-negative floats order like their bit patterns
-            atomicMin(sMinDepth, floatBitsToUint(depths[s]));
-            atomicMax(sMaxDepth, floatBitsToUint(depths[s]));
-        }
+        if (depths[s] < 1.0) { dMin = min(dMin, depths[s]); dMax = max(dMax, depths[s]); }
+    }
+    if (dMin < 1.0) {  // non-negative floats order like their bit patterns
+        atomicMin(sMinDepth, floatBitsToUint(dMin));
+        atomicMax(sMaxDepth, floatBitsToUint(dMax));
     }
     barrier();
     float zMin = linearDepth(uintBitsToFloat(sMinDepth));

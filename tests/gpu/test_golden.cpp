@@ -22,6 +22,7 @@ struct Case {
     std::string scene;
     uint32_t samples;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
 
 class GoldenTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
