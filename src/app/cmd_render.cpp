@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "core/image_compare.h"
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
 #include "render/visibility/visibility_pipeline.h"
@@ -37,11 +38,46 @@ double median(std::vector<double> v) {
     return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
+// Per-pass GPU times of one pipeline over the timed frames, in submission order.
+struct Timings {
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<double>> ms;
+    void add(const FrameResult& f) {
+        for (auto& p : f.passes) {
+            if (!ms.count(p.name)) order.push_back(p.name);
+            ms[p.name].push_back(p.ms);
+        }
+    }
+    double frame() const { return ms.count("frame") ? median(ms.at("frame")) : 0.0; }
+};
+
+std::string withSuffix(const std::string& path, const std::string& suffix) {
+    std::filesystem::path p(path);
+    return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
+nlohmann::json passesJson(const Timings& t) {
+    nlohmann::json passes = nlohmann::json::array();
+    for (auto& name : t.order) {
+        auto& v = t.ms.at(name);
+        passes.push_back({{"name", name}, {"median_ms", median(v)}, {"min_ms", *std::min_element(v.begin(), v.end())},
+                          {"max_ms", *std::max_element(v.begin(), v.end())}, {"frames_ms", v}});
+    }
+    return passes;
+}
+
 }  // namespace
 
 int runRender(const CommonOptions& common, const RenderOptions& o) {
     if (o.samples != 1 && o.samples != 2 && o.samples != 4 && o.samples != 8)
         throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", o.samples));
+    const bool all = o.pipeline == "all";
+    std::vector<PipelineKind> kinds = all ? allPipelines() : std::vector<PipelineKind>{parsePipeline(o.pipeline)};
+    const bool visibilityOnly = kinds.size() == 1 && kinds[0] == PipelineKind::Visibility;
+    if ((!o.view.empty() || !o.dumpIds.empty()) && !visibilityOnly)
+        throw Error("--view and --dump-ids read the visibility buffer: use them with --pipeline visibility");
+    if (o.out.empty() && !(kinds.size() == 1 && kinds[0] == PipelineKind::Depth))
+        throw Error("--out FILE.png is required (only --pipeline depth renders no image)");
     checkWritable(o.out, "image");
     checkWritable(o.dumpIds, "ID dump");
     checkWritable(o.stats, "statistics");
@@ -60,74 +96,101 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.time = common.time;
     fs.camera = camera;
     fs.shadingStats = !o.stats.empty() || o.view == "samples";
-    VisibilityPipeline pipeline(ctx, gpuScene, fs);
+    std::vector<std::unique_ptr<Renderer>> renderers;
+    for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 
-    for (uint32_t i = 0; i < o.warmup; ++i) pipeline.render();
-    std::vector<FrameResult> frames;
-    for (uint32_t i = 0; i < o.frames; ++i) frames.push_back(pipeline.render());
+    // Interleaved frame by frame (A B C D A B C D ...) so drift hits all alike.
+    for (uint32_t i = 0; i < o.warmup; ++i)
+        for (auto& r : renderers) r->render();
+    std::vector<Timings> timings(renderers.size());
+    for (uint32_t i = 0; i < o.frames; ++i)
+        for (size_t k = 0; k < renderers.size(); ++k) timings[k].add(renderers[k]->render());
 
-    // Median per pass over the timed frames, in submission order.
-    std::vector<std::string> order;
-    std::map<std::string, std::vector<double>> times;
-    for (auto& f : frames)
-        for (auto& p : f.passes) {
-            if (!times.count(p.name)) order.push_back(p.name);
-            times[p.name].push_back(p.ms);
-        }
-
-    bool needReadback = !o.view.empty() || !o.dumpIds.empty() || !o.stats.empty();
+    // Images.
+    std::vector<Rgba8Image> images(renderers.size());
+    for (size_t k = 0; k < renderers.size(); ++k)
+        if (kinds[k] != PipelineKind::Depth) images[k] = {o.width, o.height, readColorRGBA8(ctx, renderers[k]->color())};
     FrameReadback readback;
-    if (needReadback) readback = readFrame(ctx, pipeline);
-    if (o.view.empty()) {
-        writePng(o.out, {o.width, o.height, readColorRGBA8(ctx, pipeline.color())});
-    } else {
+    auto* visibility = visibilityOnly ? static_cast<VisibilityPipeline*>(renderers[0].get()) : nullptr;
+    if (visibility && (!o.view.empty() || !o.dumpIds.empty() || !o.stats.empty())) readback = readFrame(ctx, *visibility);
+    if (all) {
+        // visibility | gbuffer | forward, and where each reference differs from visibility (x8).
+        writePng(o.out, sideBySide({&images[0], &images[1], &images[2]}));
+        Rgba8Image d1 = differenceImage(images[0], images[1], 8), d2 = differenceImage(images[0], images[2], 8);
+        writePng(withSuffix(o.out, ".diff"), sideBySide({&d1, &d2}));
+    } else if (!o.view.empty()) {
         writePng(o.out, renderDebugView(readback, parseDebugView(o.view)));
+    } else if (!o.out.empty()) {
+        writePng(o.out, images[0]);
     }
     if (!o.dumpIds.empty()) writeIdDump(o.dumpIds, readback);
 
-    const SceneStats& st = gpuScene.stats();
-    fmt::print("{} {} {}x{} {} spp on {}: frame {:.2f} ms (median of {})\n", o.pipeline, scene.name, o.width, o.height,
-               o.samples, ctx.info().name, median(times["frame"]), frames.size());
-    for (auto& name : order)
-        if (name != "frame") fmt::print("  {:<32} {:9.3f} ms\n", name, median(times[name]));
-    if (readback.droppedLights) fmt::print("  warning: {} tile light-list entries dropped (lists hold {} lights)\n",
-                                           readback.droppedLights, vbgl::kMaxTileLights);
+    // Report.
+    for (size_t k = 0; k < renderers.size(); ++k) {
+        const Timings& t = timings[k];
+        fmt::print("{} {} {}x{} {} spp on {}: frame {:.2f} ms (median of {})\n", renderers[k]->name(), scene.name,
+                   o.width, o.height, o.samples, ctx.info().name, t.frame(), o.frames);
+        for (auto& name : t.order)
+            if (name != "frame") fmt::print("  {:<32} {:9.3f} ms\n", name, median(t.ms.at(name)));
+    }
+    nlohmann::json comparisons = nlohmann::json::array();
+    if (all) {
+        fmt::print("gbuffer / visibility frame time: {:.2f}x, forward / visibility: {:.2f}x\n",
+                   timings[1].frame() / timings[0].frame(), timings[2].frame() / timings[0].frame());
+        for (size_t k : {1u, 2u}) {
+            ImageDifference d = compareImages(images[0], images[k], 4);
+            fmt::print("visibility vs {}: PSNR {:.2f} dB, {:.3f}% of pixels differ by more than 4/255 (max {})\n",
+                       renderers[k]->name(), d.psnr, 100.0 * d.fractionOver, d.maxChannelDiff);
+            comparisons.push_back({{"a", "visibility"}, {"b", renderers[k]->name()}, {"psnr_db", d.psnr},
+                                   {"fraction_over_4", d.fractionOver}, {"max_channel_diff", d.maxChannelDiff}});
+        }
+    }
 
     if (!o.stats.empty()) {
+        const SceneStats& st = gpuScene.stats();
         nlohmann::json j;
-        j["pipeline"] = o.pipeline;
         j["scene"] = scene.name;
         j["device"] = {{"name", ctx.info().name}, {"driver", ctx.info().driverName + " " + ctx.info().driverInfo}};
         j["width"] = o.width;
         j["height"] = o.height;
         j["samples"] = o.samples;
         j["time"] = common.time;
-        j["frames"] = frames.size();
+        j["frames"] = o.frames;
         j["warmup"] = o.warmup;
         j["scene_load_seconds"] = loadSeconds;
         j["id_layout"] = gpuScene.ids().describe();
         j["scene_stats"] = {{"unique_vertices", st.uniqueVertices}, {"unique_triangles", st.uniqueTriangles},
                             {"rasterized_triangles", st.rasterizedTriangles}, {"instances", st.instances},
                             {"materials", st.materials}, {"lights", st.lights}};
-        j["lights_per_covered_pixel"] = readback.lightsPerCoveredPixel();
-        j["shading_samples_per_covered_pixel"] = readback.shadingSamplesPerCoveredPixel();
-        j["covered_pixels"] = readback.coveredPixels();
-        j["dropped_light_entries"] = readback.droppedLights;
         if (auto paper = paperStats(scene.name))
             j["paper"] = {{"lights_per_pixel", paper->lightsPerPixel},
                           {"shading_samples_per_covered_pixel", paper->shadingSamplesPerCoveredPixel}};
-        nlohmann::json passes = nlohmann::json::array();
-        for (auto& name : order) {
-            auto& v = times[name];
-            passes.push_back({{"name", name}, {"median_ms", median(v)},
-                              {"min_ms", *std::min_element(v.begin(), v.end())},
-                              {"max_ms", *std::max_element(v.begin(), v.end())}, {"frames_ms", v}});
+        nlohmann::json pipelines = nlohmann::json::array();
+        for (size_t k = 0; k < renderers.size(); ++k) {
+            nlohmann::json p;
+            p["pipeline"] = renderers[k]->name();
+            p["frame_median_ms"] = timings[k].frame();
+            p["passes"] = passesJson(timings[k]);
+            nlohmann::json res = nlohmann::json::array();
+            for (auto& r : renderers[k]->resources()) res.push_back({{"name", r.name}, {"bytes", r.bytes}});
+            p["resources"] = res;
+            if (const Buffer* counts = renderers[k]->shadingCounts()) {
+                uint64_t covered = 0, total = 0;
+                for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, total += c;
+                p["shading_samples_per_covered_pixel"] = covered ? double(total) / double(covered) : 0.0;
+            }
+            pipelines.push_back(p);
         }
-        j["passes"] = passes;
-        nlohmann::json res = nlohmann::json::array();
-        for (auto& r : pipeline.resources()) res.push_back({{"name", r.name}, {"bytes", r.bytes}});
-        for (auto& [name, bytes] : gpuScene.resourceBytes()) res.push_back({{"name", "scene " + name}, {"bytes", bytes}});
-        j["resources"] = res;
+        if (visibility) {
+            j["lights_per_covered_pixel"] = readback.lightsPerCoveredPixel();
+            j["covered_pixels"] = readback.coveredPixels();
+            j["dropped_light_entries"] = readback.droppedLights;
+        }
+        j["pipelines"] = pipelines;
+        if (all) j["comparisons"] = comparisons;
+        nlohmann::json sceneRes = nlohmann::json::array();
+        for (auto& [name, bytes] : gpuScene.resourceBytes()) sceneRes.push_back({{"name", name}, {"bytes", bytes}});
+        j["scene_resources"] = sceneRes;
         std::ofstream f(o.stats);
         f << j.dump(2) << "\n";
         if (!f) throw Error(fmt::format("{}: write failed", o.stats));

@@ -33,11 +33,14 @@ int main(int argc, char** argv) {
     auto* render = app.add_subcommand("render", "render a scene to a PNG");
     addCommon(render, true);
     render->add_option("--scene", ro.scene, "scene name")->capture_default_str();
-    render->add_option("--pipeline", ro.pipeline, "rendering pipeline")->check(CLI::IsMember({"visibility"}))->capture_default_str();
+    render->add_option("--pipeline", ro.pipeline, "visibility|gbuffer|forward|depth, or all: every pipeline interleaved, "
+                       "images side by side plus a difference image")
+        ->check(CLI::IsMember({"visibility", "gbuffer", "forward", "depth", "all"}))
+        ->capture_default_str();
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
-    render->add_option("--out", ro.out, "output PNG")->required();
+    render->add_option("--out", ro.out, "output PNG (with --pipeline all: side by side, and <name>.diff.png)");
     render->add_option("--camera", ro.camera, "camera JSON file (overrides the scene's camera)");
     render->add_option("--view", ro.view, "false-color debug view: ids|instances|materials|tiles|samples")
         ->check(CLI::IsMember({"ids", "instances", "materials", "tiles", "samples"}));

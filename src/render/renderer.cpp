@@ -5,6 +5,10 @@
 
 #include <glm/gtc/packing.hpp>
 
+#include "render/gbuffer/gbuffer_pipeline.h"
+#include "render/forward/forward_pipeline.h"
+#include "render/visibility/visibility_pipeline.h"
+
 namespace vb {
 
 namespace {
@@ -33,6 +37,34 @@ std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
         out[4 * i + 3] = 255;
     }
     return out;
+}
+
+FrameResult frameResult(std::vector<PassTime> passes) {
+    FrameResult r;
+    r.passes = std::move(passes);
+    for (auto& p : r.passes)
+        if (p.name == "frame") r.frameMs = p.ms;
+    return r;
+}
+
+Image makeTarget(const Context& ctx, const TargetDesc& d, uint32_t width, uint32_t height, VkImageUsageFlags usage) {
+    return Image(ctx, {d.format, width, height, 1, VkSampleCountFlagBits(d.samples), usage, d.name});
+}
+
+std::vector<ResourceInfo> targetResources(const std::vector<TargetDesc>& targets, uint32_t width, uint32_t height) {
+    std::vector<ResourceInfo> out;
+    for (auto& t : targets) out.push_back({t.name, t.bytes(width, height)});
+    return out;
+}
+
+std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& s) {
+    switch (kind) {
+        case PipelineKind::Visibility: return std::make_unique<VisibilityPipeline>(ctx, scene, s);
+        case PipelineKind::GBuffer: return std::make_unique<GBufferPipeline>(ctx, scene, s);
+        case PipelineKind::Forward: return std::make_unique<ForwardPipeline>(ctx, scene, s, false);
+        case PipelineKind::Depth: return std::make_unique<ForwardPipeline>(ctx, scene, s, true);
+    }
+    return nullptr;
 }
 
 }  // namespace vb

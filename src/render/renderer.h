@@ -8,6 +8,7 @@
 
 #include "gpu/timer.h"
 #include "render/gpu_scene.h"
+#include "render/targets.h"
 
 namespace vb {
 
@@ -15,6 +16,9 @@ struct FrameResult {
     std::vector<PassTime> passes;  // per pass, in submission order; "frame" is the whole frame
     double frameMs = 0;
 };
+
+// Per-pass times plus the "frame" scope's time.
+FrameResult frameResult(std::vector<PassTime> passes);
 
 struct ResourceInfo {
     std::string name;
@@ -28,9 +32,20 @@ public:
     // Records, submits and waits for one frame; returns its GPU timings.
     virtual FrameResult render() = 0;
     virtual std::vector<ResourceInfo> resources() const = 0;
-    // The resolved linear color, RGBA16F, one sample per pixel.
+    // The resolved linear color, RGBA16F, one sample per pixel, in GENERAL layout.
     virtual const Image& color() const = 0;
+    // Shading records per pixel (FrameSettings::shadingStats), where the
+    // pipeline shades from records (visibility, gbuffer).
+    virtual const Buffer* shadingCounts() const { return nullptr; }
 };
+
+// Creates a pipeline's render target from its description (render/targets.h).
+Image makeTarget(const Context& ctx, const struct TargetDesc& desc, uint32_t width, uint32_t height, VkImageUsageFlags usage);
+
+// Each pipeline's resources as ResourceInfo: its targets, then its buffers.
+std::vector<ResourceInfo> targetResources(const std::vector<struct TargetDesc>& targets, uint32_t width, uint32_t height);
+
+std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings);
 
 // sRGB-encoded RGBA8 pixels of a color target, row-major, row 0 at the top.
 std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color);

@@ -10,9 +10,14 @@ layout(location = 0) in vec3 inPosition;
 layout(location = 0) flat out uint outInstance;
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
+
 void main() {
-    vec3 world = ShadeVertexLocal(draw.vertexShader, draw.objectToWorld, draw.vertexParams, inPosition) +
-                 draw.objectToWorld[3].xyz;
-    gl_Position = frame.viewProj * vec4(world, 1.0);
+    precise vec3 world = ShadeVertexLocal(draw.vertexShader, draw.objectToWorld, draw.vertexParams, inPosition) +
+                         draw.objectToWorld[3].xyz;
+    // The forward pass tests depth for equality against the prepass: both
+    // compute the position with this expression, `precise` so no compiler
+    // contracts it differently in the two shaders.
+    precise vec4 clip = frame.viewProj * vec4(world, 1.0);
+    gl_Position = clip;
     outInstance = draw.instance;
 }

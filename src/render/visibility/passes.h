@@ -17,16 +17,20 @@ struct VisibilityTargets {
     uint32_t tilesX = 0, tilesY = 0;
 };
 
-// Visibility pass: depth and one ID per sample, nothing else.
+// Visibility pass: depth and one ID per sample, nothing else. Without an ID
+// target it is the depth-only pass (the forward pipeline's z-prepass and the
+// "depth" pipeline, the lower bound the paper compares it to).
 class VisibilityPass {
 public:
-    VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, const VisibilityTargets& t);
-    // Leaves depth and ids in SHADER_READ_ONLY_OPTIMAL.
+    VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, const Image& depth,
+                   const Image* ids);
+    // Leaves depth (and ids) in SHADER_READ_ONLY_OPTIMAL.
     void record(VkCommandBuffer cmd, GpuTimer& timer);
 
 private:
     const GpuScene& scene_;
-    const VisibilityTargets& targets_;
+    const Image& depth_;
+    const Image* ids_;
     FrameSettings settings_;
     Pipeline pipeline_;
 };

@@ -5,14 +5,16 @@
 namespace vb {
 
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
-                               const VisibilityTargets& t)
-    : scene_(scene), targets_(t), settings_(settings) {
+                               const Image& depth, const Image* ids)
+    : scene_(scene), depth_(depth), ids_(ids), settings_(settings) {
     pipeline_ = Pipeline(ctx.device(), {sceneSetBindings()}, sizeof(vbgl::VisibilityDraw));
     Pipeline::GraphicsDesc d;
     d.vertexSpv = "visibility_pass.vert.spv";
-    d.fragmentSpv = "visibility_pass.frag.spv";
-    d.colorFormats = {t.ids.desc().format};
-    d.depthFormat = t.depth.desc().format;
+    if (ids) {
+        d.fragmentSpv = "visibility_pass.frag.spv";
+        d.colorFormats = {ids->desc().format};
+    }
+    d.depthFormat = depth.desc().format;
     d.samples = VkSampleCountFlagBits(settings.samples);
     d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
@@ -20,24 +22,25 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
 }
 
 void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
-    uint32_t t = timer.begin(cmd, "visibility");
-    imageBarrier(cmd, targets_.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+    uint32_t t = timer.begin(cmd, ids_ ? "visibility" : "depth");
+    imageBarrier(cmd, depth_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-    imageBarrier(cmd, targets_.ids.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
-                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    if (ids_)
+        imageBarrier(cmd, ids_->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
 
     VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = targets_.ids.view();
+    color.imageView = ids_ ? ids_->view() : VK_NULL_HANDLE;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     color.clearValue.color.uint32[0] = vbgl::kBackgroundId;
     color.clearValue.color.uint32[1] = vbgl::kBackgroundId;
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = targets_.depth.view();
+    depth.imageView = depth_.view();
     depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
     depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
@@ -45,7 +48,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, {settings_.width, settings_.height}};
     ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
+    ri.colorAttachmentCount = ids_ ? 1 : 0;
     ri.pColorAttachments = &color;
     ri.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &ri);
@@ -69,12 +72,13 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
     vkCmdEndRendering(cmd);
 
     const VkPipelineStageFlags2 readers = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    imageBarrier(cmd, targets_.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    imageBarrier(cmd, depth_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, readers, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    imageBarrier(cmd, targets_.ids.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, readers, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    if (ids_)
+        imageBarrier(cmd, ids_->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, readers, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     timer.end(cmd, t);
 }
 

@@ -5,18 +5,18 @@ namespace vb {
 VisibilityPipeline::VisibilityPipeline(const Context& ctx, GpuScene& scene, const FrameSettings& s)
     : ctx_(ctx), scene_(scene), settings_(s), timer_(ctx, 8 + uint32_t(scene.usedMaterials().size())) {
     ctx.requireSamples(s.samples);
-    const auto samples = VkSampleCountFlagBits(s.samples);
+    auto descs = pipelineTargets(PipelineKind::Visibility, s.samples, scene.ids().wide);
     const VkImageUsageFlags sampled = VK_IMAGE_USAGE_SAMPLED_BIT;
-    targets_.depth = Image(ctx, {VK_FORMAT_D32_SFLOAT, s.width, s.height, 1, samples,
-                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | sampled, "depth"});
-    targets_.ids = Image(ctx, {scene.ids().wide ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT, s.width, s.height, 1,
-                               samples, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | sampled, "visibility IDs"});
-    targets_.color = Image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, s.width, s.height, 1, VK_SAMPLE_COUNT_1_BIT,
-                                 VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
-                                     VK_IMAGE_USAGE_TRANSFER_DST_BIT, "color"});
+    targets_.depth = makeTarget(ctx, findTarget(descs, "depth"), s.width, s.height,
+                                VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | sampled);
+    targets_.ids = makeTarget(ctx, findTarget(descs, "visibility IDs"), s.width, s.height,
+                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | sampled);
+    targets_.color = makeTarget(ctx, findTarget(descs, "color"), s.width, s.height,
+                                VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                                    VK_IMAGE_USAGE_TRANSFER_DST_BIT);
     targets_.tilesX = (s.width + kTileWidth - 1) / kTileWidth;
     targets_.tilesY = (s.height + kTileHeight - 1) / kTileHeight;
-    visibility_ = std::make_unique<VisibilityPass>(ctx, scene, s, targets_);
+    visibility_ = std::make_unique<VisibilityPass>(ctx, scene, s, targets_.depth, &targets_.ids);
     lights_ = std::make_unique<LightCullPass>(ctx, scene, s, targets_.depth);
     worklist_ = std::make_unique<WorklistPass>(ctx, scene, s, targets_);
     shading_ = std::make_unique<ShadingPass>(ctx, scene, s, targets_, *worklist_, lights_->tileLights());
@@ -35,25 +35,19 @@ FrameResult VisibilityPipeline::render() {
         shading_->record(cmd, timer_);
         timer_.end(cmd, frame);
     });
-    FrameResult r;
-    r.passes = timer_.results();
-    for (auto& p : r.passes)
-        if (p.name == "frame") r.frameMs = p.ms;
-    return r;
+    return frameResult(timer_.results());
 }
 
 std::vector<ResourceInfo> VisibilityPipeline::resources() const {
-    const uint64_t samples = uint64_t(settings_.width) * settings_.height * settings_.samples;
-    const uint64_t pixels = uint64_t(settings_.width) * settings_.height;
-    std::vector<ResourceInfo> out = {
-        {"visibility IDs", samples * formatBytes(targets_.ids.desc().format)},
-        {"depth", samples * 4},
-        {"color", pixels * 8},
+    auto out = targetResources(pipelineTargets(PipelineKind::Visibility, settings_.samples, scene_.ids().wide),
+                               settings_.width, settings_.height);
+    std::vector<ResourceInfo> buffers = {
         {"tile light lists", lights_->tileLights().size()},
         {"worklist records", worklist_->records().size()},
         {"tile list", worklist_->tileList().size()},
         {"worklist counters", worklist_->work().size() + worklist_->dispatchArgs().size()},
     };
+    out.insert(out.end(), buffers.begin(), buffers.end());
     return out;
 }
 

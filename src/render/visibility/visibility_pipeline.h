@@ -19,6 +19,7 @@ public:
     FrameResult render() override;
     std::vector<ResourceInfo> resources() const override;
     const Image& color() const override { return targets_.color; }
+    const Buffer* shadingCounts() const override { return &shading_->shadingCounts(); }
 
     // Read-backs for tests, --dump-ids and the debug views (after render()).
     std::vector<uint32_t> readRawIds();  // samples x (1 or 2) words, pixel-major, sample-major

@@ -5,8 +5,6 @@
 #ifndef VB_FRAGMENT_SURFACE
 #define VB_FRAGMENT_SURFACE
 
-// Per-material texture (set 2), a 1x1 white texture for untextured materials.
-layout(set = 2, binding = 0) uniform sampler2D materialTexture;
 
 // Matches vb::SurfaceShader.
 const uint kSurfaceConstant = 0u;
@@ -26,6 +24,12 @@ struct Surface {
     vec3 specular;
     float exponent;
 };
+
+// Passes that only light a stored surface (G-buffer lighting) stop here.
+#ifndef VB_SURFACE_STRUCT_ONLY
+
+// Per-material texture (set 2), a 1x1 white texture for untextured materials.
+layout(set = 2, binding = 0) uniform sampler2D materialTexture;
 
 float hash12(vec2 p) {
     vec3 p3 = fract(vec3(p.xyx) * 0.1031);
@@ -86,4 +90,5 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, v
     }
     return s;
 }
+#endif  // VB_SURFACE_STRUCT_ONLY
 #endif

@@ -81,6 +81,14 @@ struct VisibilityDraw {
     vec2 vertexParams;
 };
 
+// Push constants of one draw of the G-buffer and forward passes.
+struct SurfaceDraw {
+    mat4 objectToWorld;
+    mat3x4 normalToWorld;  // inverse transpose, columns padded to vec4
+    uint instance;
+    uint material;
+};
+
 // Worklist pass (§3.2): per material, its tile count, where its tiles start in
 // the packed tile list, and a scatter cursor used while sorting.
 struct MaterialWork {
@@ -106,5 +114,6 @@ static_assert(sizeof(vbgl::GpuLight) == 32);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 80);
+static_assert(sizeof(vbgl::SurfaceDraw) == 120);
 #endif
 #endif

@@ -1,0 +1,75 @@
+#include "render/common/surface_draws.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace vb {
+
+namespace {
+std::tuple<uint32_t, uint32_t> kernelKey(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex)}; }
+}  // namespace
+
+SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const std::string& fragmentSpv,
+                           const std::vector<VkFormat>& colorFormats, VkFormat depthFormat, uint32_t samples,
+                           VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1)
+    : scene_(scene) {
+    const Scene& s = scene.scene();
+    for (uint32_t m : scene.usedMaterials()) {
+        auto key = kernelKey(s.materials[m]);
+        if (kernels_.count(key)) continue;
+        Pipeline p(ctx.device(), {sceneSetBindings(), set1, materialSetBindings()}, sizeof(vbgl::SurfaceDraw));
+        Pipeline::GraphicsDesc d;
+        d.vertexSpv = "surface_pass.vert.spv";
+        d.fragmentSpv = fragmentSpv;
+        d.colorFormats = colorFormats;
+        d.depthFormat = depthFormat;
+        d.samples = VkSampleCountFlagBits(samples);
+        d.depthCompare = depthCompare;
+        d.depthWrite = depthWrite;
+        d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+        d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                              {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+                              {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+        d.spec.set(0, std::get<0>(key)).set(1, std::get<1>(key));
+        p.createGraphics(d);
+        kernels_.emplace(key, std::move(p));
+    }
+    order_.resize(s.instances.size());
+    std::iota(order_.begin(), order_.end(), 0u);
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](uint32_t a, uint32_t b) { return s.instances[a].material < s.instances[b].material; });
+}
+
+void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet set1) const {
+    const Scene& s = scene_.scene();
+    VkDeviceSize zero = 0;
+    VkBuffer vb = scene_.vertexBuffer().handle();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
+    uint32_t boundMaterial = UINT32_MAX;
+    const Pipeline* bound = nullptr;
+    for (uint32_t i : order_) {
+        const Instance& inst = s.instances[i];
+        const Material& mat = s.materials[inst.material];
+        if (inst.material != boundMaterial) {
+            const Pipeline& p = kernels_.at(kernelKey(mat));
+            if (&p != bound) {
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.handle());
+                bound = &p;
+            }
+            VkDescriptorSet sets[] = {scene_.sceneSet(), set1, scene_.materialSet(inst.material)};
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout(), 0, 3, sets, 0, nullptr);
+            boundMaterial = inst.material;
+        }
+        vbgl::SurfaceDraw push{};
+        push.objectToWorld = inst.transform;
+        push.normalToWorld = glm::mat3x4(glm::mat4(glm::transpose(glm::inverse(glm::mat3(inst.transform)))));
+        push.instance = i;
+        push.material = inst.material;
+        pushConstants(cmd, *bound, push);
+        const GpuScene::Draw& d = scene_.draws()[i];
+        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    }
+}
+
+}  // namespace vb

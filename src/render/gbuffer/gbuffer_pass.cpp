@@ -1,0 +1,71 @@
+// G-buffer pass (paper §3.1): every instance, batched by material, through its
+// surface shader into depth plus positionXYZ, normalXY, diffuseRGB,
+// specularRGB_exp and the visibility ID (Listing 1).
+#include "render/gbuffer/gbuffer_pipeline.h"
+
+namespace vb {
+
+GBufferPass::GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, const GBufferTargets& t)
+    : targets_(t), settings_(s) {
+    std::vector<VkFormat> formats;
+    for (const Image* i : {&t.position, &t.normal, &t.diffuse, &t.specular, &t.ids}) formats.push_back(i->desc().format);
+    draws_ = std::make_unique<SurfaceDraws>(ctx, scene, "gbuffer_pass.frag.spv", formats, t.depth.desc().format,
+                                            s.samples, VK_COMPARE_OP_LESS, true, std::vector<BindingDesc>{});
+    pool_ = DescriptorPool(ctx.device(), 1);
+    emptySet_ = pool_.allocate(draws_->set1Layout());
+}
+
+void GBufferPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
+    uint32_t t = timer.begin(cmd, "gbuffer");
+    const Image* colors[] = {&targets_.position, &targets_.normal, &targets_.diffuse, &targets_.specular, &targets_.ids};
+    imageBarrier(cmd, targets_.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
+                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+    std::vector<VkRenderingAttachmentInfo> attachments;
+    for (const Image* img : colors) {
+        imageBarrier(cmd, img->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        a.imageView = img->view();
+        a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        // Only the ID target needs clearing: the lighting pass reads nothing else at background samples.
+        a.loadOp = img == &targets_.ids ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        a.clearValue.color.uint32[0] = a.clearValue.color.uint32[1] = vbgl::kBackgroundId;
+        attachments.push_back(a);
+    }
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = targets_.depth.view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth.clearValue.depthStencil.depth = 1.0f;
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {settings_.width, settings_.height}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = uint32_t(attachments.size());
+    ri.pColorAttachments = attachments.data();
+    ri.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &ri);
+    VkViewport vp{0, 0, float(settings_.width), float(settings_.height), 0, 1};
+    VkRect2D scissor{{0, 0}, {settings_.width, settings_.height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    draws_->record(cmd, emptySet_);
+    vkCmdEndRendering(cmd);
+
+    imageBarrier(cmd, targets_.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    for (const Image* img : colors)
+        imageBarrier(cmd, img->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    timer.end(cmd, t);
+}
+
+}  // namespace vb

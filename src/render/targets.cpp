@@ -1,0 +1,69 @@
+#include "render/targets.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace vb {
+
+const std::vector<PipelineKind>& allPipelines() {
+    static const std::vector<PipelineKind> all = {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward,
+                                                  PipelineKind::Depth};
+    return all;
+}
+
+std::string pipelineName(PipelineKind kind) {
+    switch (kind) {
+        case PipelineKind::Visibility: return "visibility";
+        case PipelineKind::GBuffer: return "gbuffer";
+        case PipelineKind::Forward: return "forward";
+        case PipelineKind::Depth: return "depth";
+    }
+    return "?";
+}
+
+PipelineKind parsePipeline(const std::string& name) {
+    for (PipelineKind k : allPipelines())
+        if (pipelineName(k) == name) return k;
+    throw Error(fmt::format("unknown pipeline '{}' (pipelines: visibility, gbuffer, forward, depth)", name));
+}
+
+std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t s, bool wideIds) {
+    const TargetDesc ids{"", wideIds ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT, s, wideIds ? 8u : 4u};
+    const TargetDesc depth{"depth", VK_FORMAT_D32_SFLOAT, s, 4};
+    const TargetDesc color{"color", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 8};  // Figure 2: 8 bytes per pixel
+    auto named = [](TargetDesc d, const char* name) { d.name = name; return d; };
+    switch (kind) {
+        case PipelineKind::Visibility:
+            return {depth, named(ids, "visibility IDs"), color};
+        case PipelineKind::GBuffer:  // Listing 1
+            return {depth,
+                    {"gbuffer position", VK_FORMAT_R16G16B16A16_SFLOAT, s, 8},
+                    {"gbuffer normal", VK_FORMAT_R16G16_SFLOAT, s, 4},
+                    {"gbuffer diffuse", VK_FORMAT_R8G8B8A8_SRGB, s, 4},
+                    {"gbuffer specular", VK_FORMAT_R8G8B8A8_SRGB, s, 4},
+                    named(ids, "gbuffer IDs"),
+                    color};
+        case PipelineKind::Forward:
+            if (s == 1) return {depth, color};
+            return {depth, {"color (multisampled)", VK_FORMAT_R16G16B16A16_SFLOAT, s, 8}, color};
+        case PipelineKind::Depth:
+            return {depth};
+    }
+    return {};
+}
+
+const TargetDesc& findTarget(const std::vector<TargetDesc>& targets, const std::string& name) {
+    for (auto& t : targets)
+        if (t.name == name) return t;
+    throw Error(fmt::format("no render target named '{}'", name), 1);
+}
+
+uint64_t targetBytes(const std::vector<TargetDesc>& targets, const std::string& prefix, uint32_t w, uint32_t h) {
+    uint64_t sum = 0;
+    for (auto& t : targets)
+        if (t.name.rfind(prefix, 0) == 0) sum += t.bytes(w, h);
+    return sum;
+}
+
+}  // namespace vb

@@ -1,0 +1,32 @@
+// The paper's 24-byte G-buffer (§3.1, Listing 1), one definition for the
+// G-buffer pass that writes it and the lighting pass that reads it:
+//   positionXYZ_     RGBA16F       8 B  camera-relative world position (w unused)
+//   normalXY         RG16F         4 B  sphere-map encoded normal
+//   diffuseRGB_      RGBA8 (sRGB)  4 B  (w unused)
+//   specularRGB_exp  RGBA8 (sRGB)  4 B  exponent in w, encoded below
+//   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3)
+// Position is stored relative to the camera so half precision holds near
+// geometry well (its error grows with distance, like the pixel footprint).
+// Colors use the sRGB encoding of the same 8 bits so dark albedo keeps precision.
+#ifndef VB_GBUFFER_LAYOUT_GLSL
+#define VB_GBUFFER_LAYOUT_GLSL
+
+const float kMaxExponent = 1024.0;
+
+// Sphere-map normal encoding (Mittring/Lambert azimuthal): unit normal <-> 2 values.
+vec2 encodeNormal(vec3 n) {
+    float f = sqrt(max(8.0 * n.z + 8.0, 1e-12));
+    return n.xy / f + 0.5;
+}
+
+vec3 decodeNormal(vec2 e) {
+    vec2 fe = e * 4.0 - 2.0;
+    float f = dot(fe, fe);
+    float g = sqrt(max(1.0 - f / 4.0, 0.0));
+    return vec3(fe * g, 1.0 - f / 2.0);
+}
+
+// Exponent in [1, kMaxExponent] on a log scale in 8 bits.
+float encodeExponent(float e) { return log2(clamp(e, 1.0, kMaxExponent)) / log2(kMaxExponent); }
+float decodeExponent(float v) { return exp2(v * log2(kMaxExponent)); }
+#endif

@@ -1,0 +1,105 @@
+#version 460
+// Lighting pass of the reference G-buffer pipeline (paper §3.1, §3.3): one
+// compute kernel over all 16x8 tiles. Anti-aliasing as in the visibility
+// pipeline: one record per unique ID among a pixel's samples, weighted by
+// its sample count, packed in group-shared memory and shaded once from the
+// G-buffer sample that holds it.
+#include "common.glsl"
+#include "vis_sampling.glsl"
+#include "gbuffer_layout.glsl"
+#include "fragments/vertex.glsl"
+#define VB_SURFACE_STRUCT_ONLY
+#include "fragments/surface.glsl"
+#include "fragments/light.glsl"
+#include "fragments/brdf.glsl"
+
+layout(local_size_x = 16, local_size_y = 8) in;
+layout(constant_id = 2) const uint SAMPLES = 1;
+
+layout(set = 1, binding = 0) uniform VB_USAMPLER gbufferIds;
+layout(set = 1, binding = 1) uniform VB_SAMPLER gbufferPosition;
+layout(set = 1, binding = 2) uniform VB_SAMPLER gbufferNormal;
+layout(set = 1, binding = 3) uniform VB_SAMPLER gbufferDiffuse;
+layout(set = 1, binding = 4) uniform VB_SAMPLER gbufferSpecular;
+layout(set = 1, binding = 5, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = 1, binding = 6, rgba16f) uniform writeonly image2D colorImage;
+layout(set = 1, binding = 7, scalar) writeonly buffer ShadingCounts { uint shadingCounts[]; };
+
+shared uint sRecordCount;
+shared uint sLightCount;
+shared GpuLight sLights[kMaxTileLights];
+shared uvec2 sRecordColor[kTilePixels * SAMPLES];  // shaded color (half4)
+shared uint sRecordPixel[kTilePixels * SAMPLES];   // local pixel | sample << 8 | weight << 16
+
+vec3 shadeSample(ivec2 pixel, uint s) {
+    Surface surf;
+    surf.position = VB_FETCH(gbufferPosition, pixel, s).xyz + frame.cameraPos;
+    surf.normal = normalize(decodeNormal(VB_FETCH(gbufferNormal, pixel, s).xy));
+    surf.diffuse = VB_FETCH(gbufferDiffuse, pixel, s).rgb;
+    vec4 spec = VB_FETCH(gbufferSpecular, pixel, s);
+    surf.specular = spec.rgb;
+    surf.exponent = decodeExponent(spec.w);
+    vec3 viewDir = normalize(frame.cameraPos - surf.position);
+    vec3 color = ShadeAmbient(surf);
+    for (uint i = 0; i < sLightCount; ++i) color += ShadeBRDF(surf, ShadeLightSource(surf, sLights[i]), viewDir);
+    return color;
+}
+
+void main() {
+    uint local = gl_LocalInvocationIndex;
+    uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
+    uint lightBase = tile * (kMaxTileLights + 1u);
+    uint lightCount = min(tileLights[lightBase], kMaxTileLights);
+    if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }
+    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + 1u + i]];
+    barrier();
+
+    uvec2 tileOrigin = gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight);
+    ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
+    bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
+
+    uint slots[kMaxSamples];
+    uint recordCount = 0u;
+    if (inside) {
+        uvec2 ids[kMaxSamples];
+        uint weights[kMaxSamples], first[kMaxSamples];
+        uint unique = 0u;
+        for (uint s = 0; s < SAMPLES; ++s) {
+            uvec2 id = decodeSample(VB_FETCH(gbufferIds, pixel, s).xy);
+            if (id.x == kBackgroundId) continue;
+            uint j = 0u;
+            while (j < unique && ids[j] != id) ++j;
+            if (j == unique) { ids[unique] = id; weights[unique] = 0u; first[unique] = s; ++unique; }
+            weights[j]++;
+        }
+        for (uint j = 0; j < unique; ++j) {
+            uint slot = atomicAdd(sRecordCount, 1u);
+            sRecordPixel[slot] = local | (first[j] << 8u) | (weights[j] << 16u);
+            slots[recordCount++] = slot;
+        }
+    }
+    barrier();
+
+    uint n = sRecordCount;
+    for (uint r = local; r < n; r += kTilePixels) {
+        uint packed = sRecordPixel[r];
+        uint lp = packed & 0xFFu;
+        ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
+        vec3 c = shadeSample(p, (packed >> 8u) & 0xFFu);
+        sRecordColor[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
+    }
+    barrier();
+
+    if (!inside) return;
+    vec3 sum = vec3(0.0);
+    uint covered = 0u;
+    for (uint i = 0; i < recordCount; ++i) {
+        uvec2 packed = sRecordColor[slots[i]];
+        uint w = sRecordPixel[slots[i]] >> 16u;
+        sum += float(w) * vec3(unpackHalf2x16(packed.x), unpackHalf2x16(packed.y).x);
+        covered += w;
+    }
+    vec3 color = (sum + float(SAMPLES - covered) * frame.clearColor.rgb) / float(SAMPLES);
+    imageStore(colorImage, pixel, vec4(color, 1.0));
+    if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] = recordCount;
+}

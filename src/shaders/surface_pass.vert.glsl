@@ -1,0 +1,31 @@
+#version 460
+// Vertex stage of the G-buffer and forward passes: the material's full
+// vertex shader (ShadeVertex) with hardware interpolation of its outputs.
+#include "common.glsl"
+#include "fragments/vertex.glsl"
+
+layout(constant_id = 1) const uint VERTEX_SHADER = 0;
+layout(location = 0) in vec3 inPosition;
+layout(location = 1) in vec3 inNormal;
+layout(location = 2) in vec2 inUv;
+layout(location = 0) out vec3 outWorld;
+layout(location = 1) out vec3 outNormal;
+layout(location = 2) out vec2 outUv;
+layout(location = 3) flat out uint outInstance;
+layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
+
+
+void main() {
+    vec2 vertexParams = VERTEX_SHADER == kVertexStatic ? vec2(0.0) : materials[draw.material].vertexParams;
+    vec3 local = ShadeVertexLocal(VERTEX_SHADER, draw.objectToWorld, vertexParams, inPosition);
+    precise vec3 world = local + draw.objectToWorld[3].xyz;
+    // The forward pass tests depth for equality against the prepass: both
+    // compute the position with this expression, `precise` so no compiler
+    // contracts it differently in the two shaders.
+    precise vec4 clip = frame.viewProj * vec4(world, 1.0);
+    gl_Position = clip;
+    outWorld = world;
+    outNormal = mat3(draw.normalToWorld) * inNormal;
+    outUv = inUv;
+    outInstance = draw.instance;
+}
