@@ -1,17 +1,34 @@
 // The paper's 24-byte G-buffer (§3.1, Listing 1), one definition for the
 // G-buffer pass that writes it and the lighting pass that reads it:
-//   positionXYZ_     RGBA16F       8 B  camera-relative world position (w unused)
+//   positionXYZ_w    RGBA16F       8 B  camera-relative world position; w refines its length
 //   normalXY         RG16F         4 B  sphere-map encoded normal
 //   diffuseRGB_      RGBA8 (sRGB)  4 B  (w unused)
 //   specularRGB_exp  RGBA8 (sRGB)  4 B  exponent in w, encoded below
 //   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3)
-// Position is stored relative to the camera so half precision holds near
-// geometry well (its error grows with distance, like the pixel footprint).
+// Position is stored relative to the camera. Half precision alone puts a
+// surface 20 m away 1 cm off, enough to move sharp highlights; the paper's
+// unused w carries the rest of its distance. The fragment was shaded at its
+// pixel centre, so the lighting pass rebuilds the point on that pixel's ray.
 // Colors use the sRGB encoding of the same 8 bits so dark albedo keeps precision.
 #ifndef VB_GBUFFER_LAYOUT_GLSL
 #define VB_GBUFFER_LAYOUT_GLSL
 
 const float kMaxExponent = 1024.0;
+
+// Rounds to the nearest half so the attachment stores it exactly.
+vec3 quantizeHalf(vec3 v) {
+    return vec3(unpackHalf2x16(packHalf2x16(v.xy)), unpackHalf2x16(packHalf2x16(vec2(v.z, 0.0))).x);
+}
+
+vec4 encodePosition(vec3 cameraRelative) {
+    vec3 q = quantizeHalf(cameraRelative);
+    return vec4(q, length(cameraRelative) - length(q));
+}
+
+// `rayDir` is the unit direction through the pixel centre.
+vec3 decodePosition(vec4 stored, vec3 cameraPos, vec3 rayDir) {
+    return cameraPos + (length(stored.xyz) + stored.w) * rayDir;
+}
 
 // Sphere-map normal encoding (Mittring/Lambert azimuthal): unit normal <-> 2 values.
 vec2 encodeNormal(vec3 n) {

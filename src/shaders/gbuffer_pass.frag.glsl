@@ -28,7 +28,7 @@ void main() {
     v.uv = inUv;
     vec3 viewDir = normalize(frame.cameraPos - inWorld);
     Surface s = ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, dFdx(inUv), dFdy(inUv));
-    outPosition = vec4(inWorld - frame.cameraPos, 0.0);
+    outPosition = encodePosition(inWorld - frame.cameraPos);
     outNormal = encodeNormal(s.normal);
     outDiffuse = vec4(s.diffuse, 0.0);
     outSpecular = vec4(s.specular, encodeExponent(s.exponent));

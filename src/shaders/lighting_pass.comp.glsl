@@ -33,7 +33,8 @@ shared uint sRecordPixel[kTilePixels * SAMPLES];   // local pixel | sample << 8 
 
 vec3 shadeSample(ivec2 pixel, uint s) {
     Surface surf;
-    surf.position = VB_FETCH(gbufferPosition, pixel, s).xyz + frame.cameraPos;
+    surf.position = decodePosition(VB_FETCH(gbufferPosition, pixel, s), frame.cameraPos,
+                                   normalize(primaryRay(vec2(pixel) + 0.5)));
     surf.normal = normalize(decodeNormal(VB_FETCH(gbufferNormal, pixel, s).xy));
     surf.diffuse = VB_FETCH(gbufferDiffuse, pixel, s).rgb;
     vec4 spec = VB_FETCH(gbufferSpecular, pixel, s);
