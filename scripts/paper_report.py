@@ -20,18 +20,19 @@ def main(folder: str) -> None:
               "lights / covered px (paper) | shading samples / covered px (paper) | ID bytes |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
-        p = {x["name"]: x["median_ms"] for x in r["passes"]}
+        vis = r["pipelines"][0]
+        p = {x["name"]: x["median_ms"] for x in vis["passes"]}
         paper = r.get("paper", {})
-        ids = next(x["bytes"] for x in r["resources"] if x["name"] == "visibility IDs")
+        ids = next(x["bytes"] for x in vis["resources"] if x["name"] == "visibility IDs")
         lines.append(
             f"| {r['scene']} | {r['samples']} | {p['frame']:.1f} | {p['visibility']:.1f} | {p['light lists']:.1f} | "
             f"{p['worklist build']:.1f} | {p['worklist sort']:.1f} | {p['shading']:.1f} | "
             f"{r['lights_per_covered_pixel']:.1f} ({paper.get('lights_per_pixel', '-')}) | "
-            f"{r['shading_samples_per_covered_pixel']:.2f} ({paper.get('shading_samples_per_covered_pixel', '-')}) | "
+            f"{vis['shading_samples_per_covered_pixel']:.2f} ({paper.get('shading_samples_per_covered_pixel', '-')}) | "
             f"{ids / 2**20:.1f} MiB |")
     lines += ["", "Worklist share of the frame (paper §2: at most 10%):", ""]
     for r in runs:
-        p = {x["name"]: x["median_ms"] for x in r["passes"]}
+        p = {x["name"]: x["median_ms"] for x in r["pipelines"][0]["passes"]}
         share = 100 * (p["worklist build"] + p["worklist sort"]) / p["frame"]
         lines.append(f"- {r['scene']} {r['samples']} spp: {share:.1f}%")
     lines += ["", "## Images", ""]

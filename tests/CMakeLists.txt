@@ -11,7 +11,7 @@ target_link_libraries(visbuf_test_support PUBLIC visbuf_scene embree GTest::gtes
 # Unit tests: no GPU.
 file(GLOB VB_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(visbuf_unit_tests ${VB_UNIT_TESTS})
-target_link_libraries(visbuf_unit_tests PRIVATE visbuf_test_support GTest::gtest_main)
+target_link_libraries(visbuf_unit_tests PRIVATE visbuf_gpu visbuf_test_support GTest::gtest_main)
 target_compile_definitions(visbuf_unit_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(visbuf_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -26,6 +26,6 @@ if(VB_GPU_TESTS)
     gtest_discover_tests(visbuf_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu TIMEOUT 600)
     # The same passes again under synchronization validation (hazards are errors).
     add_test(NAME gpu_sync_validation
-             COMMAND visbuf_gpu_tests --gtest_filter=*WorklistTest*spheres*:*WideIds*)
+             COMMAND visbuf_gpu_tests --gtest_filter=*WorklistTest*spheres*:*WideIds*:*SamePictures*spheres*)
     set_tests_properties(gpu_sync_validation PROPERTIES ENVIRONMENT VISBUF_SYNC_VALIDATION=1 LABELS gpu TIMEOUT 600)
 endif()

@@ -169,3 +169,36 @@ TEST(Cli, BadInputGetsOneClearLine) {
 
 }  // namespace
 }  // namespace vb::test
+
+namespace vb::test {
+namespace {
+
+TEST(Cli, AllPipelinesSideBySideWithDifference) {
+    std::string png = tmp("all.png"), diff = tmp("all.diff.png"), stats = tmp("all.json");
+    CliRun r = visbuf("render --validate --scene spheres --pipeline all --samples 4 --width 80 --height 48 --out " + png +
+                      " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    Rgba8Image side = readPng(png), d = readPng(diff);
+    EXPECT_EQ(side.width, 3u * 80u);  // visibility | gbuffer | forward
+    EXPECT_EQ(side.height, 48u);
+    EXPECT_EQ(d.width, 2u * 80u);     // |visibility - gbuffer| | |visibility - forward|
+    EXPECT_NE(r.out.find("gbuffer / visibility frame time"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("visibility vs forward: PSNR"), std::string::npos) << r.out;
+    std::ifstream f(stats);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    for (const char* key : {"\"gbuffer position\"", "\"comparisons\"", "\"depth\"", "\"forward\"", "\"lighting\""})
+        EXPECT_NE(ss.str().find(key), std::string::npos) << key;
+}
+
+TEST(Cli, DepthPipelineNeedsNoImage) {
+    CliRun r = visbuf("render --validate --scene spheres --pipeline depth --samples 4 --width 64 --height 48");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("depth spheres"), std::string::npos) << r.out;
+    expectCleanError(visbuf("render --scene spheres --pipeline gbuffer --view ids --out " + tmp("x.png")), 2,
+                     "--pipeline visibility");
+    expectCleanError(visbuf("render --scene spheres --pipeline deferred --out " + tmp("x.png")), 2, "--pipeline");
+}
+
+}  // namespace
+}  // namespace vb::test

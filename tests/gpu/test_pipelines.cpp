@@ -1,0 +1,131 @@
+// The visibility, G-buffer and forward pipelines draw the same pictures.
+//
+// Tolerance (every pair, each scene, 1 and 4 samples): PSNR >= 40 dB and at
+// most 0.1% of pixels with a channel more than 4/255 apart. What remains:
+//  - G-buffer storage: positions in half precision (refined by w, see
+//    gbuffer_layout.glsl), sphere-map normals in two halves, colors and the
+//    specular exponent in 8 bits: small shifts of sharp highlights.
+//  - Texture LOD: the visibility pipeline takes uv differentials from the
+//    neighbouring pixels' rays on the triangle's plane; raster pipelines take
+//    2x2-quad differences, which at triangle edges come from helper lanes and
+//    within a quad are one-sided. Trilinear filtering hides most of it.
+//  - Forward shades with hardware MSAA (at the pixel centre, like the others)
+//    and resolves by averaging in RGBA16F; the others blend records.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/image_compare.h"
+#include "gpu_test.h"
+
+namespace vb::test {
+namespace {
+
+constexpr double kMinPsnr = 40.0;
+constexpr int kChannelThreshold = 4;
+constexpr double kMaxFractionOver = 0.001;
+
+struct PipelineImage {
+    Rgba8Image image;
+    std::vector<uint32_t> shadingCounts;
+};
+
+PipelineImage renderWith(PipelineKind kind, GpuScene& scene, const FrameSettings& s) {
+    auto r = makeRenderer(kind, gpu(), scene, s);
+    r->render();
+    PipelineImage out{{s.width, s.height, readColorRGBA8(gpu(), r->color())}, {}};
+    if (const Buffer* counts = r->shadingCounts()) out.shadingCounts = readBufferAs<uint32_t>(gpu(), *counts);
+    return out;
+}
+
+void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label) {
+    GpuScene gs(gpu(), scene);
+    FrameSettings s = smallFrame(scene, samples);
+    PipelineImage vis = renderWith(PipelineKind::Visibility, gs, s);
+    PipelineImage gb = renderWith(PipelineKind::GBuffer, gs, s);
+    PipelineImage fw = renderWith(PipelineKind::Forward, gs, s);
+    struct Pair { const char* name; const Rgba8Image* a; const Rgba8Image* b; };
+    for (Pair p : {Pair{"visibility-gbuffer", &vis.image, &gb.image}, Pair{"visibility-forward", &vis.image, &fw.image},
+                   Pair{"gbuffer-forward", &gb.image, &fw.image}}) {
+        ImageDifference d = compareImages(*p.a, *p.b, kChannelThreshold);
+        std::printf("[pipelines] %s %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", label.c_str(), p.name, d.psnr,
+                    100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);
+        EXPECT_GE(d.psnr, kMinPsnr) << label << " " << p.name;
+        EXPECT_LE(d.fractionOver, kMaxFractionOver) << label << " " << p.name;
+    }
+    // The G-buffer's worklist-free lighting and the per-material dispatches
+    // shade the same records: one per unique ID per pixel.
+    ASSERT_EQ(vis.shadingCounts.size(), gb.shadingCounts.size());
+    EXPECT_TRUE(vis.shadingCounts == gb.shadingCounts) << label << ": shading-sample counts differ";
+    uint64_t total = 0;
+    for (uint32_t c : vis.shadingCounts) total += c;
+    EXPECT_GT(total, 0u);
+}
+
+struct Case {
+    std::string scene;
+    uint32_t samples;
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+
+class SamePicturesTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
+    const Case c = GetParam();
+    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
+    expectSamePictures(paperScene(c.scene), c.samples, c.scene + " " + std::to_string(c.samples) + "spp");
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest,
+                         ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
+                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
+                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+
+// A steep checkerboard at grazing angles: mip selection from the visibility
+// pipeline's analytic differentials must match the hardware derivatives.
+Scene grazingCheckerboard() {
+    Scene scene;
+    scene.name = "grazing-checkerboard";
+    Mesh plane;
+    const float extent = 200.0f;
+    plane.vertices = {{{-extent, 0, -extent}, {0, 1, 0}, {0, 0}}, {{extent, 0, -extent}, {0, 1, 0}, {100, 0}},
+                      {{extent, 0, extent}, {0, 1, 0}, {100, 100}}, {{-extent, 0, extent}, {0, 1, 0}, {0, 100}}};
+    plane.indices = {0, 2, 1, 0, 3, 2};
+    scene.meshes.push_back(plane);
+    Texture tex;
+    tex.name = "checker";
+    tex.width = tex.height = 256;
+    tex.mips.emplace_back(256 * 256 * 4);
+    for (uint32_t y = 0; y < 256; ++y)
+        for (uint32_t x = 0; x < 256; ++x) {
+            bool white = ((x / 8) + (y / 8)) % 2 == 0;
+            uint8_t* p = &tex.mips[0][(y * 256 + x) * 4];
+            p[0] = white ? 240 : 20, p[1] = white ? 240 : 40, p[2] = white ? 240 : 90, p[3] = 255;
+        }
+    generateMips(tex);
+    scene.textures.push_back(tex);
+    Material m;
+    m.name = "checker";
+    m.surface = SurfaceShader::Textured;
+    m.texture = 0;
+    m.diffuse = glm::vec3(1.0f);
+    m.params = glm::vec4(1.0f);
+    scene.materials.push_back(m);
+    // Tilted a little about z so the checker lines cross pixels diagonally too.
+    scene.instances.push_back({glm::rotate(glm::mat4(1.0f), 0.2f, glm::vec3(0, 1, 0)), 0, 0});
+    for (int i = 0; i < 8; ++i)
+        scene.lights.push_back({{-60.0f + 20.0f * i, 6.0f, -40.0f + 10.0f * (i % 3)}, 150.0f, glm::vec3(600.0f)});
+    scene.camera.position = {0, 1.5f, 30};
+    scene.camera.target = {0, 0, -100};  // about 1 degree above the horizon far away: grazing
+    scene.camera.fovYDegrees = 50;
+    scene.camera.farPlane = 2000;
+    scene.clearColor = {0.3f, 0.4f, 0.6f};
+    return scene;
+}
+
+TEST_F(GpuTest, GrazingCheckerboardLodMatchesHardwareDerivatives) {
+    Scene scene = grazingCheckerboard();
+    expectSamePictures(scene, 1, "grazing checkerboard 1spp");
+    if (supports(4)) expectSamePictures(scene, 4, "grazing checkerboard 4spp");
+}
+
+}  // namespace
+}  // namespace vb::test
