@@ -34,6 +34,10 @@ void LightCullPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
     vkCmdDispatch(cmd, tilesX_, tilesY_, 1);
+    // Every pipeline's shading reads the lists: compute (visibility, gbuffer) or fragment (forward).
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     timer.end(cmd, t);
 }
 
