@@ -37,6 +37,7 @@ add_dependencies(visbuf_gpu visbuf_shaders)
 file(GLOB VB_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(visbuf ${VB_APP_SOURCES})
 target_link_libraries(visbuf PRIVATE visbuf_gpu CLI11::CLI11)
+target_compile_definitions(visbuf PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 include(CTest)
 if(BUILD_TESTING)

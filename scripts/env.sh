@@ -8,3 +8,5 @@ build_visbuf() {
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
   cmake --build "$BUILD_DIR" -j"$(nproc)"
 }
+# Debian's interpreter, with python3-matplotlib and python3-jsonschema.
+PYTHON=${PYTHON:-/usr/bin/python3}

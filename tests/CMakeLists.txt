@@ -29,3 +29,7 @@ if(VB_GPU_TESTS)
              COMMAND visbuf_gpu_tests --gtest_filter=*WorklistTest*spheres*:*WideIds*:*SamePictures*spheres*:*Grazing*)
     set_tests_properties(gpu_sync_validation PROPERTIES ENVIRONMENT VISBUF_SYNC_VALIDATION=1 LABELS gpu TIMEOUT 600)
 endif()
+
+# The benchmark's quick sweep, its JSON schema and its report.
+add_test(NAME bench_quick COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bench_quick.sh $<TARGET_FILE:visbuf> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_quick PROPERTIES LABELS gpu TIMEOUT 600)

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/timings.h"
 #include "core/image_compare.h"
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
@@ -31,25 +32,6 @@ void checkWritable(const std::string& path, const char* what) {
     std::ofstream probe(path, std::ios::app);
     if (!probe) throw Error(fmt::format("{}: cannot write {}: permission denied", path, what));
 }
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    size_t n = v.size();
-    return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
-// Per-pass GPU times of one pipeline over the timed frames, in submission order.
-struct Timings {
-    std::vector<std::string> order;
-    std::map<std::string, std::vector<double>> ms;
-    void add(const FrameResult& f) {
-        for (auto& p : f.passes) {
-            if (!ms.count(p.name)) order.push_back(p.name);
-            ms[p.name].push_back(p.ms);
-        }
-    }
-    double frame() const { return ms.count("frame") ? median(ms.at("frame")) : 0.0; }
-};
 
 std::string withSuffix(const std::string& path, const std::string& suffix) {
     std::filesystem::path p(path);

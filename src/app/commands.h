@@ -14,6 +14,7 @@ struct CommonOptions {
     bool validate = false;
     bool robust = false;
     float time = 0;
+    std::string commandLine;
 };
 
 struct RenderOptions {
@@ -24,7 +25,18 @@ struct RenderOptions {
     uint32_t warmup = 0, frames = 1;
 };
 
+struct BenchOptions {
+    std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres"};
+    std::vector<std::string> pipelines = {"visibility", "gbuffer", "forward", "depth"};
+    std::vector<uint32_t> samples = {1, 2, 4, 8};
+    uint32_t width = 1920, height = 1080;
+    uint32_t warmup = 1, frames = 5;
+    bool quick = false;
+    std::string out = "out/bench", camera;
+};
+
 int runInfo(const CommonOptions& common);
+int runBench(const CommonOptions& common, const BenchOptions& options);
 int runScenes(const CommonOptions& common, const std::vector<std::string>& names);
 int runRender(const CommonOptions& common, const RenderOptions& options);
 int runExport(const CommonOptions& common, const std::string& scene, const std::string& out);

@@ -49,6 +49,22 @@ int main(int argc, char** argv) {
     render->add_option("--warmup", ro.warmup, "untimed frames first (llvmpipe compiles shaders at first use)")->capture_default_str();
     render->add_option("--frames", ro.frames, "timed frames; medians are reported")->check(CLI::Range(1u, 10000u))->capture_default_str();
 
+    BenchOptions bo;
+    auto* bench = app.add_subcommand("bench", "the paper's evaluation: scenes x pipelines x sample counts, interleaved");
+    addCommon(bench, true);
+    bench->add_option("--scenes", bo.scenes, "scenes")->delimiter(',')->capture_default_str();
+    bench->add_option("--pipelines", bo.pipelines, "pipelines")->delimiter(',')
+        ->check(CLI::IsMember({"visibility", "gbuffer", "forward", "depth"}))->capture_default_str();
+    bench->add_option("--samples", bo.samples, "sample counts (unsupported ones are skipped and reported)")
+        ->delimiter(',')->capture_default_str();
+    bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
+    bench->add_option("--height", bo.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
+    bench->add_option("--warmup", bo.warmup, "untimed frames per pipeline first")->capture_default_str();
+    bench->add_option("--frames", bo.frames, "timed frames per pipeline")->check(CLI::Range(1u, 10000u))->capture_default_str();
+    bench->add_option("--camera", bo.camera, "camera JSON file for every scene");
+    bench->add_flag("--quick", bo.quick, "small sweep for smoke tests (160x90, 1 warm-up, 2 frames)");
+    bench->add_option("--out", bo.out, "output folder")->capture_default_str();
+
     std::string exportScene, exportOut;
     auto* exp = app.add_subcommand("export", "write a scene's world-space geometry as OBJ and its camera as JSON");
     addCommon(exp, false);
@@ -65,8 +81,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "visbuf: error: %s (see --help)\n", e.what());
         return 2;
     }
+    for (int i = 0; i < argc; ++i) common.commandLine += (i ? " " : "") + std::string(argv[i]);
     try {
         if (*info) return runInfo(common);
+        if (*bench) return runBench(common, bo);
         if (*scenes) return runScenes(common, sceneNames);
         if (*render) return runRender(common, ro);
         if (*exp) return runExport(common, exportScene, exportOut);

@@ -1,0 +1,287 @@
+#!/usr/bin/env python3
+"""Plots and a report from a `visbuf bench` folder, using bench.json alone.
+
+Writes fig5_speedup.png (paper Figure 5), fig6_phases.png (Figure 6),
+memory.png, contact_sheet.png, report.md and a self-contained report.html.
+"""
+import base64
+import html
+import json
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.image as mpimg  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+
+# Phase of each pass, for Figure 6's stacked bars.
+PHASES = {
+    "visibility": "geometry", "gbuffer": "geometry", "depth": "geometry",
+    "light lists": "light lists",
+    "worklist build": "worklist", "worklist sort": "worklist",
+    "shading": "shading", "lighting": "shading", "forward": "shading",
+}
+PHASE_COLORS = {"geometry": "#4c72b0", "light lists": "#8172b2", "worklist": "#222222", "shading": "#dd8452"}
+PIPE_COLORS = {"visibility": "#c44e52", "gbuffer": "#4c72b0", "forward": "#55a868", "depth": "#8c8c8c"}
+MB = 1e6
+MIB = 2 ** 20
+
+
+def passes(pipe):
+    return {p["name"]: p["median_ms"] for p in pipe["passes"]}
+
+
+def by_pipeline(run):
+    return {p["pipeline"]: p for p in run["pipelines"]}
+
+
+def fig5(data, out):
+    scenes = data["scenes"]
+    fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 3.6), squeeze=False)
+    for ax, sc in zip(axes[0], scenes):
+        xs, vs_gb, vs_fw = [], [], []
+        for run in sc["runs"]:
+            p = by_pipeline(run)
+            if "visibility" not in p:
+                continue
+            v = p["visibility"]["frame_median_ms"]
+            xs.append(run["samples"])
+            vs_gb.append(100 * (p["gbuffer"]["frame_median_ms"] / v - 1) if "gbuffer" in p else None)
+            vs_fw.append(100 * (p["forward"]["frame_median_ms"] / v - 1) if "forward" in p else None)
+        labels = [str(x) for x in xs]
+        if any(y is not None for y in vs_gb):
+            ax.plot(labels, vs_gb, "o-", color=PIPE_COLORS["gbuffer"], label="vs G-buffer")
+        if any(y is not None for y in vs_fw):
+            ax.plot(labels, vs_fw, "s--", color=PIPE_COLORS["forward"], label="vs forward")
+        ax.axhline(0, color="black", lw=0.8)
+        ax.set_title(sc["name"])
+        ax.set_xlabel("visibility samples per pixel")
+        ax.set_ylabel("speedup of visibility buffer (%)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"fps_visibility / fps_other - 1 at {data['resolution'][0]}x{data['resolution'][1]}, {data['device']['name']}",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "fig5_speedup.png", dpi=110)
+    plt.close(fig)
+
+
+def fig6(data, out):
+    spp = max(data["samples"])
+    scenes = data["scenes"]
+    fig, ax = plt.subplots(figsize=(2.2 + 2.6 * len(scenes), 4.2))
+    x, ticks, tick_labels = 0.0, [], []
+    used = set()
+    for sc in scenes:
+        run = next((r for r in sc["runs"] if r["samples"] == spp), None)
+        if run is None:
+            continue
+        for pipe in run["pipelines"]:
+            bottom = 0.0
+            totals = {}
+            for name, ms in passes(pipe).items():
+                phase = PHASES.get(name)
+                if phase:
+                    totals[phase] = totals.get(phase, 0.0) + ms
+            for phase in PHASE_COLORS:
+                if phase in totals:
+                    ax.bar(x, totals[phase], bottom=bottom, color=PHASE_COLORS[phase], width=0.8,
+                           label=phase if phase not in used else None)
+                    used.add(phase)
+                    bottom += totals[phase]
+            ticks.append(x)
+            tick_labels.append(f"{pipe['pipeline']}\n{sc['name']}")
+            x += 1
+        x += 0.8
+    ax.set_xticks(ticks, tick_labels, fontsize=7)
+    ax.set_ylabel("ms")
+    ax.set_title(f"time per phase at {spp} samples per pixel, {data['device']['name']}", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "fig6_phases.png", dpi=110)
+    plt.close(fig)
+
+
+def memory(data, out):
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    sc = data["scenes"][0]
+    series = {}
+    for run in sc["runs"]:
+        for pipe in run["pipelines"]:
+            targets = sum(r["bytes"] for r in pipe["resources"] if "light lists" not in r["name"]
+                          and not r["name"].startswith(("worklist", "tile list")))
+            series.setdefault(pipe["pipeline"], []).append((run["samples"], targets / MIB))
+    for name, pts in series.items():
+        ax.plot([str(s) for s, _ in pts], [m for _, m in pts], "o-", color=PIPE_COLORS.get(name), label=name)
+    ax.set_xlabel("samples per pixel")
+    ax.set_ylabel("render targets (MiB)")
+    ax.set_title(f"render-target memory at {data['resolution'][0]}x{data['resolution'][1]}", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "memory.png", dpi=110)
+    plt.close(fig)
+
+
+def contact_sheet(data, folder, out):
+    spp = max(data["samples"])
+    cells = []
+    for sc in data["scenes"]:
+        run = next((r for r in sc["runs"] if r["samples"] == spp), None)
+        row = [(sc["name"], p["pipeline"], p["image"]) for p in (run["pipelines"] if run else []) if "image" in p]
+        if row:
+            cells.append(row)
+    if not cells:
+        return
+    cols = max(len(r) for r in cells)
+    fig, axes = plt.subplots(len(cells), cols, figsize=(3.4 * cols, 2.1 * len(cells)), squeeze=False)
+    for i, row in enumerate(cells):
+        for k in range(cols):
+            ax = axes[i][k]
+            ax.axis("off")
+            if k < len(row):
+                scene, pipe, img = row[k]
+                ax.imshow(mpimg.imread(folder / img))
+                ax.set_title(f"{scene} / {pipe}, {spp} spp", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "contact_sheet.png", dpi=110)
+    plt.close(fig)
+
+
+def targets(data):
+    """The issue's goals, each met or not, with the numbers and the pass responsible."""
+    rows = []
+    # The speedup goals were set for lavapipe at 1920x1080.
+    lavapipe = "llvmpipe" in data["device"]["name"] and list(data["resolution"]) == [1920, 1080]
+    goal_4 = {"warehouse": 1.6, "spheres": 1.6, "ecosystem": 1.3}
+    for sc in data["scenes"]:
+        for run in sc["runs"]:
+            p = by_pipeline(run)
+            if "visibility" not in p:
+                continue
+            vis = p["visibility"]
+            vp = passes(vis)
+            vf = vis["frame_median_ms"]
+            label = f"{sc['name']} {run['samples']} spp"
+            if "gbuffer" in p and lavapipe and (run["samples"] in (1, 4)) and sc["name"] in goal_4:
+                goal = goal_4[sc["name"]] if run["samples"] == 4 else 1.1
+                gp = passes(p["gbuffer"])
+                ratio = p["gbuffer"]["frame_median_ms"] / vf
+                why = ""
+                if ratio < goal:
+                    geo = gp.get("gbuffer", 0) - vp.get("visibility", 0)
+                    shade = vp.get("shading", 0) - gp.get("lighting", 0)
+                    work = vp.get("worklist build", 0) + vp.get("worklist sort", 0)
+                    why = (f"G-buffer pass {gp.get('gbuffer', 0):.0f} ms vs visibility pass {vp.get('visibility', 0):.0f} ms "
+                           f"saves {geo:.0f} ms; shading {vp.get('shading', 0):.0f} ms vs lighting "
+                           f"{gp.get('lighting', 0):.0f} ms costs {shade:+.0f} ms; worklists {work:.0f} ms; light lists "
+                           f"{vp.get('light lists', 0):.0f} ms in both")
+                rows.append((f"gbuffer/visibility >= {goal}x ({label})", ratio >= goal, f"{ratio:.2f}x", why))
+            work = vp.get("worklist build", 0) + vp.get("worklist sort", 0)
+            share = 100 * work / vf
+            rows.append((f"worklist <= 10% of frame, goal 5% ({label})", share <= 10,
+                         f"{share:.1f}% ({work:.1f} of {vf:.1f} ms){'' if share <= 5 else ', above the 5% goal'}",
+                         "" if share <= 10 else "worklist build"))
+            if "depth" in p:
+                ratio = vp.get("visibility", 0) / max(passes(p["depth"]).get("depth", 1e-9), 1e-9)
+                rows.append((f"visibility pass <= 1.15x depth-only ({label})", ratio <= 1.15, f"{ratio:.2f}x",
+                             "" if ratio <= 1.15 else "visibility pass: the ID write (fragment shader and color target)"))
+    # Memory at 1080p, 8 samples, from each pipeline's bytes per sample.
+    sc = data["scenes"][0]
+    run = sc["runs"][-1]
+    w, h = data["resolution"]
+    per = w * h * run["samples"]
+    for pipe in run["pipelines"]:
+        res = {r["name"]: r["bytes"] for r in pipe["resources"]}
+        if "visibility IDs" in res:
+            ids = res["visibility IDs"] / per * 1920 * 1080 * 8
+            rows.append(("IDs at 1080p, 8 spp = 64 MB", abs(ids - 66_355_200) < 1, f"{ids / MB:.1f} MB ({ids / MIB:.1f} MiB)", ""))
+        gb = sum(v for k, v in res.items() if k.startswith("gbuffer "))
+        if gb:
+            gb = gb / per * 1920 * 1080 * 8
+            rows.append(("G-buffer at 1080p, 8 spp = 398 MB", abs(gb - 398_131_200) < 1, f"{gb / MB:.1f} MB", ""))
+    return rows
+
+
+def table(data):
+    lines = ["| scene | spp | pipeline | frame ms | passes (median ms) | shading samples / covered px | lights / covered px |",
+             "|---|---|---|---|---|---|---|"]
+    for sc in data["scenes"]:
+        for run in sc["runs"]:
+            for pipe in run["pipelines"]:
+                ps = ", ".join(f"{k} {v:.1f}" for k, v in passes(pipe).items() if k != "frame" and not k.startswith("shading:"))
+                ssp = pipe.get("shading_samples_per_covered_pixel")
+                lights = run.get("lights_per_covered_pixel") if pipe["pipeline"] == "visibility" else None
+                lines.append(f"| {sc['name']} | {run['samples']} | {pipe['pipeline']} | {pipe['frame_median_ms']:.1f} | {ps} | "
+                             f"{'' if ssp is None else f'{ssp:.2f}'} | {'' if lights is None else f'{lights:.1f}'} |")
+    return lines
+
+
+def main(folder):
+    folder = pathlib.Path(folder)
+    data = json.loads((folder / "bench.json").read_text())
+    fig5(data, folder)
+    fig6(data, folder)
+    memory(data, folder)
+    contact_sheet(data, folder, folder)
+    dev = data["device"]
+    md = [f"# visbuf benchmark: {dev['name']}", "",
+          f"{dev['type']}, driver {dev['driver']}, Vulkan {dev['vulkan']}. Resolution {data['resolution'][0]}x"
+          f"{data['resolution'][1]}, {data['warmup']} warm-up and {data['frames']} timed frames per pipeline, pipelines "
+          f"interleaved frame by frame; medians of GPU timestamps. {data['date']}, revision {data['git_revision']}.", "",
+          f"`{data['command_line']}`", ""]
+    if data.get("skipped_samples"):
+        md += [f"Sample counts not supported by this device, skipped: {data['skipped_samples']}.", ""]
+    md += ["## Speedup (paper Figure 5)", "", "![speedup](fig5_speedup.png)", "",
+           "## Time per phase (paper Figure 6)", "", "![phases](fig6_phases.png)", "",
+           "## Memory", "", "![memory](memory.png)", "",
+           "## Targets", "", "| target | met | measured | responsible |", "|---|---|---|---|"]
+    for name, ok, value, why in targets(data):
+        md.append(f"| {name} | {'yes' if ok else '**no**'} | {value} | {why} |")
+    md += ["", "## All numbers", ""] + table(data)
+    md += ["", "## Images", "", "![contact sheet](contact_sheet.png)", ""]
+    (folder / "report.md").write_text("\n".join(md) + "\n")
+
+    # Self-contained HTML: the same content with the images inlined.
+    def img(name):
+        b64 = base64.b64encode((folder / name).read_bytes()).decode()
+        return f'<img src="data:image/png;base64,{b64}" style="max-width:100%">'
+    body = []
+    for line in md:
+        if line.startswith("!["):
+            body.append(img(line[line.index("(") + 1:-1]))
+        elif line.startswith("# "):
+            body.append(f"<h1>{html.escape(line[2:])}</h1>")
+        elif line.startswith("## "):
+            body.append(f"<h2>{html.escape(line[3:])}</h2>")
+        elif line.startswith("|"):
+            if set(line) <= set("|-"):
+                continue
+            cells = [html.escape(c.strip()).replace("**", "") for c in line.strip("|").split("|")]
+            body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+        elif line:
+            body.append(f"<p>{html.escape(line)}</p>")
+    page, in_table = [], False
+    for b in body:
+        if b.startswith("<tr>") and not in_table:
+            page.append('<table border="1" cellspacing="0" cellpadding="3">')
+            in_table = True
+        if not b.startswith("<tr>") and in_table:
+            page.append("</table>")
+            in_table = False
+        page.append(b)
+    if in_table:
+        page.append("</table>")
+    (folder / "report.html").write_text(
+        "<!doctype html><meta charset='utf-8'><title>visbuf benchmark</title>"
+        "<body style='font-family:sans-serif;font-size:13px'>" + "\n".join(page) + "</body>\n")
+    for name, ok, value, why in targets(data):
+        print(f"{'met    ' if ok else 'MISSED '} {name}: {value}{'  -- ' + why if why else ''}")
+    print(f"report: {folder / 'report.md'} and {folder / 'report.html'}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "out/bench")

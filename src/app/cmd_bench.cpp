@@ -1,0 +1,225 @@
+// visbuf bench: the paper's evaluation (Figures 5 and 6) on one device.
+// Scenes x sample counts, every pipeline interleaved frame by frame
+// (A B C D A B C D ...) so drift on a noisy machine hits all alike; GPU
+// timestamps around every pass. Writes bench.json (docs/bench.md has the
+// schema), bench.csv (one row per frame and pass) and the images.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/timings.h"
+#include "core/image_io.h"
+#include "render/visibility/readback.h"
+#include "render/visibility/visibility_pipeline.h"
+#include "scene/load.h"
+#include "scene/procedural.h"
+
+namespace vb::app {
+
+namespace {
+
+std::string shell(const std::string& cmd) {
+    std::string out;
+    if (FILE* p = popen(cmd.c_str(), "r")) {
+        char buf[256];
+        while (fgets(buf, sizeof buf, p)) out += buf;
+        pclose(p);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+}
+
+std::string gitRevision() {
+    std::string dir = VB_SOURCE_DIR;
+    std::string rev = shell("git -C '" + dir + "' rev-parse HEAD 2>/dev/null");
+    if (rev.empty()) return "unknown";
+    if (!shell("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null").empty()) rev += "-dirty";
+    return rev;
+}
+
+std::string utcNow() {
+    std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
+// A progress bar with the time left, on the terminal only.
+class Progress {
+public:
+    explicit Progress(uint64_t total) : total_(total), start_(std::chrono::steady_clock::now()), tty_(isatty(2)) {}
+    void step(const std::string& what) {
+        ++done_;
+        if (!tty_) return;
+        double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        double left = done_ ? elapsed / double(done_) * double(total_ - done_) : 0.0;
+        int filled = int(30 * done_ / std::max<uint64_t>(total_, 1));
+        fmt::print(stderr, "\r[{}{}] {:3}% {:>4.0f}s left  {:<40.40}", std::string(filled, '#'), std::string(30 - filled, '-'),
+                   100 * done_ / std::max<uint64_t>(total_, 1), left, what);
+        if (done_ == total_) fmt::print(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    uint64_t total_, done_ = 0;
+    std::chrono::steady_clock::time_point start_;
+    bool tty_;
+};
+
+nlohmann::json passStats(const Timings& t) {
+    nlohmann::json out = nlohmann::json::array();
+    for (auto& name : t.order) {
+        auto& v = t.ms.at(name);
+        out.push_back({{"name", name}, {"median_ms", median(v)}, {"min_ms", *std::min_element(v.begin(), v.end())},
+                       {"max_ms", *std::max_element(v.begin(), v.end())}, {"p95_ms", percentile(v, 0.95)}});
+    }
+    return out;
+}
+
+}  // namespace
+
+int runBench(const CommonOptions& common, const BenchOptions& in) {
+    BenchOptions o = in;
+    if (o.quick) {
+        o.width = 160, o.height = 90, o.frames = 2, o.warmup = 1;
+    }
+    std::vector<PipelineKind> kinds;
+    for (auto& p : o.pipelines) kinds.push_back(parsePipeline(p));
+    if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
+    for (uint32_t s : o.samples)
+        if (s != 1 && s != 2 && s != 4 && s != 8) throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", s));
+    std::filesystem::create_directories(std::filesystem::path(o.out) / "images");
+    for (auto& name : o.scenes) loadScene(name), (void)0;  // fail on a bad name before any GPU work
+
+    Context ctx(contextOptions(common));
+    const DeviceInfo& dev = ctx.info();
+    std::vector<uint32_t> samples, skipped;
+    for (uint32_t s : o.samples) (dev.supportsSamples(s) ? samples : skipped).push_back(s);
+    if (samples.empty()) ctx.requireSamples(o.samples.front());  // names what is supported
+
+    nlohmann::json j;
+    j["schema"] = "visbuf-bench/1";
+    j["device"] = {{"name", dev.name},
+                   {"type", dev.typeName},
+                   {"driver", dev.driverName + " " + dev.driverInfo},
+                   {"vulkan", fmt::format("{}.{}.{}", VK_API_VERSION_MAJOR(dev.apiVersion),
+                                          VK_API_VERSION_MINOR(dev.apiVersion), VK_API_VERSION_PATCH(dev.apiVersion))},
+                   {"supported_samples", dev.supportedSampleCounts()}};
+    j["resolution"] = {o.width, o.height};
+    j["frames"] = o.frames;
+    j["warmup"] = o.warmup;
+    j["samples"] = samples;
+    j["skipped_samples"] = skipped;
+    j["pipelines"] = o.pipelines;
+    j["command_line"] = common.commandLine;
+    j["date"] = utcNow();
+    j["git_revision"] = gitRevision();
+    j["glibc_tunables"] = std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : "";
+
+    std::ofstream csv(std::filesystem::path(o.out) / "bench.csv");
+    csv << "scene,samples,pipeline,frame,pass,ms\n";
+    Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
+    nlohmann::json scenes = nlohmann::json::array();
+    for (const std::string& name : o.scenes) {
+        Scene scene = loadScene(name);
+        Camera camera = cameraFor(scene, o.camera);
+        GpuScene gpuScene(ctx, scene);
+        const SceneStats& st = gpuScene.stats();
+        nlohmann::json sj;
+        sj["name"] = scene.name;
+        sj["stats"] = {{"unique_vertices", st.uniqueVertices}, {"unique_triangles", st.uniqueTriangles},
+                       {"rasterized_triangles", st.rasterizedTriangles}, {"instances", st.instances},
+                       {"materials", st.materials}, {"lights", st.lights}};
+        sj["id_layout"] = gpuScene.ids().describe();
+        if (auto paper = paperStats(scene.name))
+            sj["paper"] = {{"unique_vertices", paper->uniqueVertices}, {"unique_triangles", paper->uniqueTriangles},
+                           {"rasterized_triangles", paper->rasterizedTriangles},
+                           {"lights_per_pixel", paper->lightsPerPixel},
+                           {"shading_samples_per_covered_pixel", paper->shadingSamplesPerCoveredPixel}};
+        nlohmann::json runs = nlohmann::json::array();
+        for (uint32_t spp : samples) {
+            FrameSettings fs;
+            fs.width = o.width;
+            fs.height = o.height;
+            fs.samples = spp;
+            fs.time = common.time;
+            fs.camera = camera;
+            fs.shadingStats = true;  // one extra store per pixel, in both record-based pipelines alike
+            std::vector<std::unique_ptr<Renderer>> renderers;
+            for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
+            std::string label = fmt::format("{} {} spp", scene.name, spp);
+            for (uint32_t i = 0; i < o.warmup; ++i)
+                for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
+            std::vector<Timings> timings(renderers.size());
+            for (uint32_t f = 0; f < o.frames; ++f)
+                for (size_t k = 0; k < renderers.size(); ++k) {
+                    FrameResult res = renderers[k]->render();
+                    timings[k].add(res);
+                    for (auto& p : res.passes)
+                        csv << scene.name << ',' << spp << ',' << renderers[k]->name() << ',' << f << ",\"" << p.name
+                            << "\"," << p.ms << '\n';
+                    progress.step(label);
+                }
+            nlohmann::json run;
+            run["samples"] = spp;
+            nlohmann::json pj = nlohmann::json::array();
+            for (size_t k = 0; k < renderers.size(); ++k) {
+                Renderer& r = *renderers[k];
+                nlohmann::json p;
+                p["pipeline"] = r.name();
+                p["frame_median_ms"] = timings[k].frame();
+                p["passes"] = passStats(timings[k]);
+                nlohmann::json res = nlohmann::json::array();
+                uint64_t total = 0;
+                for (auto& ri : r.resources()) res.push_back({{"name", ri.name}, {"bytes", ri.bytes}}), total += ri.bytes;
+                p["resources"] = res;
+                p["resource_bytes"] = total;
+                if (const Buffer* counts = r.shadingCounts()) {
+                    uint64_t covered = 0, records = 0;
+                    for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, records += c;
+                    p["shading_samples_per_covered_pixel"] = covered ? double(records) / double(covered) : 0.0;
+                }
+                if (kinds[k] != PipelineKind::Depth) {
+                    std::string img = fmt::format("images/{}_{}_{}spp.png", scene.name, r.name(), spp);
+                    writePng((std::filesystem::path(o.out) / img).string(),
+                             {o.width, o.height, readColorRGBA8(ctx, r.color())});
+                    p["image"] = img;
+                }
+                if (kinds[k] == PipelineKind::Visibility) {
+                    FrameReadback fr = readFrame(ctx, static_cast<VisibilityPipeline&>(r));
+                    run["lights_per_covered_pixel"] = fr.lightsPerCoveredPixel();
+                    run["covered_pixels"] = fr.coveredPixels();
+                    run["dropped_light_entries"] = fr.droppedLights;
+                }
+                pj.push_back(p);
+            }
+            run["pipelines"] = pj;
+            runs.push_back(run);
+        }
+        sj["runs"] = runs;
+        scenes.push_back(sj);
+    }
+    j["scenes"] = scenes;
+    std::ofstream(std::filesystem::path(o.out) / "bench.json") << j.dump(2) << "\n";
+    fmt::print("wrote {}/bench.json and bench.csv ({} on {})\n", o.out, o.quick ? "quick sweep" : "sweep", dev.name);
+    if (!skipped.empty()) {
+        std::string s;
+        for (uint32_t n : skipped) s += (s.empty() ? "" : ", ") + std::to_string(n);
+        fmt::print("skipped sample counts the device does not support: {}\n", s);
+    }
+    if (ctx.validationErrors() > 0) {
+        fmt::print(stderr, "visbuf: error: {} Vulkan validation errors\n", ctx.validationErrors());
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace vb::app
