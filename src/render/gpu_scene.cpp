@@ -109,8 +109,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     for (uint32_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& in = scene.instances[i];
         GpuInstance g{};
-        g.objectToWorld = in.transform;
-        g.normalToWorld = glm::transpose(glm::inverse(in.transform));
+        g.objectToWorld = glm::mat4x3(in.transform);
+        g.normalToWorld = glm::transpose(glm::inverse(glm::mat3(in.transform)));
         g.vertexBase = vertexBase[in.mesh];
         g.indexBase = indexBase[in.mesh];
         g.triangleCount = scene.meshes[in.mesh].triangleCount();

@@ -15,6 +15,7 @@
 
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = 2) const uint SAMPLES = 1;
+#include "unique_samples.glsl"
 
 layout(set = 1, binding = 0) uniform VB_USAMPLER gbufferIds;
 layout(set = 1, binding = 1) uniform VB_SAMPLER gbufferPosition;
@@ -59,25 +60,19 @@ void main() {
     ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
     bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
 
-    uint slots[kMaxSamples];
+    // The same records as the visibility pipeline's shading pass; each is shaded
+    // from the G-buffer sample that first holds its ID.
+    uvec2 raw[kMaxSamples];
+    uint weight[kMaxSamples], slot[kMaxSamples];
+    for (uint s = 0; s < SAMPLES; ++s) raw[s] = inside ? VB_FETCH(gbufferIds, pixel, s).xy : uvec2(kBackgroundId);
+    uniqueSamples(raw, weight);
     uint recordCount = 0u;
-    if (inside) {
-        uvec2 ids[kMaxSamples];
-        uint weights[kMaxSamples], first[kMaxSamples];
-        uint unique = 0u;
-        for (uint s = 0; s < SAMPLES; ++s) {
-            uvec2 id = decodeSample(VB_FETCH(gbufferIds, pixel, s).xy);
-            if (id.x == kBackgroundId) continue;
-            uint j = 0u;
-            while (j < unique && ids[j] != id) ++j;
-            if (j == unique) { ids[unique] = id; weights[unique] = 0u; first[unique] = s; ++unique; }
-            weights[j]++;
-        }
-        for (uint j = 0; j < unique; ++j) {
-            uint slot = atomicAdd(sRecordCount, 1u);
-            sRecordPixel[slot] = local | (first[j] << 8u) | (weights[j] << 16u);
-            slots[recordCount++] = slot;
-        }
+    for (uint s = 0; s < SAMPLES; ++s) {
+        slot[s] = kBackgroundId;
+        if (weight[s] == 0u || decodeSample(raw[s]).x == kBackgroundId) continue;
+        slot[s] = atomicAdd(sRecordCount, 1u);
+        sRecordPixel[slot[s]] = local | (s << 8u) | (weight[s] << 16u);
+        recordCount++;
     }
     barrier();
 
@@ -94,11 +89,11 @@ void main() {
     if (!inside) return;
     vec3 sum = vec3(0.0);
     uint covered = 0u;
-    for (uint i = 0; i < recordCount; ++i) {
-        uvec2 packed = sRecordColor[slots[i]];
-        uint w = sRecordPixel[slots[i]] >> 16u;
-        sum += float(w) * vec3(unpackHalf2x16(packed.x), unpackHalf2x16(packed.y).x);
-        covered += w;
+    for (uint s = 0; s < SAMPLES; ++s) {
+        if (slot[s] == kBackgroundId) continue;
+        uvec2 packed = sRecordColor[slot[s]];
+        sum += float(weight[s]) * vec3(unpackHalf2x16(packed.x), unpackHalf2x16(packed.y).x);
+        covered += weight[s];
     }
     vec3 color = (sum + float(SAMPLES - covered) * frame.clearColor.rgb) / float(SAMPLES);
     imageStore(colorImage, pixel, vec4(color, 1.0));

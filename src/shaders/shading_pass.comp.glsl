@@ -17,6 +17,7 @@ layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = 0) const uint SURFACE_SHADER = 0;
 layout(constant_id = 1) const uint VERTEX_SHADER = 0;
 layout(constant_id = 2) const uint SAMPLES = 1;
+#include "unique_samples.glsl"
 
 layout(set = 1, binding = 0) uniform VB_USAMPLER visIds;
 layout(set = 1, binding = 1, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
@@ -45,7 +46,7 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel) {
     ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 0u, id.y));
     ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 1u, id.y));
     ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 2u, id.y));
-    vec3 instanceOrigin = inst.objectToWorld[3].xyz;
+    vec3 instanceOrigin = inst.objectToWorld[3];
     vec3 origin = frame.cameraPos - instanceOrigin;  // the ray in the vertices' instance-relative frame
     vec2 centre = vec2(pixel) + 0.5;
     vec3 b = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre));
@@ -82,28 +83,22 @@ void main() {
     ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
     bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
 
-    // §3.3: unique IDs of this pixel's samples and how many samples hold each.
-    uint slots[kMaxSamples];
+    // §3.3: one record per unique ID among this pixel's samples, weighted by
+    // how many samples hold it (a raw value maps to one ID: decode uniques only).
+    uvec2 raw[kMaxSamples];
+    uint weight[kMaxSamples], slot[kMaxSamples];
+    for (uint s = 0; s < SAMPLES; ++s) raw[s] = inside ? VB_FETCH(visIds, pixel, s).xy : uvec2(kBackgroundId);
+    uniqueSamples(raw, weight);
     uint recordCount = 0u;
-    if (inside) {
-        uvec2 ids[kMaxSamples];
-        uint weights[kMaxSamples];
-        uint unique = 0u;
-        for (uint s = 0; s < SAMPLES; ++s) {
-            uvec2 id = decodeSample(VB_FETCH(visIds, pixel, s).xy);
-            if (id.x == kBackgroundId) continue;
-            uint j = 0u;
-            while (j < unique && ids[j] != id) ++j;
-            if (j == unique) { ids[unique] = id; weights[unique] = 0u; ++unique; }
-            weights[j]++;
-        }
-        for (uint j = 0; j < unique; ++j) {
-            if (instances[ids[j].x].material != pc.material) continue;  // another material's dispatch shades it
-            uint slot = atomicAdd(sRecordCount, 1u);
-            sRecordData[slot] = ids[j];
-            sRecordPixel[slot] = local | (weights[j] << 8u);
-            slots[recordCount++] = slot;
-        }
+    for (uint s = 0; s < SAMPLES; ++s) {
+        slot[s] = kBackgroundId;
+        if (weight[s] == 0u) continue;
+        uvec2 id = decodeSample(raw[s]);
+        if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
+        slot[s] = atomicAdd(sRecordCount, 1u);
+        sRecordData[slot[s]] = id;
+        sRecordPixel[slot[s]] = local | (weight[s] << 8u);
+        recordCount++;
     }
     barrier();
 
@@ -121,10 +116,11 @@ void main() {
     // background; each record replaces its share of background samples.
     if (recordCount > 0u) {
         vec3 sum = vec3(0.0);
-        for (uint i = 0; i < recordCount; ++i) {
-            uvec2 packed = sRecordData[slots[i]];
+        for (uint s = 0; s < SAMPLES; ++s) {
+            if (slot[s] == kBackgroundId) continue;
+            uvec2 packed = sRecordData[slot[s]];
             vec3 c = vec3(unpackHalf2x16(packed.x), unpackHalf2x16(packed.y).x);
-            sum += float(sRecordPixel[slots[i]] >> 8u) * (c - frame.clearColor.rgb);
+            sum += float(weight[s]) * (c - frame.clearColor.rgb);
         }
         vec4 acc = imageLoad(colorImage, pixel);
         acc.rgb += sum / float(SAMPLES);

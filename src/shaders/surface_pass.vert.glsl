@@ -17,7 +17,7 @@ layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
 void main() {
     vec2 vertexParams = VERTEX_SHADER == kVertexStatic ? vec2(0.0) : materials[draw.material].vertexParams;
-    vec3 local = ShadeVertexLocal(VERTEX_SHADER, draw.objectToWorld, vertexParams, inPosition);
+    vec3 local = ShadeVertexLocal(VERTEX_SHADER, mat3(draw.objectToWorld), draw.objectToWorld[3].xyz, vertexParams, inPosition);
     precise vec3 world = local + draw.objectToWorld[3].xyz;
     // The forward pass tests depth for equality against the prepass: both
     // compute the position with this expression, `precise` so no compiler

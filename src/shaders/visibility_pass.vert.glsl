@@ -12,7 +12,8 @@ layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
 
 void main() {
-    precise vec3 world = ShadeVertexLocal(draw.vertexShader, draw.objectToWorld, draw.vertexParams, inPosition) +
+    precise vec3 world = ShadeVertexLocal(draw.vertexShader, mat3(draw.objectToWorld), draw.objectToWorld[3].xyz,
+                                          draw.vertexParams, inPosition) +
                          draw.objectToWorld[3].xyz;
     // The forward pass tests depth for equality against the prepass: both
     // compute the position with this expression, `precise` so no compiler

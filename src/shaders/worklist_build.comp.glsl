@@ -19,11 +19,14 @@ void main() {
     barrier();
     ivec2 pixel = ivec2(gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight) + gl_LocalInvocationID.xy);
     if (all(lessThan(pixel, ivec2(frame.width, frame.height)))) {
-        uint last = kBackgroundId;
+        // Neighbouring samples mostly repeat an ID: decode (and look up) changes only.
+        uvec2 last = uvec2(0u);
         for (uint s = 0; s < frame.samples; ++s) {
-            uvec2 id = decodeSample(VB_FETCH(visIds, pixel, s).xy);
-            if (id.x == kBackgroundId || id.x == last) continue;
-            last = id.x;
+            uvec2 raw = VB_FETCH(visIds, pixel, s).xy;
+            if (s > 0u && raw == last) continue;
+            last = raw;
+            uvec2 id = decodeSample(raw);
+            if (id.x == kBackgroundId) continue;
             uint m = instances[id.x].material;
             atomicOr(sMask[m >> 5], 1u << (m & 31u));
         }

@@ -17,18 +17,18 @@ struct ShadedVertex {
 // World-space position relative to the instance's origin (objectToWorld[3]):
 // small numbers, so the shading pass can intersect a distant, tiny triangle
 // without the cancellation that full world coordinates would cost in fp32.
-vec3 ShadeVertexLocal(uint shader, mat4 objectToWorld, vec2 vertexParams, vec3 objPos) {
-    vec3 local = mat3(objectToWorld) * objPos;
+vec3 ShadeVertexLocal(uint shader, mat3 linear, vec3 origin, vec2 vertexParams, vec3 objPos) {
+    vec3 local = linear * objPos;
     if (shader == kVertexFoliage)
-        local += foliageOffset(local + objectToWorld[3].xyz, objPos.y, frame.time, vertexParams.x, vertexParams.y);
+        local += foliageOffset(local + origin, objPos.y, frame.time, vertexParams.x, vertexParams.y);
     return local;
 }
 
 ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, VertexData v) {
     ShadedVertex o;
-    o.local = ShadeVertexLocal(shader, inst.objectToWorld, mat.vertexParams, v.position);
-    o.position = o.local + inst.objectToWorld[3].xyz;
-    o.normal = mat3(inst.normalToWorld) * v.normal;
+    o.local = ShadeVertexLocal(shader, mat3(inst.objectToWorld), inst.objectToWorld[3], mat.vertexParams, v.position);
+    o.position = o.local + inst.objectToWorld[3];
+    o.normal = inst.normalToWorld * v.normal;
     o.uv = v.uv;
     return o;
 }

@@ -19,9 +19,11 @@ VB_CONST uint kMaxMaterials = 1024u;    // per scene: worklist build uses a bitm
 VB_CONST uint kFlagShadingStats = 1u;   // write per-pixel shading-sample counts
 VB_CONST uint kFlagBarycentrics = 2u;   // write per-pixel barycentrics (1 sample per pixel)
 
+// Read per shading record: kept compact (100 bytes) since the shading pass
+// loads one for every record.
 struct GpuInstance {
-    mat4 objectToWorld;
-    mat4 normalToWorld;  // inverse transpose of objectToWorld
+    mat4x3 objectToWorld;  // columns 0-2 linear part, column 3 translation
+    mat3 normalToWorld;    // inverse transpose of the linear part
     uint vertexBase;     // first vertex of the mesh in the vertex buffer
     uint indexBase;      // first index of the mesh in the index buffer
     uint triangleCount;
@@ -108,7 +110,7 @@ struct WorklistHeader {
 VB_NAMESPACE_END
 
 #ifdef __cplusplus
-static_assert(sizeof(vbgl::GpuInstance) == 144);
+static_assert(sizeof(vbgl::GpuInstance) == 100);
 static_assert(sizeof(vbgl::GpuMaterial) == 64);
 static_assert(sizeof(vbgl::GpuLight) == 32);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
