@@ -138,7 +138,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     materials_ = uploadVector(ctx, materials, storage, "materials");
 
     std::vector<GpuLight> lights;
-    for (auto& l : scene.lights) lights.push_back({l.position, l.radius, l.color, 0.0f});
+    for (auto& l : scene.lights) lights.push_back({l.position, l.radius, l.color, 1.0f / (l.radius * l.radius)});
     lights_ = uploadVector(ctx, lights, storage, "lights");
     frame_ = Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame constants");
 

@@ -12,10 +12,10 @@ struct Radiance {
 Radiance ShadeLightSource(Surface s, GpuLight l) {
     vec3 d = l.position - s.position;
     float dist2 = max(dot(d, d), 1e-6);
-    float window = clamp(1.0 - dist2 / (l.radius * l.radius), 0.0, 1.0);
+    float window = clamp(1.0 - dist2 * l.invRadiusSquared, 0.0, 1.0);
     Radiance r;
     r.direction = d * inversesqrt(dist2);
-    r.intensity = l.color * (window * window) / (1.0 + dist2);
+    r.intensity = l.color * ((window * window) / (1.0 + dist2));
     return r;
 }
 #endif

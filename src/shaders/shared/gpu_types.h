@@ -45,7 +45,7 @@ struct GpuLight {
     vec3 position;
     float radius;
     vec3 color;
-    float pad;
+    float invRadiusSquared;  // 1 / radius^2, so the light loop divides once
 };
 
 struct FrameConstants {
