@@ -12,10 +12,12 @@ layout(set = 1, binding = 2, scalar) writeonly buffer Records { uvec2 records[];
 layout(push_constant) uniform Push { uint recordCapacity; } pc;
 
 shared uint sMask[kMaxMaterials / 32];
+shared uint sTileRecords, sTileBase;
 
 void main() {
     uint local = gl_LocalInvocationIndex;
     for (uint w = local; w < kMaxMaterials / 32; w += kTilePixels) sMask[w] = 0u;
+    if (local == 0) sTileRecords = 0u;
     barrier();
     ivec2 pixel = ivec2(gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight) + gl_LocalInvocationID.xy);
     if (all(lessThan(pixel, ivec2(frame.width, frame.height)))) {
@@ -32,17 +34,23 @@ void main() {
         }
     }
     barrier();
+    // One global atomic per tile reserves its records; the sort counts them
+    // per material, so no two tiles contend on a material's counter.
     uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
-    for (uint w = local; w < (frame.materialCount + 31u) / 32u; w += kTilePixels) {
-        uint bits = sMask[w];
+    uint words = (frame.materialCount + 31u) / 32u;
+    uint localOffset = 0u;
+    if (local < words) localOffset = atomicAdd(sTileRecords, bitCount(sMask[local]));
+    barrier();
+    if (local == 0) sTileBase = atomicAdd(header.recordCount, sTileRecords);
+    barrier();
+    if (local < words) {  // words <= kMaxMaterials / 32 < kTilePixels
+        uint bits = sMask[local];
+        uint slot = sTileBase + localOffset;
         while (bits != 0u) {
-            uint m = w * 32u + uint(findLSB(bits));
+            uint m = local * 32u + uint(findLSB(bits));
             bits &= bits - 1u;
-            uint slot = atomicAdd(header.recordCount, 1u);
-            if (slot < pc.recordCapacity) {  // capacity is the worst case: never taken
-                records[slot] = uvec2(tile, m);
-                atomicAdd(work[m].tileCount, 1u);
-            }
+            if (slot < pc.recordCapacity) records[slot] = uvec2(tile, m);  // capacity is the worst case: never taken
+            slot++;
         }
     }
 }

@@ -1,7 +1,8 @@
 #version 460
 // Worklist pass, phase 2 (paper §3.2): a counting sort of the records by
 // material into one packed tile list, the per-material offsets into it, and
-// the indirect dispatch arguments of the shading pass. No CPU readback.
+// the indirect dispatch arguments of the shading pass. One workgroup; the
+// histogram and the scatter cursors live in shared memory. No CPU readback.
 #include "common.glsl"
 
 layout(local_size_x = 256) in;
@@ -11,16 +12,24 @@ layout(set = 1, binding = 3, scalar) writeonly buffer TileList { uint tileList[]
 layout(set = 1, binding = 4, scalar) writeonly buffer DispatchArgs { uint dispatchArgs[]; };
 layout(push_constant) uniform Push { uint recordCapacity; } pc;
 
+shared uint sCount[kMaxMaterials];   // tiles per material, then the scatter cursor
 shared uint sPartial[256];
 
 void main() {
     uint t = gl_LocalInvocationIndex;
-    // Exclusive prefix sum of tile counts: each thread sums a contiguous run of
-    // materials, then the 256 partial sums are scanned.
-    uint perThread = (frame.materialCount + 255u) / 256u;
-    uint first = t * perThread, end = min(first + perThread, frame.materialCount);
+    uint materials = frame.materialCount;
+    for (uint m = t; m < materials; m += 256u) sCount[m] = 0u;
+    barrier();
+    uint n = min(header.recordCount, pc.recordCapacity);
+    for (uint i = t; i < n; i += 256u) atomicAdd(sCount[records[i].y], 1u);
+    barrier();
+
+    // Exclusive prefix sum: each thread sums a contiguous run of materials,
+    // then the 256 partial sums are scanned.
+    uint perThread = (materials + 255u) / 256u;
+    uint first = t * perThread, end = min(first + perThread, materials);
     uint sum = 0;
-    for (uint m = first; m < end; ++m) sum += work[m].tileCount;
+    for (uint m = first; m < end; ++m) sum += sCount[m];
     sPartial[t] = sum;
     barrier();
     for (uint stride = 1u; stride < 256u; stride <<= 1u) {
@@ -31,20 +40,18 @@ void main() {
     }
     uint running = sPartial[t] - sum;
     for (uint m = first; m < end; ++m) {
-        uint count = work[m].tileCount;
+        uint count = sCount[m];
+        work[m].tileCount = count;
         work[m].tileOffset = running;
-        work[m].cursor = 0u;
         dispatchArgs[3u * m + 0u] = count;
         dispatchArgs[3u * m + 1u] = 1u;
         dispatchArgs[3u * m + 2u] = 1u;
+        sCount[m] = running;  // becomes the material's scatter cursor
         running += count;
     }
-    memoryBarrierBuffer();
     barrier();
-    uint n = min(header.recordCount, pc.recordCapacity);
     for (uint i = t; i < n; i += 256u) {
         uvec2 r = records[i];
-        uint pos = work[r.y].tileOffset + atomicAdd(work[r.y].cursor, 1u);
-        tileList[pos] = r.x;
+        tileList[atomicAdd(sCount[r.y], 1u)] = r.x;
     }
 }

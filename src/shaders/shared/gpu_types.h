@@ -91,13 +91,13 @@ struct SurfaceDraw {
     uint material;
 };
 
-// Worklist pass (§3.2): per material, its tile count, where its tiles start in
-// the packed tile list, and a scatter cursor used while sorting.
+// Worklist pass (§3.2): per material, its tile count and where its tiles
+// start in the packed tile list (written by the sort).
 struct MaterialWork {
     uint tileCount;
     uint tileOffset;
-    uint cursor;
-    uint pad;
+    uint pad0;
+    uint pad1;
 };
 
 struct WorklistHeader {
