@@ -96,7 +96,9 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
     for (uint32_t s : o.samples)
         if (s != 1 && s != 2 && s != 4 && s != 8) throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", s));
-    std::filesystem::create_directories(std::filesystem::path(o.out) / "images");
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(o.out) / "images", ec);
+    if (ec) throw Error(fmt::format("{}: cannot create output folder ({})", o.out, ec.message()));
     for (auto& name : o.scenes) loadScene(name), (void)0;  // fail on a bad name before any GPU work
 
     Context ctx(contextOptions(common));
@@ -124,7 +126,9 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["git_revision"] = gitRevision();
     j["glibc_tunables"] = std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : "";
 
-    std::ofstream csv(std::filesystem::path(o.out) / "bench.csv");
+    const std::string csvPath = (std::filesystem::path(o.out) / "bench.csv").string();
+    std::ofstream csv(csvPath);
+    if (!csv) throw Error(fmt::format("{}: cannot open for writing", csvPath));
     csv << "scene,samples,pipeline,frame,pass,ms\n";
     Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
     nlohmann::json scenes = nlohmann::json::array();
@@ -208,7 +212,11 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         scenes.push_back(sj);
     }
     j["scenes"] = scenes;
-    std::ofstream(std::filesystem::path(o.out) / "bench.json") << j.dump(2) << "\n";
+    const std::string jsonPath = (std::filesystem::path(o.out) / "bench.json").string();
+    std::ofstream json(jsonPath);
+    json << j.dump(2) << "\n";
+    csv.flush();
+    if (!json || !csv) throw Error(fmt::format("{}: write failed", !json ? jsonPath : csvPath));
     fmt::print("wrote {}/bench.json and bench.csv ({} on {})\n", o.out, o.quick ? "quick sweep" : "sweep", dev.name);
     if (!skipped.empty()) {
         std::string s;

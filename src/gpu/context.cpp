@@ -103,6 +103,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.maxStorageBufferRange = lim.maxStorageBufferRange;
     d.maxComputeSharedMemory = lim.maxComputeSharedMemorySize;
     d.maxComputeWorkGroupInvocations = lim.maxComputeWorkGroupInvocations;
+    d.maxComputeWorkGroupCountX = lim.maxComputeWorkGroupCount[0];
     d.maxPerStageSampledImages = lim.maxPerStageDescriptorSampledImages;
     d.subgroupSize = subgroup.subgroupSize;
 
@@ -112,7 +113,8 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
         vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
         std::vector<VkQueueFamilyProperties> fams(n);
         vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, fams.data());
-        d.timestamps = lim.timestampComputeAndGraphics || fams[family].timestampValidBits > 0;
+        d.timestampValidBits = fams[family].timestampValidBits;
+        d.timestamps = d.timestampValidBits > 0;
     } else {
         d.missing.push_back("a queue family with graphics and compute");
     }
@@ -221,6 +223,15 @@ VkBool32 VKAPI_PTR Context::debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT
 }
 
 Context::Context(const ContextOptions& options) {
+    try {
+        init(options);
+    } catch (...) {
+        destroy();  // the destructor does not run for a constructor that throws
+        throw;
+    }
+}
+
+void Context::init(const ContextOptions& options) {
     bool debugUtils = false;
     instance_ = createInstance(options.validation, options.syncValidation, debugUtils);
     if (debugUtils) {
@@ -314,18 +325,23 @@ Context::Context(const ContextOptions& options) {
     VK_CHECK(vkCreateCommandPool(device_, &pci, nullptr, &pool_));
 }
 
-Context::~Context() {
+Context::~Context() { destroy(); }
+
+void Context::destroy() {
     if (device_) {
         vkDeviceWaitIdle(device_);
         vkDestroyCommandPool(device_, pool_, nullptr);
         vkDestroyDevice(device_, nullptr);
     }
     if (messenger_) {
-        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        auto destroyMessenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
-        destroy(instance_, messenger_, nullptr);
+        destroyMessenger(instance_, messenger_, nullptr);
     }
     if (instance_) vkDestroyInstance(instance_, nullptr);
+    device_ = VK_NULL_HANDLE;
+    messenger_ = VK_NULL_HANDLE;
+    instance_ = VK_NULL_HANDLE;
 }
 
 void Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record) const {

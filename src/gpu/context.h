@@ -32,7 +32,9 @@ struct DeviceInfo {
     std::string driverName, driverInfo;
     VkSampleCountFlags sampleCounts = 0;
     bool timestamps = false;
+    uint32_t timestampValidBits = 0;
     float timestampPeriodNs = 0;
+    uint32_t maxComputeWorkGroupCountX = 0;
     uint64_t maxStorageBufferRange = 0;
     uint32_t maxComputeSharedMemory = 0;
     uint32_t maxComputeWorkGroupInvocations = 0;
@@ -86,6 +88,9 @@ public:
                                             const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
 
 private:
+    void init(const ContextOptions& options);
+    void destroy();
+
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
     VkPhysicalDevice physical_ = VK_NULL_HANDLE;

@@ -114,6 +114,9 @@ Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkB
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         VkBufferCopy region{0, 0, size};
         vkCmdCopyBuffer(cmd, staging.handle(), dst.handle(), 1, &region);
+        // Later submissions read it from any stage.
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
     });
     return dst;
 }
@@ -121,8 +124,13 @@ Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkB
 std::vector<uint8_t> readBuffer(const Context& ctx, const Buffer& buffer) {
     Buffer host(ctx, buffer.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, buffer.name() + " (readback)");
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        // Shaders of an earlier submission wrote it; the host reads the copy.
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
         VkBufferCopy region{0, 0, buffer.size()};
         vkCmdCopyBuffer(cmd, buffer.handle(), host.handle(), 1, &region);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
     });
     std::vector<uint8_t> out(buffer.size());
     std::memcpy(out.data(), host.mapped(), out.size());

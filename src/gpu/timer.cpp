@@ -35,8 +35,11 @@ std::vector<PassTime> GpuTimer::results() const {
     VK_CHECK(vkGetQueryPoolResults(ctx_.device(), pool_, 0, uint32_t(ticks.size()), ticks.size() * 8, ticks.data(), 8,
                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     double nsPerTick = ctx_.info().timestampPeriodNs;
+    // Counters may wrap at timestampValidBits.
+    uint32_t bits = ctx_.info().timestampValidBits;
+    uint64_t mask = bits >= 64 ? ~0ull : (1ull << bits) - 1;
     for (size_t i = 0; i < names_.size(); ++i)
-        out.push_back({names_[i], double(ticks[2 * i + 1] - ticks[2 * i]) * nsPerTick * 1e-6});
+        out.push_back({names_[i], double((ticks[2 * i + 1] - ticks[2 * i]) & mask) * nsPerTick * 1e-6});
     return out;
 }
 

@@ -28,6 +28,7 @@ struct FrameSettings {
     Camera camera;
     bool shadingStats = false;   // per-pixel shading-sample counts
     bool barycentrics = false;   // per-pixel barycentrics (1 sample per pixel)
+    uint32_t maxGroupsX = 0;     // shading dispatch width limit; 0 = the device's (tests lower it)
 };
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).

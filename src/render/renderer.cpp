@@ -29,6 +29,8 @@ std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {d.width, d.height, 1};
         vkCmdCopyImageToBuffer(cmd, color.handle(), VK_IMAGE_LAYOUT_GENERAL, host.handle(), 1, &region);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
     });
     const uint16_t* half = static_cast<const uint16_t*>(host.mapped());
     std::vector<uint8_t> out(uint64_t(d.width) * d.height * 4);

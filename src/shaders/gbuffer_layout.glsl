@@ -1,7 +1,7 @@
 // The paper's 24-byte G-buffer (§3.1, Listing 1), one definition for the
 // G-buffer pass that writes it and the lighting pass that reads it:
 //   positionXYZ_w    RGBA16F       8 B  camera-relative world position; w refines its length
-//   normalXY         RG16F         4 B  sphere-map encoded normal
+//   normalXY         RG16F         4 B  sphere-map encoded view-space normal
 //   diffuseRGB_      RGBA8 (sRGB)  4 B  (w unused)
 //   specularRGB_exp  RGBA8 (sRGB)  4 B  exponent in w, encoded below
 //   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3)
@@ -30,8 +30,11 @@ vec3 decodePosition(vec4 stored, vec3 cameraPos, vec3 rayDir) {
     return cameraPos + (length(stored.xyz) + stored.w) * rayDir;
 }
 
-// Sphere-map normal encoding (Mittring/Lambert azimuthal): unit normal <-> 2 values.
-vec2 encodeNormal(vec3 n) {
+// Sphere-map (Lambert azimuthal) encoding of a unit normal in 2 values. It
+// is singular only at n.z = -1, so it encodes the normal in view space, where
+// a surface facing the viewer (normals are flipped to face it) has n.z > -1.
+vec2 encodeNormal(vec3 worldNormal) {
+    vec3 n = mat3(frame.view) * worldNormal;
     float f = sqrt(max(8.0 * n.z + 8.0, 1e-12));
     return n.xy / f + 0.5;
 }
@@ -40,7 +43,8 @@ vec3 decodeNormal(vec2 e) {
     vec2 fe = e * 4.0 - 2.0;
     float f = dot(fe, fe);
     float g = sqrt(max(1.0 - f / 4.0, 0.0));
-    return vec3(fe * g, 1.0 - f / 2.0);
+    vec3 n = vec3(fe * g, 1.0 - f / 2.0);
+    return transpose(mat3(frame.view)) * n;  // the view matrix is a rotation and a translation
 }
 
 // Exponent in [1, kMaxExponent] on a log scale in 8 bits.

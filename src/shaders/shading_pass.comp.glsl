@@ -72,7 +72,9 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel) {
 
 void main() {
     uint local = gl_LocalInvocationIndex;
-    uint tile = tileList[work[pc.material].tileOffset + gl_WorkGroupID.x];
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (group >= work[pc.material].tileCount) return;  // the last row of a 2D dispatch: the whole group leaves
+    uint tile = tileList[work[pc.material].tileOffset + group];
     uint lightBase = tile * (kMaxTileLights + 1u);
     uint lightCount = min(tileLights[lightBase], kMaxTileLights);
     if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }

@@ -10,7 +10,7 @@ layout(set = 1, binding = 1, scalar) buffer Work { WorklistHeader header; Materi
 layout(set = 1, binding = 2, scalar) readonly buffer Records { uvec2 records[]; };
 layout(set = 1, binding = 3, scalar) writeonly buffer TileList { uint tileList[]; };
 layout(set = 1, binding = 4, scalar) writeonly buffer DispatchArgs { uint dispatchArgs[]; };
-layout(push_constant) uniform Push { uint recordCapacity; } pc;
+layout(push_constant) uniform Push { uint recordCapacity; uint maxGroupsX; } pc;
 
 shared uint sCount[kMaxMaterials];   // tiles per material, then the scatter cursor
 shared uint sPartial[256];
@@ -43,8 +43,10 @@ void main() {
         uint count = sCount[m];
         work[m].tileCount = count;
         work[m].tileOffset = running;
-        dispatchArgs[3u * m + 0u] = count;
-        dispatchArgs[3u * m + 1u] = 1u;
+        // Two-dimensional when a material covers more tiles than one dimension
+        // of a dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least).
+        dispatchArgs[3u * m + 0u] = min(count, pc.maxGroupsX);
+        dispatchArgs[3u * m + 1u] = (count + pc.maxGroupsX - 1u) / pc.maxGroupsX;
         dispatchArgs[3u * m + 2u] = 1u;
         sCount[m] = running;  // becomes the material's scatter cursor
         running += count;

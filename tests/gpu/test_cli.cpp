@@ -145,6 +145,8 @@ void expectCleanError(const CliRun& r, int status, const std::string& needle) {
 
 TEST(Cli, UnsupportedSampleCountNamesSupportedOnes) {
     const DeviceInfo& d = gpu().info();
+    if (d.supportsSamples(2) && d.supportsSamples(8))
+        std::printf("note: %s supports 2 and 8 samples; only the count outside 1/2/4/8 is checked\n", d.name.c_str());
     for (uint32_t n : {2u, 8u}) {
         if (d.supportsSamples(n)) continue;
         std::string supported;

@@ -36,9 +36,11 @@ PipelineImage renderWith(PipelineKind kind, GpuScene& scene, const FrameSettings
     return out;
 }
 
-void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label) {
+void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label,
+                        const Camera* camera = nullptr) {
     GpuScene gs(gpu(), scene);
     FrameSettings s = smallFrame(scene, samples);
+    if (camera) s.camera = *camera;
     PipelineImage vis = renderWith(PipelineKind::Visibility, gs, s);
     PipelineImage gb = renderWith(PipelineKind::GBuffer, gs, s);
     PipelineImage fw = renderWith(PipelineKind::Forward, gs, s);
@@ -78,6 +80,15 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest,
                          ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
                                            Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
                          [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+
+// The reverse view: surfaces facing world -z face the camera, the one
+// direction a world-space sphere-map normal encoding cannot hold.
+TEST_F(GpuTest, ReverseViewAgrees) {
+    const Scene& scene = paperScene("warehouse");
+    Camera c = scene.camera;
+    c.target = c.position + (c.position - c.target);
+    expectSamePictures(scene, 1, "warehouse reverse view 1spp", &c);
+}
 
 // A steep checkerboard at grazing angles: mip selection from the visibility
 // pipeline's analytic differentials must match the hardware derivatives.

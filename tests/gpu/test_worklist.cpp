@@ -46,14 +46,18 @@ TEST_P(WorklistTest, MatchesCpuRecomputation) {
 
     // Sorted list: per material, offset = exclusive prefix sum, its tiles exactly, dispatch = count.
     uint32_t offset = 0;
-    EXPECT_TRUE(w.dispatchYZOk);
+    EXPECT_TRUE(w.dispatchZOk);
+    const uint32_t maxX = gpu().info().maxComputeWorkGroupCountX;
     for (uint32_t m = 0; m < materials; ++m) {
         std::set<uint32_t> tiles;
         for (auto& [t, mm] : expected)
             if (mm == m) tiles.insert(t);
         EXPECT_EQ(w.tileCount[m], tiles.size()) << "material " << m;
         EXPECT_EQ(w.tileOffset[m], offset) << "material " << m;
-        EXPECT_EQ(w.dispatchX[m], tiles.size()) << "material " << m;
+        // One workgroup per tile, two-dimensional past the device's X limit.
+        EXPECT_EQ(w.dispatchX[m], std::min<uint64_t>(tiles.size(), maxX)) << "material " << m;
+        EXPECT_EQ(w.dispatchY[m], (tiles.size() + maxX - 1) / maxX) << "material " << m;
+        ASSERT_LE(uint64_t(offset) + w.tileCount[m], w.tileList.size()) << "material " << m;
         std::multiset<uint32_t> listed(w.tileList.begin() + offset, w.tileList.begin() + offset + w.tileCount[m]);
         EXPECT_TRUE(std::equal(listed.begin(), listed.end(), tiles.begin(), tiles.end())) << "material " << m;
         offset += w.tileCount[m];
@@ -91,6 +95,30 @@ INSTANTIATE_TEST_SUITE_P(Scenes, WorklistTest,
                                            Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4},
                                            Case{"spheres", 2}, Case{"spheres", 8}),
                          [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+
+}  // namespace
+}  // namespace vb::test
+
+namespace vb::test {
+namespace {
+
+// A material covering more tiles than one dispatch dimension holds is shaded
+// with a two-dimensional indirect dispatch: same image as a 1D one.
+TEST_F(GpuTest, TwoDimensionalShadingDispatchMatches) {
+    const Scene& scene = paperScene("warehouse");
+    FrameSettings s = smallFrame(scene, 1);
+    RenderedFrame wide = renderVisibility(scene, s);
+    s.maxGroupsX = 7;
+    RenderedFrame folded = renderVisibility(scene, s);
+    bool folds = false;
+    for (size_t m = 0; m < folded.readback.worklist.dispatchY.size(); ++m) {
+        EXPECT_LE(folded.readback.worklist.dispatchX[m], 7u);
+        folds |= folded.readback.worklist.dispatchY[m] > 1;
+    }
+    EXPECT_TRUE(folds) << "no material needed a second row";
+    EXPECT_EQ(wide.color, folded.color);
+    EXPECT_EQ(wide.readback.shadingCounts, folded.readback.shadingCounts);
+}
 
 }  // namespace
 }  // namespace vb::test

@@ -52,6 +52,7 @@ private:
     const GpuScene& scene_;
     const VisibilityTargets& targets_;
     uint32_t capacity_ = 0;
+    uint32_t maxGroupsX_ = 65535;
     Buffer work_, records_, tileList_, dispatchArgs_;
     Pipeline build_, sort_;
     DescriptorPool pool_;

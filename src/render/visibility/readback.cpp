@@ -53,6 +53,10 @@ FrameReadback readFrame(const Context& ctx, VisibilityPipeline& p) {
     for (size_t i = 0; i < n; ++i) {
         glm::uvec2 r = layout.wide ? glm::uvec2(raw[2 * i], raw[2 * i + 1]) : glm::uvec2(raw[i], 0u);
         f.ids[i] = vbgl::decodeVisId(r, layout.triangleBits, layout.wide);
+        // As the shaders do: an ID outside the scene (a corrupted buffer) is background.
+        if (f.ids[i].x != kBg && (f.ids[i].x >= scene.instances.size() ||
+                                  f.ids[i].y >= scene.meshes[scene.instances[f.ids[i].x].mesh].triangleCount()))
+            f.ids[i] = glm::uvec2(kBg);
     }
 
     const uint32_t materials = uint32_t(scene.materials.size());
@@ -66,7 +70,8 @@ FrameReadback readFrame(const Context& ctx, VisibilityPipeline& p) {
     auto args = readBufferAs<uint32_t>(ctx, p.worklist().dispatchArgs());
     for (uint32_t m = 0; m < materials; ++m) {
         w.dispatchX.push_back(args[3 * m]);
-        w.dispatchYZOk = w.dispatchYZOk && args[3 * m + 1] == 1 && args[3 * m + 2] == 1;
+        w.dispatchY.push_back(args[3 * m + 1]);
+        w.dispatchZOk = w.dispatchZOk && args[3 * m + 2] == 1;
     }
     const uint32_t kept = std::min(w.recordCount, p.worklist().recordCapacity());
     auto records = readBufferAs<uint32_t>(ctx, p.worklist().records());

@@ -13,10 +13,10 @@ namespace vb {
 struct WorklistReadback {
     uint32_t recordCount = 0;
     std::vector<uint32_t> tileCount, tileOffset;  // per material
-    std::vector<uint32_t> dispatchX;              // per material (y = z = 1 checked on read)
+    std::vector<uint32_t> dispatchX, dispatchY;   // per material (z = 1 checked on read)
     std::vector<std::pair<uint32_t, uint32_t>> records;  // (tile, material), in emission order
     std::vector<uint32_t> tileList;                      // packed, recordCount entries
-    bool dispatchYZOk = true;
+    bool dispatchZOk = true;
 };
 
 struct FrameReadback {

@@ -23,6 +23,8 @@ ShadingPass::ShadingPass(const Context& ctx, const GpuScene& scene, const FrameS
     if (sharedBytes(s.samples) > ctx.info().maxComputeSharedMemory)
         throw Error(fmt::format("{} samples need {} bytes of compute shared memory; device '{}' has {}", s.samples,
                                 sharedBytes(s.samples), ctx.info().name, ctx.info().maxComputeSharedMemory));
+    if (s.barycentrics && s.samples != 1)
+        throw Error("per-pixel barycentrics are recorded at 1 sample per pixel only", 1);
     const uint64_t pixels = uint64_t(s.width) * s.height;
     const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT;

@@ -9,11 +9,14 @@ namespace vb {
 namespace {
 struct WorklistPush {
     uint32_t recordCapacity;
+    uint32_t maxGroupsX;
 };
 }  // namespace
 
 WorklistPass::WorklistPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, const VisibilityTargets& t)
-    : scene_(scene), targets_(t) {
+    : scene_(scene), targets_(t),
+      maxGroupsX_(s.maxGroupsX ? std::min(s.maxGroupsX, ctx.info().maxComputeWorkGroupCountX)
+                               : ctx.info().maxComputeWorkGroupCountX) {
     const uint32_t materials = uint32_t(scene.scene().materials.size());
     const uint32_t tiles = t.tilesX * t.tilesY;
     // Worst case: every tile holds every material it can (at most one per sample).
@@ -52,7 +55,7 @@ WorklistPass::WorklistPass(const Context& ctx, const GpuScene& scene, const Fram
 }
 
 void WorklistPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
-    const WorklistPush push{capacity_};
+    const WorklistPush push{capacity_, maxGroupsX_};
     const VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
 
     uint32_t t = timer.begin(cmd, "worklist build");
