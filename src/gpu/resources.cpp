@@ -170,3 +170,32 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccess
 }
 
 }  // namespace vb
+
+namespace vb {
+
+VkRenderingAttachmentInfo attachmentInfo(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                         VkAttachmentStoreOp store) {
+    VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    a.imageView = view;
+    a.imageLayout = layout;
+    a.loadOp = load;
+    a.storeOp = store;
+    return a;
+}
+
+void beginRendering(VkCommandBuffer cmd, uint32_t width, uint32_t height,
+                    const std::vector<VkRenderingAttachmentInfo>& colors, const VkRenderingAttachmentInfo* depth) {
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {width, height}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = uint32_t(colors.size());
+    ri.pColorAttachments = colors.data();
+    ri.pDepthAttachment = depth;
+    vkCmdBeginRendering(cmd, &ri);
+    VkViewport vp{0, 0, float(width), float(height), 0, 1};
+    VkRect2D scissor{{0, 0}, {width, height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+}  // namespace vb

@@ -96,3 +96,14 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccess
                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
 
 }  // namespace vb
+
+namespace vb {
+
+// One attachment of a dynamic-rendering pass (clear values set by the caller).
+VkRenderingAttachmentInfo attachmentInfo(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                         VkAttachmentStoreOp store);
+// Begins rendering over the whole width x height with viewport and scissor set to it.
+void beginRendering(VkCommandBuffer cmd, uint32_t width, uint32_t height,
+                    const std::vector<VkRenderingAttachmentInfo>& colors, const VkRenderingAttachmentInfo* depth);
+
+}  // namespace vb

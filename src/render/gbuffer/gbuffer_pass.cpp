@@ -27,32 +27,17 @@ void GBufferPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
         imageBarrier(cmd, img->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-        VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        a.imageView = img->view();
-        a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         // Only the ID target needs clearing: the lighting pass reads nothing else at background samples.
-        a.loadOp = img == &targets_.ids ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        VkRenderingAttachmentInfo a = attachmentInfo(
+            img->view(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+            img == &targets_.ids ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_STORE);
         a.clearValue.color.uint32[0] = a.clearValue.color.uint32[1] = vbgl::kBackgroundId;
         attachments.push_back(a);
     }
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = targets_.depth.view();
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo depth = attachmentInfo(targets_.depth.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                                     VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     depth.clearValue.depthStencil.depth = 1.0f;
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, {settings_.width, settings_.height}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = uint32_t(attachments.size());
-    ri.pColorAttachments = attachments.data();
-    ri.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &ri);
-    VkViewport vp{0, 0, float(settings_.width), float(settings_.height), 0, 1};
-    VkRect2D scissor{{0, 0}, {settings_.width, settings_.height}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    beginRendering(cmd, settings_.width, settings_.height, attachments, &depth);
     draws_->record(cmd, emptySet_);
     vkCmdEndRendering(cmd);
 

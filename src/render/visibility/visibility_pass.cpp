@@ -32,30 +32,15 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
 
-    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = ids_ ? ids_->view() : VK_NULL_HANDLE;
-    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo color = attachmentInfo(ids_ ? ids_->view() : VK_NULL_HANDLE, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                                     VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     color.clearValue.color.uint32[0] = vbgl::kBackgroundId;
     color.clearValue.color.uint32[1] = vbgl::kBackgroundId;
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = depth_.view();
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo depth = attachmentInfo(depth_.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                                     VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     depth.clearValue.depthStencil.depth = 1.0f;
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, {settings_.width, settings_.height}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = ids_ ? 1 : 0;
-    ri.pColorAttachments = &color;
-    ri.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &ri);
-    VkViewport vp{0, 0, float(settings_.width), float(settings_.height), 0, 1};
-    VkRect2D scissor{{0, 0}, {settings_.width, settings_.height}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    beginRendering(cmd, settings_.width, settings_.height,
+                   ids_ ? std::vector<VkRenderingAttachmentInfo>{color} : std::vector<VkRenderingAttachmentInfo>{}, &depth);
     bindSets(cmd, pipeline_, {scene_.sceneSet()});
     VkDeviceSize zero = 0;
     VkBuffer vb = scene_.vertexBuffer().handle();

@@ -1,0 +1,25 @@
+// Fragment side of the raster pipelines' surface passes (G-buffer, forward):
+// the interpolated outputs of surface_pass.vert.glsl through the material's
+// surface shader, with hardware uv derivatives.
+#ifndef VB_SURFACE_FRAGMENT_GLSL
+#define VB_SURFACE_FRAGMENT_GLSL
+#include "fragments/vertex.glsl"
+#include "fragments/surface.glsl"
+
+layout(constant_id = 0) const uint SURFACE_SHADER = 0;
+layout(location = 0) in vec3 inWorld;
+layout(location = 1) in vec3 inNormal;
+layout(location = 2) in vec2 inUv;
+layout(location = 3) flat in uint inInstance;
+layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
+
+Surface fragmentSurface(out vec3 viewDir) {
+    ShadedVertex v;
+    v.position = inWorld;
+    v.local = vec3(0.0);
+    v.normal = inNormal;
+    v.uv = inUv;
+    viewDir = normalize(frame.cameraPos - inWorld);
+    return ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, dFdx(inUv), dFdy(inUv));
+}
+#endif
