@@ -1,21 +1,32 @@
 #!/usr/bin/env bash
-# The full 1080p sweep on a machine with a real GPU (made for an NVIDIA
-# H100/H200 lent for a few minutes): builds, checks the device, runs every
-# supported sample count, writes the report, and copies the results to
-# docs/results/<device>/ (and to $OUT_COPY, e.g. a folder that comes back).
-# Budget: build ~1-2 min on 16 cores; the sweep ~1-2 min on a GPU.
+# The full 1080p sweep on a machine with a real GPU, then the report, copied
+# to docs/results/<device>/ (and to $OUT_COPY, e.g. a folder that comes back
+# from a lent machine). Aimed at well under 8 minutes on an NVIDIA H100/H200:
+# the sweep itself takes about a minute there; the build, when one is needed,
+# a minute or two on 16 cores.
+#
+# A lent machine reaches no package registry: build here first and bring the
+# build folder (and, where the machine lacks it, the Vulkan loader: see the
+# device notes of this workplace), or use a machine with the packages of
+# scripts/setup.sh installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
-bash scripts/setup.sh
-build_visbuf
+if [ -d .gl ]; then for f in .gl/*.deb; do dpkg -x "$f" /; done; ldconfig; fi
+icd=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$icd" ]; then export VK_DRIVER_FILES=$icd; fi
+[ -x "$BUILD_DIR/visbuf" ] || build_visbuf
 "$BUILD_DIR/visbuf" info
 out=out/bench-gpu
 "$BUILD_DIR/visbuf" bench --out "$out" --warmup 3 --frames 21 "$@"
-"$PYTHON" bench/report.py "$out"
-device=$("$PYTHON" -c "import json,re;print(re.sub(r'[^A-Za-z0-9]+','-',json.load(open('$out/bench.json'))['device']['name']).strip('-'))")
+device=$(sed -n 's/.*"name": "\(.*\)",/\1/p' "$out/bench.json" | head -1 | tr -c 'A-Za-z0-9\n' '-' | sed 's/-\+/-/g; s/^-//; s/-$//')
 dest=docs/results/$device
 mkdir -p "$dest"
-cp "$out"/bench.json "$out"/bench.csv "$out"/*.png "$out"/report.md "$out"/report.html "$dest"/
+cp "$out"/bench.json "$out"/bench.csv "$dest"/
+if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
+  "$PYTHON" bench/report.py "$out" && cp "$out"/*.png "$out"/report.md "$out"/report.html "$dest"/
+else
+  echo "no matplotlib here: make the report elsewhere with bench/report.py $dest"
+fi
 echo "results in $dest"
 if [ -n "${OUT_COPY:-}" ]; then mkdir -p "$OUT_COPY" && cp -r "$dest" "$OUT_COPY"/; fi

@@ -28,18 +28,20 @@ VkShaderModule loadShader(VkDevice device, const std::string& spvName) {
     return m;
 }
 
+VkDescriptorSetLayout makeSetLayout(VkDevice device, const std::vector<BindingDesc>& descs) {
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    for (auto& b : descs) bindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_ALL, nullptr});
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.bindingCount = uint32_t(bindings.size());
+    ci.pBindings = bindings.data();
+    VkDescriptorSetLayout layout;
+    VK_CHECK(vkCreateDescriptorSetLayout(device, &ci, nullptr, &layout));
+    return layout;
+}
+
 Pipeline::Pipeline(VkDevice device, const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes)
     : device_(device) {
-    for (auto& set : sets) {
-        std::vector<VkDescriptorSetLayoutBinding> bindings;
-        for (auto& b : set) bindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_ALL, nullptr});
-        VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        ci.bindingCount = uint32_t(bindings.size());
-        ci.pBindings = bindings.data();
-        VkDescriptorSetLayout l;
-        VK_CHECK(vkCreateDescriptorSetLayout(device, &ci, nullptr, &l));
-        setLayouts_.push_back(l);
-    }
+    for (auto& set : sets) setLayouts_.push_back(makeSetLayout(device, set));
     VkPushConstantRange range{VK_SHADER_STAGE_ALL, 0, pushBytes};
     VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     ci.setLayoutCount = uint32_t(setLayouts_.size());

@@ -30,6 +30,9 @@ struct BindingDesc {
     VkDescriptorType type;
 };
 
+// One descriptor per binding, visible to every stage.
+VkDescriptorSetLayout makeSetLayout(VkDevice device, const std::vector<BindingDesc>& bindings);
+
 // A pipeline with its layout: set layouts (one per entry of `sets`) and one
 // push-constant range visible to every stage.
 class Pipeline {

@@ -18,17 +18,6 @@ std::vector<BindingDesc> materialSetBindings() { return {{0, VK_DESCRIPTOR_TYPE_
 
 namespace {
 
-VkDescriptorSetLayout makeLayout(VkDevice device, const std::vector<BindingDesc>& descs) {
-    std::vector<VkDescriptorSetLayoutBinding> bindings;
-    for (auto& b : descs) bindings.push_back({b.binding, b.type, 1, VK_SHADER_STAGE_ALL, nullptr});
-    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    ci.bindingCount = uint32_t(bindings.size());
-    ci.pBindings = bindings.data();
-    VkDescriptorSetLayout layout;
-    VK_CHECK(vkCreateDescriptorSetLayout(device, &ci, nullptr, &layout));
-    return layout;
-}
-
 VkSampler makeSampler(VkDevice device, VkFilter filter, VkSamplerMipmapMode mip) {
     VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     ci.magFilter = ci.minFilter = filter;
@@ -148,8 +137,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     linear_ = makeSampler(ctx.device(), VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_LINEAR);
     nearest_ = makeSampler(ctx.device(), VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST);
 
-    sceneLayout_ = makeLayout(ctx.device(), sceneSetBindings());
-    materialLayout_ = makeLayout(ctx.device(), materialSetBindings());
+    sceneLayout_ = makeSetLayout(ctx.device(), sceneSetBindings());
+    materialLayout_ = makeSetLayout(ctx.device(), materialSetBindings());
     pool_ = DescriptorPool(ctx.device(), uint32_t(scene.materials.size()) + 1);
     sceneSet_ = pool_.allocate(sceneLayout_);
     DescriptorWriter(sceneSet_)
