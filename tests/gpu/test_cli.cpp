@@ -108,12 +108,12 @@ TEST(Cli, CameraFileOverridesCamera) {
     std::string cam = tmp("cam.json"), a = tmp("cam_a.png"), b = tmp("cam_b.png");
     Camera c = paperScene("spheres").camera;
     writeCameraFile(cam, c);
-    ASSERT_EQ(visbuf("render --scene spheres --width 64 --height 48 --out " + a).status, 0);
-    ASSERT_EQ(visbuf("render --scene spheres --width 64 --height 48 --camera " + cam + " --out " + b).status, 0);
+    ASSERT_EQ(visbuf("render --validate --scene spheres --width 64 --height 48 --out " + a).status, 0);
+    ASSERT_EQ(visbuf("render --validate --scene spheres --width 64 --height 48 --camera " + cam + " --out " + b).status, 0);
     EXPECT_EQ(readPng(a).pixels, readPng(b).pixels);  // the default camera, through a file
     c.position = c.position * 2.0f;
     writeCameraFile(cam, c);
-    ASSERT_EQ(visbuf("render --scene spheres --width 64 --height 48 --camera " + cam + " --out " + b).status, 0);
+    ASSERT_EQ(visbuf("render --validate --scene spheres --width 64 --height 48 --camera " + cam + " --out " + b).status, 0);
     EXPECT_NE(readPng(a).pixels, readPng(b).pixels);
 }
 
