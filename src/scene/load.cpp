@@ -1,9 +1,13 @@
 #include "scene/load.h"
 
+#include "scene/gltf_loader.h"
 #include "scene/procedural.h"
 
 namespace vb {
 
-Scene loadScene(const std::string& nameOrPath) { return makeProceduralScene(nameOrPath); }
+Scene loadScene(const std::string& nameOrPath) {
+    if (isGltfPath(nameOrPath)) return loadGltf(nameOrPath);
+    return makeProceduralScene(nameOrPath);
+}
 
 }  // namespace vb

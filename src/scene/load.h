@@ -7,8 +7,9 @@
 
 namespace vb {
 
-// A procedural scene name (warehouse, ecosystem, spheres). Throws vb::Error
-// naming the known scenes otherwise.
+// A path ending in .gltf or .glb (any case) loads a glTF 2.0 file
+// (gltf_loader.h); anything else is a procedural scene name (warehouse,
+// ecosystem, spheres). Throws vb::Error naming the known scenes otherwise.
 Scene loadScene(const std::string& nameOrPath);
 
 }  // namespace vb

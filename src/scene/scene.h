@@ -95,6 +95,9 @@ struct Scene {
     std::vector<Light> lights;
     Camera camera;
     glm::vec3 clearColor{0.02f, 0.02f, 0.03f};
+    // Non-fatal problems met while loading a file (glTF: skipped primitives,
+    // ignored features), one line each; empty for procedural scenes.
+    std::vector<std::string> loadWarnings;
 };
 
 struct SceneStats {

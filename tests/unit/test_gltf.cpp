@@ -1,0 +1,710 @@
+// glTF 2.0 loader (src/scene/gltf_loader.h): small files written by the test
+// itself (.gltf + .bin, data URIs, .glb), the conversions the scene model
+// needs, and every refused input with its one-line message. A last test loads
+// the glTF2 models of Debian's assimp-testmodels when they are installed.
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+#include <stb_image_write.h>
+
+#include "core/error.h"
+#include "scene/gltf_loader.h"
+#include "scene/load.h"
+#include "scene/scene.h"
+
+namespace vb {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125, kFloat = 5126;
+
+std::string base64(const std::vector<uint8_t>& data) {
+    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < data.size(); i += 3) {
+        uint32_t v = uint32_t(data[i]) << 16;
+        if (i + 1 < data.size()) v |= uint32_t(data[i + 1]) << 8;
+        if (i + 2 < data.size()) v |= data[i + 2];
+        out += table[(v >> 18) & 63];
+        out += table[(v >> 12) & 63];
+        out += i + 1 < data.size() ? table[(v >> 6) & 63] : '=';
+        out += i + 2 < data.size() ? table[v & 63] : '=';
+    }
+    return out;
+}
+
+// Binary payload of a test file.
+struct Bin {
+    std::vector<uint8_t> bytes;
+    template <class T>
+    size_t add(const std::vector<T>& values) {
+        while (bytes.size() % 4) bytes.push_back(0);
+        size_t offset = bytes.size();
+        bytes.resize(offset + values.size() * sizeof(T));
+        std::memcpy(bytes.data() + offset, values.data(), values.size() * sizeof(T));
+        return offset;
+    }
+};
+
+json doc() { return {{"asset", {{"version", "2.0"}}}}; }
+
+int addView(json& d, size_t offset, size_t length, size_t stride = 0) {
+    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
+    if (stride) v["byteStride"] = stride;
+    d["bufferViews"].push_back(v);
+    return int(d["bufferViews"].size() - 1);
+}
+
+int addAccessor(json& d, int view, int componentType, uint64_t count, const char* type, size_t byteOffset = 0,
+                bool normalized = false) {
+    json a = {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
+    if (byteOffset) a["byteOffset"] = byteOffset;
+    if (normalized) a["normalized"] = true;
+    d["accessors"].push_back(a);
+    return int(d["accessors"].size() - 1);
+}
+
+// One mesh with one primitive, one node using it, one scene.
+void addSingleMesh(json& d, json primitive) {
+    d["meshes"] = json::array({{{"name", "m"}, {"primitives", json::array({primitive})}}});
+    d["nodes"] = json::array({{{"mesh", 0}}});
+    d["scenes"] = json::array({{{"nodes", {0}}}});
+    d["scene"] = 0;
+}
+
+// A triangle in the z = 0 plane, counter-clockwise seen from +z.
+json triangleDoc(Bin& bin) {
+    json d = doc();
+    size_t off = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
+    int pos = addAccessor(d, addView(d, off, 36), kFloat, 3, "VEC3");
+    addSingleMesh(d, {{"attributes", {{"POSITION", pos}}}});
+    return d;
+}
+
+std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin) {
+    std::string text = d.dump();
+    while (text.size() % 4) text += ' ';
+    std::vector<uint8_t> binPadded = bin;
+    while (binPadded.size() % 4) binPadded.push_back(0);
+    std::vector<uint8_t> out;
+    out.reserve(64 + text.size() + binPadded.size());
+    auto put32 = [&](uint32_t v) {
+        for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (8 * i)));
+    };
+    uint32_t total = 12 + 8 + uint32_t(text.size()) + (bin.empty() ? 0 : 8 + uint32_t(binPadded.size()));
+    for (char c : std::string("glTF")) out.push_back(uint8_t(c));
+    put32(2);
+    put32(total);
+    put32(uint32_t(text.size()));
+    put32(0x4E4F534A);
+    out.insert(out.end(), text.begin(), text.end());
+    if (!bin.empty()) {
+        put32(uint32_t(binPadded.size()));
+        put32(0x004E4942);
+        out.insert(out.end(), binPadded.begin(), binPadded.end());
+    }
+    return out;
+}
+
+std::vector<uint8_t> pngBytes(int w, int h, const std::vector<uint8_t>& rgba) {
+    std::vector<uint8_t> out;
+    stbi_write_png_to_func(
+        [](void* ctx, void* data, int size) {
+            auto* v = static_cast<std::vector<uint8_t>*>(ctx);
+            v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+        },
+        &out, w, h, 4, rgba.data(), w * 4);
+    return out;
+}
+
+enum class Storage { External, DataUri, Glb };
+
+class GltfLoader : public ::testing::Test {
+protected:
+    fs::path dir;
+
+    void SetUp() override {
+        static std::atomic<int> counter{0};
+        dir = fs::temp_directory_path() / fmt::format("visbuf_gltf_{}_{}", ::getpid(), counter++);
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+
+    fs::path writeBytes(const std::string& name, const std::vector<uint8_t>& bytes) {
+        fs::path p = dir / name;
+        std::ofstream out(p, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        return p;
+    }
+    fs::path writeText(const std::string& name, const std::string& text) {
+        return writeBytes(name, std::vector<uint8_t>(text.begin(), text.end()));
+    }
+
+    // Writes `d` with `bin` as buffer 0, stored as asked; returns the path.
+    fs::path write(const std::string& stem, json d, const Bin& bin, Storage storage = Storage::External) {
+        if (storage == Storage::Glb) {
+            if (!bin.bytes.empty()) d["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
+            return writeBytes(stem + ".glb", glbBytes(d, bin.bytes));
+        }
+        if (!bin.bytes.empty()) {
+            std::string uri;
+            if (storage == Storage::DataUri) {
+                uri = "data:application/octet-stream;base64," + base64(bin.bytes);
+            } else {
+                uri = stem + ".bin";
+                writeBytes(uri, bin.bytes);
+            }
+            d["buffers"] = json::array({{{"byteLength", bin.bytes.size()}, {"uri", uri}}});
+        }
+        return writeText(stem + ".gltf", d.dump(1));
+    }
+
+    static void expectError(const fs::path& file, const std::string& phrase) {
+        try {
+            loadGltf(file.string());
+            ADD_FAILURE() << "no error for " << file;
+        } catch (const Error& e) {
+            std::string m = e.what();
+            EXPECT_NE(m.find(file.filename().string()), std::string::npos) << m;
+            EXPECT_NE(m.find(phrase), std::string::npos) << "expected '" << phrase << "' in: " << m;
+            EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+            EXPECT_EQ(e.exitCode, 2);
+        }
+    }
+};
+
+void expectVec(const glm::vec3& a, const glm::vec3& b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+TEST(GltfPath, ExtensionsAreCaseInsensitive) {
+    EXPECT_TRUE(isGltfPath("a/b.gltf"));
+    EXPECT_TRUE(isGltfPath("B.GLB"));
+    EXPECT_TRUE(isGltfPath("x.GlTf"));
+    EXPECT_FALSE(isGltfPath("spheres"));
+    EXPECT_FALSE(isGltfPath("x.gltf.bak"));
+    EXPECT_FALSE(isGltfPath("glb"));
+}
+
+TEST_F(GltfLoader, LoadSceneDispatchesOnTheExtension) {
+    try {
+        loadScene((dir / "nothing.GLB").string());
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("nothing.GLB: file not found"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(GltfLoader, TriangleInEveryStorage) {
+    for (Storage storage : {Storage::External, Storage::DataUri, Storage::Glb}) {
+        Bin bin;
+        json d = triangleDoc(bin);
+        fs::path p = write(fmt::format("tri{}", int(storage)), d, bin, storage);
+        Scene s = loadGltf(p.string());
+        EXPECT_EQ(s.name, p.stem().string());
+        ASSERT_EQ(s.meshes.size(), 1u);
+        ASSERT_EQ(s.instances.size(), 1u);
+        const Mesh& m = s.meshes[0];
+        ASSERT_EQ(m.triangleCount(), 1u);
+        ASSERT_EQ(m.vertices.size(), 3u);
+        expectVec(m.vertices[m.indices[1]].position, {1, 0, 0});
+        for (const Vertex& v : m.vertices) {
+            expectVec(v.normal, {0, 0, 1});  // flat normal of a CCW triangle
+            EXPECT_EQ(v.uv, glm::vec2(0.0f));
+        }
+        ASSERT_EQ(s.materials.size(), 1u);  // the default material
+        EXPECT_EQ(s.materials[0].surface, SurfaceShader::Constant);
+        EXPECT_EQ(s.lights.size(), 8u);  // generated around the bounds
+        EXPECT_NO_THROW(validateCamera(s.camera));
+        EXPECT_TRUE(s.loadWarnings.empty()) << s.loadWarnings.front();
+        // The framed camera sees the centre of the bounds.
+        glm::vec3 toCentre = glm::normalize(glm::vec3(0.5f, 0.5f, 0.0f) - s.camera.position);
+        glm::vec3 view = glm::normalize(s.camera.target - s.camera.position);
+        EXPECT_GT(glm::dot(toCentre, view), 0.999f);
+    }
+}
+
+TEST_F(GltfLoader, IndexedQuadWithUShortAndUByteIndices) {
+    for (int type : {kUShort, kUByte, kUInt}) {
+        Bin bin;
+        json d = doc();
+        size_t pos = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
+        size_t idx = type == kUShort  ? bin.add(std::vector<uint16_t>{0, 1, 2, 0, 2, 3})
+                     : type == kUByte ? bin.add(std::vector<uint8_t>{0, 1, 2, 0, 2, 3})
+                                      : bin.add(std::vector<uint32_t>{0, 1, 2, 0, 2, 3});
+        size_t idxBytes = type == kUShort ? 12 : type == kUByte ? 6 : 24;
+        int pa = addAccessor(d, addView(d, pos, 48), kFloat, 4, "VEC3");
+        int ia = addAccessor(d, addView(d, idx, idxBytes), type, 6, "SCALAR");
+        size_t normals = bin.add(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+        int na = addAccessor(d, addView(d, normals, 48), kFloat, 4, "VEC3");
+        addSingleMesh(d, {{"attributes", {{"POSITION", pa}, {"NORMAL", na}}}, {"indices", ia}});
+        Scene s = loadGltf(write(fmt::format("quad{}", type), d, bin).string());
+        ASSERT_EQ(s.meshes.size(), 1u);
+        EXPECT_EQ(s.meshes[0].vertices.size(), 4u);  // with normals: no unwelding
+        EXPECT_EQ(s.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
+    }
+}
+
+TEST_F(GltfLoader, StridedInterleavedBuffer) {
+    Bin bin;
+    json d = doc();
+    // position, normal, uv: 32 bytes per vertex.
+    std::vector<float> v = {0, 0, 0, 0, 0, 1, 0.0f, 0.0f,  //
+                            2, 0, 0, 0, 0, 1, 1.0f, 0.0f,  //
+                            0, 3, 0, 0, 0, 1, 0.0f, 1.0f};
+    size_t off = bin.add(v);
+    int view = addView(d, off, v.size() * 4, 32);
+    int pa = addAccessor(d, view, kFloat, 3, "VEC3", 0);
+    int na = addAccessor(d, view, kFloat, 3, "VEC3", 12);
+    int ta = addAccessor(d, view, kFloat, 3, "VEC2", 24);
+    addSingleMesh(d, {{"attributes", {{"POSITION", pa}, {"NORMAL", na}, {"TEXCOORD_0", ta}}}});
+    Scene s = loadGltf(write("interleaved", d, bin).string());
+    const Mesh& m = s.meshes.at(0);
+    ASSERT_EQ(m.vertices.size(), 3u);
+    expectVec(m.vertices[1].position, {2, 0, 0});
+    expectVec(m.vertices[2].position, {0, 3, 0});
+    expectVec(m.vertices[2].normal, {0, 0, 1});
+    EXPECT_EQ(m.vertices[1].uv, glm::vec2(1, 0));
+    EXPECT_EQ(m.vertices[2].uv, glm::vec2(0, 1));
+}
+
+TEST_F(GltfLoader, NormalizedUByteTexcoords) {
+    Bin bin;
+    json d = doc();
+    size_t pos = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
+    size_t uv = bin.add(std::vector<uint8_t>{255, 0, 0, 255, 51, 102});
+    int pa = addAccessor(d, addView(d, pos, 36), kFloat, 3, "VEC3");
+    int ta = addAccessor(d, addView(d, uv, 6), kUByte, 3, "VEC2", 0, true);
+    addSingleMesh(d, {{"attributes", {{"POSITION", pa}, {"TEXCOORD_0", ta}}}});
+    Scene s = loadGltf(write("uv8", d, bin).string());
+    std::vector<glm::vec2> uvs;
+    for (const Vertex& v : s.meshes.at(0).vertices) uvs.push_back(v.uv);
+    ASSERT_EQ(uvs.size(), 3u);  // flat normals keep one vertex per corner, in order here
+    EXPECT_NEAR(uvs[0].x, 1.0f, 1e-6f);
+    EXPECT_NEAR(uvs[0].y, 0.0f, 1e-6f);
+    EXPECT_NEAR(uvs[1].y, 1.0f, 1e-6f);
+    EXPECT_NEAR(uvs[2].x, 0.2f, 1e-6f);
+    EXPECT_NEAR(uvs[2].y, 0.4f, 1e-6f);
+}
+
+TEST_F(GltfLoader, EveryComponentTypeForPositions) {
+    // KHR_mesh_quantization-style positions: integers, normalized or not.
+    struct Case {
+        int type;
+        bool normalized;
+        std::vector<uint8_t> raw;  // three VEC3 elements, padded to 4-byte elements
+        glm::vec3 second;
+    };
+    auto shorts = [](std::vector<int16_t> v) {
+        std::vector<uint8_t> b(v.size() * 2);
+        std::memcpy(b.data(), v.data(), b.size());
+        return b;
+    };
+    std::vector<Case> cases = {
+        {kByte, false, {0, 0, 0, 0, 5, 0, 0, 0, 0, 5, 0, 0}, {5, 0, 0}},
+        {kByte, true, {0, 0, 0, 0, 127, 0, 0, 0, 0, 127, 0, 0}, {1, 0, 0}},
+        {kByte, true, {0, 0, 0, 0, 0x80, 0, 0, 0, 0, 127, 0, 0}, {-1, 0, 0}},  // -128 clamps to -1
+        {kUByte, false, {0, 0, 0, 0, 200, 0, 0, 0, 0, 200, 0, 0}, {200, 0, 0}},
+        {kUByte, true, {0, 0, 0, 0, 255, 0, 0, 0, 0, 255, 0, 0}, {1, 0, 0}},
+        {kShort, false, shorts({0, 0, 0, 0, -300, 0, 0, 0, 0, 300, 0, 0}), {-300, 0, 0}},
+        {kShort, true, shorts({0, 0, 0, 0, 32767, 0, 0, 0, 0, 32767, 0, 0}), {1, 0, 0}},
+        {kUShort, false, shorts({0, 0, 0, 0, 1000, 0, 0, 0, 0, 1000, 0, 0}), {1000, 0, 0}},
+        {kUShort, true, shorts({0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0}), {1, 0, 0}},
+    };
+    int i = 0;
+    for (const Case& c : cases) {
+        Bin bin;
+        json d = doc();
+        size_t off = bin.add(c.raw);
+        size_t elem = c.raw.size() / 3;
+        int pa = addAccessor(d, addView(d, off, c.raw.size(), elem), c.type, 3, "VEC3", 0, c.normalized);
+        addSingleMesh(d, {{"attributes", {{"POSITION", pa}}}});
+        Scene s = loadGltf(write(fmt::format("quant{}", i++), d, bin).string());
+        expectVec(s.meshes.at(0).vertices.at(1).position, c.second);
+    }
+}
+
+TEST_F(GltfLoader, SparseAccessorReplacesElements) {
+    Bin bin;
+    json d = doc();
+    size_t pos = bin.add(std::vector<float>{0, 0, 0, 9, 9, 9, 0, 1, 0});
+    size_t idx = bin.add(std::vector<uint16_t>{1, 0});
+    size_t val = bin.add(std::vector<float>{1, 0, 0});
+    int pv = addView(d, pos, 36), iv = addView(d, idx, 2), vv = addView(d, val, 12);
+    int pa = addAccessor(d, pv, kFloat, 3, "VEC3");
+    d["accessors"][pa]["sparse"] = {{"count", 1},
+                                    {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
+                                    {"values", {{"bufferView", vv}}}};
+    addSingleMesh(d, {{"attributes", {{"POSITION", pa}}}});
+    Scene s = loadGltf(write("sparse", d, bin).string());
+    expectVec(s.meshes.at(0).vertices.at(1).position, {1, 0, 0});
+}
+
+TEST_F(GltfLoader, SharedMeshInTwoNodeHierarchy) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    float h = std::sqrt(0.5f);
+    d["nodes"] = json::array({
+        {{"translation", {1, 0, 0}}, {"children", {1}}},
+        {{"mesh", 0}, {"rotation", {0, 0, h, h}}, {"scale", {2, 2, 2}}},  // 90 degrees about +z
+        {{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 5, 0, 1}}},
+    });
+    d["scenes"] = json::array({{{"nodes", {0, 2}}}});
+    Scene s = loadGltf(write("hierarchy", d, bin).string());
+    ASSERT_EQ(s.meshes.size(), 1u);
+    ASSERT_EQ(s.instances.size(), 2u);
+    EXPECT_EQ(s.instances[0].mesh, 0u);
+    EXPECT_EQ(s.instances[1].mesh, 0u);
+    expectVec(glm::vec3(s.instances[0].transform * glm::vec4(1, 0, 0, 1)), {1, 2, 0});
+    expectVec(glm::vec3(s.instances[1].transform * glm::vec4(1, 0, 0, 1)), {1, 5, 0});
+}
+
+TEST_F(GltfLoader, StripsAndFansBecomeTriangleLists) {
+    Bin bin;
+    json d = doc();
+    size_t strip = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 2, 0});
+    size_t fan = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0, -1, 0, 0});
+    int sa = addAccessor(d, addView(d, strip, 60), kFloat, 5, "VEC3");
+    int fa = addAccessor(d, addView(d, fan, 72), kFloat, 6, "VEC3");
+    size_t line = bin.add(std::vector<float>{0, 0, 0, 1, 1, 1});
+    int la = addAccessor(d, addView(d, line, 24), kFloat, 2, "VEC3");
+    d["meshes"] = json::array({{{"primitives",
+                                 {{{"attributes", {{"POSITION", sa}}}, {"mode", 5}},
+                                  {{"attributes", {{"POSITION", fa}}}, {"mode", 6}},
+                                  {{"attributes", {{"POSITION", la}}}, {"mode", 1}}}}}});
+    d["nodes"] = json::array({{{"mesh", 0}}});
+    d["scenes"] = json::array({{{"nodes", {0}}}});
+    Scene s = loadGltf(write("stripfan", d, bin).string());
+    ASSERT_EQ(s.meshes.size(), 2u);  // the line primitive is skipped
+    EXPECT_EQ(s.meshes[0].triangleCount(), 3u);
+    EXPECT_EQ(s.meshes[1].triangleCount(), 4u);
+    EXPECT_EQ(s.instances.size(), 2u);
+    // Every converted triangle keeps the counter-clockwise winding (+z normal).
+    for (const Mesh& m : s.meshes)
+        for (const Vertex& v : m.vertices) expectVec(v.normal, {0, 0, 1});
+    ASSERT_EQ(s.loadWarnings.size(), 1u);
+    EXPECT_NE(s.loadWarnings[0].find("skipped 1 point or line primitives"), std::string::npos) << s.loadWarnings[0];
+}
+
+TEST_F(GltfLoader, CameraNode) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    float h = std::sqrt(0.5f);
+    d["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}, {"zfar", 100}}}}});
+    d["nodes"].push_back({{"camera", 0}, {"translation", {0, 1, 10}}, {"rotation", {0, h, 0, h}}});  // 90 deg about +y
+    d["scenes"][0]["nodes"].push_back(1);
+    Scene s = loadGltf(write("camera", d, bin).string());
+    expectVec(s.camera.position, {0, 1, 10});
+    expectVec(glm::normalize(s.camera.target - s.camera.position), {-1, 0, 0});  // -z turned to -x
+    expectVec(s.camera.up, {0, 1, 0});
+    EXPECT_NEAR(s.camera.fovYDegrees, glm::degrees(0.8f), 1e-4f);
+    EXPECT_NEAR(s.camera.nearPlane, 0.1f, 1e-6f);
+    EXPECT_NEAR(s.camera.farPlane, 100.0f, 1e-4f);
+}
+
+TEST_F(GltfLoader, PunctualPointLights) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["extensionsUsed"] = {"KHR_lights_punctual"};
+    d["extensions"] = {{"KHR_lights_punctual",
+                        {{"lights",
+                          {{{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 10}, {"range", 7}},
+                           {{"type", "point"}}}}}}};
+    d["nodes"].push_back({{"translation", {2, 3, 4}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    d["nodes"].push_back({{"translation", {0, 0, 1}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+    d["scenes"][0]["nodes"] = {0, 1, 2};
+    Scene s = loadGltf(write("lights", d, bin).string());
+    ASSERT_EQ(s.lights.size(), 2u);
+    expectVec(s.lights[0].position, {2, 3, 4});
+    expectVec(s.lights[0].color, {10, 5, 2.5});
+    EXPECT_FLOAT_EQ(s.lights[0].radius, 7.0f);
+    expectVec(s.lights[1].position, {0, 0, 1});
+    expectVec(s.lights[1].color, {1, 1, 1});
+    EXPECT_GT(s.lights[1].radius, 1.0f);  // no range: reaches the whole bounds
+}
+
+TEST_F(GltfLoader, TexturedMaterialWithEmbeddedPng) {
+    std::vector<uint8_t> rgba(8 * 4 * 4);
+    for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = uint8_t(i * 7);
+    std::vector<uint8_t> png = pngBytes(8, 4, rgba);
+    ASSERT_FALSE(png.empty());
+    for (Storage storage : {Storage::DataUri, Storage::Glb, Storage::External}) {
+        Bin bin;
+        json d = triangleDoc(bin);
+        size_t uv = bin.add(std::vector<float>{0, 0, 1, 0, 0, 1});
+        int ta = addAccessor(d, addView(d, uv, 24), kFloat, 3, "VEC2");
+        d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = ta;
+        d["meshes"][0]["primitives"][0]["material"] = 0;
+        if (storage == Storage::Glb) {
+            size_t off = bin.add(png);
+            d["images"] = json::array({{{"bufferView", addView(d, off, png.size())}, {"mimeType", "image/png"}}});
+        } else if (storage == Storage::DataUri) {
+            d["images"] = json::array({{{"uri", "data:image/png;base64," + base64(png)}}});
+        } else {
+            writeBytes("tex.png", png);
+            d["images"] = json::array({{{"uri", "tex.png"}}});
+        }
+        d["textures"] = json::array({{{"source", 0}}});
+        d["materials"] = json::array({{{"name", "painted"},
+                                       {"pbrMetallicRoughness",
+                                        {{"baseColorFactor", {1, 0.5, 0.25, 1}},
+                                         {"baseColorTexture", {{"index", 0}}},
+                                         {"metallicFactor", 0.5},
+                                         {"roughnessFactor", 0.5}}}}});
+        Scene s = loadGltf(write(fmt::format("textured{}", int(storage)), d, bin, storage).string());
+        ASSERT_EQ(s.textures.size(), 1u);
+        const Texture& t = s.textures[0];
+        EXPECT_EQ(t.width, 8u);
+        EXPECT_EQ(t.height, 4u);
+        ASSERT_EQ(t.mips.size(), mipLevelCount(8, 4));
+        EXPECT_EQ(t.mips[0], rgba);
+        EXPECT_EQ(t.mips.back().size(), 4u);
+        ASSERT_EQ(s.materials.size(), 1u);
+        const Material& m = s.materials[0];
+        EXPECT_EQ(m.surface, SurfaceShader::Textured);
+        EXPECT_EQ(m.texture, 0);
+        expectVec(m.diffuse, {0.5f, 0.25f, 0.125f});
+        expectVec(m.specular, {0.52f, 0.27f, 0.145f});
+        EXPECT_NEAR(m.exponent, 30.0f, 1e-3f);  // 2 / 0.5^4 - 2
+        EXPECT_EQ(s.instances.at(0).material, 0u);
+    }
+}
+
+TEST_F(GltfLoader, UndecodableImageOnlyLosesTheTexture) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["meshes"][0]["primitives"][0]["material"] = 0;
+    d["images"] = json::array({{{"uri", "data:image/png;base64," + base64({1, 2, 3, 4, 5, 6, 7, 8})}}});
+    d["textures"] = json::array({{{"source", 0}}});
+    d["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+    Scene s = loadGltf(write("badimage", d, bin).string());
+    EXPECT_TRUE(s.textures.empty());
+    EXPECT_EQ(s.materials.at(0).surface, SurfaceShader::Constant);
+    EXPECT_FALSE(s.loadWarnings.empty());
+}
+
+// ---- refused inputs -------------------------------------------------------------
+
+TEST_F(GltfLoader, RefusesTruncatedGlb) {
+    Bin bin;
+    std::vector<uint8_t> bytes = glbBytes(triangleDoc(bin), bin.bytes);
+    bytes.resize(bytes.size() / 2);
+    expectError(writeBytes("half.glb", bytes), "truncated GLB");
+    bytes.resize(7);
+    expectError(writeBytes("tiny.glb", bytes), "truncated GLB");
+}
+
+TEST_F(GltfLoader, RefusesWrongGlbChunkLength) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
+    std::vector<uint8_t> bytes = glbBytes(d, bin.bytes);
+    bytes[12] = 0xF0;  // JSON chunk length far past the end
+    bytes[13] = 0xFF;
+    expectError(writeBytes("chunk.glb", bytes), "runs past the end of the file");
+    // A BIN chunk length 4 bytes too long.
+    bytes = glbBytes(d, bin.bytes);
+    uint32_t jsonLength;
+    std::memcpy(&jsonLength, &bytes[12], 4);
+    uint32_t binLength;
+    std::memcpy(&binLength, &bytes[20 + jsonLength], 4);
+    binLength += 4;
+    std::memcpy(&bytes[20 + jsonLength], &binLength, 4);
+    expectError(writeBytes("binchunk.glb", bytes), "runs past the end of the file");
+}
+
+TEST_F(GltfLoader, RefusesAccessorPastItsBufferView) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["accessors"][0]["count"] = 4;
+    expectError(write("pastview", d, bin), "accessor 0 reads past its buffer view 0");
+    d["accessors"][0]["count"] = 3;
+    d["accessors"][0]["byteOffset"] = 4;
+    expectError(write("pastview2", d, bin), "accessor 0 reads past its buffer view 0");
+}
+
+TEST_F(GltfLoader, RefusesBufferViewPastItsBuffer) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["bufferViews"][0]["byteLength"] = 40;
+    expectError(write("pastbuffer", d, bin), "buffer view 0 reads past its buffer 0");
+    d["bufferViews"][0]["byteLength"] = 36;
+    d["bufferViews"][0]["byteOffset"] = 4;
+    expectError(write("pastbuffer2", d, bin, Storage::Glb), "buffer view 0 reads past its buffer 0");
+}
+
+TEST_F(GltfLoader, RefusesStrideSmallerThanTheElement) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["bufferViews"][0]["byteStride"] = 8;
+    expectError(write("stride", d, bin), "byte stride 8 of buffer view 0 is smaller than its 12-byte element");
+}
+
+TEST_F(GltfLoader, RefusesIndexBeyondTheVertices) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    size_t idx = bin.add(std::vector<uint16_t>{0, 1, 3, 0});
+    int ia = addAccessor(d, addView(d, idx, 6), kUShort, 3, "SCALAR");
+    d["meshes"][0]["primitives"][0]["indices"] = ia;
+    expectError(write("badindex", d, bin), "index 3 (at position 2) is >= the vertex count 3");
+}
+
+TEST_F(GltfLoader, RefusesCountsThatOverflow32Bits) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    // 1431655766 * 12 = 2^34 + 8: wraps to 8 bytes in 32-bit arithmetic.
+    d["accessors"][0]["count"] = 1431655766ull;
+    expectError(write("wrap", d, bin), "accessor 0 reads past its buffer view 0");
+    d["accessors"][0]["count"] = 4294967299ull;  // 2^32 + 3
+    expectError(write("huge", d, bin), "count 4294967299 exceeds the 32-bit limit");
+}
+
+TEST_F(GltfLoader, RefusesNonFinitePositions) {
+    Bin bin;
+    json d = doc();
+    float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    size_t off = bin.add(std::vector<float>{0, 0, 0, 1, nan, 0, 0, 1, 0});
+    int pa = addAccessor(d, addView(d, off, 36), kFloat, 3, "VEC3");
+    addSingleMesh(d, {{"attributes", {{"POSITION", pa}}}});
+    expectError(write("nan", d, bin), "vertex 1 has a non-finite position");
+    Bin bin2;
+    off = bin2.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, inf, 0});
+    expectError(write("inf", d, bin2), "vertex 2 has a non-finite position");
+}
+
+TEST_F(GltfLoader, RefusesCyclicNodes) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["nodes"] = json::array({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}});
+    expectError(write("cycle", d, bin), "node graph has a cycle");
+    d["nodes"] = json::array({{{"mesh", 0}, {"children", {0}}}});
+    expectError(write("selfcycle", d, bin), "node graph has a cycle");
+    d["nodes"] = json::array({{{"mesh", 0}, {"children", {1}}}, {{"children", {2}}}, {{"children", {1}}}});
+    d.erase("scenes");
+    d.erase("scene");
+    expectError(write("cycle3", d, bin), "node graph has a cycle");
+}
+
+TEST_F(GltfLoader, BoundsRecursionDepth) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["nodes"] = json::array();
+    for (int i = 0; i < 600; ++i) d["nodes"].push_back({{"children", {i + 1}}});
+    d["nodes"].push_back({{"mesh", 0}});
+    expectError(write("deep", d, bin), "node hierarchy is deeper than 512 levels");
+}
+
+TEST_F(GltfLoader, RefusesUrisThatEscapeTheFolder) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    fs::path sub = dir / "sub";
+    fs::create_directories(sub);
+    fs::path outside = write("outside", d, bin);  // writes outside.bin next to it
+    for (std::string uri : {"../outside.bin", "/etc/passwd", "..%2Foutside.bin", "a/../../outside.bin",
+                            "file:///etc/passwd", "C:\\x.bin"}) {
+        d["buffers"] = json::array({{{"byteLength", bin.bytes.size()}, {"uri", uri}}});
+        std::ofstream(sub / "escape.gltf") << d.dump();
+        expectError(sub / "escape.gltf", "escapes the file's folder");
+    }
+    d["buffers"] = json::array({{{"byteLength", bin.bytes.size()}, {"uri", "outside.bin"}}});
+    d["images"] = json::array({{{"uri", "../tex.png"}}});
+    std::ofstream(dir / "imgescape.gltf") << d.dump();
+    expectError(dir / "imgescape.gltf", "image 0 uri '../tex.png' escapes the file's folder");
+}
+
+TEST_F(GltfLoader, RefusesEmptyDirectoryAndMissingFiles) {
+    expectError(writeBytes("empty.gltf", {}), "is empty (0 bytes)");
+    expectError(writeBytes("empty.glb", {}), "is empty (0 bytes)");
+    fs::create_directories(dir / "folder.gltf");
+    expectError(dir / "folder.gltf", "is a directory");
+    expectError(dir / "missing.glb", "file not found");
+    // A missing .bin is an error too (images only lose their texture).
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["buffers"] = json::array({{{"byteLength", bin.bytes.size()}, {"uri", "gone.bin"}}});
+    std::ofstream(dir / "nobin.gltf") << d.dump();
+    expectError(dir / "nobin.gltf", "gone.bin");
+}
+
+TEST_F(GltfLoader, RefusesGltf1AndUnsupportedRequiredExtensions) {
+    expectError(writeText("old.gltf", R"({"asset":{"version":"1.0"},"meshes":{}})"), "glTF 1.0 is not supported");
+    expectError(writeText("old2.gltf", R"({"asset":{"version":"1.0"}})"), "glTF 1.0 is not supported");
+    std::vector<uint8_t> glb1 = {'g', 'l', 'T', 'F', 1, 0, 0, 0, 20, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    expectError(writeBytes("old.glb", glb1), "glTF 1.0 is not supported");
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    d["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    expectError(write("draco", d, bin), "requires extension KHR_draco_mesh_compression, which visbuf does not support");
+    expectError(write("dracoglb", d, bin, Storage::Glb),
+                "requires extension KHR_draco_mesh_compression, which visbuf does not support");
+    expectError(writeText("notjson.gltf", "{\"asset\": "), "invalid JSON");
+}
+
+// ---- Debian's assimp-testmodels -------------------------------------------------------
+
+TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
+    fs::path root = "/usr/share/assimp/models/glTF2";
+    if (!fs::is_directory(root)) GTEST_SKIP() << root << " is absent (apt-get install assimp-testmodels)";
+    for (const char* good : {"BoxTextured-glTF/BoxTextured.gltf", "BoxTextured-glTF-Binary/BoxTextured.glb",
+                             "BoxTextured-glTF-Embedded/BoxTextured.gltf",
+                             "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf",
+                             "2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTexcoords-glTF/boxTexcoords.gltf"}) {
+        fs::path p = root / good;
+        if (!fs::exists(p)) continue;
+        SCOPED_TRACE(p.string());
+        Scene s;
+        ASSERT_NO_THROW(s = loadGltf(p.string()));
+        EXPECT_FALSE(s.instances.empty());
+        if (p.string().find("BoxTextured") != std::string::npos) {
+            ASSERT_EQ(s.textures.size(), 1u);
+            EXPECT_EQ(s.materials.at(s.instances.at(0).material).surface, SurfaceShader::Textured);
+        }
+    }
+    // The techniqueWebGL variant requires KHR_technique_webgl, which visbuf
+    // cannot honour: refused, as glTF asks of a loader without the extension.
+    fs::path technique = root / "BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf";
+    if (fs::exists(technique)) {
+        try {
+            loadGltf(technique.string());
+            ADD_FAILURE() << technique;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("requires extension KHR_technique_webgl"), std::string::npos);
+        }
+    }
+    // Everything else, broken files included: a scene or a one-line vb::Error.
+    int files = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(root)) {
+        std::string ext = entry.path().extension().string();
+        if (!entry.is_regular_file() || (ext != ".gltf" && ext != ".glb")) continue;
+        ++files;
+        SCOPED_TRACE(entry.path().string());
+        try {
+            Scene s = loadGltf(entry.path().string());
+            EXPECT_NO_THROW(validateScene(s));
+        } catch (const Error& e) {
+            std::string m = e.what();
+            EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+            EXPECT_NE(m.find(entry.path().filename().string()), std::string::npos) << m;
+        }
+    }
+    EXPECT_GT(files, 10);
+}
+
+}  // namespace
+}  // namespace vb
