@@ -1128,7 +1128,11 @@ private:
         if (!model_.animations.empty()) warnOnce("anim", "ignores animations (the scene is shown at rest)");
         if (skippedPrimitives_)
             warn(fmt::format("skipped {} point or line primitives (visbuf draws triangles)", skippedPrimitives_));
-        if (scene_.instances.empty()) fail("has no triangle meshes in its scene");
+        if (scene_.instances.empty())
+            fail(skippedPrimitives_ ? fmt::format("has no triangle meshes in its scene (only {} point or line "
+                                                  "primitives, which visbuf does not draw)",
+                                                  skippedPrimitives_)
+                                    : std::string("has no triangle meshes in its scene"));
         Bounds b = worldBounds();
         setCamera(b);
         setLights(b);
