@@ -42,6 +42,7 @@ int runScenes(const CommonOptions&, const std::vector<std::string>& names) {
             fmt::print("  {:<22} {:>12}\n", "lights", s.lights);
         fmt::print("  {:<22} {}{}\n", "visibility ID", ids.describe(),
                    ids.wide ? " -- too many instances x triangles for 32 bits, switched to 64-bit IDs" : "");
+        for (const std::string& w : scene.loadWarnings) fmt::print("  skipped: {}\n", w);
     }
     return 0;
 }
