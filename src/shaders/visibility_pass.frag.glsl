@@ -3,9 +3,12 @@
 // (instance, triangle) ID and, implicitly, depth. Nothing else is computed.
 #include "common.glsl"
 
+// The scene's ID split, fixed when the pipeline is made: no per-fragment loads.
+layout(constant_id = 0) const uint TRI_BITS = 0;
+layout(constant_id = 1) const uint WIDE_IDS = 0;
 layout(location = 0) flat in uint inInstance;
 layout(location = 0) out uvec4 outId;  // R32_UINT, or R32G32_UINT for 64-bit IDs
 
 void main() {
-    outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), frame.triBits, frame.wideIds), 0u, 0u);
+    outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), TRI_BITS, WIDE_IDS), 0u, 0u);
 }
