@@ -122,6 +122,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.vertexParams = m.vertexParams;
         g.vertexShader = uint32_t(m.vertex);
         g.textured = m.texture >= 0;
+        g.opacity = m.opacity;
+        g.alphaCutoff = m.alphaCutoff;
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");

@@ -823,8 +823,9 @@ private:
         // diffuse term by the (sRGB) texture; a metal's specular tint takes
         // the factor only. The metallic-roughness, normal and occlusion
         // textures are not used. Emissive is ignored for now (the BRDF has no
-        // emission term). alphaMode and doubleSided are read but every surface
-        // is drawn opaque and with back faces culled.
+        // emission term). alphaMode MASK is alpha-tested in every pipeline
+        // (opacity = base color alpha, alphaCutoff); BLEND is drawn opaque.
+        // Every surface is drawn two-sided.
         // KHR_materials_pbrSpecularGlossiness: diffuseFactor/diffuseTexture,
         // specularFactor and roughness = 1 - glossiness.
         const tinygltf::Material& gm = model_.materials[size_t(index)];
@@ -841,6 +842,7 @@ private:
         m.diffuse = glm::vec3(base) * (1.0f - metallic);
         m.specular = glm::mix(glm::vec3(0.04f), glm::vec3(base), metallic);
         m.exponent = exponentFromRoughness(roughness);
+        m.opacity = base.a;
 
         auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
         if (sg != gm.extensions.end() && sg->second.IsObject()) {
@@ -853,6 +855,7 @@ private:
                 for (int c = 0; c < 3; ++c) specular[c] = float(e.Get("specularFactor").Get(c).GetNumberAsDouble());
             float gloss = e.Has("glossinessFactor") ? float(e.Get("glossinessFactor").GetNumberAsDouble()) : 1.0f;
             m.diffuse = glm::clamp(glm::vec3(diffuse), 0.0f, 1.0f);
+            m.opacity = std::clamp(diffuse.a, 0.0f, 1.0f);
             m.specular = glm::clamp(specular, 0.0f, 1.0f);
             m.exponent = exponentFromRoughness(std::clamp(1.0f - gloss, 0.0f, 1.0f));
             if (e.Has("diffuseTexture") && e.Get("diffuseTexture").Has("index")) {
@@ -875,9 +878,12 @@ private:
         bool emissive = gm.emissiveTexture.index >= 0;
         for (double v : gm.emissiveFactor) emissive = emissive || v != 0.0;
         if (emissive) warnOnce("emissive", "ignores emissive materials (not yet rendered)");
-        if (gm.alphaMode == "MASK" || gm.alphaMode == "BLEND")
-            warnOnce("alpha", fmt::format("material alphaMode {} is read but surfaces are drawn opaque", gm.alphaMode));
-        if (gm.doubleSided) warnOnce("doubleSided", "doubleSided materials are drawn with back faces culled");
+        if (gm.alphaMode == "MASK") {
+            m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
+        } else if (gm.alphaMode == "BLEND") {
+            warnOnce("alpha", "draws alphaMode BLEND materials opaque");
+        }
+        if (!gm.doubleSided) warnOnce("doubleSided", "draws single-sided materials two-sided");
         scene_.materials.push_back(m);
         materialCache_[size_t(index)] = int32_t(scene_.materials.size() - 1);
         return materialCache_[size_t(index)];

@@ -62,6 +62,11 @@ struct Material {
     glm::vec4 params{1.0f};     // surface-shader parameters (see SurfaceShader)
     glm::vec2 vertexParams{0};  // foliage: amplitude, frequency
     int32_t texture = -1;       // index into Scene::textures, or -1
+    // Alpha testing (glTF alphaMode MASK): where opacity * texture alpha is
+    // below alphaCutoff the surface is absent, in every pipeline's raster pass.
+    float opacity = 1.0f;
+    float alphaCutoff = -1.0f;  // < 0: opaque
+    bool alphaMasked() const { return alphaCutoff >= 0.0f; }
 };
 
 struct Instance {

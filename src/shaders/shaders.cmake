@@ -1,7 +1,9 @@
 # Every shader of every pass. Variants: ms1 reads a multisampled visibility
 # buffer (Vulkan forbids binding a 1-sample image to a 2DMS declaration).
-vb_shader(visibility_pass.vert.glsl)
-vb_shader(visibility_pass.frag.glsl)
+# Visibility and depth passes: opaque, and alpha-tested (masked) materials.
+vb_shader(visibility_pass.vert.glsl VARIANT opaque MASKED=0 VARIANT masked MASKED=1)
+vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 VARIANT ids_masked MASKED=1 DEPTH_ONLY=0
+          VARIANT depth_masked MASKED=1 DEPTH_ONLY=1)
 foreach(s light_cull_pass worklist_build shading_pass vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()

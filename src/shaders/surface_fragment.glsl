@@ -7,6 +7,9 @@
 #include "fragments/surface.glsl"
 
 layout(constant_id = 0) const uint SURFACE_SHADER = 0;
+// Alpha-tested material in a pass that decides visibility itself (G-buffer);
+// the forward pass's depth test "equal" already rejects what the prepass discarded.
+layout(constant_id = 3) const bool ALPHA_TEST = false;
 layout(location = 0) in vec3 inWorld;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec2 inUv;
@@ -20,6 +23,7 @@ Surface fragmentSurface(out vec3 viewDir) {
     v.normal = inNormal;
     v.uv = inUv;
     viewDir = normalize(frame.cameraPos - inWorld);
+    if (ALPHA_TEST && alphaDiscarded(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
     return ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, dFdx(inUv), dFdy(inUv));
 }
 #endif

@@ -1,5 +1,6 @@
 #version 460
-// Visibility pass (paper §2, §3.2), vertex stage: position only. The
+// Visibility pass (paper §2, §3.2), vertex stage: position only (and, for
+// alpha-tested materials, the texture coordinate the test needs). The
 // material's vertex shader runs here just far enough to place the vertex.
 // Per-draw instance data comes in push constants, so no vertex loads an
 // instance or material record.
@@ -8,8 +9,11 @@
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 0) flat out uint outInstance;
+#if MASKED
+layout(location = 2) in vec2 inUv;
+layout(location = 1) out vec2 outUv;
+#endif
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
-
 
 void main() {
     precise vec3 world = ShadeVertexLocal(draw.vertexShader, mat3(draw.objectToWorld), draw.objectToWorld[3].xyz,
@@ -21,4 +25,7 @@ void main() {
     precise vec4 clip = frame.viewProj * vec4(world, 1.0);
     gl_Position = clip;
     outInstance = draw.instance;
+#if MASKED
+    outUv = inUv;
+#endif
 }

@@ -90,6 +90,62 @@ TEST_F(GpuTest, ReverseViewAgrees) {
     expectSamePictures(scene, 1, "warehouse reverse view 1spp", &c);
 }
 
+// Alpha testing (glTF MASK): a quad whose texture alpha is a checker of 0 and
+// 255 in front of an opaque one. Cut-out cells must show the back quad in the
+// visibility buffer, and all pipelines must agree.
+TEST_F(GpuTest, AlphaMaskCutsOutInEveryPipeline) {
+    Scene scene;
+    scene.name = "alpha-mask";
+    Mesh quad;
+    quad.vertices = {{{-1, -1, 0}, {0, 0, 1}, {0, 1}}, {{1, -1, 0}, {0, 0, 1}, {1, 1}},
+                     {{1, 1, 0}, {0, 0, 1}, {1, 0}}, {{-1, 1, 0}, {0, 0, 1}, {0, 0}}};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    scene.meshes.push_back(quad);
+    Texture tex;
+    tex.name = "cutout";
+    tex.width = tex.height = 64;
+    tex.mips.emplace_back(64 * 64 * 4);
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 64; ++x) {
+            uint8_t* p = &tex.mips[0][(y * 64 + x) * 4];
+            p[0] = 230, p[1] = 120, p[2] = 40, p[3] = ((x / 16) + (y / 16)) % 2 ? 0 : 255;
+        }
+    generateMips(tex);
+    scene.textures.push_back(tex);
+    Material front;
+    front.name = "cutout";
+    front.surface = SurfaceShader::Textured;
+    front.texture = 0;
+    front.alphaCutoff = 0.5f;
+    Material back;
+    back.name = "back";
+    back.diffuse = {0.2f, 0.5f, 0.9f};
+    scene.materials = {front, back};
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    scene.instances.push_back({glm::translate(glm::mat4(1.0f), {0, 0, -0.5f}) * glm::scale(glm::mat4(1.0f), glm::vec3(3.0f)), 0, 1});
+    scene.lights.push_back({{0, 0, 3}, 30.0f, glm::vec3(30.0f)});
+    scene.camera.position = {0, 0, 3};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 60;
+    expectSamePictures(scene, 1, "alpha mask 1spp");
+    if (supports(4)) expectSamePictures(scene, 4, "alpha mask 4spp");
+
+    // Texel cells are 16 texels, a quarter of the quad; cell (0,0) is opaque,
+    // (1,0) cut out. The front quad is 3 units from a 60-degree camera.
+    RenderedFrame f = renderVisibility(scene, smallFrame(scene, 1));
+    auto idAtCell = [&](float cu, float cv) {
+        // uv (cu, cv) on the front quad -> world (2cu-1, 1-2cv, 0) -> pixel via the camera
+        float wx = 2 * cu - 1, wy = 1 - 2 * cv;
+        float t = 1.0f / std::tan(glm::radians(30.0f));
+        float px = 160.0f + wx / 3.0f * t * 90.0f, py = 90.0f - wy / 3.0f * t * 90.0f;
+        return f.readback.id(uint32_t(px), uint32_t(py), 0).x;
+    };
+    EXPECT_EQ(idAtCell(0.125f, 0.125f), 0u);  // opaque cell: the front quad
+    EXPECT_EQ(idAtCell(0.375f, 0.125f), 1u);  // cut-out cell: the quad behind
+    EXPECT_EQ(idAtCell(0.375f, 0.375f), 0u);
+    EXPECT_EQ(idAtCell(0.625f, 0.375f), 1u);
+}
+
 // A steep checkerboard at grazing angles: mip selection from the visibility
 // pipeline's analytic differentials must match the hardware derivatives.
 Scene grazingCheckerboard() {

@@ -6,13 +6,17 @@
 namespace vb {
 
 namespace {
-std::tuple<uint32_t, uint32_t> kernelKey(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex)}; }
 }  // namespace
+
+std::tuple<uint32_t, uint32_t, bool> SurfaceDraws::kernelKey(const Material& m) const {
+    return {uint32_t(m.surface), uint32_t(m.vertex), alphaTest_ && m.alphaMasked()};
+}
 
 SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const std::string& fragmentSpv,
                            const std::vector<VkFormat>& colorFormats, VkFormat depthFormat, uint32_t samples,
-                           VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1)
-    : scene_(scene) {
+                           VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1,
+                           bool alphaTest)
+    : scene_(scene), alphaTest_(alphaTest) {
     const Scene& s = scene.scene();
     for (uint32_t m : scene.usedMaterials()) {
         auto key = kernelKey(s.materials[m]);
@@ -30,7 +34,7 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const std:
         d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                               {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                               {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
-        d.spec.set(0, std::get<0>(key)).set(1, std::get<1>(key));
+        d.spec.set(0, std::get<0>(key)).set(1, std::get<1>(key)).set(3, std::get<2>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));
     }

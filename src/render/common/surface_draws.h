@@ -14,17 +14,21 @@ namespace vb {
 class SurfaceDraws {
 public:
     // `set1` is the pass's own descriptor set layout (may be empty).
+    // alphaTest: alpha-masked materials discard their cut-out fragments here.
     SurfaceDraws(const Context& ctx, const GpuScene& scene, const std::string& fragmentSpv,
                  const std::vector<VkFormat>& colorFormats, VkFormat depthFormat, uint32_t samples,
-                 VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1);
+                 VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1, bool alphaTest);
 
     // Inside vkCmdBeginRendering; binds and draws everything.
     void record(VkCommandBuffer cmd, VkDescriptorSet set1) const;
     VkDescriptorSetLayout set1Layout() const { return kernels_.begin()->second.setLayout(1); }
 
 private:
+    std::tuple<uint32_t, uint32_t, bool> kernelKey(const Material& m) const;
+
     const GpuScene& scene_;
-    std::map<std::tuple<uint32_t, uint32_t>, Pipeline> kernels_;
+    bool alphaTest_;
+    std::map<std::tuple<uint32_t, uint32_t, bool>, Pipeline> kernels_;
     std::vector<uint32_t> order_;  // instance indices sorted by material
 };
 

@@ -19,7 +19,7 @@ ForwardPipeline::ForwardPipeline(const Context& ctx, GpuScene& scene, const Fram
     draws_ = std::make_unique<SurfaceDraws>(ctx, scene, "forward_pass.frag.spv",
                                             std::vector<VkFormat>{VK_FORMAT_R16G16B16A16_SFLOAT},
                                             depth_.desc().format, s.samples, VK_COMPARE_OP_EQUAL, false,
-                                            std::vector<BindingDesc>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}});
+                                            std::vector<BindingDesc>{{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}, false);
     pool_ = DescriptorPool(ctx.device(), 1);
     set_ = pool_.allocate(draws_->set1Layout());
     DescriptorWriter(set_).storage(0, lights_->tileLights()).update(ctx.device());

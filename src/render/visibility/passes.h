@@ -33,6 +33,11 @@ private:
     const Image* ids_;
     FrameSettings settings_;
     Pipeline pipeline_;
+    // Alpha-tested materials: their own pipeline with the material texture (set 2).
+    Pipeline masked_;
+    std::vector<uint32_t> opaqueDraws_, maskedDraws_;  // instance indices; masked sorted by material
+    DescriptorPool pool_;
+    VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
 };
 
 // Worklist pass: (tile, material) records, then the counting sort into one

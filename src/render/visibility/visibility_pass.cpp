@@ -2,6 +2,8 @@
 // a packed (instance, triangle) ID per sample. No attributes, no textures.
 #include "render/visibility/passes.h"
 
+#include <algorithm>
+
 namespace vb {
 
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
@@ -9,9 +11,9 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
     : scene_(scene), depth_(depth), ids_(ids), settings_(settings) {
     pipeline_ = Pipeline(ctx.device(), {sceneSetBindings()}, sizeof(vbgl::VisibilityDraw));
     Pipeline::GraphicsDesc d;
-    d.vertexSpv = "visibility_pass.vert.spv";
+    d.vertexSpv = "visibility_pass.vert.opaque.spv";
     if (ids) {
-        d.fragmentSpv = "visibility_pass.frag.spv";
+        d.fragmentSpv = "visibility_pass.frag.ids.spv";
         d.colorFormats = {ids->desc().format};
     }
     d.depthFormat = depth.desc().format;
@@ -20,6 +22,20 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
     d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
     d.spec.set(0, scene.ids().triangleBits).set(1, scene.ids().wide ? 1u : 0u);
     pipeline_.createGraphics(d);
+
+    const Scene& sc = scene.scene();
+    for (uint32_t i = 0; i < sc.instances.size(); ++i)
+        (sc.materials[sc.instances[i].material].alphaMasked() ? maskedDraws_ : opaqueDraws_).push_back(i);
+    if (maskedDraws_.empty()) return;
+    std::stable_sort(maskedDraws_.begin(), maskedDraws_.end(),
+                     [&](uint32_t a, uint32_t b) { return sc.instances[a].material < sc.instances[b].material; });
+    masked_ = Pipeline(ctx.device(), {sceneSetBindings(), {}, materialSetBindings()}, sizeof(vbgl::VisibilityDraw));
+    d.vertexSpv = "visibility_pass.vert.masked.spv";
+    d.fragmentSpv = ids ? "visibility_pass.frag.ids_masked.spv" : "visibility_pass.frag.depth_masked.spv";
+    d.vertexAttributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
+    masked_.createGraphics(d);
+    pool_ = DescriptorPool(ctx.device(), 1);
+    emptySet_ = pool_.allocate(masked_.setLayout(1));
 }
 
 void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
@@ -48,12 +64,23 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
     const Scene& scene = scene_.scene();
-    for (auto& d : scene_.draws()) {
-        const Instance& inst = scene.instances[d.instance];
+    auto draw = [&](const Pipeline& p, uint32_t i) {
+        const Instance& inst = scene.instances[i];
         const Material& mat = scene.materials[inst.material];
-        vbgl::VisibilityDraw push{inst.transform, d.instance, uint32_t(mat.vertex), mat.vertexParams};
-        pushConstants(cmd, pipeline_, push);
+        vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
+        pushConstants(cmd, p, push);
+        const GpuScene::Draw& d = scene_.draws()[i];
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    };
+    for (uint32_t i : opaqueDraws_) draw(pipeline_, i);
+    uint32_t bound = UINT32_MAX;
+    for (uint32_t i : maskedDraws_) {
+        uint32_t m = scene.instances[i].material;
+        if (m != bound) {
+            bindSets(cmd, masked_, {scene_.sceneSet(), emptySet_, scene_.materialSet(m)});
+            bound = m;
+        }
+        draw(masked_, i);
     }
     vkCmdEndRendering(cmd);
 

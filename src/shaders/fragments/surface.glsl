@@ -50,6 +50,15 @@ float filteredChecker(vec2 p, vec2 dpdx, vec2 dpdy) {
     return 0.5 - 0.5 * i.x * i.y;
 }
 
+// Alpha testing (glTF alphaMode MASK), the same test in every raster pass
+// that decides visibility: the visibility and depth passes and the G-buffer.
+bool alphaDiscarded(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
+    if (m.alphaCutoff < 0.0) return false;
+    float a = m.opacity;
+    if (m.textured != 0u) a *= textureGrad(materialTexture, uv * m.params.xy, dUVdx * m.params.xy, dUVdy * m.params.xy).a;
+    return a < m.alphaCutoff;
+}
+
 Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, vec2 dUVdx, vec2 dUVdy) {
     Surface s;
     s.position = v.position;

@@ -39,6 +39,9 @@ struct GpuMaterial {
     vec2 vertexParams;
     uint vertexShader;
     uint textured;
+    float opacity;
+    float alphaCutoff;  // < 0: opaque (alpha testing off)
+    vec2 pad;
 };
 
 struct GpuLight {
@@ -81,6 +84,7 @@ struct VisibilityDraw {
     uint instance;
     uint vertexShader;
     vec2 vertexParams;
+    uint material;  // read by alpha-tested draws only
 };
 
 // Push constants of one draw of the G-buffer and forward passes.
@@ -111,11 +115,11 @@ VB_NAMESPACE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 64);
+static_assert(sizeof(vbgl::GpuMaterial) == 80);
 static_assert(sizeof(vbgl::GpuLight) == 32);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
-static_assert(sizeof(vbgl::VisibilityDraw) == 80);
+static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
 #endif
 #endif
