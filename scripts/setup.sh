@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libvulkan-dev glslc spirv-tools mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev libstb-dev libtinygltf-dev libmeshoptimizer-dev
-  libgtest-dev libembree-dev assimp-testmodels
+  libgtest-dev libembree-dev assimp-testmodels clang libclang-rt-14-dev
   python3 python3-matplotlib python3-jsonschema
 )
 missing=()
