@@ -16,7 +16,7 @@ bash scripts/fuzz.sh
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVB_SANITIZE=ON >/dev/null
 cmake --build build-asan --target visbuf_unit_tests -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest -L unit --output-on-failure -j2 | tail -8)
+  ctest -L unit --output-on-failure -j2)
 
 cd "$BUILD_DIR"
 ctest --output-on-failure -j2 --timeout 900 "$@"
