@@ -124,6 +124,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.textured = m.texture >= 0;
         g.opacity = m.opacity;
         g.alphaCutoff = m.alphaCutoff;
+        g.uvRow0 = m.uvRow0;
+        g.uvRow1 = m.uvRow1;
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");

@@ -61,10 +61,10 @@ constexpr uint64_t kMaxDatalessElements = uint64_t(1) << 24;  // all-zero / spar
 
 // Extensions visbuf honours well enough that a file may require them.
 const std::set<std::string> kSupportedRequired = {"KHR_lights_punctual", "KHR_mesh_quantization",
-                                                  "KHR_materials_pbrSpecularGlossiness"};
+                                                  "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform"};
 // Extensions that change what we read (the rest of extensionsUsed draw a warning).
 const std::set<std::string> kUnderstood = {"KHR_lights_punctual", "KHR_mesh_quantization",
-                                           "KHR_materials_pbrSpecularGlossiness"};
+                                           "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform"};
 
 std::string oneLine(const std::string& s) {
     std::string out;
@@ -864,6 +864,27 @@ private:
                                    ? e.Get("diffuseTexture").Get("texCoord").GetNumberAsInt()
                                    : 0;
             }
+        }
+        // KHR_texture_transform on the base color texture: uv' = T * R * S * uv.
+        auto tt = pbr.baseColorTexture.extensions.find("KHR_texture_transform");
+        if (baseTexture >= 0 && tt != pbr.baseColorTexture.extensions.end() && tt->second.IsObject()) {
+            const tinygltf::Value& e = tt->second;
+            auto number = [&](const tinygltf::Value& v, float fallback) {
+                double d = v.IsNumber() ? v.GetNumberAsDouble() : double(fallback);
+                return std::isfinite(d) ? float(d) : fallback;
+            };
+            glm::vec2 offset(0.0f), scale(1.0f);
+            float rotation = e.Has("rotation") ? number(e.Get("rotation"), 0.0f) : 0.0f;
+            if (e.Has("offset") && e.Get("offset").IsArray() && e.Get("offset").ArrayLen() == 2)
+                offset = {number(e.Get("offset").Get(0), 0.0f), number(e.Get("offset").Get(1), 0.0f)};
+            if (e.Has("scale") && e.Get("scale").IsArray() && e.Get("scale").ArrayLen() == 2)
+                scale = {number(e.Get("scale").Get(0), 1.0f), number(e.Get("scale").Get(1), 1.0f)};
+            if (e.Has("texCoord") && e.Get("texCoord").IsInt()) baseTexCoord = e.Get("texCoord").GetNumberAsInt();
+            // Rows (cos, sin) and (-sin, cos): the orientation the Khronos sample
+            // TextureTransformTest checks (its arrows hit the green marks).
+            float c = std::cos(rotation), s = std::sin(rotation);
+            m.uvRow0 = {c * scale.x, s * scale.y, offset.x};
+            m.uvRow1 = {-s * scale.x, c * scale.y, offset.y};
         }
         if (baseTexture >= 0) {
             int32_t tex = textureFor(baseTexture, baseTexCoord, who);

@@ -66,6 +66,9 @@ struct Material {
     // below alphaCutoff the surface is absent, in every pipeline's raster pass.
     float opacity = 1.0f;
     float alphaCutoff = -1.0f;  // < 0: opaque
+    // Affine texture-coordinate transform (glTF KHR_texture_transform), rows of
+    // a 2x3 matrix applied to (u, v, 1) before the surface shader's params.xy.
+    glm::vec3 uvRow0{1, 0, 0}, uvRow1{0, 1, 0};
     bool alphaMasked() const { return alphaCutoff >= 0.0f; }
 };
 

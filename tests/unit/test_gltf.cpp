@@ -706,5 +706,28 @@ TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
     EXPECT_GT(files, 10);
 }
 
+// KHR_texture_transform, as Khronos' TextureTransformTest defines it (its
+// rendered arrows hit the green marks with this orientation, checked by eye).
+TEST(GltfAssimpModels, TextureTransform) {
+    const std::string path = "/usr/share/assimp/models/glTF2/textureTransform/TextureTransformTest.gltf";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (apt-get install assimp-testmodels)";
+    Scene scene = loadGltf(path);
+    auto material = [&](const std::string& name) -> const Material& {
+        for (auto& m : scene.materials)
+            if (m.name == name) return m;
+        throw std::runtime_error("no material " + name);
+    };
+    EXPECT_EQ(material("Offset UV").uvRow0, glm::vec3(1, 0, 0.5f));
+    EXPECT_EQ(material("Offset UV").uvRow1, glm::vec3(0, 1, 0.5f));
+    const float r = 0.39269908169872414f;
+    const Material& rot = material("Rotation");
+    EXPECT_NEAR(rot.uvRow0.x, std::cos(r), 1e-6);
+    EXPECT_NEAR(rot.uvRow0.y, std::sin(r), 1e-6);
+    EXPECT_NEAR(rot.uvRow1.x, -std::sin(r), 1e-6);
+    EXPECT_NEAR(rot.uvRow1.y, std::cos(r), 1e-6);
+    EXPECT_EQ(material("Scale").uvRow0, glm::vec3(1.5f, 0, 0));
+    for (auto& w : scene.loadWarnings) EXPECT_EQ(w.find("KHR_texture_transform"), std::string::npos) << w;
+}
+
 }  // namespace
 }  // namespace vb

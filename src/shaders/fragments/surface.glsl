@@ -50,12 +50,20 @@ float filteredChecker(vec2 p, vec2 dpdx, vec2 dpdy) {
     return 0.5 - 0.5 * i.x * i.y;
 }
 
+// The material's texture coordinates: its affine transform, then the
+// surface shader's scale; the same linear part for uv differentials.
+vec2 materialUv(GpuMaterial m, vec2 uv) {
+    return vec2(dot(m.uvRow0, vec3(uv, 1.0)), dot(m.uvRow1, vec3(uv, 1.0))) * m.params.xy;
+}
+vec2 materialUvDelta(GpuMaterial m, vec2 d) { return vec2(dot(m.uvRow0.xy, d), dot(m.uvRow1.xy, d)) * m.params.xy; }
+
 // Alpha testing (glTF alphaMode MASK), the same test in every raster pass
 // that decides visibility: the visibility and depth passes and the G-buffer.
 bool alphaDiscarded(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     if (m.alphaCutoff < 0.0) return false;
     float a = m.opacity;
-    if (m.textured != 0u) a *= textureGrad(materialTexture, uv * m.params.xy, dUVdx * m.params.xy, dUVdy * m.params.xy).a;
+    if (m.textured != 0u)
+        a *= textureGrad(materialTexture, materialUv(m, uv), materialUvDelta(m, dUVdx), materialUvDelta(m, dUVdy)).a;
     return a < m.alphaCutoff;
 }
 
@@ -67,8 +75,8 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, v
     s.diffuse = m.diffuse;
     s.specular = m.specular;
     s.exponent = m.exponent;
-    vec2 uv = v.uv * m.params.xy;
-    vec2 dx = dUVdx * m.params.xy, dy = dUVdy * m.params.xy;
+    vec2 uv = materialUv(m, v.uv);
+    vec2 dx = materialUvDelta(m, dUVdx), dy = materialUvDelta(m, dUVdy);
     if (shader == kSurfaceTextured) {
         s.diffuse *= textureGrad(materialTexture, uv, dx, dy).rgb;
     } else if (shader == kSurfaceChecker) {

@@ -41,7 +41,8 @@ struct GpuMaterial {
     uint textured;
     float opacity;
     float alphaCutoff;  // < 0: opaque (alpha testing off)
-    vec2 pad;
+    vec3 uvRow0;        // affine uv transform, rows of a 2x3 matrix
+    vec3 uvRow1;
 };
 
 struct GpuLight {
@@ -115,7 +116,7 @@ VB_NAMESPACE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 80);
+static_assert(sizeof(vbgl::GpuMaterial) == 96);
 static_assert(sizeof(vbgl::GpuLight) == 32);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
