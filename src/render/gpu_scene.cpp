@@ -18,12 +18,24 @@ std::vector<BindingDesc> materialSetBindings() { return {{0, VK_DESCRIPTOR_TYPE_
 
 namespace {
 
-VkSampler makeSampler(VkDevice device, VkFilter filter, VkSamplerMipmapMode mip) {
+VkSamplerAddressMode addressMode(Texture::Wrap w) {
+    switch (w) {
+        case Texture::Wrap::ClampToEdge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        case Texture::Wrap::MirroredRepeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+        default: return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    }
+}
+
+// The sampler a texture asks for (repeat and trilinear by default).
+VkSampler makeSampler(VkDevice device, const Texture& t) {
     VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    ci.magFilter = ci.minFilter = filter;
-    ci.mipmapMode = mip;
-    ci.addressModeU = ci.addressModeV = ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    ci.maxLod = VK_LOD_CLAMP_NONE;
+    ci.magFilter = t.magNearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    ci.minFilter = t.minNearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    ci.mipmapMode = t.mipNearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    ci.addressModeU = addressMode(t.wrapU);
+    ci.addressModeV = addressMode(t.wrapV);
+    ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    ci.maxLod = t.useMips ? VK_LOD_CLAMP_NONE : 0.0f;
     VkSampler s;
     VK_CHECK(vkCreateSampler(device, &ci, nullptr, &s));
     return s;
@@ -138,8 +150,10 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     for (auto& t : scene.textures) textures_.push_back(uploadTexture(ctx, t));
     Texture white{"white", 1, 1, {{255, 255, 255, 255}}};
     white_ = uploadTexture(ctx, white);
-    linear_ = makeSampler(ctx.device(), VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_LINEAR);
-    nearest_ = makeSampler(ctx.device(), VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST);
+    Texture point;  // texelFetch of the visibility and G-buffer targets
+    point.magNearest = point.minNearest = point.mipNearest = true;
+    point.useMips = false;
+    nearest_ = makeSampler(ctx.device(), point);
 
     sceneLayout_ = makeSetLayout(ctx.device(), sceneSetBindings());
     materialLayout_ = makeSetLayout(ctx.device(), materialSetBindings());
@@ -152,15 +166,16 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     for (auto& m : scene.materials) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);
         const Image& tex = m.texture >= 0 ? textures_[m.texture] : white_;
-        DescriptorWriter(set).sampled(0, tex.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, linear_).update(ctx.device());
+        VkSampler sampler = samplerFor(m.texture >= 0 ? scene.textures[m.texture] : Texture{});
+        DescriptorWriter(set).sampled(0, tex.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler).update(ctx.device());
         materialSets_.push_back(set);
     }
 }
 
 GpuScene::~GpuScene() {
     VkDevice d = ctx_.device();
-    vkDestroySampler(d, linear_, nullptr);
     vkDestroySampler(d, nearest_, nullptr);
+    for (auto& [key, s] : samplers_) vkDestroySampler(d, s, nullptr);
     vkDestroyDescriptorSetLayout(d, sceneLayout_, nullptr);
     vkDestroyDescriptorSetLayout(d, materialLayout_, nullptr);
 }
@@ -197,6 +212,13 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.instanceCount = uint32_t(scene_.instances.size());
     f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u);
     return f;
+}
+
+VkSampler GpuScene::samplerFor(const Texture& t) {
+    auto key = std::make_tuple(uint32_t(t.wrapU), uint32_t(t.wrapV), t.magNearest, t.minNearest, t.mipNearest, t.useMips);
+    auto it = samplers_.find(key);
+    if (it == samplers_.end()) it = samplers_.emplace(key, makeSampler(ctx_.device(), t)).first;
+    return it->second;
 }
 
 void GpuScene::setFrame(const FrameConstants& constants) { std::memcpy(frame_.mapped(), &constants, sizeof constants); }

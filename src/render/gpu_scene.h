@@ -3,6 +3,8 @@
 // that bind them (set 0: scene, set 2: one per material for its texture).
 #pragma once
 
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "gpu/pipeline.h"
@@ -71,7 +73,9 @@ private:
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     std::vector<Image> textures_;
     Image white_;
-    VkSampler linear_ = VK_NULL_HANDLE, nearest_ = VK_NULL_HANDLE;
+    VkSampler nearest_ = VK_NULL_HANDLE;
+    std::map<std::tuple<uint32_t, uint32_t, bool, bool, bool, bool>, VkSampler> samplers_;  // by texture sampler state
+    VkSampler samplerFor(const Texture& tex);
     VkDescriptorSetLayout sceneLayout_ = VK_NULL_HANDLE, materialLayout_ = VK_NULL_HANDLE;
     DescriptorPool pool_;
     VkDescriptorSet sceneSet_ = VK_NULL_HANDLE;

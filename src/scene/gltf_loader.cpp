@@ -213,7 +213,7 @@ private:
     std::vector<Bounds> meshBounds_;
     std::vector<int32_t> materialCache_;  // glTF material -> scene material, -1 = not yet
     int32_t defaultMaterial_ = -1;
-    std::map<int, int32_t> textureCache_;  // glTF image -> scene texture (-1: unusable)
+    std::map<std::pair<int, int>, int32_t> textureCache_;  // (glTF image, sampler) -> scene texture (-1: unusable)
     uint64_t skippedPrimitives_ = 0;
     int cameraNode_ = -1;
     glm::mat4 cameraWorld_{1.0f};
@@ -752,8 +752,8 @@ private:
             fail(fmt::format("{} refers to texture {}, which does not exist", who, textureIndex));
         const tinygltf::Texture& t = model_.textures[size_t(textureIndex)];
         if (texCoord != 0) warnOnce("texcoord", "uses TEXCOORD_1 or higher for a texture; visbuf reads TEXCOORD_0");
-        if (t.sampler >= 0)
-            warnOnce("sampler", "ignores sampler settings (visbuf samples with repeat and trilinear filtering)");
+        if (t.sampler >= int(model_.samplers.size()))
+            fail(fmt::format("texture {} refers to sampler {}, which does not exist", textureIndex, t.sampler));
         if (t.source < 0) {
             warn(fmt::format("texture {} has no PNG/JPEG source (extension image formats are not supported); dropped",
                              textureIndex));
@@ -761,7 +761,7 @@ private:
         }
         if (size_t(t.source) >= model_.images.size())
             fail(fmt::format("texture {} refers to image {}, which does not exist", textureIndex, t.source));
-        auto cached = textureCache_.find(t.source);
+        auto cached = textureCache_.find({t.source, t.sampler});
         if (cached != textureCache_.end()) return cached->second;
         const tinygltf::Image& img = model_.images[size_t(t.source)];
         int32_t result = -1;
@@ -777,11 +777,32 @@ private:
             tex.height = uint32_t(img.height);
             tex.mips.push_back(img.image);
             generateMips(tex);
+            if (t.sampler >= 0) applySampler(model_.samplers[size_t(t.sampler)], tex);
             scene_.textures.push_back(std::move(tex));
             result = int32_t(scene_.textures.size() - 1);
         }
-        textureCache_[t.source] = result;
+        textureCache_[{t.source, t.sampler}] = result;
         return result;
+    }
+
+    // glTF sampler enums (OpenGL values) onto the texture's sampler state.
+    static void applySampler(const tinygltf::Sampler& s, Texture& tex) {
+        auto wrap = [](int mode) {
+            if (mode == 33071) return Texture::Wrap::ClampToEdge;
+            if (mode == 33648) return Texture::Wrap::MirroredRepeat;
+            return Texture::Wrap::Repeat;  // 10497 and unset
+        };
+        tex.wrapU = wrap(s.wrapS);
+        tex.wrapV = wrap(s.wrapT);
+        tex.magNearest = s.magFilter == 9728;
+        switch (s.minFilter) {
+            case 9728: tex.minNearest = true, tex.useMips = false; break;          // NEAREST
+            case 9729: tex.useMips = false; break;                                 // LINEAR
+            case 9984: tex.minNearest = true, tex.mipNearest = true; break;        // NEAREST_MIPMAP_NEAREST
+            case 9985: tex.mipNearest = true; break;                               // LINEAR_MIPMAP_NEAREST
+            case 9986: tex.minNearest = true; break;                               // NEAREST_MIPMAP_LINEAR
+            default: break;                                                        // LINEAR_MIPMAP_LINEAR, unset
+        }
     }
 
     static float exponentFromRoughness(float roughness) {

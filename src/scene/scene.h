@@ -32,6 +32,12 @@ struct Texture {
     std::string name;
     uint32_t width = 0, height = 0;
     std::vector<std::vector<uint8_t>> mips;
+    // Sampler state (glTF samplers); the default is repeat with trilinear filtering.
+    enum class Wrap : uint32_t { Repeat, ClampToEdge, MirroredRepeat };
+    Wrap wrapU = Wrap::Repeat, wrapV = Wrap::Repeat;
+    bool magNearest = false, minNearest = false;
+    bool mipNearest = false;  // nearest mip level instead of blending two
+    bool useMips = true;      // false: glTF minFilter NEAREST or LINEAR, level 0 only
 };
 
 // Shading-fragment selectors (src/shaders/fragments). Values are part of the

@@ -729,5 +729,25 @@ TEST(GltfAssimpModels, TextureTransform) {
     for (auto& w : scene.loadWarnings) EXPECT_EQ(w.find("KHR_texture_transform"), std::string::npos) << w;
 }
 
+// glTF samplers become the texture's sampler state (BoxTextured: MIRRORED_REPEAT
+// x CLAMP_TO_EDGE, NEAREST_MIPMAP_LINEAR; TextureTransformTest: LINEAR, no mips).
+TEST(GltfAssimpModels, SamplerStates) {
+    const std::string box = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+    const std::string tt = "/usr/share/assimp/models/glTF2/textureTransform/TextureTransformTest.gltf";
+    if (!fs::exists(box) || !fs::exists(tt)) GTEST_SKIP() << "assimp-testmodels absent";
+    Scene b = loadGltf(box);
+    ASSERT_EQ(b.textures.size(), 1u);
+    EXPECT_EQ(b.textures[0].wrapU, Texture::Wrap::MirroredRepeat);
+    EXPECT_EQ(b.textures[0].wrapV, Texture::Wrap::ClampToEdge);
+    EXPECT_TRUE(b.textures[0].minNearest);
+    EXPECT_FALSE(b.textures[0].mipNearest);
+    EXPECT_TRUE(b.textures[0].useMips);
+    EXPECT_FALSE(b.textures[0].magNearest);
+    Scene t = loadGltf(tt);
+    ASSERT_FALSE(t.textures.empty());
+    EXPECT_EQ(t.textures[0].wrapU, Texture::Wrap::ClampToEdge);
+    EXPECT_FALSE(t.textures[0].useMips);
+}
+
 }  // namespace
 }  // namespace vb
