@@ -6,6 +6,22 @@
 
 namespace vb {
 
+namespace {
+// One dedicated allocation; running out of memory is a user-facing error.
+VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags flags,
+                        const std::string& what) {
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, flags);
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkResult r = vkAllocateMemory(ctx.device(), &ai, nullptr, &memory);
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw Error(fmt::format("out of memory allocating {} ({} bytes)", what, req.size));
+    VK_CHECK(r);
+    return memory;
+}
+}  // namespace
+
 Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, std::string name)
     : device_(ctx.device()), size_(size), name_(std::move(name)) {
     if (size > ctx.info().maxStorageBufferRange && (usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT))
@@ -18,15 +34,9 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     VK_CHECK(vkCreateBuffer(device_, &ci, nullptr, &buffer_));
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(device_, buffer_, &req);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, hostVisible
-        ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-        : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkResult r = vkAllocateMemory(device_, &ai, nullptr, &memory_);
-    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
-        throw Error(fmt::format("out of memory allocating buffer '{}' ({} bytes)", name_, size));
-    VK_CHECK(r);
+    memory_ = allocate(ctx, req, hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                             : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                       "buffer '" + name_ + "'");
     VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
     if (hostVisible) VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
 }
@@ -74,13 +84,7 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
     VK_CHECK(vkCreateImage(device_, &ci, nullptr, &image_));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(device_, image_, &req);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkResult r = vkAllocateMemory(device_, &ai, nullptr, &memory_);
-    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
-        throw Error(fmt::format("out of memory allocating image '{}' ({} bytes)", desc.name, req.size));
-    VK_CHECK(r);
+    memory_ = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "image '" + desc.name + "'");
     bytes_ = req.size;
     VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
