@@ -31,6 +31,8 @@ public:
     virtual std::string name() const = 0;
     // Records, submits and waits for one frame; returns its GPU timings.
     virtual FrameResult render() = 0;
+    // Camera and animation time of the next render() (the viewer moves them every frame).
+    virtual void setView(const Camera& camera, float time) = 0;
     virtual std::vector<ResourceInfo> resources() const = 0;
     // The resolved linear color, RGBA16F, one sample per pixel, in GENERAL layout.
     virtual const Image& color() const = 0;

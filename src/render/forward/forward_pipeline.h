@@ -20,6 +20,7 @@ public:
     ~ForwardPipeline() override;
     std::string name() const override { return depthOnly_ ? "depth" : "forward"; }
     FrameResult render() override;
+    void setView(const Camera& camera, float time) override { settings_.camera = camera; settings_.time = time; }
     std::vector<ResourceInfo> resources() const override;
     const Image& color() const override;
 

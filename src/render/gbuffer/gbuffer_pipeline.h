@@ -55,6 +55,7 @@ public:
     ~GBufferPipeline() override;
     std::string name() const override { return "gbuffer"; }
     FrameResult render() override;
+    void setView(const Camera& camera, float time) override { settings_.camera = camera; settings_.time = time; }
     std::vector<ResourceInfo> resources() const override;
     const Image& color() const override { return targets_.color; }
     const Buffer* shadingCounts() const override { return &lighting_->shadingCounts(); }

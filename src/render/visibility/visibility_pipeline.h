@@ -17,6 +17,7 @@ public:
 
     std::string name() const override { return "visibility"; }
     FrameResult render() override;
+    void setView(const Camera& camera, float time) override { settings_.camera = camera; settings_.time = time; }
     std::vector<ResourceInfo> resources() const override;
     const Image& color() const override { return targets_.color; }
     const Buffer* shadingCounts() const override { return &shading_->shadingCounts(); }
