@@ -101,7 +101,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     if (ec) throw Error(fmt::format("{}: cannot create output folder ({})", o.out, ec.message()));
     for (auto& name : o.scenes) loadScene(name), (void)0;  // fail on a bad name before any GPU work
 
-    Context ctx(contextOptions(common));
+    Context ctx(contextOptions(common, o.scenes));
     const DeviceInfo& dev = ctx.info();
     std::vector<uint32_t> samples, skipped;
     for (uint32_t s : o.samples) (dev.supportsSamples(s) ? samples : skipped).push_back(s);
@@ -114,7 +114,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                    {"driver", dev.driverName + " " + dev.driverInfo},
                    {"vulkan", fmt::format("{}.{}.{}", VK_API_VERSION_MAJOR(dev.apiVersion),
                                           VK_API_VERSION_MINOR(dev.apiVersion), VK_API_VERSION_PATCH(dev.apiVersion))},
-                   {"supported_samples", dev.supportedSampleCounts()}};
+                   {"supported_samples", dev.supportedSampleCounts()},
+                   {"robust_buffer_access2", ctx.robustEnabled()}};
     j["resolution"] = {o.width, o.height};
     j["frames"] = o.frames;
     j["warmup"] = o.warmup;

@@ -3,11 +3,13 @@
 #include <fmt/core.h>
 
 #include "app/commands.h"
+#include "scene/load.h"
 
 namespace vb::app {
 
-ContextOptions contextOptions(const CommonOptions& common) {
+ContextOptions contextOptions(const CommonOptions& common, const std::vector<std::string>& scenes) {
     ContextOptions o;
+    for (auto& s : scenes) o.untrustedInput = o.untrustedInput || isSceneFile(s);
     o.device = common.device;
     o.validation = common.validate;
     o.robust = common.robust;

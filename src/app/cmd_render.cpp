@@ -69,7 +69,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     Camera camera = cameraFor(scene, o.camera);
     double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    Context ctx(contextOptions(common));
+    Context ctx(contextOptions(common, {o.scene}));
     GpuScene gpuScene(ctx, scene);
     FrameSettings fs;
     fs.width = o.width;
@@ -132,7 +132,8 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
         const SceneStats& st = gpuScene.stats();
         nlohmann::json j;
         j["scene"] = scene.name;
-        j["device"] = {{"name", ctx.info().name}, {"driver", ctx.info().driverName + " " + ctx.info().driverInfo}};
+        j["device"] = {{"name", ctx.info().name}, {"driver", ctx.info().driverName + " " + ctx.info().driverInfo},
+                       {"robust_buffer_access2", ctx.robustEnabled()}};
         j["width"] = o.width;
         j["height"] = o.height;
         j["samples"] = o.samples;

@@ -43,6 +43,7 @@ int runExport(const CommonOptions& common, const std::string& scene, const std::
 
 // Shared by commands: the scene's camera, or the --camera file.
 Camera cameraFor(const Scene& scene, const std::string& cameraFile);
-ContextOptions contextOptions(const CommonOptions& common);
+// `scenes`: what will be drawn; a scene file turns robustBufferAccess2 on.
+ContextOptions contextOptions(const CommonOptions& common, const std::vector<std::string>& scenes = {});
 
 }  // namespace vb::app

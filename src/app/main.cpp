@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
             cmd->add_option("--device", common.device, "Vulkan device: index or name substring (see `visbuf info`)");
             cmd->add_flag("--validate", common.validate, "enable the Khronos validation layer; fail on any error");
             cmd->add_flag("--robust", common.robust,
-                          "require robustBufferAccess2 (default: on where supported, off on CPU devices)");
+                          "require robustBufferAccess2 (default: on where supported, except for the procedural scenes on CPU devices)");
         }
         cmd->add_option("--time", common.time, "animation time in seconds (foliage wind)")->check(CLI::NonNegativeNumber);
     };

@@ -295,10 +295,10 @@ void Context::init(const ContextOptions& options) {
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
     std::vector<const char*> exts;
     // robustBufferAccess2 is a second line of defence behind the CPU's scene
-    // validation and the shaders' ID checks. On by default where it is cheap;
-    // on CPU devices (llvmpipe) it doubled every pass's time, so there it is
-    // on only with --robust.
-    bool wantRobust = options.robust || (info_.type != VK_PHYSICAL_DEVICE_TYPE_CPU);
+    // validation and the shaders' ID checks: on wherever present, except for
+    // the program's own procedural scenes on CPU devices, where it doubled
+    // every pass's time on llvmpipe (--robust forces it there too).
+    bool wantRobust = options.robust || options.untrustedInput || info_.type != VK_PHYSICAL_DEVICE_TYPE_CPU;
     if (info_.robustness2 && wantRobust) {
         rob.robustBufferAccess2 = VK_TRUE;
         f.features.robustBufferAccess = VK_TRUE;

@@ -52,7 +52,8 @@ struct ContextOptions {
     std::string device;        // index or name substring; empty = best
     bool validation = false;   // VK_LAYER_KHRONOS_validation, errors counted
     bool syncValidation = false;
-    bool robust = false;       // require robustBufferAccess2 (default: enabled when present, except on CPU devices)
+    bool robust = false;       // require robustBufferAccess2
+    bool untrustedInput = false;  // a scene file is drawn: robustBufferAccess2 on wherever present
 };
 
 class Context {

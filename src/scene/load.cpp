@@ -10,4 +10,6 @@ Scene loadScene(const std::string& nameOrPath) {
     return makeProceduralScene(nameOrPath);
 }
 
+bool isSceneFile(const std::string& nameOrPath) { return isGltfPath(nameOrPath); }
+
 }  // namespace vb

@@ -12,4 +12,8 @@ namespace vb {
 // ecosystem, spheres). Throws vb::Error naming the known scenes otherwise.
 Scene loadScene(const std::string& nameOrPath);
 
+// True when `nameOrPath` names a scene file (untrusted input) rather than a
+// procedural scene.
+bool isSceneFile(const std::string& nameOrPath);
+
 }  // namespace vb
