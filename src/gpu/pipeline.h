@@ -49,9 +49,12 @@ public:
         std::vector<VkFormat> colorFormats;
         VkFormat depthFormat = VK_FORMAT_UNDEFINED;
         VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-        VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
+        // LESS_OR_EQUAL: of coplanar triangles the last drawn wins, which is
+        // what a forward pass's "equal" test after a prepass also keeps.
+        VkCompareOp depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
         bool depthWrite = true;
-        VkCullModeFlags cull = VK_CULL_MODE_NONE;
+        // Cull mode and front face set per draw (vkCmdSetCullMode/FrontFace, core 1.3).
+        bool dynamicCulling = false;
         std::vector<VkVertexInputBindingDescription> vertexBindings;
         std::vector<VkVertexInputAttributeDescription> vertexAttributes;
         SpecConstants spec;

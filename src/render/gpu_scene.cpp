@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
+#include <numeric>
 #include <set>
 
 #include <fmt/format.h>
@@ -118,8 +119,21 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.material = in.material;
         instances.push_back(g);
         used.insert(in.material);
-        draws_.push_back({g.triangleCount * 3, g.indexBase, int32_t(g.vertexBase), i});
+        // glTF (and every scene here) winds front faces counter-clockwise; the
+        // y-flipped projection keeps that orientation in framebuffer space.
+        bool mirrored = glm::determinant(glm::mat3(in.transform)) < 0.0f;
+        draws_.push_back({g.triangleCount * 3, g.indexBase, int32_t(g.vertexBase), i,
+                          scene.materials[in.material].doubleSided ? VkCullModeFlags(VK_CULL_MODE_NONE)
+                                                                   : VkCullModeFlags(VK_CULL_MODE_BACK_BIT),
+                          mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE});
     }
+    drawOrder_.resize(scene.instances.size());
+    std::iota(drawOrder_.begin(), drawOrder_.end(), 0u);
+    std::stable_sort(drawOrder_.begin(), drawOrder_.end(), [&](uint32_t a, uint32_t b) {
+        const Material &ma = scene.materials[scene.instances[a].material], &mb = scene.materials[scene.instances[b].material];
+        if (ma.alphaMasked() != mb.alphaMasked()) return mb.alphaMasked();
+        return scene.instances[a].material < scene.instances[b].material;
+    });
     usedMaterials_.assign(used.begin(), used.end());
     instances_ = uploadVector(ctx, instances, storage, "instances");
 
@@ -138,6 +152,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.alphaCutoff = m.alphaCutoff;
         g.uvRow0 = m.uvRow0;
         g.uvRow1 = m.uvRow1;
+        g.emissive = m.emissive;
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");
@@ -178,6 +193,11 @@ GpuScene::~GpuScene() {
     for (auto& [key, s] : samplers_) vkDestroySampler(d, s, nullptr);
     vkDestroyDescriptorSetLayout(d, sceneLayout_, nullptr);
     vkDestroyDescriptorSetLayout(d, materialLayout_, nullptr);
+}
+
+void CullState::apply(VkCommandBuffer cmd, VkCullModeFlags cull, VkFrontFace frontFace) {
+    if (cull != cull_) vkCmdSetCullMode(cmd, cull_ = cull);
+    if (frontFace != frontFace_) vkCmdSetFrontFace(cmd, frontFace_ = frontFace);
 }
 
 FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {

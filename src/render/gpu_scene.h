@@ -37,6 +37,17 @@ struct FrameSettings {
 std::vector<BindingDesc> sceneSetBindings();
 std::vector<BindingDesc> materialSetBindings();
 
+// Sets each draw's culling (GpuScene::Draw) where it changes, in a pass whose
+// pipelines were created with GraphicsDesc::dynamicCulling.
+class CullState {
+public:
+    void apply(VkCommandBuffer cmd, VkCullModeFlags cull, VkFrontFace frontFace);
+
+private:
+    VkCullModeFlags cull_ = VK_CULL_MODE_FLAG_BITS_MAX_ENUM;
+    VkFrontFace frontFace_ = VK_FRONT_FACE_MAX_ENUM;
+};
+
 class GpuScene {
 public:
     GpuScene(const Context& ctx, const Scene& scene);
@@ -59,8 +70,18 @@ public:
 
     const Buffer& vertexBuffer() const { return vertices_; }
     const Buffer& indexBuffer() const { return indices_; }
-    struct Draw { uint32_t indexCount, firstIndex; int32_t vertexOffset; uint32_t instance; };
+    struct Draw {
+        uint32_t indexCount, firstIndex;
+        int32_t vertexOffset;
+        uint32_t instance;
+        VkCullModeFlags cull;  // back faces of single-sided materials
+        VkFrontFace frontFace; // clockwise where the instance transform mirrors
+    };
     const std::vector<Draw>& draws() const { return draws_; }
+    // The one order every raster pass draws instances in: opaque ones, then
+    // alpha-tested ones, each sorted by material. With LESS_OR_EQUAL depth
+    // tests, coplanar triangles then resolve to the same one in every pipeline.
+    const std::vector<uint32_t>& drawOrder() const { return drawOrder_; }
     // Bytes of every scene buffer and texture, by name.
     std::vector<std::pair<std::string, uint64_t>> resourceBytes() const;
 
@@ -81,6 +102,7 @@ private:
     VkDescriptorSet sceneSet_ = VK_NULL_HANDLE;
     std::vector<VkDescriptorSet> materialSets_;
     std::vector<Draw> draws_;
+    std::vector<uint32_t> drawOrder_;
 };
 
 }  // namespace vb

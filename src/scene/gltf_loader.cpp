@@ -825,6 +825,7 @@ private:
                 m.diffuse = glm::vec3(0.8f);
                 m.specular = glm::vec3(0.04f);
                 m.exponent = exponentFromRoughness(0.5f);
+                m.doubleSided = false;  // the glTF default material is single-sided
                 scene_.materials.push_back(m);
                 defaultMaterial_ = int32_t(scene_.materials.size() - 1);
             }
@@ -843,10 +844,12 @@ private:
         // baseColorTexture -> SurfaceShader::Textured, which multiplies the
         // diffuse term by the (sRGB) texture; a metal's specular tint takes
         // the factor only. The metallic-roughness, normal and occlusion
-        // textures are not used. Emissive is ignored for now (the BRDF has no
-        // emission term). alphaMode MASK is alpha-tested in every pipeline
-        // (opacity = base color alpha, alphaCutoff); BLEND is drawn opaque.
-        // Every surface is drawn two-sided.
+        // textures are not used. emissiveFactor (times KHR_materials_emissive_strength)
+        // is added to every pipeline's ambient term; emissive textures are not
+        // used (the 24-byte G-buffer has no room for them). alphaMode MASK is
+        // alpha-tested in every pipeline (opacity = base color alpha,
+        // alphaCutoff); BLEND is drawn opaque. doubleSided false is back-face
+        // culled in every raster pass.
         // KHR_materials_pbrSpecularGlossiness: diffuseFactor/diffuseTexture,
         // specularFactor and roughness = 1 - glossiness.
         const tinygltf::Material& gm = model_.materials[size_t(index)];
@@ -917,15 +920,25 @@ private:
         }
         if (pbr.metallicRoughnessTexture.index >= 0 || gm.normalTexture.index >= 0 || gm.occlusionTexture.index >= 0)
             warnOnce("maps", "ignores metallic-roughness, normal and occlusion textures");
-        bool emissive = gm.emissiveTexture.index >= 0;
-        for (double v : gm.emissiveFactor) emissive = emissive || v != 0.0;
-        if (emissive) warnOnce("emissive", "ignores emissive materials (not yet rendered)");
+        if (gm.emissiveFactor.size() == 3) {
+            float strength = 1.0f;
+            auto es = gm.extensions.find("KHR_materials_emissive_strength");
+            if (es != gm.extensions.end() && es->second.Has("emissiveStrength") &&
+                es->second.Get("emissiveStrength").IsNumber())
+                strength = float(es->second.Get("emissiveStrength").GetNumberAsDouble());
+            for (int c = 0; c < 3; ++c) m.emissive[c] = float(gm.emissiveFactor[size_t(c)]) * strength;
+            if (!std::isfinite(strength) || strength < 0.0f || !std::isfinite(m.emissive.x + m.emissive.y + m.emissive.z) ||
+                glm::any(glm::lessThan(m.emissive, glm::vec3(0.0f))))
+                fail(who + ": emissiveFactor x emissiveStrength must be finite and non-negative");
+        }
+        if (gm.emissiveTexture.index >= 0)
+            warnOnce("emissiveTexture", "ignores emissive textures (emissiveFactor only: the 24-byte G-buffer has no room for them)");
         if (gm.alphaMode == "MASK") {
             m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
         } else if (gm.alphaMode == "BLEND") {
             warnOnce("alpha", "draws alphaMode BLEND materials opaque");
         }
-        if (!gm.doubleSided) warnOnce("doubleSided", "draws single-sided materials two-sided");
+        m.doubleSided = gm.doubleSided;
         scene_.materials.push_back(m);
         materialCache_[size_t(index)] = int32_t(scene_.materials.size() - 1);
         return materialCache_[size_t(index)];

@@ -103,7 +103,7 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
         throw Error(fmt::format("{}: surface shader samples a texture but has none", who));
     if (!finite(mat.diffuse) || !finite(mat.specular) || !std::isfinite(mat.exponent) || !std::isfinite(mat.params.x) ||
         !std::isfinite(mat.params.y) || !std::isfinite(mat.params.z) || !std::isfinite(mat.params.w) ||
-        !std::isfinite(mat.vertexParams.x) || !std::isfinite(mat.vertexParams.y))
+        !std::isfinite(mat.vertexParams.x) || !std::isfinite(mat.vertexParams.y) || !finite(mat.emissive))
         throw Error(fmt::format("{}: has a non-finite parameter", who));
 }
 

@@ -75,6 +75,11 @@ struct Material {
     // Affine texture-coordinate transform (glTF KHR_texture_transform), rows of
     // a 2x3 matrix applied to (u, v, 1) before the surface shader's params.xy.
     glm::vec3 uvRow0{1, 0, 0}, uvRow1{0, 1, 0};
+    // Light the surface emits (glTF emissiveFactor x KHR_materials_emissive_strength).
+    glm::vec3 emissive{0.0f};
+    // Single-sided surfaces (glTF doubleSided false) are back-face culled in
+    // every raster pass; the procedural scenes' surfaces are two-sided.
+    bool doubleSided = true;
     bool alphaMasked() const { return alphaCutoff >= 0.0f; }
 };
 

@@ -4,7 +4,9 @@
 //   normalXY         RG16F         4 B  sphere-map encoded view-space normal
 //   diffuseRGB_      RGBA8 (sRGB)  4 B  (w unused)
 //   specularRGB_exp  RGBA8 (sRGB)  4 B  exponent in w, encoded below
-//   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3)
+//   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3);
+//                                       the lighting pass also reads the material's
+//                                       constant emission through it
 // Position is stored relative to the camera. Half precision alone puts a
 // surface 20 m away 1 cm off, enough to move sharp highlights; the paper's
 // unused w carries the rest of its distance. The fragment was shaded at its

@@ -34,6 +34,10 @@ shared uint sRecordPixel[kTilePixels * SAMPLES];   // local pixel | sample << 8 
 
 vec3 shadeSample(ivec2 pixel, uint s) {
     Surface surf;
+    // Emission is a material constant the 24-byte layout has no room for; the
+    // G-buffer's visibility ID (kept for anti-aliasing) names the material.
+    uvec2 id = decodeSample(VB_FETCH(gbufferIds, pixel, s).xy);
+    surf.emissive = id.x == kBackgroundId ? vec3(0.0) : materials[instances[id.x].material].emissive;
     surf.position = decodePosition(VB_FETCH(gbufferPosition, pixel, s), frame.cameraPos,
                                    normalize(primaryRay(vec2(pixel) + 0.5)));
     surf.normal = normalize(decodeNormal(VB_FETCH(gbufferNormal, pixel, s).xy));

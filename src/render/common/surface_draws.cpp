@@ -1,12 +1,6 @@
 #include "render/common/surface_draws.h"
 
-#include <algorithm>
-#include <numeric>
-
 namespace vb {
-
-namespace {
-}  // namespace
 
 std::tuple<uint32_t, uint32_t, bool> SurfaceDraws::kernelKey(const Material& m) const {
     return {uint32_t(m.surface), uint32_t(m.vertex), alphaTest_ && m.alphaMasked()};
@@ -34,14 +28,11 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const std:
         d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                               {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                               {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+        d.dynamicCulling = true;
         d.spec.set(0, std::get<0>(key)).set(1, std::get<1>(key)).set(3, std::get<2>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));
     }
-    order_.resize(s.instances.size());
-    std::iota(order_.begin(), order_.end(), 0u);
-    std::stable_sort(order_.begin(), order_.end(),
-                     [&](uint32_t a, uint32_t b) { return s.instances[a].material < s.instances[b].material; });
 }
 
 void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet set1) const {
@@ -52,7 +43,8 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet set1) const {
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
     uint32_t boundMaterial = UINT32_MAX;
     const Pipeline* bound = nullptr;
-    for (uint32_t i : order_) {
+    CullState cull;
+    for (uint32_t i : scene_.drawOrder()) {  // grouped by material; the order of every raster pass
         const Instance& inst = s.instances[i];
         const Material& mat = s.materials[inst.material];
         if (inst.material != boundMaterial) {
@@ -72,6 +64,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet set1) const {
         push.material = inst.material;
         pushConstants(cmd, *bound, push);
         const GpuScene::Draw& d = scene_.draws()[i];
+        cull.apply(cmd, d.cull, d.frontFace);
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }
 }

@@ -29,7 +29,6 @@ private:
     const GpuScene& scene_;
     bool alphaTest_;
     std::map<std::tuple<uint32_t, uint32_t, bool>, Pipeline> kernels_;
-    std::vector<uint32_t> order_;  // instance indices sorted by material
 };
 
 }  // namespace vb

@@ -10,7 +10,7 @@ GBufferPass::GBufferPass(const Context& ctx, const GpuScene& scene, const FrameS
     std::vector<VkFormat> formats;
     for (const Image* i : {&t.position, &t.normal, &t.diffuse, &t.specular, &t.ids}) formats.push_back(i->desc().format);
     draws_ = std::make_unique<SurfaceDraws>(ctx, scene, "gbuffer_pass.frag.spv", formats, t.depth.desc().format,
-                                            s.samples, VK_COMPARE_OP_LESS, true, std::vector<BindingDesc>{}, true);
+                                            s.samples, VK_COMPARE_OP_LESS_OR_EQUAL, true, std::vector<BindingDesc>{}, true);
     pool_ = DescriptorPool(ctx.device(), 1);
     emptySet_ = pool_.allocate(draws_->set1Layout());
 }

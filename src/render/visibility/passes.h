@@ -35,7 +35,6 @@ private:
     Pipeline pipeline_;
     // Alpha-tested materials: their own pipeline with the material texture (set 2).
     Pipeline masked_;
-    std::vector<uint32_t> opaqueDraws_, maskedDraws_;  // instance indices; masked sorted by material
     DescriptorPool pool_;
     VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
 };

@@ -21,14 +21,13 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
     d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
     d.spec.set(0, scene.ids().triangleBits).set(1, scene.ids().wide ? 1u : 0u);
+    d.dynamicCulling = true;
     pipeline_.createGraphics(d);
 
     const Scene& sc = scene.scene();
-    for (uint32_t i = 0; i < sc.instances.size(); ++i)
-        (sc.materials[sc.instances[i].material].alphaMasked() ? maskedDraws_ : opaqueDraws_).push_back(i);
-    if (maskedDraws_.empty()) return;
-    std::stable_sort(maskedDraws_.begin(), maskedDraws_.end(),
-                     [&](uint32_t a, uint32_t b) { return sc.instances[a].material < sc.instances[b].material; });
+    bool anyMasked = false;
+    for (const Instance& inst : sc.instances) anyMasked = anyMasked || sc.materials[inst.material].alphaMasked();
+    if (!anyMasked) return;
     masked_ = Pipeline(ctx.device(), {sceneSetBindings(), {}, materialSetBindings()}, sizeof(vbgl::VisibilityDraw));
     d.vertexSpv = "visibility_pass.vert.masked.spv";
     d.fragmentSpv = ids ? "visibility_pass.frag.ids_masked.spv" : "visibility_pass.frag.depth_masked.spv";
@@ -64,23 +63,23 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
     const Scene& scene = scene_.scene();
-    auto draw = [&](const Pipeline& p, uint32_t i) {
+    // The scene's draw order (opaque, then alpha-tested, by material), the
+    // same in every pipeline's raster passes.
+    CullState cull;
+    uint32_t bound = UINT32_MAX;
+    for (uint32_t i : scene_.drawOrder()) {
         const Instance& inst = scene.instances[i];
         const Material& mat = scene.materials[inst.material];
+        const Pipeline& p = mat.alphaMasked() ? masked_ : pipeline_;
+        if (mat.alphaMasked() && inst.material != bound) {
+            bindSets(cmd, masked_, {scene_.sceneSet(), emptySet_, scene_.materialSet(inst.material)});
+            bound = inst.material;
+        }
+        const GpuScene::Draw& d = scene_.draws()[i];
+        cull.apply(cmd, d.cull, d.frontFace);
         vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
         pushConstants(cmd, p, push);
-        const GpuScene::Draw& d = scene_.draws()[i];
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
-    };
-    for (uint32_t i : opaqueDraws_) draw(pipeline_, i);
-    uint32_t bound = UINT32_MAX;
-    for (uint32_t i : maskedDraws_) {
-        uint32_t m = scene.instances[i].material;
-        if (m != bound) {
-            bindSets(cmd, masked_, {scene_.sceneSet(), emptySet_, scene_.materialSet(m)});
-            bound = m;
-        }
-        draw(masked_, i);
     }
     vkCmdEndRendering(cmd);
 

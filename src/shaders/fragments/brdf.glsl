@@ -10,6 +10,7 @@ vec3 ShadeBRDF(Surface s, Radiance r, vec3 viewDir) {
     return (s.diffuse * 0.31830988 + s.specular * spec) * r.intensity * ndl;
 }
 
-// Shared by every pipeline: a small ambient term so unlit surfaces stay readable.
-vec3 ShadeAmbient(Surface s) { return s.diffuse * 0.03; }
+// Shared by every pipeline: what the surface emits plus a small ambient term
+// so unlit surfaces stay readable.
+vec3 ShadeAmbient(Surface s) { return s.emissive + s.diffuse * 0.03; }
 #endif

@@ -23,6 +23,7 @@ struct Surface {
     vec3 diffuse;
     vec3 specular;
     float exponent;
+    vec3 emissive;
 };
 
 // Passes that only light a stored surface (G-buffer lighting) stop here.
@@ -75,6 +76,7 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, v
     s.diffuse = m.diffuse;
     s.specular = m.specular;
     s.exponent = m.exponent;
+    s.emissive = m.emissive;
     vec2 uv = materialUv(m, v.uv);
     vec2 dx = materialUvDelta(m, dUVdx), dy = materialUvDelta(m, dUVdy);
     if (shader == kSurfaceTextured) {

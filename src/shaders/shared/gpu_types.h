@@ -43,6 +43,8 @@ struct GpuMaterial {
     float alphaCutoff;  // < 0: opaque (alpha testing off)
     vec3 uvRow0;        // affine uv transform, rows of a 2x3 matrix
     vec3 uvRow1;
+    vec3 emissive;      // emitted radiance, added to the ambient term
+    float pad0;
 };
 
 struct GpuLight {
@@ -116,7 +118,7 @@ VB_NAMESPACE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 96);
+static_assert(sizeof(vbgl::GpuMaterial) == 112);
 static_assert(sizeof(vbgl::GpuLight) == 32);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
