@@ -45,9 +45,30 @@ target_link_libraries(visbuf_gpu PUBLIC visbuf_scene Vulkan::Vulkan)
 target_compile_definitions(visbuf_gpu PUBLIC VB_SHADER_DIR="${VB_SHADER_OUT}")
 add_dependencies(visbuf_gpu visbuf_shaders)
 
+# Interactive viewer (`visbuf view`): GLFW window, Vulkan swapchain, Dear ImGui
+# overlay. Debian's libimgui-dev ships its backends as sources: built here, as
+# third-party code without our warnings.
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_path(VB_IMGUI_BACKENDS imgui_impl_vulkan.cpp PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
+find_path(VB_IMGUI_BACKEND_HEADERS imgui_impl_vulkan.h PATH_SUFFIXES imgui/backends REQUIRED)
+add_library(visbuf_imgui_backends STATIC ${VB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${VB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+target_include_directories(visbuf_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} ${VB_IMGUI_BACKEND_HEADERS})
+target_link_libraries(visbuf_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW3 Vulkan::Vulkan)
+target_compile_options(visbuf_imgui_backends PRIVATE -w)
+# The script parser and camera controller need no window (unit tests link them alone).
+add_library(visbuf_view_core STATIC src/view/script.cpp src/view/camera_controller.cpp)
+target_link_libraries(visbuf_view_core PUBLIC visbuf_scene)
+target_include_directories(visbuf_view_core PRIVATE ${GLFW3_INCLUDE_DIRS})
+file(GLOB VB_VIEW_SOURCES CONFIGURE_DEPENDS src/view/*.cpp)
+list(REMOVE_ITEM VB_VIEW_SOURCES ${CMAKE_SOURCE_DIR}/src/view/script.cpp ${CMAKE_SOURCE_DIR}/src/view/camera_controller.cpp)
+add_library(visbuf_view STATIC ${VB_VIEW_SOURCES})
+target_link_libraries(visbuf_view PUBLIC visbuf_view_core visbuf_gpu visbuf_imgui_backends)
+target_compile_definitions(visbuf_view PRIVATE VB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
 file(GLOB VB_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(visbuf ${VB_APP_SOURCES})
-target_link_libraries(visbuf PRIVATE visbuf_gpu CLI11::CLI11)
+target_link_libraries(visbuf PRIVATE visbuf_gpu visbuf_view CLI11::CLI11)
 target_compile_definitions(visbuf PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 include(CTest)

@@ -6,6 +6,7 @@
 
 #include "gpu/context.h"
 #include "scene/scene.h"
+#include "view/viewer.h"
 
 namespace vb::app {
 
@@ -40,6 +41,7 @@ int runBench(const CommonOptions& common, const BenchOptions& options);
 int runScenes(const CommonOptions& common, const std::vector<std::string>& names);
 int runRender(const CommonOptions& common, const RenderOptions& options);
 int runExport(const CommonOptions& common, const std::string& scene, const std::string& out);
+int runView(const CommonOptions& common, const view::ViewerOptions& options);
 
 // Shared by commands: the scene's camera, or the --camera file.
 Camera cameraFor(const Scene& scene, const std::string& cameraFile);

@@ -71,6 +71,30 @@ int main(int argc, char** argv) {
     exp->add_option("--scene", exportScene, "scene name")->required();
     exp->add_option("--out", exportOut, "output .obj (camera goes to <name>.camera.json)")->required();
 
+    vb::view::ViewerOptions vo;
+    std::string reloadCommand;
+    auto* view = app.add_subcommand("view", "interactive window: fly through a scene, switch pipelines, watch pass times");
+    addCommon(view, true);
+    view->add_option("--scene", vo.scene, "scene name or .gltf/.glb file")->capture_default_str();
+    view->add_option("--pipeline", vo.pipeline, "initial pipeline")
+        ->check(CLI::IsMember({"visibility", "gbuffer", "forward"}))->capture_default_str();
+    view->add_option("--samples", vo.samples, "initial samples per pixel")->capture_default_str();
+    view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
+    view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
+    view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();
+    view->add_option("--debug-view", vo.debugView, "initial view: shaded|ids|instances|materials|tiles|samples|lights")
+        ->capture_default_str();
+    view->add_option("--camera", vo.camera, "camera JSON file (as saved with C)");
+    view->add_option("--script", vo.script, "timed input events (see README: Viewer)");
+    view->add_option("--frames", vo.frames, "exit with status 0 after this many frames");
+    view->add_option("--out-dir", vo.outDir, "folder for screenshots (F12) and cameras (C)")->capture_default_str();
+    view->add_flag("--vsync", vo.vsync, "present with vsync (FIFO); default: immediate or mailbox where available");
+    view->add_flag("--hide-overlay", vo.hideOverlay, "start with the overlay hidden (F1 shows it)");
+    view->add_option("--surface-format", vo.surfaceFormat, "preferred swapchain format")
+        ->check(CLI::IsMember({"srgb", "unorm"}))->capture_default_str();
+    view->add_option("--reload-command", reloadCommand,
+                     "shell command R runs to rebuild shaders (default: this build's visbuf_shaders target)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -88,6 +112,10 @@ int main(int argc, char** argv) {
         if (*scenes) return runScenes(common, sceneNames);
         if (*render) return runRender(common, ro);
         if (*exp) return runExport(common, exportScene, exportOut);
+        if (*view) {
+            vo.reloadCommand = view->count("--reload-command") ? reloadCommand : "default";
+            return runView(common, vo);
+        }
     } catch (const vb::Error& e) {
         std::fprintf(stderr, "visbuf: error: %s\n", e.what());
         return e.exitCode;

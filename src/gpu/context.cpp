@@ -19,6 +19,8 @@ const char* vkResultName(VkResult r) {
         VB_CASE(VK_ERROR_EXTENSION_NOT_PRESENT) VB_CASE(VK_ERROR_FEATURE_NOT_PRESENT)
         VB_CASE(VK_ERROR_INCOMPATIBLE_DRIVER) VB_CASE(VK_ERROR_TOO_MANY_OBJECTS)
         VB_CASE(VK_ERROR_FORMAT_NOT_SUPPORTED) VB_CASE(VK_ERROR_OUT_OF_POOL_MEMORY)
+        VB_CASE(VK_SUBOPTIMAL_KHR) VB_CASE(VK_ERROR_OUT_OF_DATE_KHR) VB_CASE(VK_ERROR_SURFACE_LOST_KHR)
+        VB_CASE(VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
 #undef VB_CASE
         default: return "VkResult(?)";
     }
@@ -68,13 +70,18 @@ bool hasExtension(VkPhysicalDevice pd, const char* name) {
     return false;
 }
 
-int findQueueFamily(VkPhysicalDevice pd) {
+// Graphics and compute, and presenting to `surface` where one is given.
+int findQueueFamily(VkPhysicalDevice pd, VkSurfaceKHR surface = VK_NULL_HANDLE) {
     uint32_t n = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
     std::vector<VkQueueFamilyProperties> fams(n);
     vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, fams.data());
-    for (uint32_t i = 0; i < n; ++i)
-        if ((fams[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (fams[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) return int(i);
+    for (uint32_t i = 0; i < n; ++i) {
+        if (!(fams[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) || !(fams[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+        VkBool32 present = VK_TRUE;
+        if (surface && vkGetPhysicalDeviceSurfaceSupportKHR(pd, i, surface, &present) != VK_SUCCESS) present = VK_FALSE;
+        if (present) return int(i);
+    }
     return -1;
 }
 
@@ -151,8 +158,9 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     return d;
 }
 
-VkInstance createInstance(bool validation, bool sync, bool& debugUtils) {
+VkInstance createInstance(bool validation, bool sync, bool& debugUtils, const std::vector<std::string>& extra = {}) {
     std::vector<const char*> layers, exts;
+    for (auto& e : extra) exts.push_back(e.c_str());
     debugUtils = false;
     if (validation) {
         uint32_t n = 0;
@@ -233,7 +241,7 @@ Context::Context(const ContextOptions& options) {
 
 void Context::init(const ContextOptions& options) {
     bool debugUtils = false;
-    instance_ = createInstance(options.validation, options.syncValidation, debugUtils);
+    instance_ = createInstance(options.validation, options.syncValidation, debugUtils, options.instanceExtensions);
     if (debugUtils) {
         VkDebugUtilsMessengerCreateInfoEXT ci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
         ci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
@@ -245,9 +253,17 @@ void Context::init(const ContextOptions& options) {
         VK_CHECK(create(instance_, &ci, nullptr, &messenger_));
     }
 
+    if (options.createSurface) surface_ = options.createSurface(instance_);
+
     std::vector<VkPhysicalDevice> handles;
     devices_ = listDevices(instance_, handles);
     if (devices_.empty()) throw Error("no Vulkan device found (install mesa-vulkan-drivers for lavapipe)");
+    // With a window, the one queue must also present and the device must offer the extensions.
+    for (auto& d : devices_) {
+        if (surface_ && findQueueFamily(handles[d.index], surface_) < 0) d.missing.push_back("presenting to the window");
+        for (auto& e : options.deviceExtensions)
+            if (!hasExtension(handles[d.index], e.c_str())) d.missing.push_back(e);
+    }
 
     int chosen = -1;
     if (!options.device.empty()) {
@@ -280,7 +296,7 @@ void Context::init(const ContextOptions& options) {
     }
     if (options.robust && !info_.robustness2)
         throw Error(fmt::format("--robust: device '{}' does not support robustBufferAccess2 (VK_EXT_robustness2)", info_.name));
-    queueFamily_ = uint32_t(findQueueFamily(physical_));
+    queueFamily_ = uint32_t(findQueueFamily(physical_, surface_));
 
     // Enable exactly what the pipelines use.
     VkPhysicalDeviceRobustness2FeaturesEXT rob{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ROBUSTNESS_2_FEATURES_EXT};
@@ -294,6 +310,7 @@ void Context::init(const ContextOptions& options) {
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
     std::vector<const char*> exts;
+    for (auto& e : options.deviceExtensions) exts.push_back(e.c_str());
     // robustBufferAccess2 is a second line of defence behind the CPU's scene
     // validation and the shaders' ID checks: on wherever present, except for
     // the program's own procedural scenes on CPU devices, where it doubled
@@ -333,6 +350,8 @@ void Context::destroy() {
         vkDestroyCommandPool(device_, pool_, nullptr);
         vkDestroyDevice(device_, nullptr);
     }
+    if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
+    surface_ = VK_NULL_HANDLE;
     if (messenger_) {
         auto destroyMessenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));

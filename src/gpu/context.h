@@ -54,6 +54,11 @@ struct ContextOptions {
     bool syncValidation = false;
     bool robust = false;       // require robustBufferAccess2
     bool untrustedInput = false;  // a scene file is drawn: robustBufferAccess2 on wherever present
+    // For a window (the viewer): extensions the window system needs, and a
+    // surface made from the new instance; the queue family must then present
+    // to it. The Context owns and destroys the surface.
+    std::vector<std::string> instanceExtensions, deviceExtensions;
+    std::function<VkSurfaceKHR(VkInstance)> createSurface;
 };
 
 class Context {
@@ -71,6 +76,7 @@ public:
     const DeviceInfo& info() const { return info_; }
     const std::vector<DeviceInfo>& devices() const { return devices_; }
     bool robustEnabled() const { return robustEnabled_; }
+    VkSurfaceKHR surface() const { return surface_; }  // ContextOptions::createSurface's, or null
 
     // Validation messages of error severity seen so far (0 when validation is off).
     uint32_t validationErrors() const { return validationErrors_; }
@@ -94,6 +100,7 @@ private:
 
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
     VkPhysicalDevice physical_ = VK_NULL_HANDLE;
     VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;

@@ -122,7 +122,8 @@ DebugView parseDebugView(const std::string& name) {
     if (name == "materials") return DebugView::Materials;
     if (name == "tiles") return DebugView::Tiles;
     if (name == "samples") return DebugView::Samples;
-    throw Error(fmt::format("unknown view '{}' (views: ids, instances, materials, tiles, samples)", name));
+    if (name == "lights") return DebugView::Lights;
+    throw Error(fmt::format("unknown view '{}' (views: ids, instances, materials, tiles, samples, lights)", name));
 }
 
 Rgba8Image renderDebugView(const FrameReadback& f, DebugView view) {
@@ -137,6 +138,11 @@ Rgba8Image renderDebugView(const FrameReadback& f, DebugView view) {
             if (view == DebugView::Tiles) {
                 uint32_t n = materialsPerTile[(y / vbgl::kTileHeight) * f.tilesX + x / vbgl::kTileWidth];
                 c = n == 0 ? glm::vec3(0.0f) : heat(float(n - 1) / 7.0f);
+                if (x % vbgl::kTileWidth == 0 || y % vbgl::kTileHeight == 0) c *= 0.6f;  // tile grid
+            } else if (view == DebugView::Lights) {
+                // Lights in the tile's list: 0 black, 1 blue ... 32+ red.
+                uint32_t n = f.tileLightCount[(y / vbgl::kTileHeight) * f.tilesX + x / vbgl::kTileWidth];
+                c = n == 0 ? glm::vec3(0.0f) : heat(float(n - 1) / 31.0f);
                 if (x % vbgl::kTileWidth == 0 || y % vbgl::kTileHeight == 0) c *= 0.6f;  // tile grid
             } else if (view == DebugView::Samples) {
                 uint32_t n = f.shadingCounts.empty() ? 0 : f.shadingCounts[size_t(y) * f.width + x];

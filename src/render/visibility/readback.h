@@ -38,7 +38,7 @@ struct FrameReadback {
 
 FrameReadback readFrame(const Context& ctx, VisibilityPipeline& pipeline);
 
-enum class DebugView { Ids, Instances, Materials, Tiles, Samples };
+enum class DebugView { Ids, Instances, Materials, Tiles, Samples, Lights };  // Lights: per-tile light list length
 DebugView parseDebugView(const std::string& name);  // throws vb::Error listing the views
 Rgba8Image renderDebugView(const FrameReadback& frame, DebugView view);
 
