@@ -3,13 +3,16 @@
 // validation error it caused.
 #pragma once
 
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "core/image_compare.h"
 #include "gpu/context.h"
+#include "render/renderer.h"
 #include "render/gpu_scene.h"
 #include "render/visibility/readback.h"
 #include "render/visibility/visibility_pipeline.h"
@@ -74,6 +77,55 @@ inline FrameSettings smallFrame(const Scene& scene, uint32_t samples, uint32_t w
     s.camera = scene.camera;
     s.shadingStats = true;
     return s;
+}
+
+// Cross-pipeline tolerance: PSNR and the fraction of pixels over a channel threshold.
+constexpr double kMinPsnr = 40.0;
+constexpr int kChannelThreshold = 4;
+constexpr double kMaxFractionOver = 0.001;
+
+struct PipelineImage {
+    Rgba8Image image;
+    std::vector<uint32_t> shadingCounts;
+};
+
+inline PipelineImage renderWith(PipelineKind kind, GpuScene& scene, const FrameSettings& s) {
+    auto r = makeRenderer(kind, gpu(), scene, s);
+    r->render();
+    PipelineImage out{{s.width, s.height, readColorRGBA8(gpu(), r->color())}, {}};
+    if (const Buffer* counts = r->shadingCounts()) out.shadingCounts = readBufferAs<uint32_t>(gpu(), *counts);
+    return out;
+}
+
+// The cross-pipeline bound (tests/gpu/test_pipelines.cpp says what it absorbs).
+inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const std::string& label) {
+    GpuScene gs(gpu(), scene);
+    PipelineImage vis = renderWith(PipelineKind::Visibility, gs, s);
+    PipelineImage gb = renderWith(PipelineKind::GBuffer, gs, s);
+    PipelineImage fw = renderWith(PipelineKind::Forward, gs, s);
+    struct Pair { const char* name; const Rgba8Image* a; const Rgba8Image* b; };
+    for (Pair p : {Pair{"visibility-gbuffer", &vis.image, &gb.image}, Pair{"visibility-forward", &vis.image, &fw.image},
+                   Pair{"gbuffer-forward", &gb.image, &fw.image}}) {
+        ImageDifference d = compareImages(*p.a, *p.b, kChannelThreshold);
+        std::printf("[pipelines] %s %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", label.c_str(), p.name, d.psnr,
+                    100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);
+        EXPECT_GE(d.psnr, kMinPsnr) << label << " " << p.name;
+        EXPECT_LE(d.fractionOver, kMaxFractionOver) << label << " " << p.name;
+    }
+    // The G-buffer's worklist-free lighting and the per-material dispatches
+    // shade the same records: one per unique ID per pixel.
+    ASSERT_EQ(vis.shadingCounts.size(), gb.shadingCounts.size());
+    EXPECT_TRUE(vis.shadingCounts == gb.shadingCounts) << label << ": shading-sample counts differ";
+    uint64_t total = 0;
+    for (uint32_t c : vis.shadingCounts) total += c;
+    EXPECT_GT(total, 0u);
+}
+
+inline void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label,
+                               const Camera* camera = nullptr) {
+    FrameSettings s = smallFrame(scene, samples);
+    if (camera) s.camera = *camera;
+    expectSamePictures(scene, s, label);
 }
 
 }  // namespace vb::test

@@ -1,4 +1,5 @@
-// Golden images of the paper's scenes at 1 and 4 samples per pixel, and
+// Golden images of the paper's scenes and of a few glTF files no one here
+// wrote (Debian's assimp-testmodels) at 1 and 4 samples per pixel, and
 // determinism (two renders are byte-identical).
 //
 // Tolerance: a pixel differs when any channel differs by more than 5/255; at
@@ -11,6 +12,7 @@
 
 #include "core/image_io.h"
 #include "gpu_test.h"
+#include "scene/load.h"
 
 namespace vb::test {
 namespace {
@@ -19,8 +21,9 @@ constexpr int kChannelTolerance = 5;
 constexpr double kMaxDifferingFraction = 0.001;
 
 struct Case {
-    std::string scene;
+    std::string scene;  // golden image name; a procedural scene unless `file` is set
     uint32_t samples;
+    std::string file = {};  // under /usr/share/assimp/models/glTF2
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
 
@@ -29,7 +32,13 @@ class GoldenTest : public GpuTest, public ::testing::WithParamInterface<Case> {}
 TEST_P(GoldenTest, MatchesGoldenImage) {
     const Case c = GetParam();
     if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
-    const Scene& scene = paperScene(c.scene);
+    Scene loaded;
+    if (!c.file.empty()) {
+        std::string path = "/usr/share/assimp/models/glTF2/" + c.file;
+        if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels";
+        loaded = loadScene(path);
+    }
+    const Scene& scene = c.file.empty() ? paperScene(c.scene) : loaded;
     FrameSettings s = smallFrame(scene, c.samples);
     s.shadingStats = false;
     RenderedFrame a = renderVisibility(scene, s);
@@ -66,7 +75,11 @@ TEST_P(GoldenTest, MatchesGoldenImage) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
                          ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
-                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
+                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4},
+                                           Case{"gltf_2CylinderEngine", 4, "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"},
+                                           Case{"gltf_BoxTextured", 1, "BoxTextured-glTF/BoxTextured.gltf"},
+                                           Case{"gltf_TextureTransformTest", 4, "textureTransform/TextureTransformTest.gltf"},
+                                           Case{"gltf_ClearCoatTest", 4, "ClearCoat-glTF/ClearCoatTest.gltf"}),
                          [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
 
 }  // namespace

@@ -11,56 +11,17 @@
 //    within a quad are one-sided. Trilinear filtering hides most of it.
 //  - Forward shades with hardware MSAA (at the pixel centre, like the others)
 //    and resolves by averaging in RGBA16F; the others blend records.
+#include <cctype>
+#include <filesystem>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/image_compare.h"
 #include "gpu_test.h"
+#include "scene/load.h"
 
 namespace vb::test {
 namespace {
-
-constexpr double kMinPsnr = 40.0;
-constexpr int kChannelThreshold = 4;
-constexpr double kMaxFractionOver = 0.001;
-
-struct PipelineImage {
-    Rgba8Image image;
-    std::vector<uint32_t> shadingCounts;
-};
-
-PipelineImage renderWith(PipelineKind kind, GpuScene& scene, const FrameSettings& s) {
-    auto r = makeRenderer(kind, gpu(), scene, s);
-    r->render();
-    PipelineImage out{{s.width, s.height, readColorRGBA8(gpu(), r->color())}, {}};
-    if (const Buffer* counts = r->shadingCounts()) out.shadingCounts = readBufferAs<uint32_t>(gpu(), *counts);
-    return out;
-}
-
-void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label,
-                        const Camera* camera = nullptr) {
-    GpuScene gs(gpu(), scene);
-    FrameSettings s = smallFrame(scene, samples);
-    if (camera) s.camera = *camera;
-    PipelineImage vis = renderWith(PipelineKind::Visibility, gs, s);
-    PipelineImage gb = renderWith(PipelineKind::GBuffer, gs, s);
-    PipelineImage fw = renderWith(PipelineKind::Forward, gs, s);
-    struct Pair { const char* name; const Rgba8Image* a; const Rgba8Image* b; };
-    for (Pair p : {Pair{"visibility-gbuffer", &vis.image, &gb.image}, Pair{"visibility-forward", &vis.image, &fw.image},
-                   Pair{"gbuffer-forward", &gb.image, &fw.image}}) {
-        ImageDifference d = compareImages(*p.a, *p.b, kChannelThreshold);
-        std::printf("[pipelines] %s %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", label.c_str(), p.name, d.psnr,
-                    100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);
-        EXPECT_GE(d.psnr, kMinPsnr) << label << " " << p.name;
-        EXPECT_LE(d.fractionOver, kMaxFractionOver) << label << " " << p.name;
-    }
-    // The G-buffer's worklist-free lighting and the per-material dispatches
-    // shade the same records: one per unique ID per pixel.
-    ASSERT_EQ(vis.shadingCounts.size(), gb.shadingCounts.size());
-    EXPECT_TRUE(vis.shadingCounts == gb.shadingCounts) << label << ": shading-sample counts differ";
-    uint64_t total = 0;
-    for (uint32_t c : vis.shadingCounts) total += c;
-    EXPECT_GT(total, 0u);
-}
 
 struct Case {
     std::string scene;
@@ -193,6 +154,33 @@ TEST_F(GpuTest, GrazingCheckerboardLodMatchesHardwareDerivatives) {
     expectSamePictures(scene, 1, "grazing checkerboard 1spp");
     if (supports(4)) expectSamePictures(scene, 4, "grazing checkerboard 4spp");
 }
+
+// Real files no one here wrote (Debian's assimp-testmodels, installed by
+// scripts/setup.sh), at their own cameras or framed from their bounds.
+const std::string kAssimpGltf2 = "/usr/share/assimp/models/glTF2/";
+
+class RealFilesTest : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(RealFilesTest, PipelinesAgree) {
+    const std::string path = kAssimpGltf2 + GetParam();
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels (scripts/setup.sh)";
+    Scene scene = loadScene(path);
+    expectSamePictures(scene, 1, GetParam() + " 1spp");
+    if (supports(4)) expectSamePictures(scene, 4, GetParam() + " 4spp");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Assimp, RealFilesTest,
+    ::testing::Values("2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTextured-glTF/BoxTextured.gltf",
+                      "BoxTextured-glTF-Binary/BoxTextured.glb", "BoxTextured-glTF-Embedded/BoxTextured.gltf",
+                      "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf", "BoxTexcoords-glTF/boxTexcoords.gltf",
+                      "ClearCoat-glTF/ClearCoatTest.gltf", "cameras/Cameras.gltf",
+                      "textureTransform/TextureTransformTest.gltf"),
+    [](const auto& info) {
+        std::string n = info.param.substr(0, info.param.find('/'));
+        for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+        return n;
+    });
 
 }  // namespace
 }  // namespace vb::test

@@ -87,7 +87,9 @@ TEST_P(WorklistTest, ShadingSamplesMatchUniqueIds) {
         }
     EXPECT_EQ(mismatches, 0u);
     EXPECT_GT(total, 0u);
-    if (c.samples > 1) EXPECT_GT(multi, 0u) << "no pixel with more than one shading sample at " << c.samples << " spp";
+    if (c.samples > 1) {
+        EXPECT_GT(multi, 0u) << "no pixel with more than one shading sample at " << c.samples << " spp";
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, WorklistTest,

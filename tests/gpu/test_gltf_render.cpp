@@ -1,0 +1,119 @@
+// glTF material state in every pipeline: single-sided surfaces are back-face
+// culled (mirrored instances too) and emission is added alike.
+#include <filesystem>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/image_compare.h"
+#include "gpu_test.h"
+#include "scene/load.h"
+
+namespace vb::test {
+namespace {
+
+const std::string kBoxTextured = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+
+std::vector<uint8_t> renderPipeline(PipelineKind kind, const Scene& scene, const FrameSettings& s) {
+    GpuScene gs(gpu(), scene);
+    auto r = makeRenderer(kind, gpu(), gs, s);
+    r->render();
+    return readColorRGBA8(gpu(), r->color());
+}
+
+uint64_t coveredSamples(const FrameReadback& f) {
+    uint64_t n = 0;
+    for (uint32_t y = 0; y < f.height; ++y)
+        for (uint32_t x = 0; x < f.width; ++x)
+            for (uint32_t k = 0; k < f.samples; ++k) n += f.id(x, y, k).x != vbgl::kBackgroundId;
+    return n;
+}
+
+class GltfRenderTest : public GpuTest {
+protected:
+    void SetUp() override {
+        GpuTest::SetUp();
+        if (!std::filesystem::exists(kBoxTextured)) GTEST_SKIP() << kBoxTextured << " missing: install assimp-testmodels";
+        box_ = loadScene(kBoxTextured);
+    }
+    Scene box_;
+};
+
+// BoxTextured's material is single-sided (glTF's default): seen from inside
+// the closed box every face is a back face, so nothing is drawn.
+TEST_F(GltfRenderTest, SingleSidedBoxIsEmptyFromInside) {
+    for (auto& m : box_.materials) ASSERT_FALSE(m.doubleSided) << m.name;
+    FrameSettings s = smallFrame(box_, 1, 96, 64);
+    s.camera.position = {0.05f, 0.02f, 0.03f};
+    s.camera.target = {1.0f, 0.3f, 0.2f};
+    s.camera.nearPlane = 0.01f;
+    s.camera.fovYDegrees = 100.0f;
+    RenderedFrame f = renderVisibility(box_, s);
+    EXPECT_EQ(coveredSamples(f.readback), 0u) << "back faces drawn";
+    for (PipelineKind k : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
+        std::vector<uint8_t> img = renderPipeline(k, box_, s);
+        size_t other = 0;
+        for (size_t i = 0; i < img.size(); i += 4) other += !std::equal(&img[i], &img[i + 4], &img[0]);
+        EXPECT_EQ(other, 0u) << pipelineName(k) << ": pixels that are not background";
+    }
+    // The same box double-sided covers the whole view.
+    for (auto& m : box_.materials) m.doubleSided = true;
+    RenderedFrame g = renderVisibility(box_, s);
+    EXPECT_EQ(coveredSamples(g.readback), uint64_t(s.width) * s.height);
+}
+
+// From outside, culling removes only hidden faces: the same IDs as two-sided,
+// also for an instance mirrored by a negative scale (its winding flips).
+TEST_F(GltfRenderTest, SingleSidedBoxFromOutsideMatchesTwoSided) {
+    for (bool mirrored : {false, true}) {
+        Scene single = box_;
+        if (mirrored)
+            for (auto& inst : single.instances) inst.transform = glm::scale(glm::mat4(1.0f), {-1.0f, 1.0f, 1.0f}) * inst.transform;
+        Scene twoSided = single;
+        for (auto& m : twoSided.materials) m.doubleSided = true;
+        FrameSettings s = smallFrame(single, supports(4) ? 4 : 1, 160, 90);
+        RenderedFrame a = renderVisibility(single, s), b = renderVisibility(twoSided, s);
+        uint64_t covered = coveredSamples(a.readback), differing = 0;
+        for (uint32_t y = 0; y < s.height; ++y)
+            for (uint32_t x = 0; x < s.width; ++x)
+                for (uint32_t k = 0; k < s.samples; ++k) differing += a.readback.id(x, y, k) != b.readback.id(x, y, k);
+        EXPECT_GT(covered, uint64_t(s.width) * s.height * s.samples / 20) << "box too small to test";
+        // Only samples exactly on a silhouette edge may differ: there a back
+        // face has the front face's depth and, drawn later, wins when drawn.
+        EXPECT_LE(differing, covered / 1000) << (mirrored ? "mirrored" : "plain") << ": culling removed a visible face";
+        expectSamePictures(single, smallFrame(single, s.samples), mirrored ? "mirrored single-sided box" : "single-sided box");
+    }
+}
+
+// An emissive quad with no light reaching it: every pipeline shows its
+// emission plus the ambient term.
+TEST_F(GpuTest, EmissionIsAddedInEveryPipeline) {
+    Scene scene;
+    scene.name = "emissive";
+    Mesh quad;
+    quad.vertices = {{{-1, -1, 0}, {0, 0, 1}, {0, 1}}, {{1, -1, 0}, {0, 0, 1}, {1, 1}},
+                     {{1, 1, 0}, {0, 0, 1}, {1, 0}}, {{-1, 1, 0}, {0, 0, 1}, {0, 0}}};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    scene.meshes.push_back(quad);
+    Material m;
+    m.name = "glow";
+    m.diffuse = {0.5f, 0.5f, 0.5f};
+    m.emissive = {0.6f, 0.25f, 0.05f};
+    m.doubleSided = false;
+    scene.materials.push_back(m);
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    scene.lights.push_back({{100, 100, 100}, 1.0f, glm::vec3(1.0f)});  // its radius ends far from the quad
+    scene.camera.position = {0, 0, 2};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 60;
+    FrameSettings s = smallFrame(scene, 1, 64, 64);
+    auto srgb = [](float v) { return int(std::lround(255.0 * (v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f))); };
+    for (PipelineKind k : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
+        std::vector<uint8_t> img = renderPipeline(k, scene, s);
+        const uint8_t* centre = &img[(32 * 64 + 32) * 4];
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(int(centre[c]), srgb(m.emissive[c] + 0.03f * m.diffuse[c]), 2) << pipelineName(k) << " channel " << c;
+    }
+}
+
+}  // namespace
+}  // namespace vb::test
