@@ -31,6 +31,7 @@ struct FrameSettings {
     bool shadingStats = false;   // per-pixel shading-sample counts
     bool barycentrics = false;   // per-pixel barycentrics (1 sample per pixel)
     uint32_t maxGroupsX = 0;     // shading dispatch width limit; 0 = the device's (tests lower it)
+    bool corruptIds = false;     // test hook: the visibility pass writes corrupted IDs (visibility_pass.frag.glsl)
 };
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).

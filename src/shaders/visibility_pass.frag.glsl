@@ -13,17 +13,35 @@ layout(location = 1) in vec2 inUv;
 // The scene's ID split, fixed when the pipeline is made: no per-fragment loads.
 layout(constant_id = 0) const uint TRI_BITS = 0;
 layout(constant_id = 1) const uint WIDE_IDS = 0;
+// Test hook (FrameSettings::corruptIds): writes IDs that no CPU check saw, so
+// tests can show the later passes neither lose the device nor leave a buffer.
+layout(constant_id = 2) const bool CORRUPT_IDS = false;
 layout(location = 0) flat in uint inInstance;
 #if !DEPTH_ONLY
 layout(location = 0) out uvec4 outId;  // R32_UINT, or R32G32_UINT for 64-bit IDs
 #endif
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
+uvec2 corrupted(uvec2 id) {
+    uint h = uint(gl_FragCoord.x) * 73856093u ^ uint(gl_FragCoord.y) * 19349663u ^ uint(gl_PrimitiveID) * 83492791u;
+    h ^= h >> 13u;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15u;
+    switch (h % 5u) {
+        case 0u: return id;                                                                    // left alone
+        case 1u: return encodeVisId(frame.instanceCount + (h >> 20u), 0u, TRI_BITS, WIDE_IDS);  // instance past the end
+        case 2u: return encodeVisId(inInstance, WIDE_IDS != 0u ? 0xFFFFFFF0u : (1u << TRI_BITS) - 2u, TRI_BITS, WIDE_IDS);  // triangle past the mesh
+        case 3u: return uvec2(h * 2654435761u, h * 40503u);                                    // random words
+        default: return uvec2(kBackgroundId - 1u);                                             // next to the background value
+    }
+}
+
 void main() {
 #if MASKED
     if (alphaDiscarded(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
 #endif
 #if !DEPTH_ONLY
-    outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), TRI_BITS, WIDE_IDS), 0u, 0u);
+    uvec2 id = encodeVisId(inInstance, uint(gl_PrimitiveID), TRI_BITS, WIDE_IDS);
+    outId = uvec4(CORRUPT_IDS ? corrupted(id) : id, 0u, 0u);
 #endif
 }

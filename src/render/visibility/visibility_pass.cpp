@@ -20,7 +20,7 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
     d.samples = VkSampleCountFlagBits(settings.samples);
     d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
-    d.spec.set(0, scene.ids().triangleBits).set(1, scene.ids().wide ? 1u : 0u);
+    d.spec.set(0, scene.ids().triangleBits).set(1, scene.ids().wide ? 1u : 0u).set(2, settings.corruptIds ? 1u : 0u);
     d.dynamicCulling = true;
     pipeline_.createGraphics(d);
 
