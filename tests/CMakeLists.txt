@@ -11,7 +11,7 @@ target_link_libraries(visbuf_test_support PUBLIC visbuf_scene embree GTest::gtes
 # Unit tests: no GPU.
 file(GLOB VB_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(visbuf_unit_tests ${VB_UNIT_TESTS})
-target_link_libraries(visbuf_unit_tests PRIVATE visbuf_gpu visbuf_test_support GTest::gtest_main)
+target_link_libraries(visbuf_unit_tests PRIVATE visbuf_gpu visbuf_view_core visbuf_test_support GTest::gtest_main)
 target_compile_definitions(visbuf_unit_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(visbuf_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

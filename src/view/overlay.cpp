@@ -155,8 +155,8 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
         for (float f : resolutionScales()) scales.push_back(fmt::format("{:.0f}%", 100 * f));
         combo("pipeline (F2)", s.pipeline, pipes);
         if (combo("samples (F3)", sampleIndex, samples)) s.samples = st.supportedSamples[sampleIndex];
-        combo("resolution scale", s.scale, scales);
-        combo("debug view", s.debugView, debugViewNames());
+        combo("resolution scale (F5)", s.scale, scales);
+        combo("debug view (F4)", s.debugView, debugViewNames());
         size_t mode = s.cameraMode == CameraMode::Fly ? 0 : 1;
         if (combo("camera (O)", mode, {"fly", "orbit"})) s.cameraMode = mode == 0 ? CameraMode::Fly : CameraMode::Orbit;
         ImGui::Checkbox("vsync", &s.vsync);
@@ -226,7 +226,7 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
         }
         if (ImGui::CollapsingHeader("Log", ImGuiTreeNodeFlags_DefaultOpen))
             for (auto& line : st.log) ImGui::TextWrapped("%s", line.c_str());
-        ImGui::TextDisabled("F1 overlay  F2 pipeline  F3 samples  F12 screenshot  C camera  R shaders  O orbit");
+        ImGui::TextDisabled("F1 overlay, F12 screenshot, shift+F12 window capture, C save camera, O orbit, Esc quit");
         ImGui::End();
     }
     ImGui::Render();

@@ -18,6 +18,10 @@ VkFormat srgbSiblingOf(VkFormat f) {
     }
 }
 
+// Transfers only; SAMPLED because vb::Image always makes a view, which needs a view-able usage.
+constexpr VkImageUsageFlags kImageUsage =
+    VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+
 bool bgra(VkFormat f) { return f == VK_FORMAT_B8G8R8A8_UNORM || f == VK_FORMAT_B8G8R8A8_SRGB; }
 
 VkFormatFeatureFlags optimalFeatures(VkPhysicalDevice pd, VkFormat f) {
@@ -85,10 +89,10 @@ void Presenter::ensureImages(uint32_t w, uint32_t h, const Source& src) {
     if (srgbSibling_ != VK_FORMAT_UNDEFINED &&
         (!encoded_ || encoded_.desc().width != e.width || encoded_.desc().height != e.height))
         encoded_ = Image(ctx_, {srgbSibling_, e.width, e.height, 1, VK_SAMPLE_COUNT_1_BIT,
-                                VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "viewer sRGB encode"});
+                                kImageUsage, "viewer sRGB encode"});
     if (src.pixels && (!upload_ || upload_.desc().width != w || upload_.desc().height != h)) {
         upload_ = Image(ctx_, {VK_FORMAT_R8G8B8A8_SRGB, w, h, 1, VK_SAMPLE_COUNT_1_BIT,
-                               VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "viewer debug view"});
+                               kImageUsage, "viewer debug view"});
         uploadStaging_ = Buffer(ctx_, uint64_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "viewer debug view staging");
     }
     // More swapchain images than semaphores: add some (never destroyed while a present may hold one).

@@ -200,6 +200,8 @@ void Viewer::handleKeys() {
                 settings_.samples = (it == s.end() || it + 1 == s.end()) ? s.front() : *(it + 1);
                 break;
             }
+            case GLFW_KEY_F4: settings_.debugView = (settings_.debugView + 1) % debugViewNames().size(); break;
+            case GLFW_KEY_F5: settings_.scale = (settings_.scale + 1) % resolutionScales().size(); break;
             case GLFW_KEY_F12:
                 if (k.mods & GLFW_MOD_SHIFT) wantCapture_ = true;
                 else wantScreenshot_ = true;
@@ -367,8 +369,8 @@ int Viewer::run() {
             if (swapchain_.extent().width != e.width || swapchain_.extent().height != e.height) {
                 cache_.clear();  // targets at the old size are not needed again soon
                 renderer_ = nullptr;
-                note(fmt::format("swapchain: {}x{}, {}", swapchain_.extent().width, swapchain_.extent().height,
-                                 presentModeName(swapchain_.presentMode())));
+                note(fmt::format("swapchain: {}x{}, {}, {}", swapchain_.extent().width, swapchain_.extent().height,
+                                 presentModeName(swapchain_.presentMode()), formatName(swapchain_.format())));
             }
             rebuild_ = false;
         }
@@ -415,9 +417,10 @@ int Viewer::run() {
         PresentStatus ps = presenter_.present(src, [&](VkCommandBuffer cmd) { overlay_.record(cmd); },
                                               wantCapture_ ? &capture : nullptr);
         if (wantCapture_) {
-            std::string path = freshPath(o_.outDir, "visbuf-overlay", ".png");
+            std::string path = freshPath(o_.outDir, "visbuf-window", ".png");
             writePng(path, capture);
-            note(fmt::format("overlay screenshot: {} ({}x{})", path, capture.width, capture.height));
+            note(fmt::format("window capture: {} ({}x{}, {})", path, capture.width, capture.height,
+                             applied_.overlay ? "with overlay" : "without overlay"));
             wantCapture_ = false;
         }
         if (ps == PresentStatus::Rebuild) rebuild_ = true;

@@ -140,9 +140,9 @@ Rgba8Image renderDebugView(const FrameReadback& f, DebugView view) {
                 c = n == 0 ? glm::vec3(0.0f) : heat(float(n - 1) / 7.0f);
                 if (x % vbgl::kTileWidth == 0 || y % vbgl::kTileHeight == 0) c *= 0.6f;  // tile grid
             } else if (view == DebugView::Lights) {
-                // Lights in the tile's list: 0 black, 1 blue ... 32+ red.
+                // Lights in the tile's list: 0 black, 1 blue ... 64+ red (the paper's scenes average about 30).
                 uint32_t n = f.tileLightCount[(y / vbgl::kTileHeight) * f.tilesX + x / vbgl::kTileWidth];
-                c = n == 0 ? glm::vec3(0.0f) : heat(float(n - 1) / 31.0f);
+                c = n == 0 ? glm::vec3(0.0f) : heat(float(n - 1) / 63.0f);
                 if (x % vbgl::kTileWidth == 0 || y % vbgl::kTileHeight == 0) c *= 0.6f;  // tile grid
             } else if (view == DebugView::Samples) {
                 uint32_t n = f.shadingCounts.empty() ? 0 : f.shadingCounts[size_t(y) * f.width + x];
