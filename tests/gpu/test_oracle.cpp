@@ -5,10 +5,17 @@
 // max(1e-3, the fp32 floor of that ray and triangle). Both sides are fp32; a
 // 1 cm leaf 100 m away moves by more than 1e-3 in barycentrics for a few
 // ulps of ray direction, so a flat 1e-3 on every pixel would test rounding.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gpu_test.h"
+#include "gltf_writer.h"
 #include "raycast.h"
+#include "scene/load.h"
 
 namespace vb::test {
 namespace {
@@ -131,6 +138,55 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
     OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
     EXPECT_GE(r.agreement, 0.995);
     EXPECT_LE(r.maxBaryError, 1e-3);  // large triangles near the camera: no fp32 floor to speak of
+}
+
+// The same switch from a scene file: a generated glTF whose 40,001 nodes and
+// 2^17-triangle mesh need more than 32 ID bits.
+TEST_F(GpuTest, WideIdsFromAGeneratedGltfFileMatchEmbree) {
+    using namespace gltf;
+    const uint32_t n = 256;
+    std::vector<float> gridPos;
+    std::vector<uint32_t> gridIdx;
+    for (uint32_t y = 0; y <= n; ++y)
+        for (uint32_t x = 0; x <= n; ++x) gridPos.insert(gridPos.end(), {float(x) / n - 0.5f, float(y) / n - 0.5f, 0.0f});
+    for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+            uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
+            gridIdx.insert(gridIdx.end(), {a, b, d, a, d, c});  // counter-clockwise seen from +z
+        }
+    Bin bin;
+    json d = doc();
+    size_t po = bin.add(gridPos), io = bin.add(gridIdx), to = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
+    int gp = addAccessor(d, addView(d, po, gridPos.size() * 4), kFloat, gridPos.size() / 3, "VEC3");
+    d["accessors"][gp]["min"] = {-0.5, -0.5, 0};
+    d["accessors"][gp]["max"] = {0.5, 0.5, 0};
+    int gi = addAccessor(d, addView(d, io, gridIdx.size() * 4), kUInt, gridIdx.size(), "SCALAR");
+    int tp = addAccessor(d, addView(d, to, 36), kFloat, 3, "VEC3");
+    d["meshes"] = json::array({{{"primitives", {{{"attributes", {{"POSITION", gp}}}, {"indices", gi}}}}},
+                               {{"primitives", {{{"attributes", {{"POSITION", tp}}}}}}}});
+    d["nodes"] = json::array({{{"mesh", 0}, {"scale", {4, 4, 4}}}});
+    json roots = json::array({0});
+    for (uint32_t i = 0; i < 40000; ++i) {
+        float x = float(i % 200) / 200.0f * 3.0f - 1.5f, y = float(i / 200) / 200.0f * 3.0f - 1.5f;
+        d["nodes"].push_back({{"mesh", 1}, {"translation", {x, y, 0.5}}, {"scale", {0.01, 0.01, 0.01}}});
+        roots.push_back(i + 1);
+    }
+    d["scenes"] = json::array({{{"nodes", roots}}});
+    d["scene"] = 0;
+    std::filesystem::path file = std::filesystem::temp_directory_path() / ("visbuf_wide_" + std::to_string(::getpid()) + ".gltf");
+    std::ofstream(file) << embedded(d, bin);
+    Scene scene = loadScene(file.string());
+    std::filesystem::remove(file);
+    ASSERT_EQ(scene.instances.size(), 40001u);
+    scene.camera.position = {0, 0, 3};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 70;
+
+    GpuScene probe(gpu(), scene);
+    ASSERT_TRUE(probe.ids().wide) << probe.ids().describe();
+    OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
+    EXPECT_GE(r.agreement, 0.995);
+    EXPECT_LE(r.maxBaryError, 1e-3);
 }
 
 }  // namespace

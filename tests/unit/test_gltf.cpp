@@ -15,9 +15,9 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
-#include <stb_image_write.h>
 
 #include "core/error.h"
+#include "gltf_writer.h"
 #include "scene/gltf_loader.h"
 #include "scene/load.h"
 #include "scene/scene.h"
@@ -28,106 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125, kFloat = 5126;
-
-std::string base64(const std::vector<uint8_t>& data) {
-    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (size_t i = 0; i < data.size(); i += 3) {
-        uint32_t v = uint32_t(data[i]) << 16;
-        if (i + 1 < data.size()) v |= uint32_t(data[i + 1]) << 8;
-        if (i + 2 < data.size()) v |= data[i + 2];
-        out += table[(v >> 18) & 63];
-        out += table[(v >> 12) & 63];
-        out += i + 1 < data.size() ? table[(v >> 6) & 63] : '=';
-        out += i + 2 < data.size() ? table[v & 63] : '=';
-    }
-    return out;
-}
-
-// Binary payload of a test file.
-struct Bin {
-    std::vector<uint8_t> bytes;
-    template <class T>
-    size_t add(const std::vector<T>& values) {
-        while (bytes.size() % 4) bytes.push_back(0);
-        size_t offset = bytes.size();
-        bytes.resize(offset + values.size() * sizeof(T));
-        std::memcpy(bytes.data() + offset, values.data(), values.size() * sizeof(T));
-        return offset;
-    }
-};
-
-json doc() { return {{"asset", {{"version", "2.0"}}}}; }
-
-int addView(json& d, size_t offset, size_t length, size_t stride = 0) {
-    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
-    if (stride) v["byteStride"] = stride;
-    d["bufferViews"].push_back(v);
-    return int(d["bufferViews"].size() - 1);
-}
-
-int addAccessor(json& d, int view, int componentType, uint64_t count, const char* type, size_t byteOffset = 0,
-                bool normalized = false) {
-    json a = {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
-    if (byteOffset) a["byteOffset"] = byteOffset;
-    if (normalized) a["normalized"] = true;
-    d["accessors"].push_back(a);
-    return int(d["accessors"].size() - 1);
-}
-
-// One mesh with one primitive, one node using it, one scene.
-void addSingleMesh(json& d, json primitive) {
-    d["meshes"] = json::array({{{"name", "m"}, {"primitives", json::array({primitive})}}});
-    d["nodes"] = json::array({{{"mesh", 0}}});
-    d["scenes"] = json::array({{{"nodes", {0}}}});
-    d["scene"] = 0;
-}
-
-// A triangle in the z = 0 plane, counter-clockwise seen from +z.
-json triangleDoc(Bin& bin) {
-    json d = doc();
-    size_t off = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
-    int pos = addAccessor(d, addView(d, off, 36), kFloat, 3, "VEC3");
-    addSingleMesh(d, {{"attributes", {{"POSITION", pos}}}});
-    return d;
-}
-
-std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin) {
-    std::string text = d.dump();
-    while (text.size() % 4) text += ' ';
-    std::vector<uint8_t> binPadded = bin;
-    while (binPadded.size() % 4) binPadded.push_back(0);
-    std::vector<uint8_t> out;
-    out.reserve(64 + text.size() + binPadded.size());
-    auto put32 = [&](uint32_t v) {
-        for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (8 * i)));
-    };
-    uint32_t total = 12 + 8 + uint32_t(text.size()) + (bin.empty() ? 0 : 8 + uint32_t(binPadded.size()));
-    for (char c : std::string("glTF")) out.push_back(uint8_t(c));
-    put32(2);
-    put32(total);
-    put32(uint32_t(text.size()));
-    put32(0x4E4F534A);
-    out.insert(out.end(), text.begin(), text.end());
-    if (!bin.empty()) {
-        put32(uint32_t(binPadded.size()));
-        put32(0x004E4942);
-        out.insert(out.end(), binPadded.begin(), binPadded.end());
-    }
-    return out;
-}
-
-std::vector<uint8_t> pngBytes(int w, int h, const std::vector<uint8_t>& rgba) {
-    std::vector<uint8_t> out;
-    stbi_write_png_to_func(
-        [](void* ctx, void* data, int size) {
-            auto* v = static_cast<std::vector<uint8_t>*>(ctx);
-            v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
-        },
-        &out, w, h, 4, rgba.data(), w * 4);
-    return out;
-}
+using namespace vb::test::gltf;
 
 enum class Storage { External, DataUri, Glb };
 
@@ -536,6 +437,33 @@ TEST_F(GltfLoader, RefusesAccessorPastItsBufferView) {
     d["accessors"][0]["count"] = 3;
     d["accessors"][0]["byteOffset"] = 4;
     expectError(write("pastview2", d, bin), "accessor 0 reads past its buffer view 0");
+}
+
+TEST_F(GltfLoader, DoubleSidedAndEmissiveMaterials) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    d["materials"] = json::array({
+        {{"doubleSided", true}, {"emissiveFactor", {1.0, 0.5, 0.25}}},
+        {{"emissiveFactor", {0.5, 0.5, 0.5}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.0}}}}}},
+    });
+    d["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"material", 1}}}}});
+    d["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}});  // the default material
+    d["meshes"][0]["primitives"][0]["material"] = 0;
+    d["nodes"] = json::array({{{"mesh", 0}}, {{"mesh", 1}}, {{"mesh", 2}}});
+    d["scenes"] = json::array({{{"nodes", {0, 1, 2}}}});
+    Scene s = loadGltf(write("materials", d, bin).string());
+    ASSERT_EQ(s.instances.size(), 3u);
+    const Material &a = s.materials[s.instances[0].material], &b = s.materials[s.instances[1].material],
+                   &c = s.materials[s.instances[2].material];
+    EXPECT_TRUE(a.doubleSided);
+    expectVec(a.emissive, {1.0f, 0.5f, 0.25f});
+    EXPECT_FALSE(b.doubleSided);  // glTF's default
+    expectVec(b.emissive, {2.0f, 2.0f, 2.0f});
+    EXPECT_FALSE(c.doubleSided);  // the default material is single-sided too
+    expectVec(c.emissive, {0.0f, 0.0f, 0.0f});
+
+    d["materials"][0]["emissiveFactor"] = {1.0, -0.5, 0.0};
+    expectError(write("negative", d, bin), "emissiveFactor x emissiveStrength must be finite and non-negative");
 }
 
 TEST_F(GltfLoader, RefusesBufferViewPastItsBuffer) {

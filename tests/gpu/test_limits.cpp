@@ -1,0 +1,94 @@
+// Scene limits: buffers past the device's maxStorageBufferRange and more
+// materials than a worklist holds are refused with one clear line; many
+// textured materials (more than a stage could bind at once) render, since
+// each material's dispatch or draw binds only its own texture.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gpu_test.h"
+
+namespace vb::test {
+namespace {
+
+std::string errorOf(const Scene& scene) {
+    try {
+        GpuScene gs(gpu(), scene);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.exitCode, 2);
+        return e.what();
+    }
+    return {};
+}
+
+Scene quadScene() {
+    Scene scene;
+    scene.name = "limits";
+    Mesh quad;
+    quad.vertices = {{{-0.5f, -0.5f, 0}, {0, 0, 1}, {0, 1}}, {{0.5f, -0.5f, 0}, {0, 0, 1}, {1, 1}},
+                     {{0.5f, 0.5f, 0}, {0, 0, 1}, {1, 0}}, {{-0.5f, 0.5f, 0}, {0, 0, 1}, {0, 0}}};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    scene.meshes.push_back(quad);
+    scene.lights.push_back({{0, 0, 6}, 40.0f, glm::vec3(40.0f)});
+    scene.camera.position = {0, 0, 12};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 60;
+    return scene;
+}
+
+TEST_F(GpuTest, VertexBufferPastMaxStorageBufferRangeIsRefused) {
+    const uint64_t limit = gpu().info().maxStorageBufferRange;
+    if (limit > (uint64_t(1) << 30)) GTEST_SKIP() << "maxStorageBufferRange " << limit << " B: too large to exceed in a test";
+    Scene scene = quadScene();
+    Mesh& big = scene.meshes[0];
+    const size_t count = size_t(limit / sizeof(Vertex)) + 3;
+    big.vertices.resize(count, big.vertices[0]);
+    for (size_t i = 0; i < count; ++i) big.vertices[i].position = {float(i % 1024) * 1e-3f, float(i / 1024) * 1e-3f, 0};
+    big.indices = {0, 1, 2};
+    scene.materials.resize(1);
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    std::string m = errorOf(scene);
+    EXPECT_NE(m.find("maxStorageBufferRange"), std::string::npos) << m;
+    EXPECT_NE(m.find(std::to_string(limit)), std::string::npos) << m;
+    EXPECT_NE(m.find("vertices"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
+TEST_F(GpuTest, MoreMaterialsThanAWorklistHoldsAreRefused) {
+    Scene scene = quadScene();
+    scene.materials.resize(vbgl::kMaxMaterials + 1);
+    for (uint32_t i = 0; i < scene.materials.size(); ++i) scene.instances.push_back({glm::mat4(1.0f), 0, i});
+    std::string m = errorOf(scene);
+    EXPECT_NE(m.find("1025 materials"), std::string::npos) << m;
+    EXPECT_NE(m.find("at most 1024"), std::string::npos) << m;
+}
+
+// 300 materials, each with its own texture: past a 128-per-stage binding
+// limit, and every pipeline draws the same picture.
+TEST_F(GpuTest, HundredsOfTexturedMaterialsRenderInEveryPipeline) {
+    Scene scene = quadScene();
+    const uint32_t n = 300, side = 20;
+    for (uint32_t i = 0; i < n; ++i) {
+        Texture t;
+        t.name = "t" + std::to_string(i);
+        t.width = t.height = 4;
+        t.mips.emplace_back(4 * 4 * 4);
+        for (uint32_t p = 0; p < 16; ++p) {
+            uint8_t* px = &t.mips[0][p * 4];
+            px[0] = uint8_t(40 + (i * 37) % 200), px[1] = uint8_t(40 + (i * 91) % 200), px[2] = uint8_t((p % 2) ? 230 : 60), px[3] = 255;
+        }
+        generateMips(t);
+        scene.textures.push_back(t);
+        Material m;
+        m.name = "m" + std::to_string(i);
+        m.surface = SurfaceShader::Textured;
+        m.texture = int32_t(i);
+        m.diffuse = glm::vec3(1.0f);
+        scene.materials.push_back(m);
+        float x = float(i % side) - side / 2.0f + 0.5f, y = float(i / side) - 7.5f;
+        scene.instances.push_back({glm::translate(glm::mat4(1.0f), {x * 1.05f, y * 1.05f, 0}), 0, i});
+    }
+    scene.camera.position = {0, 0, 18};
+    expectSamePictures(scene, 1, "300 textured materials");
+}
+
+}  // namespace
+}  // namespace vb::test
