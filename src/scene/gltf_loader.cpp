@@ -14,6 +14,7 @@
 // bounds check), then let tinygltf build its Model, then check every accessor
 // we read before reading it.
 #include "scene/gltf_loader.h"
+#include "scene/gltf_schema.h"
 
 #include <algorithm>
 #include <array>
@@ -365,6 +366,7 @@ private:
             if (minVersion.rfind("2.0", 0) != 0)
                 fail(fmt::format("needs glTF {} (asset.minVersion); visbuf reads 2.0", minVersion));
         }
+        if (auto problem = gltfTypeProblem(root)) fail(*problem);
         if (auto req = root.find("extensionsRequired"); req != root.end()) {
             if (!req->is_array()) fail("extensionsRequired is not an array");
             for (const json& e : *req) {

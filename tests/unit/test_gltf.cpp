@@ -466,6 +466,29 @@ TEST_F(GltfLoader, DoubleSidedAndEmissiveMaterials) {
     expectError(write("negative", d, bin), "emissiveFactor x emissiveStrength must be finite and non-negative");
 }
 
+TEST_F(GltfLoader, RefusesPropertiesOfTheWrongType) {
+    Bin bin;
+    json good = triangleDoc(bin);
+    auto refused = [&](const char* stem, auto edit, const std::string& phrase) {
+        json d = good;
+        edit(d);
+        expectError(write(stem, d, bin), phrase);
+    };
+    refused("nodeMatrix", [](json& d) { d["nodes"][0]["matrix"] = {1, 0, 0}; }, "nodes[0].matrix must hold 16 values (it holds 3)");
+    refused("nodeMesh", [](json& d) { d["nodes"][0]["mesh"] = 0.5; }, "nodes[0].mesh must be a non-negative integer (it is a fraction)");
+    refused("children", [](json& d) { d["nodes"][0]["children"] = {"a"}; }, "nodes[0].children[0] must be a non-negative integer (it is a string)");
+    refused("count", [](json& d) { d["accessors"][0]["count"] = "3"; }, "accessors[0].count must be a non-negative integer (it is a string)");
+    refused("normalized", [](json& d) { d["accessors"][0]["normalized"] = 1; }, "accessors[0].normalized must be a boolean (it is a number)");
+    refused("doubleSided", [](json& d) { d["materials"] = json::array({{{"doubleSided", "yes"}}}); }, "materials[0].doubleSided must be a boolean (it is a string)");
+    refused("emissive", [](json& d) { d["materials"] = json::array({{{"emissiveFactor", {1, 1}}}}); }, "materials[0].emissiveFactor must hold 3 values (it holds 2)");
+    refused("extension", [](json& d) { d["nodes"][0]["extensions"] = {{"KHR_lights_punctual", 3}}; }, "nodes[0].extensions.KHR_lights_punctual must be an object (it is a number)");
+    refused("nullName", [](json& d) { d["meshes"][0]["name"] = nullptr; }, "meshes[0].name must be a string (it is null)");
+    refused("integralFloat", [](json& d) { d["nodes"][0]["mesh"] = 0.0; }, "nodes[0].mesh must be a non-negative integer (it is a number)");
+    json d = good;
+    d["extras"] = {{"anything", {1, "two"}}};
+    EXPECT_NO_THROW(loadGltf(write("lenient", d, bin).string()));
+}
+
 TEST_F(GltfLoader, RefusesBufferViewPastItsBuffer) {
     Bin bin;
     json d = triangleDoc(bin);
@@ -613,6 +636,36 @@ TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
             ADD_FAILURE() << technique;
         } catch (const Error& e) {
             EXPECT_NE(std::string(e.what()).find("requires extension KHR_technique_webgl"), std::string::npos);
+        }
+    }
+    // The package's malformed files: each refused, naming the file and the problem.
+    const std::vector<std::pair<const char*, const char*>> malformed = {
+        {"wrongTypes/badArray.gltf", "meshes[0].primitives must be an array (it is an object)"},
+        {"wrongTypes/badExtension.gltf", "baseColorTexture.extensions.KHR_texture_transform must be an object (it is a string)"},
+        {"wrongTypes/badNumber.gltf", "materials[0].normalTexture.scale must be a number (it is a string)"},
+        {"wrongTypes/badObject.gltf", "materials[0].pbrMetallicRoughness must be an object (it is an array)"},
+        {"wrongTypes/badString.gltf", "scenes[0].name must be a string (it is a number)"},
+        {"wrongTypes/badUint.gltf", "baseColorTexture.index must be a non-negative integer (it is a negative integer)"},
+        {"SchemaFailures/sceneWrongType.gltf", "scene must be a non-negative integer (it is a string)"},
+        {"IndexOutOfRange/IndexOutOfRange.gltf", "index 255 (at position 0) is >= the vertex count 24"},
+        {"IndexOutOfRange/AllIndicesOutOfRange.gltf", "index 65535 (at position 0) is >= the vertex count 24"},
+        {"MissingBin/BoxTextured.gltf", "File not found"},
+        {"RecursiveNodes/RecursiveNodes.gltf", "node graph has a cycle"},
+        {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "non-finite position"},
+        {"IncorrectVertexArrays/Cube.gltf", "reads past its buffer"},
+        {"draco/2CylinderEngine.gltf", "requires extension KHR_draco_mesh_compression"},
+    };
+    for (auto [file, phrase] : malformed) {
+        fs::path p = root / file;
+        if (!fs::exists(p)) continue;
+        try {
+            loadGltf(p.string());
+            ADD_FAILURE() << p << " loaded";
+        } catch (const Error& e) {
+            std::string m = e.what();
+            EXPECT_NE(m.find(p.string() + ": "), std::string::npos) << m;
+            EXPECT_NE(m.find(phrase), std::string::npos) << "expected '" << phrase << "' in: " << m;
+            EXPECT_EQ(e.exitCode, 2);
         }
     }
     // Everything else, broken files included: a scene or a one-line vb::Error.
