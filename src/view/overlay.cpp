@@ -1,6 +1,7 @@
 #include "view/overlay.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <imgui.h>
@@ -14,6 +15,8 @@ namespace {
 void checkVk(VkResult r) {
     if (r != VK_SUCCESS) vkFail("ImGui Vulkan backend", r, __FILE__, __LINE__);
 }
+
+float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
 
 std::string bytesText(uint64_t b) {
     if (b >= (uint64_t(1) << 30)) return fmt::format("{:.2f} GiB", double(b) / double(uint64_t(1) << 30));
@@ -87,6 +90,10 @@ Overlay::Overlay(const Context& ctx, Window& window, const Swapchain& swapchain)
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
     ImGui::StyleColorsDark();
+    // ImGui's colors are sRGB values; an sRGB swapchain would encode them
+    // again (a washed-out overlay), so hand it their linear equivalents.
+    if (swapchain.srgb())
+        for (ImVec4& c : ImGui::GetStyle().Colors) c = ImVec4(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z), c.w);
     // Chains to the Window's callbacks installed before it.
     ImGui_ImplGlfw_InitForVulkan(window.handle(), true);
 
@@ -135,7 +142,7 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
     bool reload = false;
     if (shown_) {
         ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(380, float(std::max(st.windowHeight, 200u)) - 16), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(400, float(std::max(st.windowHeight, 200u)) - 16), ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.8f);
         ImGui::Begin("visbuf view");
         ImGui::TextUnformatted(st.device.c_str());
@@ -144,7 +151,8 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
         if (!st.busy.empty()) ImGui::TextColored(ImVec4(1, 0.85f, 0.2f, 1), "%s", st.busy.c_str());
         if (st.validationErrors) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "%u validation errors", st.validationErrors);
 
-        // Settings.
+        // Settings: fixed-width widgets leave room for their labels.
+        ImGui::PushItemWidth(170);
         std::vector<std::string> pipes, samples, scales;
         for (PipelineKind k : viewPipelines()) pipes.push_back(pipelineName(k));
         size_t sampleIndex = 0;
@@ -169,6 +177,8 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
             ImGui::EndChild();
         }
 
+        ImGui::PopItemWidth();
+
         // Timings: numbers (last and 30-frame mean) and a rolling graph per pass.
         if (st.times && ImGui::CollapsingHeader("GPU times", ImGuiTreeNodeFlags_DefaultOpen)) {
             const TimeHistory& t = *st.times;
@@ -180,7 +190,10 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
             }
             ImGui::Text("CPU frame %.2f ms (%.1f fps)", t.average("cpu frame"),
                         t.average("cpu frame") > 0 ? 1000.0 / t.average("cpu frame") : 0.0);
-            if (ImGui::BeginTable("passes", 3, ImGuiTableFlags_SizingStretchProp)) {
+            if (ImGui::BeginTable("passes", 3)) {
+                ImGui::TableSetupColumn("pass", ImGuiTableColumnFlags_WidthStretch);
+                ImGui::TableSetupColumn("ms", ImGuiTableColumnFlags_WidthFixed, 90);
+                ImGui::TableSetupColumn("graph", ImGuiTableColumnFlags_WidthFixed, 110);
                 for (auto& p : t.last()) {
                     if (p.name == "frame" || p.name == "cpu frame") continue;
                     ImGui::TableNextRow();
@@ -192,7 +205,7 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
                     const auto& q = t.of(p.name);
                     std::vector<float> v(q.begin(), q.end());
                     ImGui::PlotLines(("##" + p.name).c_str(), v.data(), int(v.size()), 0, nullptr, 0.0f, FLT_MAX,
-                                     ImVec2(-1, 16));
+                                     ImVec2(100, 16));
                 }
                 ImGui::EndTable();
             }

@@ -254,6 +254,7 @@ bool Viewer::ensureRenderer() {
         createShown_ = true;
         createKey_ = want;
         status_.busy = "compiling " + describe(want) + " ...";
+        note(status_.busy);
         return false;
     }
     createShown_ = false;
