@@ -7,7 +7,7 @@ packages=(
   libvulkan-dev glslc spirv-tools mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev libstb-dev libtinygltf-dev libmeshoptimizer-dev
   libgtest-dev libembree-dev assimp-testmodels clang libclang-rt-14-dev
-  libglfw3-dev libimgui-dev xvfb xauth
+  libglfw3-dev libimgui-dev libx11-dev xvfb xauth
   python3 python3-matplotlib python3-jsonschema
 )
 missing=()

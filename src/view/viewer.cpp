@@ -351,7 +351,7 @@ int Viewer::run() {
         uint32_t fw = 0, fh = 0;
         window_.framebufferSize(fw, fh);
         if (fw == 0 || fh == 0 || window_.iconified()) {
-            if (!paused_) note("paused: the window has no area");
+            if (!paused_) note("paused: the window is minimised or has no area");
             paused_ = true;
             // A script keeps its clock running; a user's pause sleeps until an event.
             if (scripted) glfwWaitEventsTimeout(kScriptFrameSeconds);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "view/x11_iconify.h"
 
 namespace vb::view {
 
@@ -77,8 +78,15 @@ bool Window::iconified() const { return glfwGetWindowAttrib(window_, GLFW_ICONIF
 bool Window::shouldClose() const { return glfwWindowShouldClose(window_) != 0; }
 void Window::requestClose() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
 void Window::setSize(uint32_t width, uint32_t height) { glfwSetWindowSize(window_, int(width), int(height)); }
-void Window::iconify() { glfwIconifyWindow(window_); }
-void Window::restore() { glfwRestoreWindow(window_); }
+void Window::iconify() {
+    if (windowManagerRuns(window_)) glfwIconifyWindow(window_);
+    else setIconicLikeAWindowManager(window_, true);
+}
+
+void Window::restore() {
+    if (windowManagerRuns(window_)) glfwRestoreWindow(window_);
+    else setIconicLikeAWindowManager(window_, false);
+}
 
 void Window::onKey(int key, int action, int mods) {
     if (key < 0 || key > GLFW_KEY_LAST) return;

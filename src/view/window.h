@@ -35,6 +35,7 @@ public:
     bool shouldClose() const;
     void requestClose();
     void setSize(uint32_t width, uint32_t height);
+    // Minimise and restore (script events); see view/x11_iconify.h for a bare X server.
     void iconify();
     void restore();
 

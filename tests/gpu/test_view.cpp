@@ -1,5 +1,6 @@
 // `visbuf view` driven by --script under Xvfb (xvfb-run) with --validate: a
-// tour through every pipeline, sample count, debug view, a resize and a
+// tour through every pipeline, sample count, debug view, a resize, a
+// minimise/restore (done as a window manager would, Xvfb has none) and a
 // shader reload; its F12 screenshot must match `visbuf render` of the saved
 // camera within the cross-pipeline tolerance. Skipped where xvfb-run is
 // missing (Debian: xvfb, xauth; scripts/setup.sh installs them).
@@ -79,7 +80,7 @@ TEST(View, ScriptedTourMatchesRender) {
     EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
     for (const char* seen : {"pipeline: gbuffer, 1 spp, 320x180", "pipeline: forward, 1 spp", "pipeline: forward, 4 spp",
                              "pipeline: visibility, 4 spp, 320x180", "swapchain: 400x220", "pipeline: visibility, 4 spp, 400x220",
-                             "camera: orbit", "shaders reloaded", "shading statistics", "view lights", "window capture:",
+                             "script: iconify\npaused: the window is minimised", "script: restore\nresumed", "camera: orbit", "shaders reloaded", "shading statistics", "view lights", "window capture:",
                              "exit after 280 frames"})
         EXPECT_NE(r.out.find(seen), std::string::npos) << "missing '" << seen << "' in\n" << r.out;
 
@@ -112,6 +113,7 @@ TEST(View, ScriptedTourMatchesRender) {
     ASSERT_EQ(shell(std::string(VB_VISBUF_EXE) + " render --scene spheres --pipeline gbuffer --samples 4 --width 320 "
                     "--height 180 --out " + home.string(), dir).status, 0);
     EXPECT_LT(compareImages(a, readPng(home.string()), 4).psnr, 30.0);
+    if (!HasFailure()) fs::remove_all(dir);
 }
 
 // With the overlay hidden, the window shows exactly the screenshot: the blit
@@ -141,6 +143,7 @@ TEST(View, WindowShowsTheRenderedPicture) {
         ASSERT_EQ(window.height, shot.height);
         ImageDifference d = compareImages(shot, window, 1);
         EXPECT_LE(d.maxChannelDiff, 1) << "PSNR " << d.psnr;
+        if (!HasFailure()) fs::remove_all(dir);
     }
 }
 
@@ -168,6 +171,7 @@ TEST(View, BadInputIsOneLineAndStatus2) {
     EXPECT_EQ(r.status, 2);
     EXPECT_EQ(lines(r.err), 1u) << r.err;
     EXPECT_NE(r.err.find("cannot open a window"), std::string::npos) << r.err;
+    if (!HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace
