@@ -18,4 +18,8 @@ Renderer* RendererCache::insert(const RendererKey& key, std::unique_ptr<Renderer
     return entries_.front().second.get();
 }
 
+void RendererCache::keepOnly(uint32_t width, uint32_t height) {
+    entries_.remove_if([&](auto& e) { return e.first.width != width || e.first.height != height; });
+}
+
 }  // namespace vb::view

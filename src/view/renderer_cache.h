@@ -23,6 +23,7 @@ public:
     // Takes a built renderer; drops the least recently used beyond the capacity.
     Renderer* insert(const RendererKey& key, std::unique_ptr<Renderer> renderer);
     void clear() { entries_.clear(); }
+    void keepOnly(uint32_t width, uint32_t height);  // drops renderers of other sizes
 
 private:
     size_t capacity_;

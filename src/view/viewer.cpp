@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include <GLFW/glfw3.h>
@@ -65,6 +66,7 @@ public:
 
 private:
     RendererKey wantedKey() const;
+    FrameSettings frameSettings(const RendererKey& key) const;
     void applyScript();
     void handleKeys();
     void reconcileSettings();
@@ -160,6 +162,17 @@ RendererKey Viewer::wantedKey() const {
     k.height = std::max(1u, uint32_t(std::lround(double(e.height) * s)));
     k.shadingStats = debugViewNames()[settings_.debugView] == "samples";
     return k;
+}
+
+FrameSettings Viewer::frameSettings(const RendererKey& k) const {
+    FrameSettings fs;
+    fs.width = k.width;
+    fs.height = k.height;
+    fs.samples = k.samples;
+    fs.time = o_.time;
+    fs.camera = camera_.camera();
+    fs.shadingStats = k.shadingStats;
+    return fs;
 }
 
 void Viewer::applyScript() {
@@ -259,18 +272,13 @@ bool Viewer::ensureRenderer() {
     }
     createShown_ = false;
     status_.busy.clear();
-    FrameSettings fs;
-    fs.width = want.width;
-    fs.height = want.height;
-    fs.samples = want.samples;
-    fs.time = o_.time;
-    fs.camera = camera_.camera();
-    fs.shadingStats = want.shadingStats;
+    const FrameSettings fs = frameSettings(want);
     try {
         auto t0 = Clock::now();
         auto r = makeRenderer(want.pipeline, ctx_, gpuScene_, fs);
         renderer_ = cache_.insert(want, std::move(r));
         rendererKey_ = want;
+        cache_.keepOnly(want.width, want.height);  // targets at another size are not needed again soon
         note(fmt::format("pipeline: {} (built in {:.2f} s)", describe(want),
                          std::chrono::duration<double>(Clock::now() - t0).count()));
     } catch (const Error& e) {
@@ -300,13 +308,7 @@ void Viewer::reloadShaders() {
     }
     // Build the new renderer before dropping anything, so a bad shader keeps the old one.
     const RendererKey want = rendererKey_;
-    FrameSettings fs;
-    fs.width = want.width;
-    fs.height = want.height;
-    fs.samples = want.samples;
-    fs.time = o_.time;
-    fs.camera = camera_.camera();
-    fs.shadingStats = want.shadingStats;
+    const FrameSettings fs = frameSettings(want);
     try {
         auto fresh = makeRenderer(want.pipeline, ctx_, gpuScene_, fs);
         cache_.clear();  // the others hold the old shaders
@@ -365,11 +367,13 @@ int Viewer::run() {
         }
         const VkExtent2D e = swapchain_.extent();
         if (rebuild_ || e.width != fw || e.height != fh) {
-            if (!swapchain_.rebuild(fw, fh)) continue;
+            if (!swapchain_.rebuild(fw, fh)) {
+                glfwWaitEventsTimeout(kScriptFrameSeconds);
+                continue;
+            }
             overlay_.swapchainRebuilt(swapchain_);
+            // The old renderer shows one more (scaled) frame with the "compiling" message.
             if (swapchain_.extent().width != e.width || swapchain_.extent().height != e.height) {
-                cache_.clear();  // targets at the old size are not needed again soon
-                renderer_ = nullptr;
                 note(fmt::format("swapchain: {}x{}, {}, {}", swapchain_.extent().width, swapchain_.extent().height,
                                  presentModeName(swapchain_.presentMode()), formatName(swapchain_.format())));
             }
@@ -424,7 +428,10 @@ int Viewer::run() {
                              applied_.overlay ? "with overlay" : "without overlay"));
             wantCapture_ = false;
         }
-        if (ps == PresentStatus::Rebuild) rebuild_ = true;
+        if (ps == PresentStatus::Rebuild) {
+            note("swapchain out of date or suboptimal: rebuilding");
+            rebuild_ = true;
+        }
     }
     vkDeviceWaitIdle(ctx_.device());
     note(fmt::format("exit after {} frames", frame_));
@@ -447,6 +454,8 @@ int runViewer(ContextOptions base, const ViewerOptions& o) {
     std::error_code ec;
     if (!std::filesystem::is_directory(o.outDir, ec))
         throw Error(fmt::format("--out-dir {}: not a directory", o.outDir));
+    // As in the GPU tests: synchronization validation on request (hazards are errors).
+    if (base.validation && std::getenv("VISBUF_SYNC_VALIDATION")) base.syncValidation = true;
     Viewer viewer(std::move(base), o, std::move(script));
     return viewer.run();
 }

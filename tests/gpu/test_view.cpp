@@ -61,8 +61,8 @@ std::string writeScript(const fs::path& dir, const std::string& text) {
     return p.string();
 }
 
-ProcessRun view(const std::string& args, const fs::path& dir) {
-    return shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(VB_VISBUF_EXE) +
+ProcessRun view(const std::string& args, const fs::path& dir, const std::string& env = "") {
+    return shell(env + " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(VB_VISBUF_EXE) +
                      " view --validate --scene spheres --out-dir " + dir.string() + " " + args,
                  dir);
 }
@@ -118,8 +118,9 @@ TEST(View, ScriptedTourMatchesRender) {
 
 // With the overlay hidden, the window shows exactly the screenshot: the blit
 // encodes linear color to sRGB as readColorRGBA8 does, through an sRGB
-// swapchain or through the sRGB sibling image of a UNORM one. Also: a failing
-// shader rebuild keeps the running pipeline and the viewer exits 0.
+// swapchain or through the sRGB sibling image of a UNORM one, with
+// synchronization validation on. Also: a failing shader rebuild keeps the
+// running pipeline and the viewer exits 0.
 TEST(View, WindowShowsTheRenderedPicture) {
     REQUIRE_XVFB();
     for (const char* format : {"srgb", "unorm"}) {
@@ -128,7 +129,7 @@ TEST(View, WindowShowsTheRenderedPicture) {
         std::string script = writeScript(dir, "2 key R\n6 key F12\n6 key shift+F12\n8 quit\n");
         ProcessRun r = view(std::string("--width 200 --height 120 --hide-overlay --pipeline forward --surface-format ") + format +
                          " --reload-command 'echo \"shader.glsl:1: error: broken\"; exit 1' --script " + script,
-                     dir);
+                     dir, "VISBUF_SYNC_VALIDATION=1");
         ASSERT_EQ(r.status, 0) << r.out << r.err;
         EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
         EXPECT_NE(r.out.find("shader reload failed (status 1)"), std::string::npos) << r.out;
