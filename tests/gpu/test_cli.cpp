@@ -169,6 +169,37 @@ TEST(Cli, BadInputGetsOneClearLine) {
     expectCleanError(visbuf("export --scene nosuch --out " + tmp("x.obj")), 2, "unknown scene");
 }
 
+// Every command that takes a scene takes a glTF file, and refuses a bad one
+// with one line naming the file, before any GPU work.
+TEST(Cli, SceneFilesInEveryCommand) {
+    const std::string box = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+    const std::string bad = "/usr/share/assimp/models/glTF2/wrongTypes/badNumber.gltf";
+    if (!std::filesystem::exists(box) || !std::filesystem::exists(bad)) GTEST_SKIP() << "assimp-testmodels not installed";
+    std::string empty = tmp("empty.glb");
+    std::ofstream(empty).close();
+    for (const std::string& file : {bad, empty, tmp("missing.gltf")}) {
+        expectCleanError(visbuf("render --validate --scene " + file + " --out " + tmp("x.png")), 2, file);
+        expectCleanError(visbuf("bench --validate --quick --scenes " + file + " --out " + tmp("bench")), 2, file);
+        expectCleanError(visbuf("scenes " + file), 2, file);
+        expectCleanError(visbuf("export --scene " + file + " --out " + tmp("x.obj")), 2, file);
+    }
+    std::string png = tmp("box.png"), stats = tmp("box.json");
+    CliRun r = visbuf("render --validate --scene " + box + " --pipeline all --samples 1 --width 96 --height 64 --out " +
+                      png + " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(readPng(png).width, 96u * 3);
+    std::ifstream in(stats);
+    std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // A scene file is untrusted input: robustBufferAccess2 is on wherever the device has it.
+    bool hasRobust = visbuf("info").out.find("robustBufferAccess2: yes") != std::string::npos;
+    EXPECT_NE(json.find(std::string("\"robust_buffer_access2\": ") + (hasRobust ? "true" : "false")), std::string::npos) << json;
+    r = visbuf("bench --validate --quick --scenes " + box + " --out " + tmp("bench_box"));
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(tmp("bench_box") + "/bench.json"));
+    r = visbuf("export --scene " + box + " --out " + tmp("box.obj"));
+    EXPECT_EQ(r.status, 0) << r.err;
+}
+
 }  // namespace
 }  // namespace vb::test
 
