@@ -41,7 +41,6 @@ private:
     VkFence fence_ = VK_NULL_HANDLE;
     VkSemaphore acquired_ = VK_NULL_HANDLE;
     std::vector<VkSemaphore> rendered_;  // one per swapchain image: present may still hold the last one
-    uint32_t renderedGeneration_ = 0;
     VkFormat srgbSibling_ = VK_FORMAT_UNDEFINED;  // for UNORM swapchains: blit encodes into this, then copy
     Image encoded_;                               // swapchain-sized, srgbSibling_
     Image upload_;                                // debug view pixels, R8G8B8A8_SRGB

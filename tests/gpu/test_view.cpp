@@ -80,7 +80,7 @@ TEST(View, ScriptedTourMatchesRender) {
     EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
     for (const char* seen : {"pipeline: gbuffer, 1 spp, 320x180", "pipeline: forward, 1 spp", "pipeline: forward, 4 spp",
                              "pipeline: visibility, 4 spp, 320x180", "swapchain: 400x220", "pipeline: visibility, 4 spp, 400x220",
-                             "script: iconify\npaused: the window is minimised", "script: restore\nresumed", "camera: orbit", "shaders reloaded", "shading statistics", "view lights", "window capture:",
+                             "script: iconify\npaused: the window is minimised", "script: restore\nresumed", "camera: orbit", "shaders reloaded", "visibility, 4 spp, 480x270", "visibility, 4 spp, 640x360", "visibility, 4 spp, 80x45", "shading statistics", "view lights", "window capture:",
                              "exit after 280 frames"})
         EXPECT_NE(r.out.find(seen), std::string::npos) << "missing '" << seen << "' in\n" << r.out;
 
