@@ -118,8 +118,8 @@ TEST(View, ScriptedTourMatchesRender) {
 
 // With the overlay hidden, the window shows exactly the screenshot: the blit
 // encodes linear color to sRGB as readColorRGBA8 does, through an sRGB
-// swapchain or through the sRGB sibling image of a UNORM one, with
-// synchronization validation on. Also: a failing shader rebuild keeps the
+// swapchain (presenting with vsync) or through the sRGB sibling image of a
+// UNORM one (immediate), with synchronization validation on. Also: a failing shader rebuild keeps the
 // running pipeline and the viewer exits 0.
 TEST(View, WindowShowsTheRenderedPicture) {
     REQUIRE_XVFB();
@@ -127,13 +127,16 @@ TEST(View, WindowShowsTheRenderedPicture) {
         SCOPED_TRACE(format);
         fs::path dir = scratch(std::string("window_") + format);
         std::string script = writeScript(dir, "2 key R\n6 key F12\n6 key shift+F12\n8 quit\n");
-        ProcessRun r = view(std::string("--width 200 --height 120 --hide-overlay --pipeline forward --surface-format ") + format +
+        const bool srgb = std::string(format) == "srgb";
+        ProcessRun r = view(std::string("--width 200 --height 120 --hide-overlay --pipeline forward ") +
+                                (srgb ? "--vsync " : "") + "--surface-format " + format +
                          " --reload-command 'echo \"shader.glsl:1: error: broken\"; exit 1' --script " + script,
                      dir, "VISBUF_SYNC_VALIDATION=1");
         ASSERT_EQ(r.status, 0) << r.out << r.err;
         EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
         EXPECT_NE(r.out.find("shader reload failed (status 1)"), std::string::npos) << r.out;
-        EXPECT_NE(r.out.find(std::string(format) == "srgb" ? "_SRGB" : "_UNORM"), std::string::npos) << r.out;
+        if (srgb) EXPECT_NE(r.out.find("fifo (vsync), "), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(srgb ? "8_SRGB" : "8_UNORM"), std::string::npos) << r.out;
         std::smatch m;
         std::string out = r.out;
         ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(screenshot: (\S+))"))) << out;
