@@ -135,7 +135,9 @@ TEST(View, WindowShowsTheRenderedPicture) {
         ASSERT_EQ(r.status, 0) << r.out << r.err;
         EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
         EXPECT_NE(r.out.find("shader reload failed (status 1)"), std::string::npos) << r.out;
-        if (srgb) EXPECT_NE(r.out.find("fifo (vsync), "), std::string::npos) << r.out;
+        if (srgb) {
+            EXPECT_NE(r.out.find("fifo (vsync), "), std::string::npos) << r.out;
+        }
         EXPECT_NE(r.out.find(srgb ? "8_SRGB" : "8_UNORM"), std::string::npos) << r.out;
         std::smatch m;
         std::string out = r.out;
