@@ -134,9 +134,14 @@ void Overlay::swapchainRebuilt(const Swapchain& swapchain) { ImGui_ImplVulkan_Se
 
 bool Overlay::wantsMouse() const { return shown_ && ImGui::GetIO().WantCaptureMouse; }
 
-bool Overlay::build(ViewSettings& s, const ViewStatus& st) {
+bool Overlay::build(ViewSettings& s, const ViewStatus& st, const ScriptedMouse& mouse) {
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    if (mouse.active) {  // a script clicks widgets as a user would
+        ImGuiIO& io = ImGui::GetIO();
+        io.MousePos = ImVec2(float(mouse.x), float(mouse.y));
+        for (int i = 0; i < 3; ++i) io.MouseDown[i] = mouse.down[i];
+    }
     ImGui::NewFrame();
     shown_ = s.overlay;
     bool reload = false;

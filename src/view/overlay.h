@@ -74,7 +74,7 @@ public:
     void swapchainRebuilt(const Swapchain& swapchain);
     bool wantsMouse() const;
     // Builds this frame's widgets; edits `settings`. Returns true when the user asked to reload shaders.
-    bool build(ViewSettings& settings, const ViewStatus& status);
+    bool build(ViewSettings& settings, const ViewStatus& status, const ScriptedMouse& mouse);
     void record(VkCommandBuffer cmd);  // inside the swapchain's overlay render pass
 
 private:

@@ -9,7 +9,9 @@
 //     key [MOD+]NAME      press and release a key (MOD: shift, ctrl, alt)
 //     press NAME          hold a key down (e.g. W flies forward until released)
 //     release NAME
-//     mouse X Y           move the cursor to window coordinates (pixels)
+//     mouse X Y           move the cursor to window coordinates (pixels); once a
+//                         script moves or presses the mouse, the overlay follows
+//                         the script's mouse instead of the real one
 //     button left|right|middle press|release
 //     scroll DY           wheel steps (positive: away from the user)
 //     resize W H          set the window's size

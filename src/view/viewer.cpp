@@ -186,7 +186,7 @@ void Viewer::applyScript() {
                 break;
             case T::Press: window_.onKey(e.key, GLFW_PRESS, 0); break;
             case T::Release: window_.onKey(e.key, GLFW_RELEASE, 0); break;
-            case T::Mouse: window_.onCursor(e.x, e.y); break;
+            case T::Mouse: window_.onCursor(e.x, e.y, true); break;
             case T::Button: window_.onButton(e.button, e.down, true); break;
             case T::Scroll: window_.onScroll(e.y, true); break;
             case T::Resize:
@@ -412,7 +412,7 @@ int Viewer::run() {
         status_.camera = camera_.camera();
         status_.cameraSpeed = camera_.speed();
         status_.validationErrors = ctx_.validationErrors();
-        if (overlay_.build(settings_, status_)) reloadPending_ = true;
+        if (overlay_.build(settings_, status_, window_.scriptedMouse())) reloadPending_ = true;
         window_.setUiWantsMouse(overlay_.wantsMouse());
 
         Presenter::Source src;

@@ -44,7 +44,7 @@ Window::Window(uint32_t width, uint32_t height, const std::string& title) : down
     glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int) {
         self(w)->onButton(button, action == GLFW_PRESS, false);
     });
-    glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) { self(w)->onCursor(x, y); });
+    glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) { self(w)->onCursor(x, y, false); });
     glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double dy) { self(w)->onScroll(dy, false); });
 }
 
@@ -95,13 +95,21 @@ void Window::onKey(int key, int action, int mods) {
 }
 
 void Window::onButton(int button, bool down, bool scripted) {
+    if (scripted && button >= 0 && button < 3) {
+        scriptedMouse_.active = true;
+        scriptedMouse_.down[button] = down;
+    }
     if (button != GLFW_MOUSE_BUTTON_RIGHT) return;
     // A press on the overlay belongs to the overlay; a release always ends looking.
     if (down && uiWantsMouse_ && !scripted) return;
     look_ = down;
 }
 
-void Window::onCursor(double x, double y) {
+void Window::onCursor(double x, double y, bool scripted) {
+    if (scripted) {
+        scriptedMouse_.active = true;
+        scriptedMouse_.x = x, scriptedMouse_.y = y;
+    }
     if (haveCursor_ && look_) {
         lookDx_ += x - cursorX_;
         lookDy_ += y - cursorY_;

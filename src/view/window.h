@@ -18,6 +18,14 @@ struct KeyPress {
     int key = 0, mods = 0;
 };
 
+// The cursor and buttons as a script left them: the overlay uses them in
+// place of the real mouse once a script has moved or pressed it.
+struct ScriptedMouse {
+    bool active = false;
+    double x = 0, y = 0;
+    bool down[3] = {false, false, false};  // GLFW_MOUSE_BUTTON_LEFT, RIGHT, MIDDLE
+};
+
 class Window {
 public:
     // Throws vb::Error (exit 2) when there is no display or no Vulkan support in GLFW.
@@ -43,11 +51,12 @@ public:
     // ignore the overlay's mouse capture: a script does not aim at widgets.
     void onKey(int key, int action, int mods);
     void onButton(int button, bool down, bool scripted);
-    void onCursor(double x, double y);
+    void onCursor(double x, double y, bool scripted);
     void onScroll(double dy, bool scripted);
     // Set each frame: the overlay is under the cursor (real mouse input goes to it).
     void setUiWantsMouse(bool wants) { uiWantsMouse_ = wants; }
 
+    const ScriptedMouse& scriptedMouse() const { return scriptedMouse_; }
     std::vector<KeyPress> takeKeyPresses();
     CameraInput takeCameraInput();
 
@@ -57,6 +66,7 @@ private:
     std::vector<KeyPress> presses_;
     bool look_ = false, uiWantsMouse_ = false;
     bool haveCursor_ = false;
+    ScriptedMouse scriptedMouse_;
     double cursorX_ = 0, cursorY_ = 0, lookDx_ = 0, lookDy_ = 0, scroll_ = 0;
 };
 
