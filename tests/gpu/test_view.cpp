@@ -62,7 +62,10 @@ std::string writeScript(const fs::path& dir, const std::string& text) {
 }
 
 ProcessRun view(const std::string& args, const fs::path& dir, const std::string& env = "") {
-    return shell(env + " xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(VB_VISBUF_EXE) +
+    // -a searches upwards from -n for a free display: starting from a number of
+    // our own keeps tests that ctest runs in parallel from racing for one.
+    const std::string server = std::to_string(100 + ::getpid() % 800);
+    return shell(env + " xvfb-run -a -n " + server + " -s '-screen 0 1024x768x24' " + std::string(VB_VISBUF_EXE) +
                      " view --validate --scene spheres --out-dir " + dir.string() + " " + args,
                  dir);
 }
