@@ -4,6 +4,14 @@
 
 namespace vb::test::gltf {
 
+namespace {
+// stb's write callback: appends to a std::vector<uint8_t>.
+void appendBytes(void* ctx, void* data, int size) {
+    auto* v = static_cast<std::vector<uint8_t>*>(ctx);
+    v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+}
+}  // namespace
+
 std::string base64(const std::vector<uint8_t>& data) {
     static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
@@ -80,11 +88,16 @@ std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin) {
 std::vector<uint8_t> pngBytes(int w, int h, const std::vector<uint8_t>& rgba) {
     std::vector<uint8_t> out;
     stbi_write_png_to_func(
-        [](void* ctx, void* data, int size) {
-            auto* v = static_cast<std::vector<uint8_t>*>(ctx);
-            v->insert(v->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
-        },
+        appendBytes,
         &out, w, h, 4, rgba.data(), w * 4);
+    return out;
+}
+
+std::vector<uint8_t> jpegBytes(int w, int h, const std::vector<uint8_t>& rgba) {
+    std::vector<uint8_t> out;
+    stbi_write_jpg_to_func(
+        appendBytes,
+        &out, w, h, 4, rgba.data(), 95);
     return out;
 }
 

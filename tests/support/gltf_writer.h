@@ -40,6 +40,7 @@ void addSingleMesh(json& d, json primitive);
 json triangleDoc(Bin& bin);
 std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin);
 std::vector<uint8_t> pngBytes(int w, int h, const std::vector<uint8_t>& rgba);
+std::vector<uint8_t> jpegBytes(int w, int h, const std::vector<uint8_t>& rgba);  // quality 95
 // `d` with `bin` embedded as buffer 0 in a data URI, as .gltf text.
 std::string embedded(json d, const Bin& bin);
 

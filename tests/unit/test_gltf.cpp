@@ -386,6 +386,41 @@ TEST_F(GltfLoader, TexturedMaterialWithEmbeddedPng) {
     }
 }
 
+// JPEG base color textures (lossy: compared within a tolerance), from a file
+// and from a GLB buffer view.
+TEST_F(GltfLoader, JpegTexture) {
+    std::vector<uint8_t> rgba(16 * 16 * 4);
+    for (size_t p = 0; p < 16 * 16; ++p) rgba[4 * p] = 200, rgba[4 * p + 1] = 100, rgba[4 * p + 2] = 50, rgba[4 * p + 3] = 255;
+    std::vector<uint8_t> jpg = jpegBytes(16, 16, rgba);
+    ASSERT_GT(jpg.size(), 2u);
+    ASSERT_EQ(jpg[0], 0xFF);
+    ASSERT_EQ(jpg[1], 0xD8);
+    for (Storage storage : {Storage::External, Storage::Glb}) {
+        Bin bin;
+        json d = triangleDoc(bin);
+        size_t uv = bin.add(std::vector<float>{0, 0, 1, 0, 0, 1});
+        d["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = addAccessor(d, addView(d, uv, 24), kFloat, 3, "VEC2");
+        d["meshes"][0]["primitives"][0]["material"] = 0;
+        if (storage == Storage::Glb) {
+            size_t off = bin.add(jpg);
+            d["images"] = json::array({{{"bufferView", addView(d, off, jpg.size())}, {"mimeType", "image/jpeg"}}});
+        } else {
+            writeBytes("tex.jpg", jpg);
+            d["images"] = json::array({{{"uri", "tex.jpg"}}});
+        }
+        d["textures"] = json::array({{{"source", 0}}});
+        d["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+        Scene s = loadGltf(write(fmt::format("jpeg{}", int(storage)), d, bin, storage).string());
+        ASSERT_EQ(s.textures.size(), 1u);
+        const Texture& t = s.textures[0];
+        ASSERT_EQ(t.width, 16u);
+        ASSERT_EQ(t.mips.size(), mipLevelCount(16, 16));
+        for (size_t p = 0; p < 16 * 16; ++p)
+            for (int c = 0; c < 4; ++c) ASSERT_NEAR(int(t.mips[0][4 * p + c]), int(rgba[4 * p + c]), 6) << p << " " << c;
+        EXPECT_EQ(s.materials.at(0).surface, SurfaceShader::Textured);
+    }
+}
+
 TEST_F(GltfLoader, UndecodableImageOnlyLosesTheTexture) {
     Bin bin;
     json d = triangleDoc(bin);
