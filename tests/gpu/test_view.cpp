@@ -75,6 +75,38 @@ size_t lines(const std::string& s) { return size_t(std::count(s.begin(), s.end()
 #define REQUIRE_XVFB() \
     if (!haveXvfb()) GTEST_SKIP() << "xvfb-run not found: install xvfb and xauth (scripts/setup.sh) to test the viewer"
 
+// Screenshots the viewer reported on stdout, in order.
+struct Shot {
+    std::string png, pipeline, samples, width, height, view;
+};
+
+std::vector<Shot> screenshots(const std::string& out) {
+    std::vector<Shot> shots;
+    std::regex re(R"(screenshot: (\S+) \((\w+), (\d+) spp, (\d+)x(\d+), view (\w+)\))");
+    for (std::sregex_iterator it(out.begin(), out.end(), re), e; it != e; ++it)
+        shots.push_back({(*it)[1], (*it)[2], (*it)[3], (*it)[4], (*it)[5], (*it)[6]});
+    return shots;
+}
+
+std::vector<std::string> cameras(const std::string& out) {
+    std::vector<std::string> files;
+    std::regex re(R"(camera: (\S+\.json))");
+    for (std::sregex_iterator it(out.begin(), out.end(), re), e; it != e; ++it) files.push_back((*it)[1]);
+    return files;
+}
+
+// `visbuf render` of a screenshot's configuration from a saved camera.
+Rgba8Image renderLike(const Shot& s, const std::string& camera, const fs::path& dir) {
+    fs::path png = dir / ("render_" + s.view + ".png");
+    std::string args = " render --validate --scene spheres --pipeline " + s.pipeline + " --samples " + s.samples +
+                       " --width " + s.width + " --height " + s.height + " --out " + png.string();
+    if (!camera.empty()) args += " --camera " + camera;
+    if (s.view != "shaded") args += " --view " + s.view;
+    ProcessRun r = shell(std::string(VB_VISBUF_EXE) + args, dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? readPng(png.string()) : Rgba8Image{};
+}
+
 TEST(View, ScriptedTourMatchesRender) {
     REQUIRE_XVFB();
     fs::path dir = scratch("tour");
@@ -82,40 +114,38 @@ TEST(View, ScriptedTourMatchesRender) {
     ASSERT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
     for (const char* seen : {"pipeline: gbuffer, 1 spp, 320x180", "pipeline: forward, 1 spp", "pipeline: forward, 4 spp",
-                             "pipeline: visibility, 4 spp, 320x180", "swapchain: 400x220", "pipeline: visibility, 4 spp, 400x220",
-                             "script: iconify\npaused: the window is minimised", "script: restore\nresumed", "camera: orbit", "shaders reloaded", "visibility, 4 spp, 480x270", "visibility, 4 spp, 640x360", "visibility, 4 spp, 80x45", "shading statistics", "view lights", "window capture:",
-                             "exit after 280 frames"})
+                             "pipeline: visibility, 4 spp, 320x180", "swapchain: 400x220",
+                             "pipeline: visibility, 4 spp, 400x220", "script: iconify\npaused: the window is minimised",
+                             "script: restore\nresumed", "camera: orbit", "shaders reloaded", "visibility, 4 spp, 480x270",
+                             "visibility, 4 spp, 640x360", "visibility, 4 spp, 80x45", "shading statistics",
+                             "window capture:", "exit after 280 frames"})
         EXPECT_NE(r.out.find(seen), std::string::npos) << "missing '" << seen << "' in\n" << r.out;
 
-    std::smatch m;
-    std::regex shot(R"(screenshot: (\S+) \((\w+), (\d+) spp, (\d+)x(\d+), view shaded\))");
-    std::regex cam(R"(camera: (\S+\.json))");
-    std::string out = r.out;
-    ASSERT_TRUE(std::regex_search(out, m, cam)) << out;
-    std::string camera = m[1];
-    ASSERT_TRUE(std::regex_search(out, m, shot)) << out;
-    std::string png = m[1], pipeline = m[2], samples = m[3], width = m[4], height = m[5];
-    EXPECT_EQ(pipeline, "gbuffer");
-    EXPECT_EQ(samples, "4");
-    EXPECT_EQ(width + "x" + height, "320x180");
+    // C and F12 in the same frame: the k-th camera belongs to the k-th shaded or ids screenshot.
+    std::vector<Shot> shots = screenshots(r.out);
+    std::vector<std::string> cams = cameras(r.out);
+    ASSERT_EQ(shots.size(), 3u) << r.out;
+    ASSERT_EQ(cams.size(), 2u) << r.out;
+    EXPECT_EQ(shots[0].view, "ids");
+    EXPECT_EQ(shots[1].view, "lights");
+    const Shot& last = shots[2];
+    EXPECT_EQ(last.view + " " + last.pipeline + " " + last.samples + " " + last.width + "x" + last.height,
+              "shaded gbuffer 4 320x180");
 
-    // The same frame from `visbuf render` with the saved camera.
-    fs::path ref = dir / "render.png";
-    ProcessRun rr = shell(std::string(VB_VISBUF_EXE) + " render --validate --scene spheres --pipeline " + pipeline + " --samples " +
-                       samples + " --width " + width + " --height " + height + " --camera " + camera + " --out " + ref.string(),
-                   dir);
-    ASSERT_EQ(rr.status, 0) << rr.err;
-    Rgba8Image a = readPng(png), b = readPng(ref.string());
+    // The debug view is the one `render --view` computes: the same IDs, exactly.
+    Rgba8Image ids = readPng(shots[0].png), idsRef = renderLike(shots[0], cams[0], dir);
+    ASSERT_EQ(ids.width, idsRef.width);
+    EXPECT_LE(compareImages(ids, idsRef, 0).fractionOver, 0.001);
+
+    // The final frame against `visbuf render` with the saved camera: the cross-pipeline tolerance.
+    Rgba8Image a = readPng(last.png), b = renderLike(last, cams[1], dir);
     ASSERT_EQ(a.width, b.width);
     ASSERT_EQ(a.height, b.height);
     ImageDifference d = compareImages(a, b, 4);
     EXPECT_GE(d.psnr, 40.0);
     EXPECT_LE(d.fractionOver, 0.001) << "max channel difference " << d.maxChannelDiff;
     // The camera moved during the tour: the scene's own camera gives another picture.
-    fs::path home = dir / "home.png";
-    ASSERT_EQ(shell(std::string(VB_VISBUF_EXE) + " render --scene spheres --pipeline gbuffer --samples 4 --width 320 "
-                    "--height 180 --out " + home.string(), dir).status, 0);
-    EXPECT_LT(compareImages(a, readPng(home.string()), 4).psnr, 30.0);
+    EXPECT_LT(compareImages(a, renderLike(last, "", dir), 4).psnr, 30.0);
     if (!HasFailure()) fs::remove_all(dir);
 }
 
