@@ -42,8 +42,8 @@ int main(int argc, char** argv) {
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--out", ro.out, "output PNG (with --pipeline all: side by side, and <name>.diff.png)");
     render->add_option("--camera", ro.camera, "camera JSON file (overrides the scene's camera)");
-    render->add_option("--view", ro.view, "false-color debug view: ids|instances|materials|tiles|samples")
-        ->check(CLI::IsMember({"ids", "instances", "materials", "tiles", "samples"}));
+    render->add_option("--view", ro.view, "false-color debug view: ids|instances|materials|tiles|samples|lights (lights per tile)")
+        ->check(CLI::IsMember({"ids", "instances", "materials", "tiles", "samples", "lights"}));
     render->add_option("--dump-ids", ro.dumpIds, "write decoded (instance, triangle) per sample as uint32 pairs");
     render->add_option("--stats", ro.stats, "write per-pass GPU times, memory and scene statistics as JSON");
     render->add_option("--warmup", ro.warmup, "untimed frames first (llvmpipe compiles shaders at first use)")->capture_default_str();

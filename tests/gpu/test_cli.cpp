@@ -93,7 +93,7 @@ TEST(Cli, RenderWritesImageStatsAndIdDump) {
 }
 
 TEST(Cli, DebugViewsRender) {
-    for (std::string view : {"ids", "instances", "materials", "tiles", "samples"}) {
+    for (std::string view : {"ids", "instances", "materials", "tiles", "samples", "lights"}) {
         std::string png = tmp("view_" + view + ".png");
         CliRun r = visbuf("render --validate --scene spheres --samples 4 --width 64 --height 48 --view " + view + " --out " + png);
         ASSERT_EQ(r.status, 0) << view << ": " << r.err;
