@@ -157,7 +157,7 @@ DescriptorPool::DescriptorPool(VkDevice device, uint32_t maxSets) : device_(devi
     VkDescriptorPoolSize sizes[] = {
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, maxSets * 16},
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, maxSets * 2},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 4},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 8},
         {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, maxSets * 4},
     };
     VkDescriptorPoolCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};

@@ -15,7 +15,9 @@ std::vector<BindingDesc> sceneSetBindings() {
             {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
 }
 
-std::vector<BindingDesc> materialSetBindings() { return {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}; }
+std::vector<BindingDesc> materialSetBindings() {
+    return {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}, {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
+}
 
 namespace {
 
@@ -135,6 +137,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         return scene.instances[a].material < scene.instances[b].material;
     });
     usedMaterials_.assign(used.begin(), used.end());
+    for (uint32_t m : usedMaterials_) hasEmissiveTextures_ = hasEmissiveTextures_ || scene.materials[m].emissiveTexture >= 0;
     instances_ = uploadVector(ctx, instances, storage, "instances");
 
     std::vector<GpuMaterial> materials;
@@ -153,6 +156,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.uvRow0 = m.uvRow0;
         g.uvRow1 = m.uvRow1;
         g.emissive = m.emissive;
+        g.emissiveTextured = m.emissiveTexture >= 0;
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");
@@ -180,9 +184,12 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         .update(ctx.device());
     for (auto& m : scene.materials) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);
-        const Image& tex = m.texture >= 0 ? textures_[m.texture] : white_;
-        VkSampler sampler = samplerFor(m.texture >= 0 ? scene.textures[m.texture] : Texture{});
-        DescriptorWriter(set).sampled(0, tex.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler).update(ctx.device());
+        auto image = [&](int32_t t) -> const Image& { return t >= 0 ? textures_[size_t(t)] : white_; };
+        auto sampler = [&](int32_t t) { return samplerFor(t >= 0 ? scene.textures[size_t(t)] : Texture{}); };
+        DescriptorWriter(set)
+            .sampled(0, image(m.texture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.texture))
+            .sampled(1, image(m.emissiveTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.emissiveTexture))
+            .update(ctx.device());
         materialSets_.push_back(set);
     }
 }

@@ -60,6 +60,7 @@ public:
     const SceneStats& stats() const { return stats_; }
     const IdLayout& ids() const { return ids_; }
     const std::vector<uint32_t>& usedMaterials() const { return usedMaterials_; }
+    bool hasEmissiveTextures() const { return hasEmissiveTextures_; }  // the G-buffer then adds a target
 
     // Fills and uploads the frame constants for `settings`.
     FrameConstants frameConstants(const FrameSettings& settings) const;
@@ -92,6 +93,7 @@ private:
     SceneStats stats_;
     IdLayout ids_;
     std::vector<uint32_t> usedMaterials_;
+    bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     std::vector<Image> textures_;
     Image white_;

@@ -28,7 +28,7 @@ PipelineKind parsePipeline(const std::string& name) {
     throw Error(fmt::format("unknown pipeline '{}' (pipelines: visibility, gbuffer, forward, depth)", name));
 }
 
-std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t s, bool wideIds) {
+std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t s, bool wideIds, bool emissiveTarget) {
     const TargetDesc ids{"", wideIds ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT, s, wideIds ? 8u : 4u};
     const TargetDesc depth{"depth", VK_FORMAT_D32_SFLOAT, s, 4};
     const TargetDesc color{"color", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 8};  // Figure 2: 8 bytes per pixel
@@ -36,14 +36,17 @@ std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t s, bool wide
     switch (kind) {
         case PipelineKind::Visibility:
             return {depth, named(ids, "visibility IDs"), color};
-        case PipelineKind::GBuffer:  // Listing 1
-            return {depth,
-                    {"gbuffer position", VK_FORMAT_R16G16B16A16_SFLOAT, s, 8},
-                    {"gbuffer normal", VK_FORMAT_R16G16_SFLOAT, s, 4},
-                    {"gbuffer diffuse", VK_FORMAT_R8G8B8A8_SRGB, s, 4},
-                    {"gbuffer specular", VK_FORMAT_R8G8B8A8_SRGB, s, 4},
-                    named(ids, "gbuffer IDs"),
-                    color};
+        case PipelineKind::GBuffer: {  // Listing 1
+            std::vector<TargetDesc> t = {depth,
+                                         {"gbuffer position", VK_FORMAT_R16G16B16A16_SFLOAT, s, 8},
+                                         {"gbuffer normal", VK_FORMAT_R16G16_SFLOAT, s, 4},
+                                         {"gbuffer diffuse", VK_FORMAT_R8G8B8A8_SRGB, s, 4},
+                                         {"gbuffer specular", VK_FORMAT_R8G8B8A8_SRGB, s, 4},
+                                         named(ids, "gbuffer IDs")};
+            if (emissiveTarget) t.push_back({"gbuffer emissive", VK_FORMAT_R8G8B8A8_SRGB, s, 4});
+            t.push_back(color);
+            return t;
+        }
         case PipelineKind::Forward:
             if (s == 1) return {depth, color};
             return {depth, {"color (multisampled)", VK_FORMAT_R16G16B16A16_SFLOAT, s, 8}, color};

@@ -24,7 +24,9 @@ struct TargetDesc {
 };
 
 // In creation order. Names are stable: tests and reports look them up.
-std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t samples, bool wideIds);
+// emissiveTarget: the G-buffer adds a 4-byte emissive texel target (scenes
+// with emissive textures; Listing 1 has no room for them).
+std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t samples, bool wideIds, bool emissiveTarget = false);
 const TargetDesc& findTarget(const std::vector<TargetDesc>& targets, const std::string& name);
 
 // Bytes of the targets whose names start with `prefix` ("gbuffer " gives the G-buffer).

@@ -847,8 +847,8 @@ private:
         // diffuse term by the (sRGB) texture; a metal's specular tint takes
         // the factor only. The metallic-roughness, normal and occlusion
         // textures are not used. emissiveFactor (times KHR_materials_emissive_strength)
-        // is added to every pipeline's ambient term; emissive textures are not
-        // used (the 24-byte G-buffer has no room for them). alphaMode MASK is
+        // times the emissive texture is added to every pipeline's ambient term
+        // (the G-buffer then grows by an emissive texel target). alphaMode MASK is
         // alpha-tested in every pipeline (opacity = base color alpha,
         // alphaCutoff); BLEND is drawn opaque. doubleSided false is back-face
         // culled in every raster pass.
@@ -933,8 +933,12 @@ private:
                 glm::any(glm::lessThan(m.emissive, glm::vec3(0.0f))))
                 fail(who + ": emissiveFactor x emissiveStrength must be finite and non-negative");
         }
-        if (gm.emissiveTexture.index >= 0)
-            warnOnce("emissiveTexture", "ignores emissive textures (emissiveFactor only: the 24-byte G-buffer has no room for them)");
+        // emissive = emissiveFactor x emissiveTexture (sRGB); a zero factor emits nothing.
+        if (gm.emissiveTexture.index >= 0 && m.emissive != glm::vec3(0.0f)) {
+            m.emissiveTexture = textureFor(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, who);
+            if (gm.emissiveTexture.extensions.count("KHR_texture_transform"))
+                warnOnce("emissiveTransform", "ignores KHR_texture_transform on emissive textures");
+        }
         if (gm.alphaMode == "MASK") {
             m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
         } else if (gm.alphaMode == "BLEND") {

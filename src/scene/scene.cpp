@@ -97,6 +97,9 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
     if (mat.texture < -1 || (mat.texture >= 0 && size_t(mat.texture) >= textureCount))
         throw Error(
             fmt::format("{}: texture index {} out of range (scene has {} textures)", who, mat.texture, textureCount));
+    if (mat.emissiveTexture < -1 || (mat.emissiveTexture >= 0 && size_t(mat.emissiveTexture) >= textureCount))
+        throw Error(fmt::format("{}: emissive texture index {} out of range (scene has {} textures)", who,
+                                mat.emissiveTexture, textureCount));
     // These shaders sample the texture unconditionally.
     bool needsTexture = mat.surface == SurfaceShader::Textured || mat.surface == SurfaceShader::Leaf;
     if (needsTexture && mat.texture < 0)

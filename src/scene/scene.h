@@ -75,8 +75,10 @@ struct Material {
     // Affine texture-coordinate transform (glTF KHR_texture_transform), rows of
     // a 2x3 matrix applied to (u, v, 1) before the surface shader's params.xy.
     glm::vec3 uvRow0{1, 0, 0}, uvRow1{0, 1, 0};
-    // Light the surface emits (glTF emissiveFactor x KHR_materials_emissive_strength).
+    // Light the surface emits (glTF emissiveFactor x KHR_materials_emissive_strength),
+    // times the emissive texture's sRGB color where there is one (untransformed uv).
     glm::vec3 emissive{0.0f};
+    int32_t emissiveTexture = -1;  // index into Scene::textures, or -1
     // Single-sided surfaces (glTF doubleSided false) are back-face culled in
     // every raster pass; the procedural scenes' surfaces are two-sided.
     bool doubleSided = true;

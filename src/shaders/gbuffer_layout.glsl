@@ -7,6 +7,8 @@
 //   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3);
 //                                       the lighting pass also reads the material's
 //                                       constant emission through it
+//   emissiveRGB_     RGBA8 (sRGB)  4 B  only in scenes with emissive textures:
+//                                       the texture's color (not in the paper)
 // Position is stored relative to the camera. Half precision alone puts a
 // surface 20 m away 1 cm off, enough to move sharp highlights; the paper's
 // unused w carries the rest of its distance. The fragment was shaded at its

@@ -11,6 +11,9 @@ layout(location = 1) out vec2 outNormal;
 layout(location = 2) out vec4 outDiffuse;
 layout(location = 3) out vec4 outSpecular;
 layout(location = 4) out uvec4 outId;
+#if EMISSIVE
+layout(location = 5) out vec4 outEmissive;  // the emissive texture's color; the factor is applied when lighting
+#endif
 
 void main() {
     vec3 viewDir;
@@ -20,4 +23,7 @@ void main() {
     outDiffuse = vec4(s.diffuse, 0.0);
     outSpecular = vec4(s.specular, encodeExponent(s.exponent));
     outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), frame.triBits, frame.wideIds), 0u, 0u);
+#if EMISSIVE
+    outEmissive = vec4(emissiveTexel(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv)), 0.0);
+#endif
 }

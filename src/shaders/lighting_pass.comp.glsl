@@ -15,6 +15,7 @@
 
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = 2) const uint SAMPLES = 1;
+layout(constant_id = 3) const bool EMISSIVE_TARGET = false;  // the G-buffer has the emissive texel target
 #include "unique_samples.glsl"
 
 layout(set = 1, binding = 0) uniform VB_USAMPLER gbufferIds;
@@ -25,6 +26,7 @@ layout(set = 1, binding = 4) uniform VB_SAMPLER gbufferSpecular;
 layout(set = 1, binding = 5, scalar) readonly buffer TileLights { uint tileLights[]; };
 layout(set = 1, binding = 6, rgba16f) uniform writeonly image2D colorImage;
 layout(set = 1, binding = 7, scalar) writeonly buffer ShadingCounts { uint shadingCounts[]; };
+layout(set = 1, binding = 8) uniform VB_SAMPLER gbufferEmissive;  // a stand-in without EMISSIVE_TARGET
 
 shared uint sRecordCount;
 shared uint sLightCount;
@@ -38,6 +40,7 @@ vec3 shadeSample(ivec2 pixel, uint s) {
     // G-buffer's visibility ID (kept for anti-aliasing) names the material.
     uvec2 id = decodeSample(VB_FETCH(gbufferIds, pixel, s).xy);
     surf.emissive = id.x == kBackgroundId ? vec3(0.0) : materials[instances[id.x].material].emissive;
+    if (EMISSIVE_TARGET) surf.emissive *= VB_FETCH(gbufferEmissive, pixel, s).rgb;
     surf.position = decodePosition(VB_FETCH(gbufferPosition, pixel, s), frame.cameraPos,
                                    normalize(primaryRay(vec2(pixel) + 0.5)));
     surf.normal = normalize(decodeNormal(VB_FETCH(gbufferNormal, pixel, s).xy));

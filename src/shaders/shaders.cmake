@@ -9,6 +9,7 @@ foreach(s light_cull_pass worklist_build shading_pass vis_readback)
 endforeach()
 vb_shader(worklist_sort.comp.glsl)
 vb_shader(surface_pass.vert.glsl)
-vb_shader(gbuffer_pass.frag.glsl)
+# G-buffer pass: Listing 1's targets, and plus an emissive texel target for scenes with emissive textures.
+vb_shader(gbuffer_pass.frag.glsl VARIANT listing1 EMISSIVE=0 VARIANT emissive EMISSIVE=1)
 vb_shader(forward_pass.frag.glsl)
 vb_shader(lighting_pass.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)

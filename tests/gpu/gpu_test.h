@@ -69,6 +69,15 @@ inline RenderedFrame renderVisibility(const Scene& scene, FrameSettings s) {
     return f;
 }
 
+// The square [-1, 1]^2 in the z = 0 plane, facing +z, uv (0, 0) at its top left.
+inline Mesh unitQuad(float half = 1.0f) {
+    Mesh quad;
+    quad.vertices = {{{-half, -half, 0}, {0, 0, 1}, {0, 1}}, {{half, -half, 0}, {0, 0, 1}, {1, 1}},
+                     {{half, half, 0}, {0, 0, 1}, {1, 0}}, {{-half, half, 0}, {0, 0, 1}, {0, 0}}};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    return quad;
+}
+
 inline FrameSettings smallFrame(const Scene& scene, uint32_t samples, uint32_t w = 320, uint32_t h = 180) {
     FrameSettings s;
     s.width = w;

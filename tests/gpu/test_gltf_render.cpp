@@ -86,33 +86,87 @@ TEST_F(GltfRenderTest, SingleSidedBoxFromOutsideMatchesTwoSided) {
 
 // An emissive quad with no light reaching it: every pipeline shows its
 // emission plus the ambient term.
-TEST_F(GpuTest, EmissionIsAddedInEveryPipeline) {
+// A quad 2 units in front of a 60-degree camera, out of its one light's reach.
+Scene unlitQuad(const std::string& name) {
     Scene scene;
-    scene.name = "emissive";
-    Mesh quad;
-    quad.vertices = {{{-1, -1, 0}, {0, 0, 1}, {0, 1}}, {{1, -1, 0}, {0, 0, 1}, {1, 1}},
-                     {{1, 1, 0}, {0, 0, 1}, {1, 0}}, {{-1, 1, 0}, {0, 0, 1}, {0, 0}}};
-    quad.indices = {0, 1, 2, 0, 2, 3};
-    scene.meshes.push_back(quad);
+    scene.name = name;
+    scene.meshes.push_back(unitQuad());
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    scene.lights.push_back({{100, 100, 100}, 1.0f, glm::vec3(1.0f)});  // its radius ends far from the quad
+    scene.camera.position = {0, 0, 2};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 60;
+    return scene;
+}
+
+int srgb8(float linear) {
+    float v = linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
+    return int(std::lround(255.0f * v));
+}
+
+TEST_F(GpuTest, EmissionIsAddedInEveryPipeline) {
+    Scene scene = unlitQuad("emissive");
     Material m;
     m.name = "glow";
     m.diffuse = {0.5f, 0.5f, 0.5f};
     m.emissive = {0.6f, 0.25f, 0.05f};
     m.doubleSided = false;
     scene.materials.push_back(m);
-    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
-    scene.lights.push_back({{100, 100, 100}, 1.0f, glm::vec3(1.0f)});  // its radius ends far from the quad
-    scene.camera.position = {0, 0, 2};
-    scene.camera.target = {0, 0, 0};
-    scene.camera.fovYDegrees = 60;
     FrameSettings s = smallFrame(scene, 1, 64, 64);
-    auto srgb = [](float v) { return int(std::lround(255.0 * (v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f))); };
     for (PipelineKind k : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
         std::vector<uint8_t> img = renderPipeline(k, scene, s);
         const uint8_t* centre = &img[(32 * 64 + 32) * 4];
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(int(centre[c]), srgb(m.emissive[c] + 0.03f * m.diffuse[c]), 2) << pipelineName(k) << " channel " << c;
+            EXPECT_NEAR(int(centre[c]), srgb8(m.emissive[c] + 0.03f * m.diffuse[c]), 2) << pipelineName(k) << " channel " << c;
     }
+}
+
+// Emission times an emissive texture: in the G-buffer pipeline through the
+// extra emissive texel target, which only such scenes allocate.
+TEST_F(GpuTest, EmissiveTexturesInEveryPipeline) {
+    Scene scene = unlitQuad("emissive-texture");
+    Texture t;
+    t.name = "glow";
+    t.width = t.height = 8;
+    t.mips.emplace_back(8 * 8 * 4);
+    const int texels[2][3] = {{188, 128, 255}, {255, 40, 90}};  // left and right half of the texture, sRGB
+    for (uint32_t p = 0; p < 64; ++p) {
+        uint8_t* px = &t.mips[0][p * 4];
+        const int* c = texels[(p % 8) / 4];
+        px[0] = uint8_t(c[0]), px[1] = uint8_t(c[1]), px[2] = uint8_t(c[2]), px[3] = 255;
+    }
+    generateMips(t);
+    scene.textures.push_back(t);
+    Material m;
+    m.name = "glow";
+    m.diffuse = {0.5f, 0.5f, 0.5f};
+    m.emissive = {1.0f, 0.5f, 0.25f};
+    m.emissiveTexture = 0;
+    scene.materials.push_back(m);
+    FrameSettings s = smallFrame(scene, 1, 64, 64);
+    auto toLinear = [](int c) { float v = c / 255.0f; return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
+    for (PipelineKind k : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
+        std::vector<uint8_t> img = renderPipeline(k, scene, s);
+        // Pixels 16 and 48 of 64 see uv.x = 0.21 and 0.79: the two halves.
+        for (int half = 0; half < 2; ++half) {
+            const uint8_t* px = &img[(32 * 64 + (half ? 48 : 16)) * 4];
+            for (int c = 0; c < 3; ++c) {
+                float expected = std::min(1.0f, m.emissive[c] * toLinear(texels[half][c]) + 0.03f * m.diffuse[c]);
+                EXPECT_NEAR(int(px[c]), srgb8(expected), 2) << pipelineName(k) << " half " << half << " channel " << c;
+            }
+        }
+    }
+    expectSamePictures(scene, 1, "emissive texture 1spp");
+    if (supports(4)) expectSamePictures(scene, 4, "emissive texture 4spp");
+
+    GpuScene with(gpu(), scene);
+    auto gb = makeRenderer(PipelineKind::GBuffer, gpu(), with, s);
+    uint64_t emissiveBytes = 0;
+    for (auto& r : gb->resources()) emissiveBytes += r.name == "gbuffer emissive" ? r.bytes : 0;
+    EXPECT_EQ(emissiveBytes, 64u * 64u * 4u);
+    scene.materials[0].emissiveTexture = -1;
+    GpuScene without(gpu(), scene);
+    for (auto& r : makeRenderer(PipelineKind::GBuffer, gpu(), without, s)->resources()) EXPECT_NE(r.name, "gbuffer emissive");
 }
 
 }  // namespace

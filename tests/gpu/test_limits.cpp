@@ -22,11 +22,7 @@ std::string errorOf(const Scene& scene) {
 Scene quadScene() {
     Scene scene;
     scene.name = "limits";
-    Mesh quad;
-    quad.vertices = {{{-0.5f, -0.5f, 0}, {0, 0, 1}, {0, 1}}, {{0.5f, -0.5f, 0}, {0, 0, 1}, {1, 1}},
-                     {{0.5f, 0.5f, 0}, {0, 0, 1}, {1, 0}}, {{-0.5f, 0.5f, 0}, {0, 0, 1}, {0, 0}}};
-    quad.indices = {0, 1, 2, 0, 2, 3};
-    scene.meshes.push_back(quad);
+    scene.meshes.push_back(unitQuad(0.5f));
     scene.lights.push_back({{0, 0, 6}, 40.0f, glm::vec3(40.0f)});
     scene.camera.position = {0, 0, 12};
     scene.camera.target = {0, 0, 0};

@@ -57,11 +57,7 @@ TEST_F(GpuTest, ReverseViewAgrees) {
 TEST_F(GpuTest, AlphaMaskCutsOutInEveryPipeline) {
     Scene scene;
     scene.name = "alpha-mask";
-    Mesh quad;
-    quad.vertices = {{{-1, -1, 0}, {0, 0, 1}, {0, 1}}, {{1, -1, 0}, {0, 0, 1}, {1, 1}},
-                     {{1, 1, 0}, {0, 0, 1}, {1, 0}}, {{-1, 1, 0}, {0, 0, 1}, {0, 0}}};
-    quad.indices = {0, 1, 2, 0, 2, 3};
-    scene.meshes.push_back(quad);
+    scene.meshes.push_back(unitQuad());
     Texture tex;
     tex.name = "cutout";
     tex.width = tex.height = 64;

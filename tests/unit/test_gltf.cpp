@@ -673,6 +673,13 @@ TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
             EXPECT_NE(std::string(e.what()).find("requires extension KHR_technique_webgl"), std::string::npos);
         }
     }
+    // ClearCoatTest labels its rows with emissive textures.
+    if (fs::path cc = root / "ClearCoat-glTF/ClearCoatTest.gltf"; fs::exists(cc)) {
+        Scene s = loadGltf(cc.string());
+        int emissive = 0;
+        for (const Material& m : s.materials) emissive += m.emissiveTexture >= 0 && m.emissive != glm::vec3(0.0f);
+        EXPECT_GT(emissive, 0);
+    }
     // The package's malformed files: each refused, naming the file and the problem.
     const std::vector<std::pair<const char*, const char*>> malformed = {
         {"wrongTypes/badArray.gltf", "meshes[0].primitives must be an array (it is an object)"},

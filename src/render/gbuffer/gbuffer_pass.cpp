@@ -8,16 +8,23 @@ namespace vb {
 GBufferPass::GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, const GBufferTargets& t)
     : targets_(t), settings_(s) {
     std::vector<VkFormat> formats;
-    for (const Image* i : {&t.position, &t.normal, &t.diffuse, &t.specular, &t.ids}) formats.push_back(i->desc().format);
-    draws_ = std::make_unique<SurfaceDraws>(ctx, scene, "gbuffer_pass.frag.spv", formats, t.depth.desc().format,
+    for (const Image* i : colorTargets()) formats.push_back(i->desc().format);
+    const bool emissive = scene.hasEmissiveTextures();
+    draws_ = std::make_unique<SurfaceDraws>(ctx, scene, emissive ? "gbuffer_pass.frag.emissive.spv" : "gbuffer_pass.frag.listing1.spv", formats, t.depth.desc().format,
                                             s.samples, VK_COMPARE_OP_LESS_OR_EQUAL, true, std::vector<BindingDesc>{}, true);
     pool_ = DescriptorPool(ctx.device(), 1);
     emptySet_ = pool_.allocate(draws_->set1Layout());
 }
 
+std::vector<const Image*> GBufferPass::colorTargets() const {
+    std::vector<const Image*> c = {&targets_.position, &targets_.normal, &targets_.diffuse, &targets_.specular, &targets_.ids};
+    if (targets_.emissive.handle()) c.push_back(&targets_.emissive);
+    return c;
+}
+
 void GBufferPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
     uint32_t t = timer.begin(cmd, "gbuffer");
-    const Image* colors[] = {&targets_.position, &targets_.normal, &targets_.diffuse, &targets_.specular, &targets_.ids};
+    const std::vector<const Image*> colors = colorTargets();
     imageBarrier(cmd, targets_.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,

@@ -5,7 +5,7 @@ namespace vb {
 GBufferPipeline::GBufferPipeline(const Context& ctx, GpuScene& scene, const FrameSettings& s)
     : ctx_(ctx), scene_(scene), settings_(s), timer_(ctx, 8) {
     ctx.requireSamples(s.samples);
-    auto descs = pipelineTargets(PipelineKind::GBuffer, s.samples, scene.ids().wide);
+    auto descs = pipelineTargets(PipelineKind::GBuffer, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
     const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     targets_.depth = makeTarget(ctx, findTarget(descs, "depth"), s.width, s.height,
                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -14,6 +14,8 @@ GBufferPipeline::GBufferPipeline(const Context& ctx, GpuScene& scene, const Fram
     targets_.diffuse = makeTarget(ctx, findTarget(descs, "gbuffer diffuse"), s.width, s.height, attach);
     targets_.specular = makeTarget(ctx, findTarget(descs, "gbuffer specular"), s.width, s.height, attach);
     targets_.ids = makeTarget(ctx, findTarget(descs, "gbuffer IDs"), s.width, s.height, attach);
+    if (scene.hasEmissiveTextures())
+        targets_.emissive = makeTarget(ctx, findTarget(descs, "gbuffer emissive"), s.width, s.height, attach);
     targets_.color = makeTarget(ctx, findTarget(descs, "color"), s.width, s.height,
                                 VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
     targets_.tilesX = (s.width + kTileWidth - 1) / kTileWidth;
@@ -39,7 +41,7 @@ FrameResult GBufferPipeline::render() {
 }
 
 std::vector<ResourceInfo> GBufferPipeline::resources() const {
-    auto out = targetResources(pipelineTargets(PipelineKind::GBuffer, settings_.samples, scene_.ids().wide),
+    auto out = targetResources(pipelineTargets(PipelineKind::GBuffer, settings_.samples, scene_.ids().wide, scene_.hasEmissiveTextures()),
                                settings_.width, settings_.height);
     out.push_back({"tile light lists", lights_->tileLights().size()});
     return out;

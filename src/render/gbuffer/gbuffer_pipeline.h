@@ -15,6 +15,7 @@ namespace vb {
 
 struct GBufferTargets {
     Image depth, position, normal, diffuse, specular, ids, color;
+    Image emissive;  // only where the scene has emissive textures
     uint32_t tilesX = 0, tilesY = 0;
 };
 
@@ -25,6 +26,7 @@ public:
     void record(VkCommandBuffer cmd, GpuTimer& timer);
 
 private:
+    std::vector<const Image*> colorTargets() const;  // in attachment (fragment output) order
     const GBufferTargets& targets_;
     FrameSettings settings_;
     std::unique_ptr<SurfaceDraws> draws_;

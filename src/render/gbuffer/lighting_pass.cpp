@@ -21,10 +21,10 @@ LightingPass::LightingPass(const Context& ctx, const GpuScene& scene, const Fram
                          {sceneSetBindings(),
                           {{0, sampled}, {1, sampled}, {2, sampled}, {3, sampled}, {4, sampled},
                            {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
-                           {7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}},
+                           {7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {8, sampled}}},
                          0);
     pipeline_.createCompute(s.samples > 1 ? "lighting_pass.comp.ms1.spv" : "lighting_pass.comp.ms0.spv",
-                            SpecConstants().set(2, s.samples));
+                            SpecConstants().set(2, s.samples).set(3, t.emissive.handle() ? 1u : 0u));
     pool_ = DescriptorPool(ctx.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(1));
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -38,6 +38,7 @@ LightingPass::LightingPass(const Context& ctx, const GpuScene& scene, const Fram
         .storage(5, tileLights)
         .storageImage(6, t.color.view())
         .storage(7, counts_)
+        .sampled(8, (t.emissive.handle() ? t.emissive : t.diffuse).view(), ro, nearest)  // diffuse: never read
         .update(ctx.device());
 }
 

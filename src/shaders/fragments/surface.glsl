@@ -29,8 +29,9 @@ struct Surface {
 // Passes that only light a stored surface (G-buffer lighting) stop here.
 #ifndef VB_SURFACE_STRUCT_ONLY
 
-// Per-material texture (set 2), a 1x1 white texture for untextured materials.
+// Per-material textures (set 2), a 1x1 white texture where a material has none.
 layout(set = 2, binding = 0) uniform sampler2D materialTexture;
+layout(set = 2, binding = 1) uniform sampler2D emissiveTexture;
 
 float hash12(vec2 p) {
     vec3 p3 = fract(vec3(p.xyx) * 0.1031);
@@ -68,6 +69,13 @@ bool alphaDiscarded(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     return a < m.alphaCutoff;
 }
 
+// The emissive texture's color at uv (untransformed: KHR_texture_transform
+// applies to the base color only), white where the material has none.
+vec3 emissiveTexel(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
+    if (m.emissiveTextured == 0u) return vec3(1.0);
+    return textureGrad(emissiveTexture, uv, dUVdx, dUVdy).rgb;
+}
+
 Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, vec2 dUVdx, vec2 dUVdy) {
     Surface s;
     s.position = v.position;
@@ -76,7 +84,7 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, v
     s.diffuse = m.diffuse;
     s.specular = m.specular;
     s.exponent = m.exponent;
-    s.emissive = m.emissive;
+    s.emissive = m.emissive * emissiveTexel(m, v.uv, dUVdx, dUVdy);
     vec2 uv = materialUv(m, v.uv);
     vec2 dx = materialUvDelta(m, dUVdx), dy = materialUvDelta(m, dUVdy);
     if (shader == kSurfaceTextured) {

@@ -44,7 +44,7 @@ struct GpuMaterial {
     vec3 uvRow0;        // affine uv transform, rows of a 2x3 matrix
     vec3 uvRow1;
     vec3 emissive;      // emitted radiance, added to the ambient term
-    float pad0;
+    uint emissiveTextured;  // 1: emissive times the set-2 emissive texture
 };
 
 struct GpuLight {
