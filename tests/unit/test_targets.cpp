@@ -35,6 +35,15 @@ TEST(Targets, GBufferLayoutIsListing1) {
     for (auto& t : gb) EXPECT_EQ(t.samples, t.name == "color" ? 1u : 4u) << t.name;
 }
 
+// Scenes with emissive textures: one more 4-byte target, 28 bytes per sample.
+TEST(Targets, EmissiveTexturesAddOneGBufferTarget) {
+    const uint32_t w = 1920, h = 1080;
+    auto gb = pipelineTargets(PipelineKind::GBuffer, 8, false, true);
+    EXPECT_EQ(findTarget(gb, "gbuffer emissive").bytesPerTexel, 4u);
+    EXPECT_EQ(targetBytes(gb, "gbuffer ", w, h), uint64_t(w) * h * 8 * 28);
+    for (auto& t : pipelineTargets(PipelineKind::GBuffer, 8, false)) EXPECT_NE(t.name, "gbuffer emissive");
+}
+
 TEST(Targets, WideIdsDoubleTheIdTarget) {
     auto vis = pipelineTargets(PipelineKind::Visibility, 4, true);
     EXPECT_EQ(findTarget(vis, "visibility IDs").bytesPerTexel, 8u);
