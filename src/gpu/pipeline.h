@@ -53,8 +53,8 @@ public:
         // what a forward pass's "equal" test after a prepass also keeps.
         VkCompareOp depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
         bool depthWrite = true;
-        // Cull mode and front face set per draw (vkCmdSetCullMode/FrontFace, core 1.3).
-        bool dynamicCulling = false;
+        // Cull mode and front face are dynamic: every draw sets them
+        // (vkCmdSetCullMode/FrontFace, core 1.3; see CullState in gpu_scene.h).
         std::vector<VkVertexInputBindingDescription> vertexBindings;
         std::vector<VkVertexInputAttributeDescription> vertexAttributes;
         SpecConstants spec;

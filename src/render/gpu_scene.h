@@ -38,8 +38,8 @@ struct FrameSettings {
 std::vector<BindingDesc> sceneSetBindings();
 std::vector<BindingDesc> materialSetBindings();
 
-// Sets each draw's culling (GpuScene::Draw) where it changes, in a pass whose
-// pipelines were created with GraphicsDesc::dynamicCulling.
+// Sets each draw's culling (GpuScene::Draw) where it changes; every graphics
+// pipeline has cull mode and front face dynamic.
 class CullState {
 public:
     void apply(VkCommandBuffer cmd, VkCullModeFlags cull, VkFrontFace frontFace);

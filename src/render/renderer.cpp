@@ -11,13 +11,11 @@
 
 namespace vb {
 
-namespace {
 uint8_t linearToSrgb8(float v) {
     v = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
     float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
     return uint8_t(std::lround(s * 255.0f));
 }
-}  // namespace
 
 std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
     const ImageDesc& d = color.desc();
@@ -39,6 +37,18 @@ std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
         out[4 * i + 3] = 255;
     }
     return out;
+}
+
+FrameResult timedFrame(const Context& ctx, GpuScene& scene, const FrameSettings& settings, GpuTimer& timer,
+                       const std::function<void(VkCommandBuffer)>& passes) {
+    scene.setFrame(scene.frameConstants(settings));
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        timer.reset(cmd);
+        uint32_t frame = timer.begin(cmd, "frame");
+        passes(cmd);
+        timer.end(cmd, frame);
+    });
+    return frameResult(timer.results());
 }
 
 FrameResult frameResult(std::vector<PassTime> passes) {

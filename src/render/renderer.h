@@ -2,6 +2,7 @@
 // the CLI, the tests and the benchmark, so they swap only the pipeline.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,12 @@ struct FrameResult {
 
 // Per-pass times plus the "frame" scope's time.
 FrameResult frameResult(std::vector<PassTime> passes);
+
+// One frame of a pipeline: uploads the frame constants for `settings`,
+// records `passes` inside a timed "frame" scope, submits, waits and returns
+// the timings.
+FrameResult timedFrame(const Context& ctx, GpuScene& scene, const FrameSettings& settings, GpuTimer& timer,
+                       const std::function<void(VkCommandBuffer)>& passes);
 
 struct ResourceInfo {
     std::string name;
@@ -48,6 +55,9 @@ Image makeTarget(const Context& ctx, const struct TargetDesc& desc, uint32_t wid
 std::vector<ResourceInfo> targetResources(const std::vector<struct TargetDesc>& targets, uint32_t width, uint32_t height);
 
 std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings);
+
+// The sRGB encoding of a linear value in [0, 1] (clamped), as readColorRGBA8 writes it.
+uint8_t linearToSrgb8(float linear);
 
 // sRGB-encoded RGBA8 pixels of a color target, row-major, row 0 at the top.
 std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color);

@@ -298,21 +298,16 @@ private:
 
     // ---- JSON pre-checks -------------------------------------------------------
 
-    std::optional<uint64_t> getUint(const json& o, const char* key, const std::string& who) const {
+    // A property gltfTypeProblem has checked to be a non-negative integer.
+    static std::optional<uint64_t> getUint(const json& o, const char* key) {
         auto it = o.find(key);
         if (it == o.end()) return std::nullopt;
-        if (it->is_number_unsigned()) return it->get<uint64_t>();
-        if (it->is_number_float()) {
-            double d = it->get<double>();
-            if (d >= 0 && d == std::floor(d) && d < 1.8e19) return uint64_t(d);
-        }
-        fail(fmt::format("{} has an invalid {} (must be a non-negative integer)", who, key));
+        return it->get<uint64_t>();
     }
 
     void checkUri(const json& o, const std::string& who) const {
         auto it = o.find("uri");
         if (it == o.end()) return;
-        if (!it->is_string()) fail(who + " uri is not a string");
         std::string uri = it->get<std::string>();
         if (uri.rfind("data:", 0) == 0) return;
         std::string decoded = urlDecode(uri);
@@ -366,36 +361,30 @@ private:
             if (minVersion.rfind("2.0", 0) != 0)
                 fail(fmt::format("needs glTF {} (asset.minVersion); visbuf reads 2.0", minVersion));
         }
+        // From here on every property visbuf reads has its schema type.
         if (auto problem = gltfTypeProblem(root)) fail(*problem);
         if (auto req = root.find("extensionsRequired"); req != root.end()) {
-            if (!req->is_array()) fail("extensionsRequired is not an array");
-            for (const json& e : *req) {
-                if (!e.is_string()) fail("extensionsRequired holds a non-string");
+            for (const json& e : *req)
                 if (!kSupportedRequired.count(e.get<std::string>()))
                     fail(fmt::format("requires extension {}, which visbuf does not support", e.get<std::string>()));
-            }
         }
-        if (auto used = root.find("extensionsUsed"); used != root.end() && used->is_array()) {
+        if (auto used = root.find("extensionsUsed"); used != root.end()) {
             std::string ignored;
             for (const json& e : *used)
-                if (e.is_string() && !kUnderstood.count(e.get<std::string>()))
-                    ignored += (ignored.empty() ? "" : ", ") + e.get<std::string>();
+                if (!kUnderstood.count(e.get<std::string>())) ignored += (ignored.empty() ? "" : ", ") + e.get<std::string>();
             if (!ignored.empty()) warn("ignores extensions " + ignored);
         }
 
         auto array = [&](const char* key) -> const json* {
             auto it = root.find(key);
-            if (it == root.end()) return nullptr;
-            if (!it->is_array()) fail(fmt::format("{} is not an array", key));
-            return &*it;
+            return it == root.end() ? nullptr : &*it;
         };
         std::vector<uint64_t> bufferBytes;
         if (const json* buffers = array("buffers")) {
             for (size_t i = 0; i < buffers->size(); ++i) {
                 const json& b = (*buffers)[i];
                 std::string who = fmt::format("buffer {}", i);
-                if (!b.is_object()) fail(who + " is not an object");
-                auto len = getUint(b, "byteLength", who);
+                auto len = getUint(b, "byteLength");
                 if (!len) fail(who + " has no byteLength");
                 if (*len == 0) fail(who + " has byteLength 0");
                 checkUri(b, who);
@@ -410,27 +399,26 @@ private:
         }
         if (const json* images = array("images")) {
             for (size_t i = 0; i < images->size(); ++i)
-                if ((*images)[i].is_object()) checkUri((*images)[i], fmt::format("image {}", i));
+                checkUri((*images)[i], fmt::format("image {}", i));
         }
         if (const json* views = array("bufferViews")) {
             for (size_t i = 0; i < views->size(); ++i) {
                 const json& v = (*views)[i];
                 std::string who = fmt::format("buffer view {}", i);
-                if (!v.is_object()) fail(who + " is not an object");
-                auto buffer = getUint(v, "buffer", who);
+                auto buffer = getUint(v, "buffer");
                 if (!buffer) fail(who + " has no buffer");
                 if (*buffer >= bufferBytes.size())
                     fail(fmt::format("{} refers to buffer {}, which does not exist (the file has {})", who, *buffer,
                                      bufferBytes.size()));
-                uint64_t offset = getUint(v, "byteOffset", who).value_or(0);
-                auto length = getUint(v, "byteLength", who);
+                uint64_t offset = getUint(v, "byteOffset").value_or(0);
+                auto length = getUint(v, "byteLength");
                 if (!length) fail(who + " has no byteLength");
                 if (*length == 0) fail(who + " has byteLength 0");
                 uint64_t have = bufferBytes[*buffer];
                 if (offset > have || *length > have - offset)
                     fail(fmt::format("{} reads past its buffer {} (bytes {}..{}, the buffer has {})", who, *buffer,
                                      offset, offset + *length, have));
-                if (auto stride = getUint(v, "byteStride", who); stride && (*stride < 4 || *stride > 252 || *stride % 4))
+                if (auto stride = getUint(v, "byteStride"); stride && (*stride < 4 || *stride > 252 || *stride % 4))
                     fail(fmt::format("{} byteStride {} is not a multiple of 4 in 4..252", who, *stride));
             }
         }

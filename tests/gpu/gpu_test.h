@@ -31,6 +31,21 @@ inline Context& gpu() {
     return *ctx;
 }
 
+// Debian's assimp-testmodels glTF 2.0 files (scripts/setup.sh installs them).
+inline std::string assimpGltf2(const std::string& relative) { return "/usr/share/assimp/models/glTF2/" + relative; }
+
+// A parameterized case: a scene at a sample count, printed "spheres 4 spp",
+// named "spheres_4spp" (caseName).
+struct SceneCase {
+    std::string scene;
+    uint32_t samples;
+};
+inline void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+template <class C>
+std::string caseName(const ::testing::TestParamInfo<C>& info) {
+    return info.param.scene + "_" + std::to_string(info.param.samples) + "spp";
+}
+
 // Procedural scenes are generated once per test process.
 inline const Scene& paperScene(const std::string& name) {
     static std::map<std::string, std::unique_ptr<Scene>> cache;

@@ -172,8 +172,8 @@ TEST(Cli, BadInputGetsOneClearLine) {
 // Every command that takes a scene takes a glTF file, and refuses a bad one
 // with one line naming the file, before any GPU work.
 TEST(Cli, SceneFilesInEveryCommand) {
-    const std::string box = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
-    const std::string bad = "/usr/share/assimp/models/glTF2/wrongTypes/badNumber.gltf";
+    const std::string box = assimpGltf2("BoxTextured-glTF-Binary/BoxTextured.glb");
+    const std::string bad = assimpGltf2("wrongTypes/badNumber.gltf");
     if (!std::filesystem::exists(box) || !std::filesystem::exists(bad)) GTEST_SKIP() << "assimp-testmodels not installed";
     std::string empty = tmp("empty.glb");
     std::ofstream(empty).close();

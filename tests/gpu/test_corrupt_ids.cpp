@@ -17,11 +17,7 @@
 namespace vb::test {
 namespace {
 
-struct Case {
-    std::string scene;
-    uint32_t samples;
-};
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+using Case = SceneCase;
 
 class CorruptIdsTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
@@ -67,7 +63,6 @@ TEST_P(CorruptIdsTest, OutOfRangeIdsAreBackgroundAndTheDeviceSurvives) {
 
     // Shading: one record per unique in-range ID; pixels with none are the background.
     const glm::vec3 bgLinear = scene.clearColor;
-    auto srgb = [](float v) { return int(std::lround(255.0 * (v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f))); };
     uint64_t countMismatch = 0, notBackground = 0, emptyPixels = 0;
     for (uint32_t y = 0; y < r.height; ++y)
         for (uint32_t x = 0; x < r.width; ++x) {
@@ -78,7 +73,7 @@ TEST_P(CorruptIdsTest, OutOfRangeIdsAreBackgroundAndTheDeviceSurvives) {
             if (!unique.empty()) continue;
             emptyPixels++;
             const uint8_t* p = &color[(size_t(y) * r.width + x) * 4];
-            for (int ch = 0; ch < 3; ++ch) notBackground += std::abs(int(p[ch]) - srgb(bgLinear[ch])) > 1;
+            for (int ch = 0; ch < 3; ++ch) notBackground += std::abs(int(p[ch]) - int(linearToSrgb8(bgLinear[ch]))) > 1;
         }
     EXPECT_EQ(countMismatch, 0u) << "shading records differ from the in-range IDs";
     EXPECT_GT(emptyPixels, 0u);
@@ -94,7 +89,7 @@ TEST_P(CorruptIdsTest, OutOfRangeIdsAreBackgroundAndTheDeviceSurvives) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, CorruptIdsTest,
                          ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"spheres", 4}),
-                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+                         caseName<Case>);
 
 }  // namespace
 }  // namespace vb::test

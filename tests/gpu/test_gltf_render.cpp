@@ -11,13 +11,11 @@
 namespace vb::test {
 namespace {
 
-const std::string kBoxTextured = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+const std::string kBoxTextured = assimpGltf2("BoxTextured-glTF/BoxTextured.gltf");
 
 std::vector<uint8_t> renderPipeline(PipelineKind kind, const Scene& scene, const FrameSettings& s) {
     GpuScene gs(gpu(), scene);
-    auto r = makeRenderer(kind, gpu(), gs, s);
-    r->render();
-    return readColorRGBA8(gpu(), r->color());
+    return renderWith(kind, gs, s).image.pixels;
 }
 
 uint64_t coveredSamples(const FrameReadback& f) {
@@ -99,11 +97,6 @@ Scene unlitQuad(const std::string& name) {
     return scene;
 }
 
-int srgb8(float linear) {
-    float v = linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
-    return int(std::lround(255.0f * v));
-}
-
 TEST_F(GpuTest, EmissionIsAddedInEveryPipeline) {
     Scene scene = unlitQuad("emissive");
     Material m;
@@ -117,7 +110,7 @@ TEST_F(GpuTest, EmissionIsAddedInEveryPipeline) {
         std::vector<uint8_t> img = renderPipeline(k, scene, s);
         const uint8_t* centre = &img[(32 * 64 + 32) * 4];
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(int(centre[c]), srgb8(m.emissive[c] + 0.03f * m.diffuse[c]), 2) << pipelineName(k) << " channel " << c;
+            EXPECT_NEAR(int(centre[c]), int(linearToSrgb8(m.emissive[c] + 0.03f * m.diffuse[c])), 2) << pipelineName(k) << " channel " << c;
     }
 }
 
@@ -152,7 +145,7 @@ TEST_F(GpuTest, EmissiveTexturesInEveryPipeline) {
             const uint8_t* px = &img[(32 * 64 + (half ? 48 : 16)) * 4];
             for (int c = 0; c < 3; ++c) {
                 float expected = std::min(1.0f, m.emissive[c] * toLinear(texels[half][c]) + 0.03f * m.diffuse[c]);
-                EXPECT_NEAR(int(px[c]), srgb8(expected), 2) << pipelineName(k) << " half " << half << " channel " << c;
+                EXPECT_NEAR(int(px[c]), int(linearToSrgb8(expected)), 2) << pipelineName(k) << " half " << half << " channel " << c;
             }
         }
     }

@@ -34,7 +34,7 @@ TEST_P(GoldenTest, MatchesGoldenImage) {
     if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
     Scene loaded;
     if (!c.file.empty()) {
-        std::string path = "/usr/share/assimp/models/glTF2/" + c.file;
+        std::string path = assimpGltf2(c.file);
         if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels";
         loaded = loadScene(path);
     }
@@ -80,7 +80,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
                                            Case{"gltf_BoxTextured", 1, "BoxTextured-glTF/BoxTextured.gltf"},
                                            Case{"gltf_TextureTransformTest", 4, "textureTransform/TextureTransformTest.gltf"},
                                            Case{"gltf_ClearCoatTest", 4, "ClearCoat-glTF/ClearCoatTest.gltf"}),
-                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+                         caseName<Case>);
 
 }  // namespace
 }  // namespace vb::test

@@ -23,11 +23,7 @@
 namespace vb::test {
 namespace {
 
-struct Case {
-    std::string scene;
-    uint32_t samples;
-};
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+using Case = SceneCase;
 
 class SamePicturesTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
@@ -40,7 +36,7 @@ TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
 INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest,
                          ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
                                            Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
-                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+                         caseName<Case>);
 
 // The reverse view: surfaces facing world -z face the camera, the one
 // direction a world-space sphere-map normal encoding cannot hold.
@@ -153,12 +149,10 @@ TEST_F(GpuTest, GrazingCheckerboardLodMatchesHardwareDerivatives) {
 
 // Real files no one here wrote (Debian's assimp-testmodels, installed by
 // scripts/setup.sh), at their own cameras or framed from their bounds.
-const std::string kAssimpGltf2 = "/usr/share/assimp/models/glTF2/";
-
 class RealFilesTest : public GpuTest, public ::testing::WithParamInterface<std::string> {};
 
 TEST_P(RealFilesTest, PipelinesAgree) {
-    const std::string path = kAssimpGltf2 + GetParam();
+    const std::string path = assimpGltf2(GetParam());
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels (scripts/setup.sh)";
     Scene scene = loadScene(path);
     expectSamePictures(scene, 1, GetParam() + " 1spp");

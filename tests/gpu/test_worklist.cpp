@@ -8,11 +8,7 @@
 namespace vb::test {
 namespace {
 
-struct Case {
-    std::string scene;
-    uint32_t samples;
-};
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+using Case = SceneCase;
 
 class WorklistTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
@@ -96,7 +92,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, WorklistTest,
                          ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
                                            Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4},
                                            Case{"spheres", 2}, Case{"spheres", 8}),
-                         [](const auto& info) { return info.param.scene + "_" + std::to_string(info.param.samples) + "spp"; });
+                         caseName<Case>);
 
 }  // namespace
 }  // namespace vb::test

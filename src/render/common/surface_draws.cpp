@@ -28,7 +28,6 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const std:
         d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                               {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                               {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
-        d.dynamicCulling = true;
         d.spec.set(0, std::get<0>(key)).set(1, std::get<1>(key)).set(3, std::get<2>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));

@@ -69,18 +69,13 @@ void ForwardPipeline::recordForward(VkCommandBuffer cmd) {
 }
 
 FrameResult ForwardPipeline::render() {
-    scene_.setFrame(scene_.frameConstants(settings_));
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-        timer_.reset(cmd);
-        uint32_t frame = timer_.begin(cmd, "frame");
+    return timedFrame(ctx_, scene_, settings_, timer_, [&](VkCommandBuffer cmd) {
         prepass_->record(cmd, timer_);
         if (!depthOnly_) {
             lights_->record(cmd, timer_);
             recordForward(cmd);
         }
-        timer_.end(cmd, frame);
     });
-    return frameResult(timer_.results());
 }
 
 std::vector<ResourceInfo> ForwardPipeline::resources() const {

@@ -28,16 +28,11 @@ GBufferPipeline::GBufferPipeline(const Context& ctx, GpuScene& scene, const Fram
 GBufferPipeline::~GBufferPipeline() = default;
 
 FrameResult GBufferPipeline::render() {
-    scene_.setFrame(scene_.frameConstants(settings_));
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-        timer_.reset(cmd);
-        uint32_t frame = timer_.begin(cmd, "frame");
+    return timedFrame(ctx_, scene_, settings_, timer_, [&](VkCommandBuffer cmd) {
         gbuffer_->record(cmd, timer_);
         lights_->record(cmd, timer_);
         lighting_->record(cmd, timer_);
-        timer_.end(cmd, frame);
     });
-    return frameResult(timer_.results());
 }
 
 std::vector<ResourceInfo> GBufferPipeline::resources() const {

@@ -2,8 +2,6 @@
 // a packed (instance, triangle) ID per sample. No attributes, no textures.
 #include "render/visibility/passes.h"
 
-#include <algorithm>
-
 namespace vb {
 
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
@@ -21,7 +19,6 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
     d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
     d.spec.set(0, scene.ids().triangleBits).set(1, scene.ids().wide ? 1u : 0u).set(2, settings.corruptIds ? 1u : 0u);
-    d.dynamicCulling = true;
     pipeline_.createGraphics(d);
 
     const Scene& sc = scene.scene();

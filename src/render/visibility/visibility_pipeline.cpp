@@ -25,17 +25,12 @@ VisibilityPipeline::VisibilityPipeline(const Context& ctx, GpuScene& scene, cons
 VisibilityPipeline::~VisibilityPipeline() = default;
 
 FrameResult VisibilityPipeline::render() {
-    scene_.setFrame(scene_.frameConstants(settings_));
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-        timer_.reset(cmd);
-        uint32_t frame = timer_.begin(cmd, "frame");
+    return timedFrame(ctx_, scene_, settings_, timer_, [&](VkCommandBuffer cmd) {
         visibility_->record(cmd, timer_);
         lights_->record(cmd, timer_);
         worklist_->record(cmd, timer_);
         shading_->record(cmd, timer_);
-        timer_.end(cmd, frame);
     });
-    return frameResult(timer_.results());
 }
 
 std::vector<ResourceInfo> VisibilityPipeline::resources() const {
