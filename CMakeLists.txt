@@ -29,6 +29,7 @@ find_package(TinyGLTF REQUIRED)
 
 include(cmake/shaders.cmake)
 include(src/shaders/shaders.cmake)
+vb_write_shader_names()
 add_custom_target(visbuf_shaders ALL DEPENDS ${VB_SHADER_OUTPUTS})
 
 # Core + scene model: no Vulkan.
@@ -43,6 +44,10 @@ file(GLOB_RECURSE VB_GPU_SOURCES CONFIGURE_DEPENDS src/gpu/*.cpp src/render/*.cp
 add_library(visbuf_gpu STATIC ${VB_GPU_SOURCES})
 target_link_libraries(visbuf_gpu PUBLIC visbuf_scene Vulkan::Vulkan)
 target_compile_definitions(visbuf_gpu PUBLIC VB_SHADER_DIR="${VB_SHADER_OUT}")
+target_include_directories(visbuf_gpu PUBLIC ${CMAKE_BINARY_DIR}/generated)
+# SPIR-V reflection: every pipeline's shaders are checked against its layout.
+pkg_check_modules(SPIRV_CROSS REQUIRED IMPORTED_TARGET spirv-cross-c-shared)
+target_link_libraries(visbuf_gpu PUBLIC PkgConfig::SPIRV_CROSS)
 add_dependencies(visbuf_gpu visbuf_shaders)
 
 # Interactive viewer (`visbuf view`): GLFW window, Vulkan swapchain, Dear ImGui

@@ -18,7 +18,6 @@
 #include "app/timings.h"
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
-#include "render/visibility/visibility_pipeline.h"
 #include "scene/load.h"
 #include "scene/procedural.h"
 
@@ -199,7 +198,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     p["image"] = img;
                 }
                 if (kinds[k] == PipelineKind::Visibility) {
-                    FrameReadback fr = readFrame(ctx, static_cast<VisibilityPipeline&>(r));
+                    FrameReadback fr = readFrame(ctx, r);
                     run["lights_per_covered_pixel"] = fr.lightsPerCoveredPixel();
                     run["covered_pixels"] = fr.coveredPixels();
                     run["dropped_light_entries"] = fr.droppedLights;

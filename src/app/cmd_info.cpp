@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 
 #include <fmt/core.h>
 
@@ -12,6 +13,8 @@ ContextOptions contextOptions(const CommonOptions& common, const std::vector<std
     for (auto& s : scenes) o.untrustedInput = o.untrustedInput || isSceneFile(s);
     o.device = common.device;
     o.validation = common.validate;
+    // As the tests and the viewer: synchronization validation on request, with --validate.
+    o.syncValidation = common.validate && std::getenv("VISBUF_SYNC_VALIDATION");
     o.robust = common.robust;
     return o;
 }

@@ -12,7 +12,6 @@
 #include "core/image_compare.h"
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
-#include "render/visibility/visibility_pipeline.h"
 #include "scene/load.h"
 #include "scene/procedural.h"
 
@@ -93,7 +92,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     for (size_t k = 0; k < renderers.size(); ++k)
         if (kinds[k] != PipelineKind::Depth) images[k] = {o.width, o.height, readColorRGBA8(ctx, renderers[k]->color())};
     FrameReadback readback;
-    auto* visibility = visibilityOnly ? static_cast<VisibilityPipeline*>(renderers[0].get()) : nullptr;
+    const Renderer* visibility = visibilityOnly ? renderers[0].get() : nullptr;
     if (visibility && (!o.view.empty() || !o.dumpIds.empty() || !o.stats.empty())) readback = readFrame(ctx, *visibility);
     if (all) {
         // visibility | gbuffer | forward, and where each reference differs from visibility (x8).

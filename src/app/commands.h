@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gpu/context.h"
+#include "render/targets.h"
 #include "scene/scene.h"
 #include "view/viewer.h"
 
@@ -28,7 +29,7 @@ struct RenderOptions {
 
 struct BenchOptions {
     std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres"};
-    std::vector<std::string> pipelines = {"visibility", "gbuffer", "forward", "depth"};
+    std::vector<std::string> pipelines = pipelineNames();
     std::vector<uint32_t> samples = {1, 2, 4, 8};
     uint32_t width = 1920, height = 1080;
     uint32_t warmup = 1, frames = 5;

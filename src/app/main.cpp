@@ -2,6 +2,8 @@
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "app/commands.h"
 
@@ -33,9 +35,11 @@ int main(int argc, char** argv) {
     auto* render = app.add_subcommand("render", "render a scene to a PNG");
     addCommon(render, true);
     render->add_option("--scene", ro.scene, "scene name")->capture_default_str();
-    render->add_option("--pipeline", ro.pipeline, "visibility|gbuffer|forward|depth, or all: every pipeline interleaved, "
-                       "images side by side plus a difference image")
-        ->check(CLI::IsMember({"visibility", "gbuffer", "forward", "depth", "all"}))
+    std::vector<std::string> renderPipelines = vb::pipelineNames();
+    renderPipelines.push_back("all");
+    render->add_option("--pipeline", ro.pipeline, fmt::format("{}, or all: every pipeline interleaved, "
+                       "images side by side plus a difference image", fmt::join(vb::pipelineNames(), "|")))
+        ->check(CLI::IsMember(renderPipelines))
         ->capture_default_str();
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -54,7 +58,7 @@ int main(int argc, char** argv) {
     addCommon(bench, true);
     bench->add_option("--scenes", bo.scenes, "scenes")->delimiter(',')->capture_default_str();
     bench->add_option("--pipelines", bo.pipelines, "pipelines")->delimiter(',')
-        ->check(CLI::IsMember({"visibility", "gbuffer", "forward", "depth"}))->capture_default_str();
+        ->check(CLI::IsMember(vb::pipelineNames()))->capture_default_str();
     bench->add_option("--samples", bo.samples, "sample counts (unsupported ones are skipped and reported)")
         ->delimiter(',')->capture_default_str();
     bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "gpu/shader_reflection.h"
+
 namespace vb {
 
 std::string shaderDir() {
@@ -13,18 +15,24 @@ std::string shaderDir() {
     return env && *env ? env : VB_SHADER_DIR;
 }
 
-VkShaderModule loadShader(VkDevice device, const std::string& spvName) {
-    std::string path = shaderDir() + "/" + spvName;
+std::vector<uint32_t> readSpirv(ShaderName shader) {
+    std::string path = shaderDir() + "/" + shader.file;
     std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f) throw Error(fmt::format("{}: cannot open compiled shader (set VISBUF_SHADER_DIR?)", path), 1);
     std::vector<uint32_t> code(size_t(f.tellg()) / 4);
     f.seekg(0);
     f.read(reinterpret_cast<char*>(code.data()), std::streamsize(code.size() * 4));
+    return code;
+}
+
+VkShaderModule Pipeline::module(ShaderName shader, const std::vector<VkVertexInputAttributeDescription>* attributes) const {
+    std::vector<uint32_t> code = readSpirv(shader);
+    checkShaderInterface(shader.file, reflectShader(shader.file, code), sets_, pushBytes_, attributes);
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     ci.codeSize = code.size() * 4;
     ci.pCode = code.data();
     VkShaderModule m;
-    VK_CHECK(vkCreateShaderModule(device, &ci, nullptr, &m));
+    VK_CHECK(vkCreateShaderModule(device_, &ci, nullptr, &m));
     return m;
 }
 
@@ -40,7 +48,7 @@ VkDescriptorSetLayout makeSetLayout(VkDevice device, const std::vector<BindingDe
 }
 
 Pipeline::Pipeline(VkDevice device, const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes)
-    : device_(device) {
+    : device_(device), sets_(sets), pushBytes_(pushBytes) {
     for (auto& set : sets) setLayouts_.push_back(makeSetLayout(device, set));
     VkPushConstantRange range{VK_SHADER_STAGE_ALL, 0, pushBytes};
     VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -60,6 +68,8 @@ Pipeline::~Pipeline() {
 
 Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
     std::swap(device_, o.device_);
+    std::swap(sets_, o.sets_);
+    std::swap(pushBytes_, o.pushBytes_);
     std::swap(setLayouts_, o.setLayouts_);
     std::swap(layout_, o.layout_);
     std::swap(pipeline_, o.pipeline_);
@@ -67,8 +77,8 @@ Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
     return *this;
 }
 
-void Pipeline::createCompute(const std::string& spvName, const SpecConstants& spec) {
-    VkShaderModule module = loadShader(device_, spvName);
+void Pipeline::createCompute(ShaderName shader, const SpecConstants& spec) {
+    VkShaderModule module = this->module(shader, nullptr);
     VkSpecializationInfo si = spec.info();
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -84,8 +94,8 @@ void Pipeline::createCompute(const std::string& spvName, const SpecConstants& sp
 }
 
 void Pipeline::createGraphics(const GraphicsDesc& d) {
-    VkShaderModule vs = loadShader(device_, d.vertexSpv);
-    VkShaderModule fs = d.fragmentSpv.empty() ? VK_NULL_HANDLE : loadShader(device_, d.fragmentSpv);
+    VkShaderModule vs = module(d.vertex, &d.vertexAttributes);
+    VkShaderModule fs = d.fragment.file ? module(d.fragment, nullptr) : VK_NULL_HANDLE;
     VkSpecializationInfo si = d.spec.info();
     VkPipelineShaderStageCreateInfo stages[2]{};
     for (auto& s : stages) {

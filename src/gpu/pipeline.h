@@ -6,11 +6,12 @@
 #include <vector>
 
 #include "gpu/resources.h"
+#include "gpu/shaders.h"
 
 namespace vb {
 
 std::string shaderDir();
-VkShaderModule loadShader(VkDevice device, const std::string& spvName);
+std::vector<uint32_t> readSpirv(ShaderName shader);
 
 struct SpecConstants {
     std::vector<VkSpecializationMapEntry> entries;
@@ -34,7 +35,8 @@ struct BindingDesc {
 VkDescriptorSetLayout makeSetLayout(VkDevice device, const std::vector<BindingDesc>& bindings);
 
 // A pipeline with its layout: set layouts (one per entry of `sets`) and one
-// push-constant range visible to every stage.
+// push-constant range visible to every stage. Each shader's SPIR-V is checked
+// against this layout when the pipeline is made (gpu/shader_reflection.h).
 class Pipeline {
 public:
     Pipeline() = default;
@@ -43,9 +45,9 @@ public:
     Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }
     Pipeline& operator=(Pipeline&& o) noexcept;
 
-    void createCompute(const std::string& spvName, const SpecConstants& spec = {});
+    void createCompute(ShaderName shader, const SpecConstants& spec = {});
     struct GraphicsDesc {
-        std::string vertexSpv, fragmentSpv;
+        ShaderName vertex{nullptr}, fragment{nullptr};  // no fragment shader: depth only
         std::vector<VkFormat> colorFormats;
         VkFormat depthFormat = VK_FORMAT_UNDEFINED;
         VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
@@ -67,7 +69,11 @@ public:
     VkPipelineBindPoint bindPoint() const { return bindPoint_; }
 
 private:
+    VkShaderModule module(ShaderName shader, const std::vector<VkVertexInputAttributeDescription>* attributes) const;
+
     VkDevice device_ = VK_NULL_HANDLE;
+    std::vector<std::vector<BindingDesc>> sets_;
+    uint32_t pushBytes_ = 0;
     std::vector<VkDescriptorSetLayout> setLayouts_;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;

@@ -22,7 +22,7 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkM
 }
 }  // namespace
 
-Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, std::string name)
+Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, Memory memory, std::string name)
     : device_(ctx.device()), size_(size), name_(std::move(name)) {
     if (size > ctx.info().maxStorageBufferRange && (usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT))
         throw Error(fmt::format("buffer '{}' needs {} bytes, more than the device's maxStorageBufferRange ({} bytes)",
@@ -34,11 +34,11 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     VK_CHECK(vkCreateBuffer(device_, &ci, nullptr, &buffer_));
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(device_, buffer_, &req);
-    memory_ = allocate(ctx, req, hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+    memory_ = allocate(ctx, req, memory == Memory::Host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
                                              : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
                        "buffer '" + name_ + "'");
     VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
-    if (hostVisible) VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    if (memory == Memory::Host) VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
 }
 
 Buffer::~Buffer() {
@@ -112,9 +112,9 @@ Image& Image::operator=(Image&& o) noexcept {
 }
 
 Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkBufferUsageFlags usage, std::string name) {
-    Buffer staging(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, name + " (staging)");
+    Buffer staging(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::Host, name + " (staging)");
     std::memcpy(staging.mapped(), data, size);
-    Buffer dst(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false, std::move(name));
+    Buffer dst(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Device, std::move(name));
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         VkBufferCopy region{0, 0, size};
         vkCmdCopyBuffer(cmd, staging.handle(), dst.handle(), 1, &region);
@@ -126,7 +126,7 @@ Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkB
 }
 
 std::vector<uint8_t> readBuffer(const Context& ctx, const Buffer& buffer) {
-    Buffer host(ctx, buffer.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, buffer.name() + " (readback)");
+    Buffer host(ctx, buffer.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host, buffer.name() + " (readback)");
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         // Shaders of an earlier submission wrote it; the host reads the copy.
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,

@@ -10,11 +10,14 @@
 
 namespace vb {
 
+// Where a buffer lives: device-local, or host-visible, mapped and coherent
+// (readback and small per-frame data).
+enum class Memory { Device, Host };
+
 class Buffer {
 public:
     Buffer() = default;
-    // hostVisible: mapped, coherent (readback and small per-frame data).
-    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, std::string name);
+    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, Memory memory, std::string name);
     ~Buffer();
     Buffer(Buffer&& o) noexcept { *this = std::move(o); }
     Buffer& operator=(Buffer&& o) noexcept;

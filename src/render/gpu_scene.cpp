@@ -10,13 +10,15 @@
 namespace vb {
 
 std::vector<BindingDesc> sceneSetBindings() {
-    return {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+    using namespace vbgl;
+    return {{kBindFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {kBindInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+            {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+            {kBindIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
 }
 
 std::vector<BindingDesc> materialSetBindings() {
-    return {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}, {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
+    return {{vbgl::kBindMaterialTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+            {vbgl::kBindEmissiveTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
 }
 
 namespace {
@@ -48,7 +50,7 @@ VkSampler makeSampler(VkDevice device, const Texture& t) {
 Image uploadTexture(const Context& ctx, const Texture& tex) {
     VkDeviceSize total = 0;
     for (auto& m : tex.mips) total += m.size();
-    Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, tex.name + " (staging)");
+    Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::Host, tex.name + " (staging)");
     Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, tex.width, tex.height, uint32_t(tex.mips.size()), VK_SAMPLE_COUNT_1_BIT,
                       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, tex.name});
     std::vector<VkBufferImageCopy> regions;
@@ -164,7 +166,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     std::vector<GpuLight> lights;
     for (auto& l : scene.lights) lights.push_back({l.position, l.radius, l.color, 1.0f / (l.radius * l.radius)});
     lights_ = uploadVector(ctx, lights, storage, "lights");
-    frame_ = Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame constants");
+    frame_ = Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Memory::Host, "frame constants");
 
     for (auto& t : scene.textures) textures_.push_back(uploadTexture(ctx, t));
     Texture white{"white", 1, 1, {{255, 255, 255, 255}}};
@@ -179,16 +181,16 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     pool_ = DescriptorPool(ctx.device(), uint32_t(scene.materials.size()) + 1);
     sceneSet_ = pool_.allocate(sceneLayout_);
     DescriptorWriter(sceneSet_)
-        .uniform(0, frame_).storage(1, instances_).storage(2, materials_)
-        .storage(3, vertices_).storage(4, indices_).storage(5, lights_)
+        .uniform(vbgl::kBindFrame, frame_).storage(vbgl::kBindInstances, instances_).storage(vbgl::kBindMaterials, materials_)
+        .storage(vbgl::kBindVertices, vertices_).storage(vbgl::kBindIndices, indices_).storage(vbgl::kBindLights, lights_)
         .update(ctx.device());
     for (auto& m : scene.materials) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);
         auto image = [&](int32_t t) -> const Image& { return t >= 0 ? textures_[size_t(t)] : white_; };
         auto sampler = [&](int32_t t) { return samplerFor(t >= 0 ? scene.textures[size_t(t)] : Texture{}); };
         DescriptorWriter(set)
-            .sampled(0, image(m.texture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.texture))
-            .sampled(1, image(m.emissiveTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.emissiveTexture))
+            .sampled(vbgl::kBindMaterialTexture, image(m.texture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.texture))
+            .sampled(vbgl::kBindEmissiveTexture, image(m.emissiveTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.emissiveTexture))
             .update(ctx.device());
         materialSets_.push_back(set);
     }

@@ -10,6 +10,7 @@
 #include "gpu/pipeline.h"
 #include "scene/id_layout.h"
 #include "scene/scene.h"
+#include "shared/bindings.h"
 #include "shared/gpu_types.h"
 #include "shared/id_encoding.h"
 

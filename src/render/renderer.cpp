@@ -5,9 +5,7 @@
 
 #include <glm/gtc/packing.hpp>
 
-#include "render/gbuffer/gbuffer_pipeline.h"
-#include "render/forward/forward_pipeline.h"
-#include "render/visibility/visibility_pipeline.h"
+#include <fmt/format.h>
 
 namespace vb {
 
@@ -19,8 +17,9 @@ uint8_t linearToSrgb8(float v) {
 
 std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
     const ImageDesc& d = color.desc();
-    Buffer host(ctx, uint64_t(d.width) * d.height * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true, "color readback");
+    Buffer host(ctx, uint64_t(d.width) * d.height * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host, "color readback");
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        // The frame graph leaves the color visible to every command (Renderer's export).
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
         VkBufferImageCopy region{};
@@ -39,44 +38,52 @@ std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
     return out;
 }
 
-FrameResult timedFrame(const Context& ctx, GpuScene& scene, const FrameSettings& settings, GpuTimer& timer,
-                       const std::function<void(VkCommandBuffer)>& passes) {
-    scene.setFrame(scene.frameConstants(settings));
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        timer.reset(cmd);
-        uint32_t frame = timer.begin(cmd, "frame");
-        passes(cmd);
-        timer.end(cmd, frame);
-    });
-    return frameResult(timer.results());
+Renderer::Renderer(const Context& ctx, GpuScene& scene, const FrameSettings& s, PipelineDesc desc)
+    : ctx_(ctx), scene_(scene), settings_(s), name_(std::move(desc.name)), passes_(std::move(desc.passes)), graph_(ctx) {
+    ctx.requireSamples(s.samples);
+    for (const TargetDesc& t : desc.targets)
+        graph_.createImage(t.name, {t.format, s.width, s.height, 1, VkSampleCountFlagBits(t.samples), 0, t.name});
+    for (auto& p : passes_) p->declare(graph_);
+    // Read after the frame: the color by copies and blits, the IDs by the readback shader.
+    if (graph_.has(res::kColor)) graph_.exportImage(res::kColor, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    if (graph_.has(res::kVisibilityIds))
+        graph_.exportImage(res::kVisibilityIds, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_USAGE_SAMPLED_BIT);
+    graph_.compile();
+    for (auto& p : passes_) p->build(graph_);
+    timer_ = std::make_unique<GpuTimer>(ctx, graph_.scopeCount() + 1);  // + the "frame" scope
 }
 
-FrameResult frameResult(std::vector<PassTime> passes) {
+Renderer::~Renderer() = default;
+
+FrameResult Renderer::render() {
+    scene_.setFrame(scene_.frameConstants(settings_));
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+        timer_->reset(cmd);
+        uint32_t frame = timer_->begin(cmd, "frame");
+        graph_.execute(cmd, *timer_);
+        timer_->end(cmd, frame);
+    });
     FrameResult r;
-    r.passes = std::move(passes);
+    r.passes = timer_->results();
     for (auto& p : r.passes)
         if (p.name == "frame") r.frameMs = p.ms;
     return r;
 }
 
-Image makeTarget(const Context& ctx, const TargetDesc& d, uint32_t width, uint32_t height, VkImageUsageFlags usage) {
-    return Image(ctx, {d.format, width, height, 1, VkSampleCountFlagBits(d.samples), usage, d.name});
-}
-
-std::vector<ResourceInfo> targetResources(const std::vector<TargetDesc>& targets, uint32_t width, uint32_t height) {
+std::vector<ResourceInfo> Renderer::resources() const {
     std::vector<ResourceInfo> out;
-    for (auto& t : targets) out.push_back({t.name, t.bytes(width, height)});
+    for (auto& [name, bytes] : graph_.resourceBytes()) out.push_back({name, bytes});
     return out;
 }
 
+const Image& Renderer::color() const {
+    const Image* c = graph_.findImage(res::kColor);
+    if (!c) throw Error(fmt::format("the {} pipeline renders no image (use it for timings)", name_));
+    return *c;
+}
+
 std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& s) {
-    switch (kind) {
-        case PipelineKind::Visibility: return std::make_unique<VisibilityPipeline>(ctx, scene, s);
-        case PipelineKind::GBuffer: return std::make_unique<GBufferPipeline>(ctx, scene, s);
-        case PipelineKind::Forward: return std::make_unique<ForwardPipeline>(ctx, scene, s, false);
-        case PipelineKind::Depth: return std::make_unique<ForwardPipeline>(ctx, scene, s, true);
-    }
-    return nullptr;
+    return std::make_unique<Renderer>(ctx, scene, s, pipelineDesc(kind, ctx, scene, s));
 }
 
 }  // namespace vb

@@ -1,5 +1,5 @@
-// What every pipeline (visibility, and later G-buffer, forward, depth) offers
-// the CLI, the tests and the benchmark, so they swap only the pipeline.
+// What every pipeline (visibility, G-buffer, forward, depth) offers the CLI,
+// the tests, the benchmark and the viewer, so they swap only the pipeline.
 #pragma once
 
 #include <functional>
@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "gpu/timer.h"
+#include "render/frame_graph.h"
 #include "render/gpu_scene.h"
+#include "render/resource_names.h"
 #include "render/targets.h"
 
 namespace vb {
@@ -18,42 +20,59 @@ struct FrameResult {
     double frameMs = 0;
 };
 
-// Per-pass times plus the "frame" scope's time.
-FrameResult frameResult(std::vector<PassTime> passes);
-
-// One frame of a pipeline: uploads the frame constants for `settings`,
-// records `passes` inside a timed "frame" scope, submits, waits and returns
-// the timings.
-FrameResult timedFrame(const Context& ctx, GpuScene& scene, const FrameSettings& settings, GpuTimer& timer,
-                       const std::function<void(VkCommandBuffer)>& passes);
-
 struct ResourceInfo {
     std::string name;
     uint64_t bytes = 0;  // bytes the resource holds (width x height x samples x texel size for targets)
 };
 
-class Renderer {
-public:
-    virtual ~Renderer() = default;
-    virtual std::string name() const = 0;
-    // Records, submits and waits for one frame; returns its GPU timings.
-    virtual FrameResult render() = 0;
-    // Camera and animation time of the next render() (the viewer moves them every frame).
-    virtual void setView(const Camera& camera, float time) = 0;
-    virtual std::vector<ResourceInfo> resources() const = 0;
-    // The resolved linear color, RGBA16F, one sample per pixel, in GENERAL layout.
-    virtual const Image& color() const = 0;
-    // Shading records per pixel (FrameSettings::shadingStats), where the
-    // pipeline shades from records (visibility, gbuffer).
-    virtual const Buffer* shadingCounts() const { return nullptr; }
+// What a pipeline is: its render targets (created in the graph under their
+// names) and its passes, in order (render/pipelines.cpp lists the built-in ones).
+struct PipelineDesc {
+    std::string name;
+    std::vector<TargetDesc> targets;
+    std::vector<std::unique_ptr<Pass>> passes;
 };
 
-// Creates a pipeline's render target from its description (render/targets.h).
-Image makeTarget(const Context& ctx, const struct TargetDesc& desc, uint32_t width, uint32_t height, VkImageUsageFlags usage);
+// A pipeline ready to render: the frame graph of its passes. Every pipeline
+// (visibility, gbuffer, forward, depth, or one a test assembles) is one.
+class Renderer {
+public:
+    Renderer(const Context& ctx, GpuScene& scene, const FrameSettings& settings, PipelineDesc desc);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
 
-// Each pipeline's resources as ResourceInfo: its targets, then its buffers.
-std::vector<ResourceInfo> targetResources(const std::vector<struct TargetDesc>& targets, uint32_t width, uint32_t height);
+    const std::string& name() const { return name_; }
+    // Records, submits and waits for one frame; returns its GPU timings.
+    FrameResult render();
+    // Camera and animation time of the next render() (the viewer moves them every frame).
+    void setView(const Camera& camera, float time) { settings_.camera = camera, settings_.time = time; }
+    // Every target and buffer of the frame graph.
+    std::vector<ResourceInfo> resources() const;
+    // The resolved linear color, RGBA16F, one sample per pixel, in GENERAL
+    // layout after render(). Throws for a pipeline without one (depth).
+    const Image& color() const;
+    // Shading records per pixel (FrameSettings::shadingStats), where the
+    // pipeline shades from records (visibility, gbuffer); else null.
+    const Buffer* shadingCounts() const { return graph_.findBuffer(res::kShadingCounts); }
+    // The visibility buffer, in SHADER_READ_ONLY_OPTIMAL after render(); null without one.
+    const Image* visibilityIds() const { return graph_.findImage(res::kVisibilityIds); }
+    const FrameGraph& graph() const { return graph_; }
+    const FrameSettings& settings() const { return settings_; }
+    const GpuScene& scene() const { return scene_; }
 
+private:
+    const Context& ctx_;
+    GpuScene& scene_;
+    FrameSettings settings_;
+    std::string name_;
+    std::vector<std::unique_ptr<Pass>> passes_;
+    FrameGraph graph_;
+    std::unique_ptr<GpuTimer> timer_;
+};
+
+// The built-in pipelines (render/pipelines.cpp).
+PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings);
 std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings);
 
 // The sRGB encoding of a linear value in [0, 1] (clamped), as readColorRGBA8 writes it.

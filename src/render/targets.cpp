@@ -1,31 +1,50 @@
 #include "render/targets.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 
 namespace vb {
 
+namespace {
+// Every pipeline and its command-line name, listed once.
+const std::pair<PipelineKind, const char*> kPipelines[] = {
+    {PipelineKind::Visibility, "visibility"},
+    {PipelineKind::GBuffer, "gbuffer"},
+    {PipelineKind::Forward, "forward"},
+    {PipelineKind::Depth, "depth"},
+};
+}  // namespace
+
 const std::vector<PipelineKind>& allPipelines() {
-    static const std::vector<PipelineKind> all = {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward,
-                                                  PipelineKind::Depth};
+    static const std::vector<PipelineKind> all = [] {
+        std::vector<PipelineKind> v;
+        for (auto& [k, n] : kPipelines) v.push_back(k);
+        return v;
+    }();
     return all;
 }
 
+const std::vector<std::string>& pipelineNames() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> v;
+        for (auto& [k, n] : kPipelines) v.push_back(n);
+        return v;
+    }();
+    return names;
+}
+
 std::string pipelineName(PipelineKind kind) {
-    switch (kind) {
-        case PipelineKind::Visibility: return "visibility";
-        case PipelineKind::GBuffer: return "gbuffer";
-        case PipelineKind::Forward: return "forward";
-        case PipelineKind::Depth: return "depth";
-    }
+    for (auto& [k, n] : kPipelines)
+        if (k == kind) return n;
     return "?";
 }
 
 PipelineKind parsePipeline(const std::string& name) {
-    for (PipelineKind k : allPipelines())
-        if (pipelineName(k) == name) return k;
-    throw Error(fmt::format("unknown pipeline '{}' (pipelines: visibility, gbuffer, forward, depth)", name));
+    for (auto& [k, n] : kPipelines)
+        if (n == name) return k;
+    throw Error(fmt::format("unknown pipeline '{}' (pipelines: {})", name, fmt::join(pipelineNames(), ", ")));
 }
 
 std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t s, bool wideIds, bool emissiveTarget) {

@@ -12,6 +12,7 @@ namespace vb {
 
 enum class PipelineKind { Visibility, GBuffer, Forward, Depth };
 const std::vector<PipelineKind>& allPipelines();
+const std::vector<std::string>& pipelineNames();  // in allPipelines() order
 std::string pipelineName(PipelineKind kind);
 PipelineKind parsePipeline(const std::string& name);  // throws vb::Error listing the names
 

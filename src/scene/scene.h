@@ -10,15 +10,13 @@
 
 #include <glm/glm.hpp>
 
+#include "shared/gpu_types.h"
+#include "shared/scene_types.h"
+
 namespace vb {
 
-// 32 bytes, the paper's "32-byte vertex" (§2). Layout matches the GPU buffer.
-struct Vertex {
-    glm::vec3 position;
-    glm::vec3 normal;
-    glm::vec2 uv;
-};
-static_assert(sizeof(Vertex) == 32);
+// 32 bytes, the paper's "32-byte vertex" (§2).
+using Vertex = vbgl::Vertex;  // one definition for the host and the shaders
 
 struct Mesh {
     std::string name;
@@ -40,21 +38,12 @@ struct Texture {
     bool useMips = true;      // false: glTF minFilter NEAREST or LINEAR, level 0 only
 };
 
-// Shading-fragment selectors (src/shaders/fragments). Values are part of the
-// GPU interface: see src/shaders/shared/scene_types.h.
-enum class VertexShader : uint32_t { Static = 0, Foliage = 1 };
-enum class SurfaceShader : uint32_t {
-    Constant = 0,   // diffuse/specular from parameters
-    Textured = 1,   // diffuse * texture(uv * params.xy)
-    Checker = 2,    // procedural checkerboard, params.x = squares per uv unit
-    Brick = 3,      // procedural bricks, params.xy = bricks per uv unit
-    Stripes = 4,    // painted stripes along uv.x, params.x = frequency
-    Rings = 5,      // wood rings around the object-space y axis, params.x = frequency
-    Noise = 6,      // value noise mottling, params.x = scale
-    NormalTint = 7, // tint by the world normal (metal sheets)
-    Leaf = 8,       // textured leaf with vein darkening
-    Count
-};
+// Shading-fragment selectors (src/shaders/fragments), listed once in
+// src/shaders/shared/scene_types.h for the host and the shaders.
+#define VB_ENUM_ENTRY(name, value, what) name = value,
+enum class VertexShader : uint32_t { VB_VERTEX_SHADERS(VB_ENUM_ENTRY) };
+enum class SurfaceShader : uint32_t { VB_SURFACE_SHADERS(VB_ENUM_ENTRY) Count };
+#undef VB_ENUM_ENTRY
 enum class Brdf : uint32_t { BlinnPhong = 0 };
 
 struct Material {

@@ -6,19 +6,15 @@
 
 #include "shared/gpu_types.h"
 #include "shared/id_encoding.h"
+#include "shared/bindings.h"
+#include "shared/scene_types.h"
 
-struct VertexData {
-    vec3 position;
-    vec3 normal;
-    vec2 uv;
-};
-
-layout(set = 0, binding = 0, scalar) uniform FrameBlock { FrameConstants frame; };
-layout(set = 0, binding = 1, scalar) readonly buffer Instances { GpuInstance instances[]; };
-layout(set = 0, binding = 2, scalar) readonly buffer Materials { GpuMaterial materials[]; };
-layout(set = 0, binding = 3, scalar) readonly buffer Vertices { VertexData vertices[]; };
-layout(set = 0, binding = 4, scalar) readonly buffer Indices { uint indices[]; };
-layout(set = 0, binding = 5, scalar) readonly buffer Lights { GpuLight lights[]; };
+layout(set = kSetScene, binding = kBindFrame, scalar) uniform FrameBlock { FrameConstants frame; };
+layout(set = kSetScene, binding = kBindInstances, scalar) readonly buffer Instances { GpuInstance instances[]; };
+layout(set = kSetScene, binding = kBindMaterials, scalar) readonly buffer Materials { GpuMaterial materials[]; };
+layout(set = kSetScene, binding = kBindVertices, scalar) readonly buffer Vertices { Vertex vertices[]; };
+layout(set = kSetScene, binding = kBindIndices, scalar) readonly buffer Indices { uint indices[]; };
+layout(set = kSetScene, binding = kBindLights, scalar) readonly buffer Lights { GpuLight lights[]; };
 
 // Decodes a raw visibility sample; out-of-range IDs (a corrupted buffer) are
 // treated as background so no later load leaves its buffer.

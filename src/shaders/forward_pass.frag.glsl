@@ -6,7 +6,7 @@
 #include "surface_fragment.glsl"
 #include "fragments/light.glsl"
 #include "fragments/brdf.glsl"
-layout(set = 1, binding = 0, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindForwardTileLights, scalar) readonly buffer TileLights { uint tileLights[]; };
 
 layout(location = 0) out vec4 outColor;
 
@@ -14,7 +14,7 @@ void main() {
     vec3 viewDir;
     Surface s = fragmentSurface(viewDir);
     uvec2 tile = uvec2(gl_FragCoord.xy) / uvec2(kTileWidth, kTileHeight);
-    uint base = (tile.y * frame.tilesX + tile.x) * (kMaxTileLights + 1u);
+    uint base = (tile.y * frame.tilesX + tile.x) * kTileLightStride;
     uint count = min(tileLights[base], kMaxTileLights);
     vec3 color = ShadeAmbient(s);
     for (uint i = 0; i < count; ++i) color += ShadeBRDF(s, ShadeLightSource(s, lights[tileLights[base + 1u + i]]), viewDir);

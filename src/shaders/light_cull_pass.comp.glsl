@@ -8,9 +8,9 @@
 #include "vis_sampling.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
-layout(set = 1, binding = 0) uniform VB_SAMPLER depthTex;
-layout(set = 1, binding = 1, scalar) buffer LightStats { uint droppedLights; };
-layout(set = 1, binding = 2, scalar) writeonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindCullDepth) uniform VB_SAMPLER depthTex;
+layout(set = kSetPass, binding = kBindCullStats, scalar) buffer LightStats { uint droppedLights; };
+layout(set = kSetPass, binding = kBindCullTileLights, scalar) writeonly buffer TileLights { uint tileLights[]; };
 
 shared uint sMinDepth, sMaxDepth, sDepthMask;
 shared uint sMask[kMaxLights / 32];
@@ -48,7 +48,7 @@ void main() {
     if (mask != 0u) atomicOr(sDepthMask, mask);
     barrier();
     uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
-    uint base = tile * (kMaxTileLights + 1u);
+    uint base = tile * kTileLightStride;
     bool covered = sMaxDepth != 0u;
     if (covered) {
         uint tileMask = sDepthMask;

@@ -14,19 +14,19 @@
 #include "fragments/brdf.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
-layout(constant_id = 2) const uint SAMPLES = 1;
-layout(constant_id = 3) const bool EMISSIVE_TARGET = false;  // the G-buffer has the emissive texel target
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
+layout(constant_id = kSpecEmissiveTarget) const bool EMISSIVE_TARGET = false;  // the G-buffer has the emissive texel target
 #include "unique_samples.glsl"
 
-layout(set = 1, binding = 0) uniform VB_USAMPLER gbufferIds;
-layout(set = 1, binding = 1) uniform VB_SAMPLER gbufferPosition;
-layout(set = 1, binding = 2) uniform VB_SAMPLER gbufferNormal;
-layout(set = 1, binding = 3) uniform VB_SAMPLER gbufferDiffuse;
-layout(set = 1, binding = 4) uniform VB_SAMPLER gbufferSpecular;
-layout(set = 1, binding = 5, scalar) readonly buffer TileLights { uint tileLights[]; };
-layout(set = 1, binding = 6, rgba16f) uniform writeonly image2D colorImage;
-layout(set = 1, binding = 7, scalar) writeonly buffer ShadingCounts { uint shadingCounts[]; };
-layout(set = 1, binding = 8) uniform VB_SAMPLER gbufferEmissive;  // a stand-in without EMISSIVE_TARGET
+layout(set = kSetPass, binding = kBindLightingIds) uniform VB_USAMPLER gbufferIds;
+layout(set = kSetPass, binding = kBindLightingPosition) uniform VB_SAMPLER gbufferPosition;
+layout(set = kSetPass, binding = kBindLightingNormal) uniform VB_SAMPLER gbufferNormal;
+layout(set = kSetPass, binding = kBindLightingDiffuse) uniform VB_SAMPLER gbufferDiffuse;
+layout(set = kSetPass, binding = kBindLightingSpecular) uniform VB_SAMPLER gbufferSpecular;
+layout(set = kSetPass, binding = kBindLightingTileLights, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindLightingColor, rgba16f) uniform writeonly image2D colorImage;
+layout(set = kSetPass, binding = kBindLightingCounts, scalar) writeonly buffer ShadingCounts { uint shadingCounts[]; };
+layout(set = kSetPass, binding = kBindLightingEmissive) uniform VB_SAMPLER gbufferEmissive;  // a stand-in without EMISSIVE_TARGET
 
 shared uint sRecordCount;
 shared uint sLightCount;
@@ -57,7 +57,7 @@ vec3 shadeSample(ivec2 pixel, uint s) {
 void main() {
     uint local = gl_LocalInvocationIndex;
     uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
-    uint lightBase = tile * (kMaxTileLights + 1u);
+    uint lightBase = tile * kTileLightStride;
     uint lightCount = min(tileLights[lightBase], kMaxTileLights);
     if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }
     for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + 1u + i]];

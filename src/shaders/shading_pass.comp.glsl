@@ -14,19 +14,19 @@
 #include "fragments/brdf.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
-layout(constant_id = 0) const uint SURFACE_SHADER = 0;
-layout(constant_id = 1) const uint VERTEX_SHADER = 0;
-layout(constant_id = 2) const uint SAMPLES = 1;
+layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
+layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
 #include "unique_samples.glsl"
 
-layout(set = 1, binding = 0) uniform VB_USAMPLER visIds;
-layout(set = 1, binding = 1, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
-layout(set = 1, binding = 2, scalar) readonly buffer TileList { uint tileList[]; };
-layout(set = 1, binding = 3, scalar) readonly buffer TileLights { uint tileLights[]; };
-layout(set = 1, binding = 4, rgba16f) uniform image2D colorImage;
-layout(set = 1, binding = 5, scalar) buffer ShadingCounts { uint shadingCounts[]; };
-layout(set = 1, binding = 6, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
-layout(push_constant) uniform Push { uint material; } pc;
+layout(set = kSetPass, binding = kBindShadingIds) uniform VB_USAMPLER visIds;
+layout(set = kSetPass, binding = kBindShadingWork, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = kSetPass, binding = kBindShadingTileList, scalar) readonly buffer TileList { uint tileList[]; };
+layout(set = kSetPass, binding = kBindShadingTileLights, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindShadingColor, rgba16f) uniform image2D colorImage;
+layout(set = kSetPass, binding = kBindShadingCounts, scalar) buffer ShadingCounts { uint shadingCounts[]; };
+layout(set = kSetPass, binding = kBindShadingBarycentrics, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
+layout(push_constant, scalar) uniform Push { ShadingPush pc; };
 
 shared uint sRecordCount;
 shared uint sLightCount;
@@ -34,7 +34,7 @@ shared GpuLight sLights[kMaxTileLights];  // the tile's light list, loaded once 
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
-VertexData loadVertex(GpuInstance inst, uint corner, uint triangle) {
+Vertex loadVertex(GpuInstance inst, uint corner, uint triangle) {
     return vertices[inst.vertexBase + indices[inst.indexBase + 3u * triangle + corner]];
 }
 
@@ -75,7 +75,7 @@ void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     if (group >= work[pc.material].tileCount) return;  // the last row of a 2D dispatch: the whole group leaves
     uint tile = tileList[work[pc.material].tileOffset + group];
-    uint lightBase = tile * (kMaxTileLights + 1u);
+    uint lightBase = tile * kTileLightStride;
     uint lightCount = min(tileLights[lightBase], kMaxTileLights);
     if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }
     for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + 1u + i]];

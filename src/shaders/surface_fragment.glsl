@@ -6,10 +6,10 @@
 #include "fragments/vertex.glsl"
 #include "fragments/surface.glsl"
 
-layout(constant_id = 0) const uint SURFACE_SHADER = 0;
+layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
 // Alpha-tested material in a pass that decides visibility itself (G-buffer);
 // the forward pass's depth test "equal" already rejects what the prepass discarded.
-layout(constant_id = 3) const bool ALPHA_TEST = false;
+layout(constant_id = kSpecAlphaTest) const bool ALPHA_TEST = false;
 layout(location = 0) in vec3 inWorld;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec2 inUv;

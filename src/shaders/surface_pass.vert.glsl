@@ -4,10 +4,10 @@
 #include "common.glsl"
 #include "fragments/vertex.glsl"
 
-layout(constant_id = 1) const uint VERTEX_SHADER = 0;
-layout(location = 0) in vec3 inPosition;
-layout(location = 1) in vec3 inNormal;
-layout(location = 2) in vec2 inUv;
+layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
+layout(location = kAttribPosition) in vec3 inPosition;
+layout(location = kAttribNormal) in vec3 inNormal;
+layout(location = kAttribUv) in vec2 inUv;
 layout(location = 0) out vec3 outWorld;
 layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec2 outUv;

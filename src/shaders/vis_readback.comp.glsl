@@ -6,8 +6,8 @@
 #include "vis_sampling.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
-layout(set = 1, binding = 0) uniform VB_USAMPLER visIds;
-layout(set = 1, binding = 1, scalar) writeonly buffer Out { uvec2 raw[]; };
+layout(set = kSetPass, binding = kBindReadbackIds) uniform VB_USAMPLER visIds;
+layout(set = kSetPass, binding = kBindReadbackOut, scalar) writeonly buffer Out { uvec2 raw[]; };
 
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);

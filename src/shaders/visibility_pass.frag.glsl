@@ -11,11 +11,11 @@ layout(location = 1) in vec2 inUv;
 #endif
 
 // The scene's ID split, fixed when the pipeline is made: no per-fragment loads.
-layout(constant_id = 0) const uint TRI_BITS = 0;
-layout(constant_id = 1) const uint WIDE_IDS = 0;
+layout(constant_id = kSpecTriBits) const uint TRI_BITS = 0;
+layout(constant_id = kSpecWideIds) const uint WIDE_IDS = 0;
 // Test hook (FrameSettings::corruptIds): writes IDs that no CPU check saw, so
 // tests can show the later passes neither lose the device nor leave a buffer.
-layout(constant_id = 2) const bool CORRUPT_IDS = false;
+layout(constant_id = kSpecCorruptIds) const bool CORRUPT_IDS = false;
 layout(location = 0) flat in uint inInstance;
 #if !DEPTH_ONLY
 layout(location = 0) out uvec4 outId;  // R32_UINT, or R32G32_UINT for 64-bit IDs

@@ -7,10 +7,10 @@
 #include "common.glsl"
 #include "fragments/vertex.glsl"
 
-layout(location = 0) in vec3 inPosition;
+layout(location = kAttribPosition) in vec3 inPosition;
 layout(location = 0) flat out uint outInstance;
 #if MASKED
-layout(location = 2) in vec2 inUv;
+layout(location = kAttribUv) in vec2 inUv;
 layout(location = 1) out vec2 outUv;
 #endif
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };

@@ -6,10 +6,10 @@
 #include "vis_sampling.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
-layout(set = 1, binding = 0) uniform VB_USAMPLER visIds;
-layout(set = 1, binding = 1, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
-layout(set = 1, binding = 2, scalar) writeonly buffer Records { uvec2 records[]; };
-layout(push_constant) uniform Push { uint recordCapacity; uint maxGroupsX; } pc;
+layout(set = kSetPass, binding = kBindWorklistIds) uniform VB_USAMPLER visIds;
+layout(set = kSetPass, binding = kBindWorklistWork, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = kSetPass, binding = kBindWorklistRecords, scalar) writeonly buffer Records { uvec2 records[]; };
+layout(push_constant, scalar) uniform Push { WorklistPush pc; };
 
 shared uint sMask[kMaxMaterials / 32];
 shared uint sTileRecords, sTileBase;

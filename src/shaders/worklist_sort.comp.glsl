@@ -6,11 +6,11 @@
 #include "common.glsl"
 
 layout(local_size_x = 256) in;
-layout(set = 1, binding = 1, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
-layout(set = 1, binding = 2, scalar) readonly buffer Records { uvec2 records[]; };
-layout(set = 1, binding = 3, scalar) writeonly buffer TileList { uint tileList[]; };
-layout(set = 1, binding = 4, scalar) writeonly buffer DispatchArgs { uint dispatchArgs[]; };
-layout(push_constant) uniform Push { uint recordCapacity; uint maxGroupsX; } pc;
+layout(set = kSetPass, binding = kBindWorklistWork, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = kSetPass, binding = kBindWorklistRecords, scalar) readonly buffer Records { uvec2 records[]; };
+layout(set = kSetPass, binding = kBindWorklistTileList, scalar) writeonly buffer TileList { uint tileList[]; };
+layout(set = kSetPass, binding = kBindWorklistDispatch, scalar) writeonly buffer Dispatch { DispatchArgs dispatchArgs[]; };
+layout(push_constant, scalar) uniform Push { WorklistPush pc; };
 
 shared uint sCount[kMaxMaterials];   // tiles per material, then the scatter cursor
 shared uint sPartial[256];
@@ -45,9 +45,7 @@ void main() {
         work[m].tileOffset = running;
         // Two-dimensional when a material covers more tiles than one dimension
         // of a dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least).
-        dispatchArgs[3u * m + 0u] = min(count, pc.maxGroupsX);
-        dispatchArgs[3u * m + 1u] = (count + pc.maxGroupsX - 1u) / pc.maxGroupsX;
-        dispatchArgs[3u * m + 2u] = 1u;
+        dispatchArgs[m] = DispatchArgs(min(count, pc.maxGroupsX), (count + pc.maxGroupsX - 1u) / pc.maxGroupsX, 1u);
         sCount[m] = running;  // becomes the material's scatter cursor
         running += count;
     }

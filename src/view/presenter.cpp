@@ -93,7 +93,7 @@ void Presenter::ensureImages(uint32_t w, uint32_t h, const Source& src) {
     if (src.pixels && (!upload_ || upload_.desc().width != w || upload_.desc().height != h)) {
         upload_ = Image(ctx_, {VK_FORMAT_R8G8B8A8_SRGB, w, h, 1, VK_SAMPLE_COUNT_1_BIT,
                                kImageUsage, "viewer debug view"});
-        uploadStaging_ = Buffer(ctx_, uint64_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "viewer debug view staging");
+        uploadStaging_ = Buffer(ctx_, uint64_t(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::Host, "viewer debug view staging");
     }
     // More swapchain images than semaphores: add some (never destroyed while a present may hold one).
     VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
@@ -185,7 +185,7 @@ PresentStatus Presenter::present(const Source& src, const std::function<void(VkC
 
     if (capture) {
         if (!captureBuffer_ || captureBuffer_.size() < uint64_t(e.width) * e.height * 4)
-            captureBuffer_ = Buffer(ctx_, uint64_t(e.width) * e.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true,
+            captureBuffer_ = Buffer(ctx_, uint64_t(e.width) * e.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host,
                                     "viewer capture");
         imageBarrier(cmd_, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,

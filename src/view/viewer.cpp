@@ -12,7 +12,6 @@
 
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
-#include "render/visibility/visibility_pipeline.h"
 #include "scene/load.h"
 #include "scene/scene_io.h"
 #include "view/overlay.h"
@@ -398,7 +397,7 @@ int Viewer::run() {
         const std::string& view = debugViewNames()[applied_.debugView];
         Rgba8Image debugPixels;
         if (view != "shaded")
-            debugPixels = renderDebugView(readFrame(ctx_, static_cast<VisibilityPipeline&>(*renderer_)), parseDebugView(view));
+            debugPixels = renderDebugView(readFrame(ctx_, *renderer_), parseDebugView(view));
         if (wantCamera_) saveCamera();
         if (wantScreenshot_) screenshot(debugPixels);
         wantCamera_ = wantScreenshot_ = false;

@@ -15,7 +15,6 @@
 #include "render/renderer.h"
 #include "render/gpu_scene.h"
 #include "render/visibility/readback.h"
-#include "render/visibility/visibility_pipeline.h"
 #include "scene/procedural.h"
 
 namespace vb::test {
@@ -69,7 +68,7 @@ private:
 // Renders one frame of the visibility pipeline and reads everything back.
 struct RenderedFrame {
     std::unique_ptr<GpuScene> scene;
-    std::unique_ptr<VisibilityPipeline> pipeline;
+    std::unique_ptr<Renderer> pipeline;
     FrameReadback readback;
     std::vector<uint8_t> color;  // sRGB RGBA8
 };
@@ -77,7 +76,7 @@ struct RenderedFrame {
 inline RenderedFrame renderVisibility(const Scene& scene, FrameSettings s) {
     RenderedFrame f;
     f.scene = std::make_unique<GpuScene>(gpu(), scene);
-    f.pipeline = std::make_unique<VisibilityPipeline>(gpu(), *f.scene, s);
+    f.pipeline = makeRenderer(PipelineKind::Visibility, gpu(), *f.scene, s);
     f.pipeline->render();
     f.readback = readFrame(gpu(), *f.pipeline);
     f.color = readColorRGBA8(gpu(), f.pipeline->color());

@@ -30,11 +30,11 @@ TEST_P(CorruptIdsTest, OutOfRangeIdsAreBackgroundAndTheDeviceSurvives) {
 
     FrameSettings bad = s;
     bad.corruptIds = true;
-    VisibilityPipeline corrupted(gpu(), gs, bad);
-    corrupted.render();
-    std::vector<uint32_t> raw = corrupted.readRawIds();
-    FrameReadback r = readFrame(gpu(), corrupted);
-    std::vector<uint8_t> color = readColorRGBA8(gpu(), corrupted.color());
+    auto corrupted = makeRenderer(PipelineKind::Visibility, gpu(), gs, bad);
+    corrupted->render();
+    std::vector<uint32_t> raw = readRawIds(gpu(), *corrupted);
+    FrameReadback r = readFrame(gpu(), *corrupted);
+    std::vector<uint8_t> color = readColorRGBA8(gpu(), corrupted->color());
 
     // The corruption happened: valid, invalid and background samples all present.
     const uint32_t words = gs.ids().wide ? 2 : 1;
@@ -80,9 +80,9 @@ TEST_P(CorruptIdsTest, OutOfRangeIdsAreBackgroundAndTheDeviceSurvives) {
     EXPECT_EQ(notBackground, 0u) << "a pixel of out-of-range IDs was shaded";
 
     // The device is healthy: a clean frame equals one from a fresh pipeline.
-    VisibilityPipeline again(gpu(), gs, s);
-    again.render();
-    std::vector<uint8_t> a = readColorRGBA8(gpu(), again.color());
+    auto again = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    again->render();
+    std::vector<uint8_t> a = readColorRGBA8(gpu(), again->color());
     RenderedFrame fresh = renderVisibility(scene, s);
     EXPECT_EQ(a, fresh.color) << "rendering after the corrupted frame differs";
 }

@@ -1,27 +1,25 @@
 // Per-tile light lists from the tile's depth bounds and the lights' ranges,
 // shared by every pipeline (paper §3: both renderers shade from per-tile
-// light lists). Layout per tile: count, then up to kMaxTileLights indices.
+// light lists). Reads "depth"; writes "tile light lists" (per tile: count,
+// then up to kMaxTileLights indices) and "light list stats".
 #pragma once
 
-#include "gpu/timer.h"
+#include "render/frame_graph.h"
 #include "render/gpu_scene.h"
 
 namespace vb {
 
-class LightCullPass {
+class LightCullPass : public Pass {
 public:
-    LightCullPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, const Image& depth);
-    // `depth` must be in SHADER_READ_ONLY_OPTIMAL.
-    void record(VkCommandBuffer cmd, GpuTimer& timer);
-
-    const Buffer& tileLights() const { return tileLights_; }
-    const Buffer& stats() const { return stats_; }  // uint: lights dropped by full lists
-    uint32_t tileStride() const;                     // uints per tile
+    LightCullPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
+    void declare(FrameGraph& graph) override;
+    void build(const FrameGraph& graph) override;
 
 private:
+    const Context& ctx_;
     const GpuScene& scene_;
+    FrameSettings settings_;
     uint32_t tilesX_, tilesY_;
-    Buffer tileLights_, stats_;
     Pipeline pipeline_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;

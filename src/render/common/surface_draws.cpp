@@ -6,35 +6,34 @@ std::tuple<uint32_t, uint32_t, bool> SurfaceDraws::kernelKey(const Material& m) 
     return {uint32_t(m.surface), uint32_t(m.vertex), alphaTest_ && m.alphaMasked()};
 }
 
-SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const std::string& fragmentSpv,
-                           const std::vector<VkFormat>& colorFormats, VkFormat depthFormat, uint32_t samples,
-                           VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1,
-                           bool alphaTest)
-    : scene_(scene), alphaTest_(alphaTest) {
+SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const SurfaceDrawsDesc& desc)
+    : scene_(scene), alphaTest_(desc.alphaTest) {
     const Scene& s = scene.scene();
     for (uint32_t m : scene.usedMaterials()) {
         auto key = kernelKey(s.materials[m]);
         if (kernels_.count(key)) continue;
-        Pipeline p(ctx.device(), {sceneSetBindings(), set1, materialSetBindings()}, sizeof(vbgl::SurfaceDraw));
+        Pipeline p(ctx.device(), {sceneSetBindings(), desc.passSet, materialSetBindings()}, sizeof(vbgl::SurfaceDraw));
         Pipeline::GraphicsDesc d;
-        d.vertexSpv = "surface_pass.vert.spv";
-        d.fragmentSpv = fragmentSpv;
-        d.colorFormats = colorFormats;
-        d.depthFormat = depthFormat;
-        d.samples = VkSampleCountFlagBits(samples);
-        d.depthCompare = depthCompare;
-        d.depthWrite = depthWrite;
+        d.vertex = spv::surface_pass_vert;
+        d.fragment = desc.fragment;
+        d.colorFormats = desc.colorFormats;
+        d.depthFormat = desc.depthFormat;
+        d.samples = VkSampleCountFlagBits(desc.samples);
+        d.depthCompare = desc.depthCompare;
+        d.depthWrite = desc.depthWrite;
         d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-        d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                              {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
-                              {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
-        d.spec.set(0, std::get<0>(key)).set(1, std::get<1>(key)).set(3, std::get<2>(key) ? 1u : 0u);
+        d.vertexAttributes = {{vbgl::kAttribPosition, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                              {vbgl::kAttribNormal, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+                              {vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+        d.spec.set(vbgl::kSpecSurfaceShader, std::get<0>(key))
+            .set(vbgl::kSpecVertexShader, std::get<1>(key))
+            .set(vbgl::kSpecAlphaTest, std::get<2>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));
     }
 }
 
-void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet set1) const {
+void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet) const {
     const Scene& s = scene_.scene();
     VkDeviceSize zero = 0;
     VkBuffer vb = scene_.vertexBuffer().handle();
@@ -52,7 +51,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet set1) const {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.handle());
                 bound = &p;
             }
-            VkDescriptorSet sets[] = {scene_.sceneSet(), set1, scene_.materialSet(inst.material)};
+            VkDescriptorSet sets[] = {scene_.sceneSet(), passSet, scene_.materialSet(inst.material)};
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout(), 0, 3, sets, 0, nullptr);
             boundMaterial = inst.material;
         }

@@ -11,17 +11,24 @@
 
 namespace vb {
 
+struct SurfaceDrawsDesc {
+    ShaderName fragment{nullptr};
+    std::vector<VkFormat> colorFormats;
+    VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+    uint32_t samples = 1;
+    VkCompareOp depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    bool depthWrite = true;
+    std::vector<BindingDesc> passSet;  // the pass's own descriptor set (set 1), may be empty
+    bool alphaTest = false;            // alpha-masked materials discard their cut-out fragments here
+};
+
 class SurfaceDraws {
 public:
-    // `set1` is the pass's own descriptor set layout (may be empty).
-    // alphaTest: alpha-masked materials discard their cut-out fragments here.
-    SurfaceDraws(const Context& ctx, const GpuScene& scene, const std::string& fragmentSpv,
-                 const std::vector<VkFormat>& colorFormats, VkFormat depthFormat, uint32_t samples,
-                 VkCompareOp depthCompare, bool depthWrite, const std::vector<BindingDesc>& set1, bool alphaTest);
+    SurfaceDraws(const Context& ctx, const GpuScene& scene, const SurfaceDrawsDesc& desc);
 
     // Inside vkCmdBeginRendering; binds and draws everything.
-    void record(VkCommandBuffer cmd, VkDescriptorSet set1) const;
-    VkDescriptorSetLayout set1Layout() const { return kernels_.begin()->second.setLayout(1); }
+    void record(VkCommandBuffer cmd, VkDescriptorSet passSet) const;
+    VkDescriptorSetLayout passSetLayout() const { return kernels_.begin()->second.setLayout(vbgl::kSetPass); }
 
 private:
     std::tuple<uint32_t, uint32_t, bool> kernelKey(const Material& m) const;

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "render/visibility/worklist_pass.h"
+
 namespace vb {
 
 namespace {
@@ -33,20 +35,55 @@ constexpr uint32_t kBg = vbgl::kBackgroundId;
 
 }  // namespace
 
-FrameReadback readFrame(const Context& ctx, VisibilityPipeline& p) {
+std::vector<uint32_t> readRawIds(const Context& ctx, const Renderer& r) {
+    const Image* ids = r.visibilityIds();
+    if (!ids) throw Error(fmt::format("the {} pipeline has no visibility buffer", r.name()), 1);
+    const FrameSettings& s = r.settings();
+    const uint32_t words = r.scene().ids().wide ? 2 : 1;
+    const uint64_t samples = uint64_t(s.width) * s.height * s.samples;
+    Buffer out(ctx, samples * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::Device,
+               "id readback");
+    Pipeline p(ctx.device(),
+               {sceneSetBindings(),
+                {{vbgl::kBindReadbackIds, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                 {vbgl::kBindReadbackOut, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}},
+               0);
+    p.createCompute(s.samples > 1 ? spv::vis_readback_comp_ms1 : spv::vis_readback_comp_ms0);
+    DescriptorPool pool(ctx.device(), 1);
+    VkDescriptorSet set = pool.allocate(p.setLayout(vbgl::kSetPass));
+    // The frame graph leaves the IDs sampled-readable (Renderer's export).
+    DescriptorWriter(set)
+        .sampled(vbgl::kBindReadbackIds, ids->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, r.scene().nearestSampler())
+        .storage(vbgl::kBindReadbackOut, out)
+        .update(ctx.device());
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        bindSets(cmd, p, {r.scene().sceneSet(), set});
+        vkCmdDispatch(cmd, (s.width + kTileWidth - 1) / kTileWidth, (s.height + kTileHeight - 1) / kTileHeight, 1);
+    });
+    auto pairs = readBufferAs<uint32_t>(ctx, out);
+    if (words == 2) return pairs;
+    std::vector<uint32_t> single(samples);
+    for (uint64_t i = 0; i < samples; ++i) single[i] = pairs[2 * i];
+    return single;
+}
+
+FrameReadback readFrame(const Context& ctx, const Renderer& p) {
     const FrameSettings& s = p.settings();
     const GpuScene& gs = p.scene();
     const Scene& scene = gs.scene();
+    const FrameGraph& g = p.graph();
+    if (!g.findBuffer(res::kWorklistCounters) || !g.findBuffer(res::kTileLights))
+        throw Error(fmt::format("the {} pipeline has no worklist and light lists to read back", p.name()), 1);
     FrameReadback f;
     f.width = s.width;
     f.height = s.height;
     f.samples = s.samples;
-    f.tilesX = p.targets().tilesX;
-    f.tilesY = p.targets().tilesY;
+    f.tilesX = (s.width + kTileWidth - 1) / kTileWidth;
+    f.tilesY = (s.height + kTileHeight - 1) / kTileHeight;
     for (auto& inst : scene.instances) f.instanceMaterial.push_back(inst.material);
 
     // Decode on the host with the same header the shaders use.
-    auto raw = p.readRawIds();
+    auto raw = readRawIds(ctx, p);
     const IdLayout& layout = gs.ids();
     const size_t n = size_t(s.width) * s.height * s.samples;
     f.ids.resize(n);
@@ -60,31 +97,30 @@ FrameReadback readFrame(const Context& ctx, VisibilityPipeline& p) {
     }
 
     const uint32_t materials = uint32_t(scene.materials.size());
-    auto work = readBufferAs<uint32_t>(ctx, p.worklist().work());
+    auto work = readBufferAs<uint32_t>(ctx, g.buffer(res::kWorklistCounters));
     WorklistReadback& w = f.worklist;
     w.recordCount = work[0];
     for (uint32_t m = 0; m < materials; ++m) {
         w.tileCount.push_back(work[4 + 4 * m]);
         w.tileOffset.push_back(work[4 + 4 * m + 1]);
     }
-    auto args = readBufferAs<uint32_t>(ctx, p.worklist().dispatchArgs());
+    auto args = readBufferAs<vbgl::DispatchArgs>(ctx, g.buffer(res::kDispatchArgs));
     for (uint32_t m = 0; m < materials; ++m) {
-        w.dispatchX.push_back(args[3 * m]);
-        w.dispatchY.push_back(args[3 * m + 1]);
-        w.dispatchZOk = w.dispatchZOk && args[3 * m + 2] == 1;
+        w.dispatchX.push_back(args[m].x);
+        w.dispatchY.push_back(args[m].y);
+        w.dispatchZOk = w.dispatchZOk && args[m].z == 1;
     }
-    const uint32_t kept = std::min(w.recordCount, p.worklist().recordCapacity());
-    auto records = readBufferAs<uint32_t>(ctx, p.worklist().records());
+    const uint32_t kept = std::min(w.recordCount, WorklistPass::recordCapacity(gs, s));
+    auto records = readBufferAs<uint32_t>(ctx, g.buffer(res::kWorklistRecords));
     for (uint32_t i = 0; i < kept; ++i) w.records.push_back({records[2 * i], records[2 * i + 1]});
-    auto tiles = readBufferAs<uint32_t>(ctx, p.worklist().tileList());
+    auto tiles = readBufferAs<uint32_t>(ctx, g.buffer(res::kTileList));
     w.tileList.assign(tiles.begin(), tiles.begin() + kept);
 
-    if (s.shadingStats) f.shadingCounts = readBufferAs<uint32_t>(ctx, p.shading().shadingCounts());
-    if (s.barycentrics) f.barycentrics = readBufferAs<glm::vec2>(ctx, p.shading().barycentrics());
-    auto lights = readBufferAs<uint32_t>(ctx, p.lightCull().tileLights());
-    const uint32_t stride = p.lightCull().tileStride();
-    for (uint32_t t = 0; t < f.tilesX * f.tilesY; ++t) f.tileLightCount.push_back(lights[size_t(t) * stride]);
-    f.droppedLights = readBufferAs<uint32_t>(ctx, p.lightCull().stats())[0];
+    if (s.shadingStats) f.shadingCounts = readBufferAs<uint32_t>(ctx, g.buffer(res::kShadingCounts));
+    if (s.barycentrics) f.barycentrics = readBufferAs<glm::vec2>(ctx, g.buffer(res::kBarycentrics));
+    f.tileLights = readBufferAs<uint32_t>(ctx, g.buffer(res::kTileLights));
+    for (uint32_t t = 0; t < f.tilesX * f.tilesY; ++t) f.tileLightCount.push_back(f.tileLights[size_t(t) * vbgl::kTileLightStride]);
+    f.droppedLights = readBufferAs<uint32_t>(ctx, g.buffer(res::kLightStats))[0];
     return f;
 }
 

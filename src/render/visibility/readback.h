@@ -1,12 +1,13 @@
-// Host copies of the visibility pipeline's intermediate buffers, for tests,
-// --dump-ids, statistics and the false-color debug views.
+// Host copies of the visibility pipeline's intermediate buffers (found in
+// its frame graph by name), for tests, --dump-ids, statistics and the
+// false-color debug views.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "core/image_io.h"
-#include "render/visibility/visibility_pipeline.h"
+#include "render/renderer.h"
 
 namespace vb {
 
@@ -27,6 +28,7 @@ struct FrameReadback {
     std::vector<uint32_t> shadingCounts;  // per pixel, when FrameSettings::shadingStats
     std::vector<glm::vec2> barycentrics;  // per pixel, when FrameSettings::barycentrics
     std::vector<uint32_t> tileLightCount; // per tile
+    std::vector<uint32_t> tileLights;     // per tile: count, then indices (vbgl::kTileLightStride uints)
     uint32_t droppedLights = 0;
 
     glm::uvec2 id(uint32_t x, uint32_t y, uint32_t s) const { return ids[(size_t(y) * width + x) * samples + s]; }
@@ -36,7 +38,11 @@ struct FrameReadback {
     uint64_t coveredPixels() const;
 };
 
-FrameReadback readFrame(const Context& ctx, VisibilityPipeline& pipeline);
+// After Renderer::render() of a pipeline with a visibility buffer and a
+// worklist (the visibility pipeline, or one assembled from its passes).
+FrameReadback readFrame(const Context& ctx, const Renderer& pipeline);
+// Every raw sample of the visibility buffer: samples x (1 or 2) words, pixel-major, sample-major.
+std::vector<uint32_t> readRawIds(const Context& ctx, const Renderer& pipeline);
 
 enum class DebugView { Ids, Instances, Materials, Tiles, Samples, Lights };  // Lights: per-tile light list length
 DebugView parseDebugView(const std::string& name);  // throws vb::Error listing the views

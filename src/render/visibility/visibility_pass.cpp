@@ -1,55 +1,59 @@
 // Visibility pass (paper §2, §3.2): rasterizes every instance into depth plus
 // a packed (instance, triangle) ID per sample. No attributes, no textures.
-#include "render/visibility/passes.h"
+#include "render/visibility/visibility_pass.h"
+
+#include "render/resource_names.h"
 
 namespace vb {
 
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
-                               const Image& depth, const Image* ids)
-    : scene_(scene), depth_(depth), ids_(ids), settings_(settings) {
-    pipeline_ = Pipeline(ctx.device(), {sceneSetBindings()}, sizeof(vbgl::VisibilityDraw));
+                               VisibilityOutput output)
+    : ctx_(ctx), scene_(scene), settings_(settings), ids_(output == VisibilityOutput::Ids) {}
+
+void VisibilityPass::declare(FrameGraph& g) {
+    std::vector<Access> accesses = {{res::kDepth, Use::DepthTarget}};
+    if (ids_) accesses.push_back({res::kVisibilityIds, Use::ColorTarget});
+    const char* name = ids_ ? "visibility" : "depth";
+    g.addStep({name, StepKind::Graphics, accesses, {name}, [this, &g](VkCommandBuffer cmd) { record(cmd, g); }});
+}
+
+void VisibilityPass::build(const FrameGraph& g) {
+    pipeline_ = Pipeline(ctx_.device(), {sceneSetBindings()}, sizeof(vbgl::VisibilityDraw));
     Pipeline::GraphicsDesc d;
-    d.vertexSpv = "visibility_pass.vert.opaque.spv";
-    if (ids) {
-        d.fragmentSpv = "visibility_pass.frag.ids.spv";
-        d.colorFormats = {ids->desc().format};
+    d.vertex = spv::visibility_pass_vert_opaque;
+    if (ids_) {
+        d.fragment = spv::visibility_pass_frag_ids;
+        d.colorFormats = {g.imageDesc(res::kVisibilityIds).format};
     }
-    d.depthFormat = depth.desc().format;
-    d.samples = VkSampleCountFlagBits(settings.samples);
+    d.depthFormat = g.imageDesc(res::kDepth).format;
+    d.samples = VkSampleCountFlagBits(settings_.samples);
     d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-    d.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
-    d.spec.set(0, scene.ids().triangleBits).set(1, scene.ids().wide ? 1u : 0u).set(2, settings.corruptIds ? 1u : 0u);
+    d.vertexAttributes = {{vbgl::kAttribPosition, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
+    d.spec.set(vbgl::kSpecTriBits, scene_.ids().triangleBits)
+        .set(vbgl::kSpecWideIds, scene_.ids().wide ? 1u : 0u)
+        .set(vbgl::kSpecCorruptIds, settings_.corruptIds ? 1u : 0u);
     pipeline_.createGraphics(d);
 
-    const Scene& sc = scene.scene();
+    const Scene& sc = scene_.scene();
     bool anyMasked = false;
     for (const Instance& inst : sc.instances) anyMasked = anyMasked || sc.materials[inst.material].alphaMasked();
     if (!anyMasked) return;
-    masked_ = Pipeline(ctx.device(), {sceneSetBindings(), {}, materialSetBindings()}, sizeof(vbgl::VisibilityDraw));
-    d.vertexSpv = "visibility_pass.vert.masked.spv";
-    d.fragmentSpv = ids ? "visibility_pass.frag.ids_masked.spv" : "visibility_pass.frag.depth_masked.spv";
-    d.vertexAttributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
+    masked_ = Pipeline(ctx_.device(), {sceneSetBindings(), {}, materialSetBindings()}, sizeof(vbgl::VisibilityDraw));
+    d.vertex = spv::visibility_pass_vert_masked;
+    d.fragment = ids_ ? spv::visibility_pass_frag_ids_masked : spv::visibility_pass_frag_depth_masked;
+    d.vertexAttributes.push_back({vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
     masked_.createGraphics(d);
-    pool_ = DescriptorPool(ctx.device(), 1);
-    emptySet_ = pool_.allocate(masked_.setLayout(1));
+    pool_ = DescriptorPool(ctx_.device(), 1);
+    emptySet_ = pool_.allocate(masked_.setLayout(vbgl::kSetPass));
 }
 
-void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
-    uint32_t t = timer.begin(cmd, ids_ ? "visibility" : "depth");
-    imageBarrier(cmd, depth_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
-                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-    if (ids_)
-        imageBarrier(cmd, ids_->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0,
-                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-
-    VkRenderingAttachmentInfo color = attachmentInfo(ids_ ? ids_->view() : VK_NULL_HANDLE, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                                     VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
+    VkRenderingAttachmentInfo color =
+        attachmentInfo(ids_ ? g.image(res::kVisibilityIds).view() : VK_NULL_HANDLE, FrameGraph::layout(Use::ColorTarget),
+                       VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     color.clearValue.color.uint32[0] = vbgl::kBackgroundId;
     color.clearValue.color.uint32[1] = vbgl::kBackgroundId;
-    VkRenderingAttachmentInfo depth = attachmentInfo(depth_.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    VkRenderingAttachmentInfo depth = attachmentInfo(g.image(res::kDepth).view(), FrameGraph::layout(Use::DepthTarget),
                                                      VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     depth.clearValue.depthStencil.depth = 1.0f;
     beginRendering(cmd, settings_.width, settings_.height,
@@ -79,16 +83,6 @@ void VisibilityPass::record(VkCommandBuffer cmd, GpuTimer& timer) {
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }
     vkCmdEndRendering(cmd);
-
-    const VkPipelineStageFlags2 readers = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    imageBarrier(cmd, depth_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, readers, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    if (ids_)
-        imageBarrier(cmd, ids_->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, readers, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    timer.end(cmd, t);
 }
 
 }  // namespace vb

@@ -6,16 +6,7 @@
 #define VB_FRAGMENT_SURFACE
 
 
-// Matches vb::SurfaceShader.
-const uint kSurfaceConstant = 0u;
-const uint kSurfaceTextured = 1u;
-const uint kSurfaceChecker = 2u;
-const uint kSurfaceBrick = 3u;
-const uint kSurfaceStripes = 4u;
-const uint kSurfaceRings = 5u;
-const uint kSurfaceNoise = 6u;
-const uint kSurfaceNormalTint = 7u;
-const uint kSurfaceLeaf = 8u;
+// The selectors kSurface<Name> come from shared/scene_types.h (common.glsl).
 
 struct Surface {
     vec3 position;
@@ -30,8 +21,8 @@ struct Surface {
 #ifndef VB_SURFACE_STRUCT_ONLY
 
 // Per-material textures (set 2), a 1x1 white texture where a material has none.
-layout(set = 2, binding = 0) uniform sampler2D materialTexture;
-layout(set = 2, binding = 1) uniform sampler2D emissiveTexture;
+layout(set = kSetMaterial, binding = kBindMaterialTexture) uniform sampler2D materialTexture;
+layout(set = kSetMaterial, binding = kBindEmissiveTexture) uniform sampler2D emissiveTexture;
 
 float hash12(vec2 p) {
     vec3 p3 = fract(vec3(p.xyx) * 0.1031);

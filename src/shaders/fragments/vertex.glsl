@@ -4,9 +4,6 @@
 #define VB_FRAGMENT_VERTEX
 #include "../shared/foliage.h"
 
-const uint kVertexStatic = 0u;
-const uint kVertexFoliage = 1u;
-
 struct ShadedVertex {
     vec3 position;  // world space
     vec3 local;     // world-space offset from the instance's origin
@@ -24,7 +21,7 @@ vec3 ShadeVertexLocal(uint shader, mat3 linear, vec3 origin, vec2 vertexParams, 
     return local;
 }
 
-ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, VertexData v) {
+ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, Vertex v) {
     ShadedVertex o;
     o.local = ShadeVertexLocal(shader, mat3(inst.objectToWorld), inst.objectToWorld[3], mat.vertexParams, v.position);
     o.position = o.local + inst.objectToWorld[3];

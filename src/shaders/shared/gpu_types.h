@@ -13,11 +13,19 @@ VB_CONST uint kTilePixels = kTileWidth * kTileHeight;
 VB_CONST uint kMaxSamples = 8u;
 VB_CONST uint kMaxLights = 1024u;       // per scene: light lists use a bitmask of this many bits
 VB_CONST uint kMaxTileLights = 256u;    // per tile list; more are dropped and counted
+VB_CONST uint kTileLightStride = kMaxTileLights + 1u;  // uints per tile list: the count, then the indices
 VB_CONST uint kMaxMaterials = 1024u;    // per scene: worklist build uses a bitmask of this many bits
 
 // FrameConstants.flags
 VB_CONST uint kFlagShadingStats = 1u;   // write per-pixel shading-sample counts
 VB_CONST uint kFlagBarycentrics = 2u;   // write per-pixel barycentrics (1 sample per pixel)
+
+// One mesh vertex, as the vertex buffer holds it (scene/scene.h uses it as vb::Vertex).
+struct Vertex {
+    vec3 position;
+    vec3 normal;
+    vec2 uv;
+};
 
 // Read per shading record: kept compact (100 bytes) since the shading pass
 // loads one for every record.
@@ -114,9 +122,28 @@ struct WorklistHeader {
     uint pad2;
 };
 
+// One indirect dispatch (VkDispatchIndirectCommand): the shading pass's per material.
+struct DispatchArgs {
+    uint x;
+    uint y;
+    uint z;
+};
+
+// Push constants of both worklist phases.
+struct WorklistPush {
+    uint recordCapacity;  // records the buffer holds; more are counted, not written
+    uint maxGroupsX;      // dispatch width limit of the shading pass
+};
+
+// Push constants of one shading-pass dispatch.
+struct ShadingPush {
+    uint material;
+};
+
 VB_NAMESPACE_END
 
 #ifdef __cplusplus
+static_assert(sizeof(vbgl::Vertex) == 32);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
 static_assert(sizeof(vbgl::GpuMaterial) == 112);
 static_assert(sizeof(vbgl::GpuLight) == 32);
@@ -124,5 +151,8 @@ static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
+static_assert(sizeof(vbgl::DispatchArgs) == 12);
+static_assert(sizeof(vbgl::WorklistPush) == 8);
+static_assert(sizeof(vbgl::ShadingPush) == 4);
 #endif
 #endif

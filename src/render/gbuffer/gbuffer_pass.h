@@ -1,0 +1,32 @@
+// G-buffer pass (paper §3.1): surface shaders with hardware derivatives,
+// results stored. Writes "depth" and Listing 1's targets ("gbuffer position",
+// "gbuffer normal", "gbuffer diffuse", "gbuffer specular", "gbuffer IDs"),
+// plus "gbuffer emissive" where the scene has emissive textures.
+#pragma once
+
+#include <memory>
+
+#include "render/common/surface_draws.h"
+#include "render/frame_graph.h"
+
+namespace vb {
+
+class GBufferPass : public Pass {
+public:
+    GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
+    void declare(FrameGraph& graph) override;
+    void build(const FrameGraph& graph) override;
+
+private:
+    std::vector<const char*> colorTargets() const;  // in attachment (fragment output) order
+    void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
+
+    const Context& ctx_;
+    const GpuScene& scene_;
+    FrameSettings settings_;
+    std::unique_ptr<SurfaceDraws> draws_;
+    DescriptorPool pool_;
+    VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
+};
+
+}  // namespace vb

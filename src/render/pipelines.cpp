@@ -1,0 +1,51 @@
+// The built-in pipelines, each an ordered list of passes over the render
+// targets render/targets.cpp describes. Adding a pass to a pipeline is its
+// own file plus one entry here; the frame graph orders the steps and
+// derives every barrier from what the passes declare.
+#include "render/common/light_cull_pass.h"
+#include "render/forward/forward_pass.h"
+#include "render/gbuffer/gbuffer_pass.h"
+#include "render/gbuffer/lighting_pass.h"
+#include "render/renderer.h"
+#include "render/visibility/shading_pass.h"
+#include "render/visibility/visibility_pass.h"
+#include "render/visibility/worklist_pass.h"
+
+namespace vb {
+
+namespace {
+template <class... P>
+std::vector<std::unique_ptr<Pass>> passes(std::unique_ptr<P>... p) {
+    std::vector<std::unique_ptr<Pass>> out;
+    (out.push_back(std::move(p)), ...);
+    return out;
+}
+}  // namespace
+
+PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& s) {
+    PipelineDesc d;
+    d.name = pipelineName(kind);
+    d.targets = pipelineTargets(kind, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
+    switch (kind) {
+        case PipelineKind::Visibility:  // the paper (Figure 2, bottom)
+            d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::Ids),
+                              std::make_unique<LightCullPass>(ctx, scene, s),
+                              std::make_unique<WorklistPass>(ctx, scene, s),
+                              std::make_unique<ShadingPass>(ctx, scene, s));
+            break;
+        case PipelineKind::GBuffer:  // the paper's reference (§3.1, Figure 2, top)
+            d.passes = passes(std::make_unique<GBufferPass>(ctx, scene, s), std::make_unique<LightCullPass>(ctx, scene, s),
+                              std::make_unique<LightingPass>(ctx, scene, s));
+            break;
+        case PipelineKind::Forward:  // z-prepass + Forward+
+            d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::DepthOnly),
+                              std::make_unique<LightCullPass>(ctx, scene, s), std::make_unique<ForwardPass>(ctx, scene, s));
+            break;
+        case PipelineKind::Depth:  // the prepass alone: the visibility pass's lower bound
+            d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::DepthOnly));
+            break;
+    }
+    return d;
+}
+
+}  // namespace vb

@@ -1,0 +1,30 @@
+// The names passes share resources by (render/frame_graph.h). Targets take
+// the names render/targets.h gives them, so memory accounting, the graph and
+// reports agree.
+#pragma once
+
+namespace vb::res {
+
+// Render targets (render/targets.cpp).
+inline constexpr const char* kDepth = "depth";
+inline constexpr const char* kVisibilityIds = "visibility IDs";
+inline constexpr const char* kColor = "color";                      // resolved, one sample per pixel
+inline constexpr const char* kColorMultisampled = "color (multisampled)";
+inline constexpr const char* kGbufferPosition = "gbuffer position";
+inline constexpr const char* kGbufferNormal = "gbuffer normal";
+inline constexpr const char* kGbufferDiffuse = "gbuffer diffuse";
+inline constexpr const char* kGbufferSpecular = "gbuffer specular";
+inline constexpr const char* kGbufferIds = "gbuffer IDs";
+inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
+
+// Buffers.
+inline constexpr const char* kTileLights = "tile light lists";   // per tile: count, then indices (kTileLightStride)
+inline constexpr const char* kLightStats = "light list stats";   // uint: lights dropped by full lists
+inline constexpr const char* kWorklistCounters = "worklist counters";  // WorklistHeader + MaterialWork[materials]
+inline constexpr const char* kWorklistRecords = "worklist records";    // (tile, material) pairs
+inline constexpr const char* kTileList = "tile list";                  // tiles packed by material
+inline constexpr const char* kDispatchArgs = "dispatch arguments";     // DispatchArgs per material
+inline constexpr const char* kShadingCounts = "shading-sample counts"; // uint per pixel (FrameSettings::shadingStats)
+inline constexpr const char* kBarycentrics = "barycentrics";           // vec2 per pixel (FrameSettings::barycentrics)
+
+}  // namespace vb::res

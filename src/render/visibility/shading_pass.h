@@ -1,0 +1,33 @@
+// Shading pass (paper Figure 3, §3.3): one indirect dispatch per material
+// over its tiles, with §3.3's unique-sample anti-aliasing. Reads "visibility
+// IDs", the worklist and "tile light lists"; writes "color" (cleared to the
+// background first), "shading-sample counts" and "barycentrics".
+#pragma once
+
+#include <map>
+#include <tuple>
+
+#include "render/frame_graph.h"
+#include "render/gpu_scene.h"
+
+namespace vb {
+
+class ShadingPass : public Pass {
+public:
+    ShadingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
+    void declare(FrameGraph& graph) override;
+    void build(const FrameGraph& graph) override;
+
+private:
+    const Pipeline& kernel(const Material& m) const;
+
+    const Context& ctx_;
+    const GpuScene& scene_;
+    FrameSettings settings_;
+    // One pipeline per (surface shader, vertex shader): the kernel of a material.
+    std::map<std::tuple<uint32_t, uint32_t>, Pipeline> kernels_;
+    DescriptorPool pool_;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+}  // namespace vb

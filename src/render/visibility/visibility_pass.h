@@ -1,0 +1,34 @@
+// Visibility pass (paper §2, §3.2): depth and one ID per sample, nothing else.
+// Writes "depth" and "visibility IDs". With VisibilityOutput::DepthOnly it is
+// the depth-only pass: the forward pipeline's z-prepass and the "depth"
+// pipeline, the lower bound the paper compares the visibility pass to.
+#pragma once
+
+#include "render/frame_graph.h"
+#include "render/gpu_scene.h"
+
+namespace vb {
+
+enum class VisibilityOutput { Ids, DepthOnly };
+
+class VisibilityPass : public Pass {
+public:
+    VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, VisibilityOutput output);
+    void declare(FrameGraph& graph) override;
+    void build(const FrameGraph& graph) override;
+
+private:
+    void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
+
+    const Context& ctx_;
+    const GpuScene& scene_;
+    FrameSettings settings_;
+    bool ids_;
+    Pipeline pipeline_;
+    // Alpha-tested materials: their own pipeline with the material texture (set 2).
+    Pipeline masked_;
+    DescriptorPool pool_;
+    VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
+};
+
+}  // namespace vb

@@ -1,0 +1,84 @@
+// Every descriptor binding, specialization-constant ID and vertex attribute
+// location of the shaders, defined once for C++ and GLSL. Pipeline creation
+// checks each shader's SPIR-V against the layout built from these
+// (gpu/shader_reflection.cpp), so a mismatch is a start-up error.
+#ifndef VB_BINDINGS_H
+#define VB_BINDINGS_H
+#include "prelude.h"
+
+VB_NAMESPACE_BEGIN
+
+// Descriptor sets: 0 the scene (render/gpu_scene.cpp), 1 the pass's own, 2 the material's textures.
+VB_CONST uint kSetScene = 0u;
+VB_CONST uint kSetPass = 1u;
+VB_CONST uint kSetMaterial = 2u;
+
+// Set 0 (common.glsl).
+VB_CONST uint kBindFrame = 0u;      // uniform FrameConstants
+VB_CONST uint kBindInstances = 1u;  // GpuInstance[]
+VB_CONST uint kBindMaterials = 2u;  // GpuMaterial[]
+VB_CONST uint kBindVertices = 3u;   // Vertex[]
+VB_CONST uint kBindIndices = 4u;    // uint[]
+VB_CONST uint kBindLights = 5u;     // GpuLight[]
+
+// Set 2 (fragments/surface.glsl): a 1x1 white texture where a material has none.
+VB_CONST uint kBindMaterialTexture = 0u;
+VB_CONST uint kBindEmissiveTexture = 1u;
+
+// Set 1 of light_cull_pass.comp.glsl.
+VB_CONST uint kBindCullDepth = 0u;
+VB_CONST uint kBindCullStats = 1u;
+VB_CONST uint kBindCullTileLights = 2u;
+
+// Set 1 of the worklist pass (worklist_build, worklist_sort).
+VB_CONST uint kBindWorklistIds = 0u;
+VB_CONST uint kBindWorklistWork = 1u;
+VB_CONST uint kBindWorklistRecords = 2u;
+VB_CONST uint kBindWorklistTileList = 3u;
+VB_CONST uint kBindWorklistDispatch = 4u;
+
+// Set 1 of shading_pass.comp.glsl.
+VB_CONST uint kBindShadingIds = 0u;
+VB_CONST uint kBindShadingWork = 1u;
+VB_CONST uint kBindShadingTileList = 2u;
+VB_CONST uint kBindShadingTileLights = 3u;
+VB_CONST uint kBindShadingColor = 4u;
+VB_CONST uint kBindShadingCounts = 5u;
+VB_CONST uint kBindShadingBarycentrics = 6u;
+
+// Set 1 of lighting_pass.comp.glsl (the G-buffer's lighting).
+VB_CONST uint kBindLightingIds = 0u;
+VB_CONST uint kBindLightingPosition = 1u;
+VB_CONST uint kBindLightingNormal = 2u;
+VB_CONST uint kBindLightingDiffuse = 3u;
+VB_CONST uint kBindLightingSpecular = 4u;
+VB_CONST uint kBindLightingTileLights = 5u;
+VB_CONST uint kBindLightingColor = 6u;
+VB_CONST uint kBindLightingCounts = 7u;
+VB_CONST uint kBindLightingEmissive = 8u;
+
+// Set 1 of forward_pass.frag.glsl.
+VB_CONST uint kBindForwardTileLights = 0u;
+
+// Set 1 of vis_readback.comp.glsl.
+VB_CONST uint kBindReadbackIds = 0u;
+VB_CONST uint kBindReadbackOut = 1u;
+
+// Specialization-constant IDs.
+VB_CONST uint kSpecSurfaceShader = 0u;  // shading pass, surface passes: SurfaceShader
+VB_CONST uint kSpecVertexShader = 1u;   // shading pass, surface passes: VertexShader
+VB_CONST uint kSpecSamples = 2u;        // shading and lighting passes: samples per pixel
+VB_CONST uint kSpecAlphaTest = 3u;      // surface passes: alpha-masked materials discard
+VB_CONST uint kSpecEmissiveTarget = 3u; // lighting pass: the G-buffer has the emissive texel target
+VB_CONST uint kSpecTriBits = 0u;        // visibility pass: the ID split (id_encoding.h)
+VB_CONST uint kSpecWideIds = 1u;        // visibility pass: 64-bit IDs
+VB_CONST uint kSpecCorruptIds = 2u;     // visibility pass: the corrupted-ID test hook
+
+// Vertex attribute locations (the Vertex struct, gpu_types.h).
+VB_CONST uint kAttribPosition = 0u;
+VB_CONST uint kAttribNormal = 1u;
+VB_CONST uint kAttribUv = 2u;
+
+VB_NAMESPACE_END
+
+#endif
