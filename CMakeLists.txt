@@ -29,6 +29,7 @@ find_package(TinyGLTF REQUIRED)
 
 include(cmake/shaders.cmake)
 include(src/shaders/shaders.cmake)
+include(tests/gpu/shaders/shaders.cmake)
 vb_write_shader_names()
 add_custom_target(visbuf_shaders ALL DEPENDS ${VB_SHADER_OUTPUTS})
 

@@ -33,3 +33,9 @@ endif()
 # The benchmark's quick sweep, its JSON schema and its report.
 add_test(NAME bench_quick COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bench_quick.sh $<TARGET_FILE:visbuf> ${CMAKE_SOURCE_DIR})
 set_tests_properties(bench_quick PROPERTIES LABELS gpu TIMEOUT 600)
+
+# The frame graph makes every barrier: no pass records one itself.
+add_test(NAME passes_record_no_barriers
+         COMMAND sh -c "! grep -rnE 'imageBarrier|memoryBarrier|vkCmdPipelineBarrier' render/visibility render/gbuffer render/forward render/common"
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/src)
+set_tests_properties(passes_record_no_barriers PROPERTIES LABELS unit)

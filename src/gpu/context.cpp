@@ -222,7 +222,7 @@ VkBool32 VKAPI_PTR Context::debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT
     auto* self = static_cast<Context*>(user);
     if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) {
         self->validationErrors_++;
-        self->validationMessages_.push_back(data->pMessage);
+        self->validationMessages_.push_back(fmt::format("{}: {}", data->pMessageIdName ? data->pMessageIdName : "", data->pMessage));
         std::fprintf(stderr, "validation error: %s\n", data->pMessage);
     } else if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
         std::fprintf(stderr, "validation warning: %s\n", data->pMessage);

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Regression check of two builds of visbuf on this machine: `visbuf bench`
+of the old and the new build alternated scene by scene for several rounds
+(the order flips every round), so both see the same machine load. Prints, per
+scene, sample count and pipeline, the median frame time of each build over
+all rounds and their ratio (new / old).
+
+    bench/compare.py OLD_BUILD NEW_BUILD [--rounds 3] [--frames 5] [--samples 1,4]
+
+A build is a folder with the `visbuf` program and its `shaders/` (a copy of
+build/ from another revision does). Run it from scripts/env.sh's environment
+(GLIBC_TUNABLES) as bench.sh does.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+
+def bench(build, scene, args, out):
+    env = dict(os.environ, VISBUF_SHADER_DIR=os.path.join(build, "shaders"))
+    cmd = [os.path.join(build, "visbuf"), "bench", "--scenes", scene, "--samples", args.samples,
+           "--pipelines", args.pipelines, "--width", str(args.width), "--height", str(args.height),
+           "--warmup", str(args.warmup), "--frames", str(args.frames), "--out", out]
+    subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "bench.json")) as f:
+        data = json.load(f)
+    times = {}
+    for s in data["scenes"]:
+        for run in s["runs"]:
+            for p in run["pipelines"]:
+                times[(s["name"], run["samples"], p["pipeline"])] = p["frame_median_ms"]
+    return data["device"]["name"], times
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("old")
+    ap.add_argument("new")
+    ap.add_argument("--scenes", default="warehouse,ecosystem,spheres")
+    ap.add_argument("--samples", default="1,4")
+    ap.add_argument("--pipelines", default="visibility,gbuffer,forward,depth")
+    ap.add_argument("--width", type=int, default=1920)
+    ap.add_argument("--height", type=int, default=1080)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--warmup", type=int, default=1)
+    ap.add_argument("--frames", type=int, default=5)
+    ap.add_argument("--json", help="also write every measurement here")
+    args = ap.parse_args()
+
+    samples = {"old": {}, "new": {}}
+    device = None
+    with tempfile.TemporaryDirectory() as tmp:
+        for r in range(args.rounds):
+            for i, scene in enumerate(args.scenes.split(",")):
+                order = ["old", "new"] if (r + i) % 2 == 0 else ["new", "old"]
+                for which in order:
+                    device, times = bench(getattr(args, which), scene, args, os.path.join(tmp, which))
+                    for k, v in times.items():
+                        samples[which].setdefault(k, []).append(v)
+                print(f"round {r + 1}/{args.rounds}: {scene} done", file=sys.stderr)
+
+    print(f"device: {device}; {args.width}x{args.height}; {args.rounds} rounds x median of {args.frames} frames, "
+          f"builds alternated per scene\n")
+    print("| scene | spp | pipeline | old ms | new ms | new / old |")
+    print("|---|---|---|---|---|---|")
+    rows = []
+    for k in sorted(samples["old"], key=lambda k: (k[0], k[1], args.pipelines.split(",").index(k[2]))):
+        old, new = statistics.median(samples["old"][k]), statistics.median(samples["new"].get(k, [float("nan")]))
+        rows.append({"scene": k[0], "samples": k[1], "pipeline": k[2], "old_ms": samples["old"][k],
+                     "new_ms": samples["new"].get(k, [])})
+        print(f"| {k[0]} | {k[1]} | {k[2]} | {old:.1f} | {new:.1f} | {new / old:.3f} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"device": device, "rows": rows}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
