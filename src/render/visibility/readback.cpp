@@ -84,6 +84,7 @@ FrameReadback readFrame(const Context& ctx, VisibilityPipeline& p) {
     auto lights = readBufferAs<uint32_t>(ctx, p.lightCull().tileLights());
     const uint32_t stride = p.lightCull().tileStride();
     for (uint32_t t = 0; t < f.tilesX * f.tilesY; ++t) f.tileLightCount.push_back(lights[size_t(t) * stride]);
+    f.tileLights.assign(lights.begin(), lights.begin() + size_t(f.tilesX) * f.tilesY * stride);
     f.droppedLights = readBufferAs<uint32_t>(ctx, p.lightCull().stats())[0];
     return f;
 }

@@ -1,0 +1,475 @@
+// CPU reference renderer (reference_renderer.h). Sources of each definition:
+//  - Burns & Hunt 2013, §3.3: one shading record per unique triangle among a
+//    pixel's samples, weighted by its sample count, shaded at the pixel centre
+//    on the triangle's plane (Figure 3, computeInterpolants).
+//  - Vulkan 1.3 spec, "Multisampling" (standard sample locations);
+//    "Texel Filtering", "Scale Factor Operation, Level-of-Detail Operation and
+//    Image Level(s) Selection", "Wrapping Operation" and "Linear Filtering"
+//    (textureGrad with explicit gradients); "sRGB" conversion before filtering.
+//  - The project's shading fragments as specified (vertex, surface, light,
+//    BRDF; ambient 3% of diffuse plus emission), restated here in double
+//    precision; only the hash and value noise run in float, because their
+//    definition is float rounding (fract of large products).
+//  - Harada 2012 "2.5D culling" as the light-cull pass states it.
+#include "reference_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <embree3/rtcore.h>
+
+namespace vb::test::ref {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// GLSL built-ins as the GLSL spec defines them.
+double fract(double x) { return x - std::floor(x); }
+float fractf(float x) { return x - std::floor(x); }
+double step(double edge, double x) { return x < edge ? 0.0 : 1.0; }
+double smoothstep(double e0, double e1, double x) {
+    double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+}
+double mod(double x, double y) { return x - y * std::floor(x / y); }
+
+// Dave Hoskins' hash without sine, in float as specified.
+float hash12(float px, float py) {
+    float x = fractf(px * 0.1031f), y = fractf(py * 0.1031f), z = fractf(px * 0.1031f);
+    float d = x * (y + 33.33f) + y * (z + 33.33f) + z * (x + 33.33f);
+    x += d, y += d, z += d;
+    return fractf((x + y) * z);
+}
+
+double valueNoise(glm::dvec2 p) {
+    float px = float(p.x), py = float(p.y);
+    float ix = std::floor(px), iy = std::floor(py);
+    double fx = px - ix, fy = py - iy;
+    double ux = fx * fx * (3.0 - 2.0 * fx), uy = fy * fy * (3.0 - 2.0 * fy);
+    double a = hash12(ix, iy), b = hash12(ix + 1, iy), c = hash12(ix, iy + 1), d = hash12(ix + 1, iy + 1);
+    return glm::mix(glm::mix(a, b, ux), glm::mix(c, d, ux), uy);
+}
+
+// A box-filtered checker of two squares per unit: its analytic integral over
+// the pixel footprint w (max of the uv gradients per axis).
+double filteredChecker(glm::dvec2 p, glm::dvec2 dx, glm::dvec2 dy) {
+    glm::dvec2 w = glm::max(glm::abs(dx), glm::abs(dy)) + 1e-5;
+    auto tri = [](double x) { return std::abs(fract(x * 0.5) - 0.5); };
+    double ix = 2.0 * (tri(p.x - 0.5 * w.x) - tri(p.x + 0.5 * w.x)) / w.x;
+    double iy = 2.0 * (tri(p.y - 0.5 * w.y) - tri(p.y + 0.5 * w.y)) / w.y;
+    return 0.5 - 0.5 * ix * iy;
+}
+
+// Wrapping Operation: an integer texel coordinate into [0, size).
+int wrap(int i, int size, Texture::Wrap mode) {
+    switch (mode) {
+        case Texture::Wrap::ClampToEdge: return std::clamp(i, 0, size - 1);
+        case Texture::Wrap::MirroredRepeat: {
+            int t = ((i % (2 * size)) + 2 * size) % (2 * size);
+            return t < size ? t : 2 * size - 1 - t;
+        }
+        default: return ((i % size) + size) % size;
+    }
+}
+
+glm::dvec4 texel(const Texture& tex, uint32_t level, int x, int y) {
+    int w = int(std::max(1u, tex.width >> level)), h = int(std::max(1u, tex.height >> level));
+    x = wrap(x, w, tex.wrapU);
+    y = wrap(y, h, tex.wrapV);
+    const uint8_t* p = &tex.mips[level][(size_t(y) * w + x) * 4];
+    return {decodeSrgb8(p[0]), decodeSrgb8(p[1]), decodeSrgb8(p[2]), p[3] / 255.0};
+}
+
+// One level, NEAREST or LINEAR (the 2x2 texels around u - 0.5, v - 0.5).
+glm::dvec4 filterLevel(const Texture& tex, uint32_t level, glm::dvec2 uv, bool nearest) {
+    double w = std::max(1u, tex.width >> level), h = std::max(1u, tex.height >> level);
+    double u = uv.x * w, v = uv.y * h;
+    if (nearest) return texel(tex, level, int(std::floor(u)), int(std::floor(v)));
+    double u0 = u - 0.5, v0 = v - 0.5;
+    int i = int(std::floor(u0)), j = int(std::floor(v0));
+    double a = fract(u0), b = fract(v0);
+    return (1 - a) * (1 - b) * texel(tex, level, i, j) + a * (1 - b) * texel(tex, level, i + 1, j) +
+           (1 - a) * b * texel(tex, level, i, j + 1) + a * b * texel(tex, level, i + 1, j + 1);
+}
+
+glm::dvec3 dvec(const glm::vec3& v) { return glm::dvec3(v); }
+
+}  // namespace
+
+std::vector<glm::dvec2> standardSampleLocations(uint32_t samples) {
+    auto n16 = [](std::initializer_list<int> xy) {
+        std::vector<glm::dvec2> out;
+        for (auto it = xy.begin(); it != xy.end(); it += 2) out.push_back({*it / 16.0, *(it + 1) / 16.0});
+        return out;
+    };
+    switch (samples) {
+        case 1: return {{0.5, 0.5}};
+        case 2: return n16({12, 12, 4, 4});
+        case 4: return n16({6, 2, 14, 6, 2, 10, 10, 14});
+        case 8: return n16({9, 5, 7, 11, 13, 9, 5, 3, 3, 13, 1, 7, 11, 15, 15, 1});
+        case 16:
+            return n16({9, 9, 7, 5, 5, 10, 12, 7, 3, 6, 10, 13, 13, 11, 11, 3,
+                        6, 14, 8, 1, 4, 2, 2, 12, 0, 8, 15, 4, 14, 15, 1, 0});
+    }
+    throw std::invalid_argument("no standard sample locations for " + std::to_string(samples) + " samples");
+}
+
+double lodLambda(const Texture& tex, glm::dvec2 dx, glm::dvec2 dy) {
+    double w = tex.width, h = tex.height;
+    double rhoX = std::sqrt(dx.x * w * dx.x * w + dx.y * h * dx.y * h);
+    double rhoY = std::sqrt(dy.x * w * dy.x * w + dy.y * h * dy.y * h);
+    return std::log2(std::max(rhoX, rhoY));  // -inf for zero gradients: magnified
+}
+
+glm::dvec4 sampleTextureGrad(const Texture& tex, glm::dvec2 uv, glm::dvec2 dx, glm::dvec2 dy, double lodShift) {
+    const uint32_t q = uint32_t(tex.mips.size()) - 1;  // levelCount - 1
+    const double maxLod = tex.useMips ? double(q) : 0.0;
+    double lambda = std::clamp(lodLambda(tex, dx, dy) + lodShift, 0.0, maxLod);  // minLod 0
+    // lambda <= 0 magnifies (magFilter, level 0); otherwise minFilter and mipmapMode.
+    if (lambda <= 0.0) return filterLevel(tex, 0, uv, tex.magNearest);
+    if (tex.mipNearest) {
+        uint32_t d = uint32_t(std::max(0.0, std::ceil(lambda + 0.5) - 1.0));
+        return filterLevel(tex, std::min(d, q), uv, tex.minNearest);
+    }
+    uint32_t hi = uint32_t(std::floor(lambda)), lo = std::min(hi + 1, q);
+    double delta = lambda - hi;
+    return (1 - delta) * filterLevel(tex, hi, uv, tex.minNearest) + delta * filterLevel(tex, lo, uv, tex.minNearest);
+}
+
+uint8_t encodeSrgb8(double v) {
+    v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
+    double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+    return uint8_t(std::lround(s * 255.0));
+}
+
+double decodeSrgb8(uint8_t v) {
+    double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+CameraRays::CameraRays(const Camera& c, uint32_t w, uint32_t h) : width(w), height(h) {
+    origin = dvec(c.position);
+    forward = glm::normalize(dvec(c.target) - origin);
+    glm::dvec3 r = glm::normalize(glm::cross(forward, dvec(c.up)));
+    glm::dvec3 up = glm::cross(r, forward);
+    double tanHalf = std::tan(double(c.fovYDegrees) * kPi / 360.0);
+    right = r * tanHalf * (double(w) / double(h));
+    down = -up * tanHalf;
+    nearPlane = c.nearPlane;
+    farPlane = c.farPlane;
+}
+
+glm::dvec3 CameraRays::through(glm::dvec2 p) const {
+    return forward + (2.0 * p.x / width - 1.0) * right + (2.0 * p.y / height - 1.0) * down;
+}
+
+Renderer::Renderer(const Scene& scene, float time) : scene_(scene), time_(time) {
+    for (const Material& m : scene.materials)
+        if (m.alphaMasked() || !m.doubleSided)
+            throw std::invalid_argument("reference renderer: material '" + m.name +
+                                        "' is alpha-masked or single-sided, which it does not model");
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw std::runtime_error("reference renderer: rtcNewDevice failed");
+    rtc_ = rtcNewScene(device_);
+    rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST);
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        const Mesh& mesh = scene.meshes.at(inst.mesh);
+        const Material& mat = scene.materials.at(inst.material);
+        glm::dmat4 t(inst.transform);
+        normalToWorld_.push_back(glm::transpose(glm::inverse(glm::dmat3(t))));
+        // The vertex shaders: static, or foliage swaying in the wind: a
+        // horizontal offset growing with the square of the object-space
+        // height, phase from the world position (x, z).
+        std::vector<glm::dvec3>& pos = positions_.emplace_back();
+        for (const Vertex& v : mesh.vertices) {
+            glm::dvec3 p = glm::dvec3(t * glm::dvec4(dvec(v.position), 1.0));
+            if (mat.vertex == VertexShader::Foliage) {
+                double amp = mat.vertexParams.x, freq = mat.vertexParams.y, tm = time_;
+                double phase = 0.37 * p.x + 0.53 * p.z;
+                double h = std::max(double(v.position.y), 0.0);
+                double s = amp * h * h;
+                p += glm::dvec3(s * std::sin(freq * tm + phase), 0.0, 0.6 * s * std::cos(0.7 * freq * tm + 1.3 * phase));
+            }
+            pos.push_back(p);
+        }
+        const uint32_t tris = mesh.triangleCount();
+        if (tris == 0 || pos.empty()) continue;
+        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vb = static_cast<float*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), pos.size()));
+        auto* ib = static_cast<uint32_t*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), tris));
+        if (!vb || !ib) throw std::runtime_error("reference renderer: Embree buffer allocation failed");
+        for (size_t k = 0; k < pos.size(); ++k)
+            vb[3 * k] = float(pos[k].x), vb[3 * k + 1] = float(pos[k].y), vb[3 * k + 2] = float(pos[k].z);
+        for (size_t k = 0; k < size_t(tris) * 3; ++k) {
+            if (mesh.indices[k] >= pos.size()) throw std::invalid_argument("reference renderer: index out of range");
+            ib[k] = mesh.indices[k];
+        }
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(rtc_, g, unsigned(i));
+        rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(rtc_);
+    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw std::runtime_error("reference renderer: Embree error");
+}
+
+Renderer::~Renderer() {
+    if (rtc_) rtcReleaseScene(rtc_);
+    if (device_) rtcReleaseDevice(device_);
+}
+
+std::array<glm::dvec3, 3> Renderer::triangle(uint32_t instance, uint32_t tri) const {
+    const Mesh& mesh = scene_.meshes[scene_.instances[instance].mesh];
+    const auto& p = positions_[instance];
+    return {p[mesh.indices[3 * tri]], p[mesh.indices[3 * tri + 1]], p[mesh.indices[3 * tri + 2]]};
+}
+
+namespace {
+// Barycentrics of the ray's crossing of the triangle's plane (not clipped).
+glm::dvec3 planeBarycentrics(const std::array<glm::dvec3, 3>& t, glm::dvec3 o, glm::dvec3 d) {
+    glm::dvec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    glm::dvec3 pv = glm::cross(d, e2);
+    double det = glm::dot(e1, pv);
+    double inv = det != 0.0 ? 1.0 / det : 0.0;
+    glm::dvec3 tv = o - t[0];
+    double u = glm::dot(tv, pv) * inv, v = glm::dot(d, glm::cross(tv, e1)) * inv;
+    return {1.0 - u - v, u, v};
+}
+}  // namespace
+
+glm::dvec3 Renderer::planePoint(const CameraRays& rays, glm::dvec2 pixel, uint32_t instance, uint32_t tri) const {
+    auto t = triangle(instance, tri);
+    glm::dvec3 b = planeBarycentrics(t, rays.origin, rays.through(pixel));
+    return b.x * t[0] + b.y * t[1] + b.z * t[2];
+}
+
+double Renderer::viewDepth(const CameraRays& rays, glm::dvec2 pixel, uint32_t instance, uint32_t tri) const {
+    return glm::dot(planePoint(rays, pixel, instance, tri) - rays.origin, rays.forward);
+}
+
+glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 pixel) const {
+    glm::dvec3 d = rays.through(pixel);
+    double len = glm::length(d);
+    glm::dvec3 u = d / len;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh{};
+    rh.ray.org_x = float(rays.origin.x), rh.ray.org_y = float(rays.origin.y), rh.ray.org_z = float(rays.origin.z);
+    rh.ray.dir_x = float(u.x), rh.ray.dir_y = float(u.y), rh.ray.dir_z = float(u.z);
+    rh.ray.tnear = float(rays.nearPlane * len);  // the near and far planes are view depths
+    rh.ray.tfar = float(rays.farPlane * len);
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(rtc_, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return glm::uvec2(kNone);
+    return {rh.hit.geomID, rh.hit.primID};
+}
+
+glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm::dvec2 centre, uint32_t instance, uint32_t tri,
+                                 bool& lit) const {
+    const Instance& inst = scene_.instances[instance];
+    const Mesh& mesh = scene_.meshes[inst.mesh];
+    const Material& m = scene_.materials[inst.material];
+    auto t = triangle(instance, tri);
+    const Vertex* v[3] = {&mesh.vertices[mesh.indices[3 * tri]], &mesh.vertices[mesh.indices[3 * tri + 1]],
+                          &mesh.vertices[mesh.indices[3 * tri + 2]]};
+    auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
+    auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
+    glm::dvec3 b = bary(centre);
+    glm::dvec3 pos = b.x * t[0] + b.y * t[1] + b.z * t[2];
+    const glm::dmat3& nw = normalToWorld_[instance];
+    glm::dvec3 n = glm::normalize(b.x * (nw * dvec(v[0]->normal)) + b.y * (nw * dvec(v[1]->normal)) +
+                                  b.z * (nw * dvec(v[2]->normal)));
+    glm::dvec2 uv0 = uvAt(b);
+    // uv differentials: the neighbouring pixel centres' rays on the same plane.
+    glm::dvec2 dUVdx = uvAt(bary(centre + glm::dvec2(1, 0))) - uv0, dUVdy = uvAt(bary(centre + glm::dvec2(0, 1))) - uv0;
+    glm::dvec3 viewDir = glm::normalize(rays.origin - pos);
+
+    // Surface: material constants, the affine uv transform then params.xy.
+    glm::dvec3 normal = glm::dot(n, viewDir) < 0.0 ? -n : n;  // two-sided
+    glm::dvec3 diffuse = dvec(m.diffuse), specular = dvec(m.specular);
+    double exponent = m.exponent;
+    glm::dvec3 emissive = dvec(m.emissive);
+    if (m.emissiveTexture >= 0)
+        emissive *= glm::dvec3(sampleTextureGrad(scene_.textures[size_t(m.emissiveTexture)], uv0, dUVdx, dUVdy, s.lodShift));
+    const glm::dvec2 scale(m.params.x, m.params.y);
+    auto xform = [&](glm::dvec2 p, double w) {
+        return glm::dvec2(m.uvRow0.x * p.x + m.uvRow0.y * p.y + m.uvRow0.z * w,
+                          m.uvRow1.x * p.x + m.uvRow1.y * p.y + m.uvRow1.z * w) * scale;
+    };
+    glm::dvec2 uv = xform(uv0, 1.0), dx = xform(dUVdx, 0.0), dy = xform(dUVdy, 0.0);
+    auto tex = [&]() {
+        if (m.texture < 0) return glm::dvec4(1.0);  // a white texture where the material has none
+        return sampleTextureGrad(scene_.textures[size_t(m.texture)], uv, dx, dy, s.lodShift);
+    };
+    switch (m.surface) {
+        case SurfaceShader::Textured: diffuse *= glm::dvec3(tex()); break;
+        case SurfaceShader::Checker: diffuse *= glm::mix(0.25, 1.0, filteredChecker(uv, dx, dy)); break;
+        case SurfaceShader::Brick: {
+            glm::dvec2 p = uv;
+            p.x += 0.5 * step(1.0, mod(std::floor(p.y), 2.0));  // odd rows offset by half a brick
+            double mortar = step(0.06, fract(p.x)) * step(0.1, fract(p.y));
+            double tone = 0.8 + 0.4 * hash12(float(std::floor(p.x)), float(std::floor(p.y)));
+            diffuse = glm::mix(glm::dvec3(0.55), dvec(m.diffuse) * tone, mortar);
+            break;
+        }
+        case SurfaceShader::Stripes: {
+            double stripe = smoothstep(0.4, 0.5, std::abs(fract(uv.x) - 0.5));
+            diffuse = glm::mix(dvec(m.diffuse), glm::dvec3(0.9, 0.75, 0.1), stripe);
+            break;
+        }
+        case SurfaceShader::Rings: {
+            double r = glm::length(glm::dvec2(pos.x, pos.z) * double(m.params.z));
+            double ring = 0.5 + 0.5 * std::sin(r * m.params.x * 2.0 * kPi + 3.0 * valueNoise(uv * 4.0));
+            diffuse *= glm::mix(0.6, 1.0, ring);
+            break;
+        }
+        case SurfaceShader::Noise: {
+            double nz = 0.5 * valueNoise(uv) + 0.25 * valueNoise(uv * 2.03) + 0.125 * valueNoise(uv * 4.01);
+            diffuse *= 0.5 + nz;
+            break;
+        }
+        case SurfaceShader::NormalTint: diffuse *= 0.75 + 0.25 * glm::abs(n); break;
+        case SurfaceShader::Leaf: {
+            glm::dvec4 c = tex();
+            diffuse *= glm::dvec3(c);
+            specular *= c.a;
+            break;
+        }
+        default: break;
+    }
+
+    // Ambient: emission plus 3% of the diffuse colour.
+    glm::dvec3 color = emissive + 0.03 * diffuse;
+    // Every light: a window (1 - d^2/r^2)^2 that closes at the radius over
+    // (1 + d^2), into normalized Blinn-Phong: diffuse/pi + specular
+    // (e+8)/(8 pi) (n.h)^e, times n.l.
+    for (const Light& l : scene_.lights) {
+        glm::dvec3 d = dvec(l.position) - pos;
+        double dist2 = std::max(glm::dot(d, d), 1e-6);
+        double r2 = double(l.radius) * l.radius;
+        double window = std::clamp(1.0 - dist2 / r2, 0.0, 1.0);
+        if (window <= 0.0) continue;
+        lit = true;
+        glm::dvec3 L = d / std::sqrt(dist2);
+        glm::dvec3 intensity = dvec(l.color) * (window * window / (1.0 + dist2));
+        double ndl = std::max(glm::dot(normal, L), 0.0);
+        glm::dvec3 h = glm::normalize(L + viewDir);
+        double spec = std::pow(std::max(glm::dot(normal, h), 0.0), exponent) * (exponent + 8.0) / (8.0 * kPi);
+        color += (diffuse / kPi + specular * spec) * intensity * ndl;
+    }
+    return color;
+}
+
+Frame Renderer::render(const Settings& s) const {
+    Frame f;
+    f.width = s.width, f.height = s.height, f.samples = s.samples;
+    f.linear.assign(size_t(s.width) * s.height, glm::dvec3(0));
+    f.lightReached.assign(size_t(s.width) * s.height, 0);
+    f.ids.assign(size_t(s.width) * s.height * s.samples, glm::uvec2(kNone));
+    f.srgb = {s.width, s.height, std::vector<uint8_t>(size_t(s.width) * s.height * 4, 255)};
+    const CameraRays rays(s.camera, s.width, s.height);
+    const auto locations = standardSampleLocations(s.samples);
+    const glm::dvec3 clear = dvec(scene_.clearColor);
+    std::atomic<uint32_t> nextRow{0};
+    auto worker = [&] {
+        for (uint32_t y = nextRow++; y < s.height; y = nextRow++)
+            for (uint32_t x = 0; x < s.width; ++x) {
+                const size_t px = size_t(y) * s.width + x;
+                glm::uvec2* ids = &f.ids[px * s.samples];
+                for (uint32_t k = 0; k < s.samples; ++k) ids[k] = cast(rays, glm::dvec2(x, y) + locations[k]);
+                glm::dvec3 sum(0);
+                bool lit = false;
+                for (uint32_t k = 0; k < s.samples; ++k) {
+                    if (ids[k].x == kNone) { sum += clear; continue; }
+                    bool first = std::find(ids, ids + k, ids[k]) == ids + k;
+                    if (!first) continue;
+                    double weight = double(std::count(ids + k, ids + s.samples, ids[k]));
+                    sum += weight * shadeRecord(s, rays, glm::dvec2(x + 0.5, y + 0.5), ids[k].x, ids[k].y, lit);
+                }
+                f.linear[px] = sum / double(s.samples);
+                f.lightReached[px] = lit;
+                for (int c = 0; c < 3; ++c) f.srgb.pixels[px * 4 + c] = encodeSrgb8(f.linear[px][c]);
+            }
+    };
+    std::vector<std::thread> pool;
+    const uint32_t threads = std::clamp(std::thread::hardware_concurrency(), 1u, 4u);
+    for (uint32_t i = 1; i < threads; ++i) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    return f;
+}
+
+std::vector<std::vector<uint32_t>> cullTileLights(const Scene& scene, const CameraRays& rays, uint32_t samples,
+                                                  const std::vector<double>& depth, double radiusScale,
+                                                  double depthSlop) {
+    constexpr uint32_t kTileW = 16, kTileH = 8, kCells = 32;
+    const uint32_t w = rays.width, h = rays.height;
+    const uint32_t tilesX = (w + kTileW - 1) / kTileW, tilesY = (h + kTileH - 1) / kTileH;
+    std::vector<std::vector<uint32_t>> lists(size_t(tilesX) * tilesY);
+    const double tanX = glm::length(rays.right), tanY = glm::length(rays.down);
+    const glm::dvec3 axisX = rays.right / tanX, axisY = rays.down / tanY;
+    for (uint32_t ty = 0; ty < tilesY; ++ty)
+        for (uint32_t tx = 0; tx < tilesX; ++tx) {
+            const glm::uvec2 p0(tx * kTileW, ty * kTileH), p1 = glm::min(p0 + glm::uvec2(kTileW, kTileH), glm::uvec2(w, h));
+            // Depth bounds of the tile's covered samples.
+            double zMin = INFINITY, zMax = 0;
+            for (uint32_t y = p0.y; y < p1.y; ++y)
+                for (uint32_t x = p0.x; x < p1.x; ++x)
+                    for (uint32_t k = 0; k < samples; ++k)
+                        if (double z = depth[(size_t(y) * w + x) * samples + k]; z > 0) zMin = std::min(zMin, z), zMax = std::max(zMax, z);
+            if (zMax == 0) continue;  // no geometry: empty list
+            const double cellsPerUnit = kCells / std::max(zMax - zMin, 1e-6);
+            auto cell = [&](double c) { return uint32_t(std::clamp(c, 0.0, double(kCells - 1))); };
+            // Occupied depth cells (32 slices between zMin and zMax).
+            uint32_t mask = 0;
+            for (uint32_t y = p0.y; y < p1.y; ++y)
+                for (uint32_t x = p0.x; x < p1.x; ++x)
+                    for (uint32_t k = 0; k < samples; ++k) {
+                        double z = depth[(size_t(y) * w + x) * samples + k];
+                        if (z <= 0) continue;
+                        double e = std::abs(depthSlop) * std::max(z, zMax);
+                        uint32_t lo = cell((z - e - zMin) * cellsPerUnit), hi = cell((z + e - zMin) * cellsPerUnit);
+                        if (depthSlop >= 0) for (uint32_t c = lo; c <= hi; ++c) mask |= 1u << c;
+                        else if (lo == hi) mask |= 1u << lo;
+                    }
+            // Side planes through the eye and the tile's edges, pointing inwards.
+            auto ray = [&](double x, double y) { return rays.through({x, y}); };
+            glm::dvec3 c00 = ray(p0.x, p0.y), c10 = ray(p1.x, p0.y), c01 = ray(p0.x, p1.y), c11 = ray(p1.x, p1.y);
+            glm::dvec3 centre = ray(0.5 * (p0.x + p1.x), 0.5 * (p0.y + p1.y));
+            glm::dvec3 planes[4] = {glm::normalize(glm::cross(c00, c01)), glm::normalize(glm::cross(c10, c00)),
+                                    glm::normalize(glm::cross(c11, c10)), glm::normalize(glm::cross(c01, c11))};
+            for (auto& pl : planes)
+                if (glm::dot(pl, centre) < 0) pl = -pl;
+            // The tile's view-space box between zMin and zMax.
+            glm::dvec2 ndc0 = glm::dvec2(p0) / glm::dvec2(w, h) * 2.0 - 1.0, ndc1 = glm::dvec2(p1) / glm::dvec2(w, h) * 2.0 - 1.0;
+            glm::dvec2 tan2(tanX, tanY);
+            glm::dvec2 a = ndc0 * tan2 * zMin, b = ndc0 * tan2 * zMax, c = ndc1 * tan2 * zMin, d = ndc1 * tan2 * zMax;
+            glm::dvec3 boxMin(glm::min(glm::min(a, b), glm::min(c, d)), zMin), boxMax(glm::max(glm::max(a, b), glm::max(c, d)), zMax);
+            auto& list = lists[size_t(ty) * tilesX + tx];
+            for (uint32_t l = 0; l < scene.lights.size(); ++l) {
+                glm::dvec3 cw = dvec(scene.lights[l].position) - rays.origin;
+                double r = scene.lights[l].radius * radiusScale;
+                glm::dvec3 cv(glm::dot(cw, axisX), glm::dot(cw, axisY), glm::dot(cw, rays.forward));
+                glm::dvec3 nearest = glm::clamp(cv, boxMin, boxMax);
+                bool hit = glm::dot(cv - nearest, cv - nearest) <= r * r;
+                for (auto& pl : planes) hit = hit && glm::dot(pl, cw) >= -r;
+                if (!hit) continue;
+                // Some occupied cell within the sphere's depth range.
+                uint32_t c0 = cell((cv.z - r - zMin) * cellsPerUnit), c1 = cell((cv.z + r - zMin) * cellsPerUnit);
+                uint32_t span = c1 - c0 == 31 ? 0xFFFFFFFFu : ((1u << (c1 - c0 + 1)) - 1) << c0;
+                if (span & mask) list.push_back(l);
+            }
+        }
+    return lists;
+}
+
+}  // namespace vb::test::ref
