@@ -30,8 +30,12 @@ const ref::Renderer& reference(const std::string& name) {
     return *r;
 }
 
-ref::Settings referenceSettings(const FrameSettings& s) {
+// The reference for one pipeline: the visibility pipeline differentiates uv
+// by neighbouring rays, the raster ones by 2x2 quads.
+ref::Settings referenceSettings(const FrameSettings& s, PipelineKind kind = PipelineKind::Visibility) {
     ref::Settings r;
+    if (kind != PipelineKind::Visibility)
+        r.derivatives = ref::Settings::Derivatives::QuadFine;
     r.width = s.width, r.height = s.height, r.samples = s.samples;
     r.camera = s.camera;
     r.time = s.time;
@@ -93,6 +97,31 @@ constexpr double kMaxFractionOver = 0.01;
 constexpr double kMaxMeanSigned = 0.25;       // 1/255 units, on lit pixels and on all
 constexpr double kMaxMeanSignedUnlit = 0.4;   // 1/255, ambient-only pixels (fewer, darker: sRGB steps are coarse)
 
+struct Bounds {
+    double minPsnr, maxFractionOver, maxMeanSigned, maxMeanSignedUnlit;
+};
+constexpr Bounds kPaperBounds{kMinPsnr, kMaxFractionOver, kMaxMeanSigned, kMaxMeanSignedUnlit};
+
+// Every pipeline's image of `scene` against the reference (its uv
+// differentials as that pipeline takes them).
+void expectPipelinesMatch(const Scene& scene, const ref::Renderer& renderer, const FrameSettings& s, const Bounds& b) {
+    GpuScene gs(gpu(), scene);
+    std::map<ref::Settings::Derivatives, ref::Frame> expected;
+    for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
+        const std::string label = scene.name + " " + std::to_string(s.samples) + "spp " + pipelineName(kind);
+        ref::Settings rs = referenceSettings(s, kind);
+        if (!expected.count(rs.derivatives)) expected[rs.derivatives] = renderer.render(rs);
+        const ref::Frame& e = expected[rs.derivatives];
+        Agreement a = compare(renderWith(kind, gs, s).image, e);
+        print(label, a);
+        EXPECT_GE(a.psnr, b.minPsnr) << label;
+        EXPECT_LE(a.fractionOver, b.maxFractionOver) << label;
+        EXPECT_LE(std::abs(a.meanSigned), b.maxMeanSigned) << label;
+        EXPECT_LE(std::abs(a.meanSignedLit), b.maxMeanSigned) << label;
+        EXPECT_LE(std::abs(a.meanSignedUnlit), b.maxMeanSignedUnlit) << label;
+    }
+}
+
 class ReferenceImageTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
 
 TEST_P(ReferenceImageTest, EveryPipelineMatchesTheReference) {
@@ -101,25 +130,202 @@ TEST_P(ReferenceImageTest, EveryPipelineMatchesTheReference) {
     const Scene& scene = paperScene(c.scene);
     FrameSettings s = smallFrame(scene, c.samples);
     auto t0 = std::chrono::steady_clock::now();
-    ref::Frame expected = reference(c.scene).render(referenceSettings(s));
+    ref::Frame lit = reference(c.scene).render(referenceSettings(s));
     double refMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::printf("[reference] %s %u spp: reference frame in %.0f ms\n", c.scene.c_str(), c.samples, refMs);
-    GpuScene gs(gpu(), scene);
-    for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
-        const std::string label = c.scene + " " + std::to_string(c.samples) + "spp " + pipelineName(kind);
-        PipelineImage img = renderWith(kind, gs, s);
-        Agreement a = compare(img.image, expected);
-        print(label, a);
-        EXPECT_GE(a.psnr, kMinPsnr) << label;
-        EXPECT_LE(a.fractionOver, kMaxFractionOver) << label;
-        EXPECT_LE(std::abs(a.meanSigned), kMaxMeanSigned) << label;
-        EXPECT_LE(std::abs(a.meanSignedLit), kMaxMeanSigned) << label;
-        EXPECT_LE(std::abs(a.meanSignedUnlit), kMaxMeanSignedUnlit) << label;
-    }
-    EXPECT_GT(compare(expected.srgb, expected).litPixels, uint64_t(s.width) * s.height / 10) << "too little is lit to test falloff";
+    ASSERT_GT(compare(lit.srgb, lit).litPixels, uint64_t(s.width) * s.height / 10) << "too little is lit to test falloff";
+    expectPipelinesMatch(scene, reference(c.scene), s, kPaperBounds);
 }
 
 INSTANTIATE_TEST_SUITE_P(Reference, ReferenceImageTest,
+                         ::testing::Values(SceneCase{"warehouse", 1}, SceneCase{"warehouse", 4},
+                                           SceneCase{"ecosystem", 1}, SceneCase{"ecosystem", 4},
+                                           SceneCase{"spheres", 1}, SceneCase{"spheres", 4}),
+                         caseName<SceneCase>);
+
+// A floor plane under one broad light (uv metres, repeating), seen at a low
+// angle so the texture's footprint grows from under a texel to the whole
+// texture: every level of the chain is selected somewhere.
+Scene probeScene(const std::string& name, int32_t texture, glm::vec3 diffuse, SurfaceShader surface) {
+    Scene scene;
+    scene.name = name;
+    Mesh floor;
+    const float half = 60.0f;
+    floor.vertices = {{{-half, 0, -half}, {0, 1, 0}, {0, 0}}, {{half, 0, -half}, {0, 1, 0}, {2 * half, 0}},
+                      {{half, 0, half}, {0, 1, 0}, {2 * half, 2 * half}}, {{-half, 0, half}, {0, 1, 0}, {0, 2 * half}}};
+    floor.indices = {0, 2, 1, 0, 3, 2};
+    scene.meshes.push_back(floor);
+    Material m;
+    m.name = "probe";
+    m.surface = surface;
+    m.diffuse = diffuse;
+    m.specular = glm::vec3(0.0f);
+    m.texture = texture;
+    scene.materials.push_back(m);
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    scene.camera.position = {0.0f, 1.2f, 10.0f};
+    scene.camera.target = {0.0f, 0.0f, -30.0f};
+    scene.camera.fovYDegrees = 60.0f;
+    scene.clearColor = {0.1f, 0.1f, 0.1f};
+    return scene;
+}
+
+// Level i of a 256x256 chain is one solid colour, different from its
+// neighbours': the image shows lambda and the blend of the two levels
+// trilinear filtering takes, so a one-level shift recolours most of it.
+Texture mipColourTexture() {
+    const glm::u8vec3 colours[] = {{200, 40, 40}, {40, 200, 40},  {40, 40, 200},  {200, 200, 40}, {200, 40, 200},
+                                   {40, 200, 200}, {230, 230, 230}, {120, 60, 20}, {20, 60, 120}};
+    Texture t;
+    t.name = "mip colours";
+    t.width = t.height = 256;
+    for (uint32_t level = 0, size = 256; level < mipLevelCount(256, 256); ++level, size = std::max(1u, size / 2)) {
+        std::vector<uint8_t>& texels = t.mips.emplace_back(size_t(size) * size * 4);
+        for (size_t i = 0; i < size_t(size) * size; ++i)
+            texels[4 * i] = colours[level].r, texels[4 * i + 1] = colours[level].g, texels[4 * i + 2] = colours[level].b,
+            texels[4 * i + 3] = 255;
+    }
+    return t;
+}
+
+class ReferenceProbeTest : public GpuTest, public ::testing::WithParamInterface<uint32_t> {};
+
+// Texture LOD and trilinear filtering (Vulkan spec rule) on the mip-colour floor.
+TEST_P(ReferenceProbeTest, MipSelectionFollowsTheVulkanRule) {
+    const uint32_t samples = GetParam();
+    if (!supports(samples)) GTEST_SKIP();
+    Scene scene = probeScene("mip-probe", 0, glm::vec3(1.0f), SurfaceShader::Textured);
+    scene.textures.push_back(mipColourTexture());
+    scene.lights.push_back({{0.0f, 40.0f, -20.0f}, 400.0f, glm::vec3(3000.0f)});
+    FrameSettings s = smallFrame(scene, samples);
+    ref::Renderer renderer(scene, 0.0f);
+    // Bounds: lambda differs between the reference's exact rho and the
+    // rasterizer's quad differences (raster pipelines) by a few hundredths
+    // of a level, which blends two solid colours a few percent differently
+    // (<= 2/255 where the colours differ most); the horizon's last rows, where
+    // a pixel spans many texels, add edge pixels.
+    constexpr double kProbePsnr = 40.0, kProbeOver = 0.01, kProbeMeanSigned = 0.3;
+    expectPipelinesMatch(scene, renderer, s, {kProbePsnr, kProbeOver, kProbeMeanSigned, kProbeMeanSigned});
+    // Negative control: the reference itself with lambda one level up must
+    // fall outside these bounds, or the bounds could not see a mip shift.
+    ref::Settings rs = referenceSettings(s);
+    ref::Frame expected = renderer.render(rs);
+    rs.lodShift = 1.0;
+    Agreement shifted = compare(renderer.render(rs).srgb, expected);
+    print("mip-probe reference with lambda + 1 (must fail)", shifted);
+    EXPECT_TRUE(shifted.psnr < kProbePsnr && shifted.fractionOver > kProbeOver)
+        << "the bounds do not see a one-level mip shift";
+}
+
+// Ambient and falloff: a checkered floor lit by two lights of small radius,
+// so the near floor is lit through the whole window and the far floor by
+// the ambient term alone.
+TEST_P(ReferenceProbeTest, AmbientAndFalloffMatch) {
+    const uint32_t samples = GetParam();
+    if (!supports(samples)) GTEST_SKIP();
+    Scene scene = probeScene("falloff-probe", -1, glm::vec3(0.8f, 0.7f, 0.6f), SurfaceShader::Checker);
+    scene.materials[0].specular = glm::vec3(0.3f);
+    scene.materials[0].exponent = 16.0f;
+    scene.lights.push_back({{-2.0f, 1.5f, 2.0f}, 6.0f, glm::vec3(12.0f, 10.0f, 8.0f)});
+    scene.lights.push_back({{3.0f, 2.5f, -4.0f}, 7.0f, glm::vec3(8.0f, 10.0f, 14.0f)});
+    FrameSettings s = smallFrame(scene, samples);
+    ref::Renderer renderer(scene, 0.0f);
+    ref::Frame expected = renderer.render(referenceSettings(s));
+    Agreement self = compare(expected.srgb, expected);
+    ASSERT_GT(self.litPixels, 5000u);
+    ASSERT_GT(self.unlitPixels, 5000u);
+    // Bounds: a smooth, untextured scene: what remains is fp32 vs double and
+    // the checker's filter width (quad differences vs rays) at the horizon.
+    expectPipelinesMatch(scene, renderer, s, {40.0, 0.005, 0.2, 0.2});
+}
+
+INSTANTIATE_TEST_SUITE_P(Reference, ReferenceProbeTest, ::testing::Values(1u, 4u),
+                         [](const auto& info) { return std::to_string(info.param) + "spp"; });
+
+// Tile light lists against the light-cull rule recomputed on the CPU from the
+// read-back visibility IDs (each sample's depth on its triangle's plane), and
+// against what the lists are for: every light whose window is open at a
+// covered sample of a tile is in that tile's list.
+class ReferenceLightListTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
+
+TEST_P(ReferenceLightListTest, TileListsFollowTheCullRule) {
+    const SceneCase c = GetParam();
+    if (!supports(c.samples)) GTEST_SKIP();
+    const Scene& scene = paperScene(c.scene);
+    FrameSettings s = smallFrame(scene, c.samples);
+    s.shadingStats = false;
+    RenderedFrame f = renderVisibility(scene, s);
+    const FrameReadback& rb = f.readback;
+    ASSERT_EQ(rb.droppedLights, 0u);
+    const uint32_t stride = vbgl::kMaxTileLights + 1;
+    ASSERT_EQ(rb.tileLights.size(), size_t(rb.tilesX) * rb.tilesY * stride);
+    const ref::Renderer& renderer = reference(c.scene);
+    const ref::CameraRays rays(s.camera, s.width, s.height);
+    const auto locations = ref::standardSampleLocations(s.samples);
+    std::vector<double> depth(size_t(s.width) * s.height * s.samples, 0.0);
+    std::vector<glm::dvec3> point(depth.size());
+    for (uint32_t y = 0; y < s.height; ++y)
+        for (uint32_t x = 0; x < s.width; ++x)
+            for (uint32_t k = 0; k < s.samples; ++k) {
+                glm::uvec2 id = rb.id(x, y, k);
+                if (id.x == vbgl::kBackgroundId) continue;
+                size_t i = (size_t(y) * s.width + x) * s.samples + k;
+                point[i] = renderer.planePoint(rays, glm::dvec2(x, y) + locations[k], id.x, id.y);
+                depth[i] = glm::dot(point[i] - rays.origin, rays.forward);
+            }
+    // Margins for borderline lights and depth cells (fp32 on the GPU, double
+    // here): the GPU linearizes D32 depth as n f / (f - d (f - n)), which
+    // cancels: ~1e-5 relative at 20 m with the paper cameras' near/far, and
+    // the tile box and sphere tests inherit it. So a sphere within 1e-3 of its
+    // radius and a sample within 1e-4 of its depth may go either way (the
+    // warehouse at 1 spp has one light 2e-4 of its radius from a tile's box).
+    auto exact = ref::cullTileLights(scene, rays, s.samples, depth, 1.0, 0.0);
+    auto must = ref::cullTileLights(scene, rays, s.samples, depth, 1.0 - 1e-3, -1e-4);
+    auto may = ref::cullTileLights(scene, rays, s.samples, depth, 1.0 + 1e-3, 1e-4);
+    uint64_t equal = 0, missing = 0, extra = 0, unreached = 0, listed = 0, needed = 0;
+    for (uint32_t t = 0; t < rb.tilesX * rb.tilesY; ++t) {
+        const uint32_t* g = &rb.tileLights[size_t(t) * stride];
+        std::vector<uint32_t> gpuList(g + 1, g + 1 + std::min(g[0], vbgl::kMaxTileLights));
+        std::set<uint32_t> gpuSet(gpuList.begin(), gpuList.end());
+        listed += gpuList.size();
+        equal += gpuList == exact[t];
+        for (uint32_t l : must[t]) missing += !gpuSet.count(l);
+        std::set<uint32_t> maySet(may[t].begin(), may[t].end());
+        for (uint32_t l : gpuList) extra += !maySet.count(l);
+        // What the list is for: lights reaching a covered sample of the tile.
+        uint32_t tx = t % rb.tilesX, ty = t / rb.tilesX;
+        std::set<uint32_t> reach;
+        for (uint32_t y = ty * 8; y < std::min(s.height, ty * 8 + 8); ++y)
+            for (uint32_t x = tx * 16; x < std::min(s.width, tx * 16 + 16); ++x)
+                for (uint32_t k = 0; k < s.samples; ++k) {
+                    size_t i = (size_t(y) * s.width + x) * s.samples + k;
+                    if (depth[i] <= 0) continue;
+                    for (uint32_t l = 0; l < scene.lights.size(); ++l) {
+                        glm::dvec3 d = glm::dvec3(scene.lights[l].position) - point[i];
+                        double r = scene.lights[l].radius * (1.0 - 1e-4);
+                        if (glm::dot(d, d) < r * r) reach.insert(l);
+                    }
+                }
+        needed += reach.size();
+        for (uint32_t l : reach) unreached += !gpuSet.count(l);
+    }
+    const double tiles = double(rb.tilesX * rb.tilesY);
+    std::printf("[reference] %s %u spp light lists: %.2f%% of %u tiles equal the CPU rule; %llu must-have lights "
+                "missing, %llu listed beyond the may-have margin; %llu light-tile pairs reach a sample, %llu of them "
+                "unlisted; %.1f lights per tile listed of %zu\n",
+                c.scene.c_str(), c.samples, 100.0 * equal / tiles, rb.tilesX * rb.tilesY, (unsigned long long)missing,
+                (unsigned long long)extra, (unsigned long long)needed, (unsigned long long)unreached, listed / tiles,
+                scene.lights.size());
+    EXPECT_EQ(unreached, 0u) << "a light that reaches a sample is missing from its tile's list";
+    EXPECT_EQ(missing, 0u) << "the cull rule keeps a light the GPU list lacks";
+    EXPECT_EQ(extra, 0u) << "the GPU list holds a light the cull rule rejects";
+    // Exact equality absorbs borderline spheres and cells the margins cover.
+    EXPECT_GE(equal / tiles, 0.98);
+    EXPECT_GT(needed, 0u);
+    EXPECT_LT(listed / tiles, double(scene.lights.size())) << "nothing was culled";
+}
+
+INSTANTIATE_TEST_SUITE_P(Reference, ReferenceLightListTest,
                          ::testing::Values(SceneCase{"warehouse", 1}, SceneCase{"warehouse", 4},
                                            SceneCase{"ecosystem", 1}, SceneCase{"ecosystem", 4},
                                            SceneCase{"spheres", 1}, SceneCase{"spheres", 4}),

@@ -273,7 +273,7 @@ glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 pixel) const {
     return {rh.hit.geomID, rh.hit.primID};
 }
 
-glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm::dvec2 centre, uint32_t instance, uint32_t tri,
+glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri,
                                  bool& lit) const {
     const Instance& inst = scene_.instances[instance];
     const Mesh& mesh = scene_.meshes[inst.mesh];
@@ -283,14 +283,25 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
                           &mesh.vertices[mesh.indices[3 * tri + 2]]};
     auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
     auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
+    const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
     glm::dvec3 b = bary(centre);
     glm::dvec3 pos = b.x * t[0] + b.y * t[1] + b.z * t[2];
     const glm::dmat3& nw = normalToWorld_[instance];
     glm::dvec3 n = glm::normalize(b.x * (nw * dvec(v[0]->normal)) + b.y * (nw * dvec(v[1]->normal)) +
                                   b.z * (nw * dvec(v[2]->normal)));
     glm::dvec2 uv0 = uvAt(b);
-    // uv differentials: the neighbouring pixel centres' rays on the same plane.
-    glm::dvec2 dUVdx = uvAt(bary(centre + glm::dvec2(1, 0))) - uv0, dUVdy = uvAt(bary(centre + glm::dvec2(0, 1))) - uv0;
+    // uv differentials: the neighbouring pixel centres' rays on the same
+    // plane, or the differences across the pixel's 2x2 quad (helper pixels
+    // outside the triangle extrapolate its plane, as attribute interpolation does).
+    glm::dvec2 dUVdx, dUVdy;
+    if (s.derivatives == Settings::Derivatives::NeighbourRays) {
+        dUVdx = uvAt(bary(centre + glm::dvec2(1, 0))) - uv0;
+        dUVdy = uvAt(bary(centre + glm::dvec2(0, 1))) - uv0;
+    } else {
+        const glm::dvec2 q = glm::dvec2(pixel.x & ~1u, pixel.y & ~1u) + 0.5;
+        dUVdx = uvAt(bary({q.x + 1, centre.y})) - uvAt(bary({q.x, centre.y}));
+        dUVdy = uvAt(bary({centre.x, q.y + 1})) - uvAt(bary({centre.x, q.y}));
+    }
     glm::dvec3 viewDir = glm::normalize(rays.origin - pos);
 
     // Surface: material constants, the affine uv transform then params.xy.
@@ -393,7 +404,7 @@ Frame Renderer::render(const Settings& s) const {
                     bool first = std::find(ids, ids + k, ids[k]) == ids + k;
                     if (!first) continue;
                     double weight = double(std::count(ids + k, ids + s.samples, ids[k]));
-                    sum += weight * shadeRecord(s, rays, glm::dvec2(x + 0.5, y + 0.5), ids[k].x, ids[k].y, lit);
+                    sum += weight * shadeRecord(s, rays, glm::uvec2(x, y), ids[k].x, ids[k].y, lit);
                 }
                 f.linear[px] = sum / double(s.samples);
                 f.lightReached[px] = lit;

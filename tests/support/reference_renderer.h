@@ -51,6 +51,11 @@ struct Settings {
     Camera camera;
     float time = 0.0f;
     double lodShift = 0.0;  // added to every texture lookup's lambda (negative controls in tests)
+    // Where the uv differentials come from: the visibility pipeline's rays
+    // through the next pixel centres (on the triangle's plane), or a raster
+    // pipeline's 2x2-quad differences (fine dFdx/dFdy: along the pixel's own
+    // row and column of the quad, what llvmpipe computes).
+    enum class Derivatives { NeighbourRays, QuadFine } derivatives = Derivatives::NeighbourRays;
 };
 
 // What the tests read: the resolved linear colour, its sRGB 8-bit encoding
@@ -94,7 +99,7 @@ public:
     glm::dvec3 planePoint(const CameraRays& rays, glm::dvec2 pixel, uint32_t instance, uint32_t tri) const;
 
 private:
-    glm::dvec3 shadeRecord(const Settings& s, const CameraRays& rays, glm::dvec2 centre, uint32_t instance, uint32_t tri, bool& lit) const;
+    glm::dvec3 shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri, bool& lit) const;
     glm::uvec2 cast(const CameraRays& rays, glm::dvec2 pixel) const;
 
     const Scene& scene_;
