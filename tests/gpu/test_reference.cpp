@@ -226,17 +226,24 @@ TEST_P(ReferenceProbeTest, AmbientAndFalloffMatch) {
     Scene scene = probeScene("falloff-probe", -1, glm::vec3(0.8f, 0.7f, 0.6f), SurfaceShader::Checker);
     scene.materials[0].specular = glm::vec3(0.3f);
     scene.materials[0].exponent = 16.0f;
-    scene.lights.push_back({{-2.0f, 1.5f, 2.0f}, 6.0f, glm::vec3(12.0f, 10.0f, 8.0f)});
-    scene.lights.push_back({{3.0f, 2.5f, -4.0f}, 7.0f, glm::vec3(8.0f, 10.0f, 14.0f)});
+    // High above the floor, so 1 + d^2 is mostly d^2 (a falloff change shows
+    // in full), and dim enough that nothing saturates (a clipped pixel cannot
+    // show a bias).
+    scene.lights.push_back({{-2.0f, 4.0f, 3.0f}, 8.0f, glm::vec3(30.0f, 26.0f, 21.0f)});
+    scene.lights.push_back({{3.0f, 4.5f, -3.0f}, 8.5f, glm::vec3(22.0f, 27.0f, 36.0f)});
     FrameSettings s = smallFrame(scene, samples);
     ref::Renderer renderer(scene, 0.0f);
     ref::Frame expected = renderer.render(referenceSettings(s));
     Agreement self = compare(expected.srgb, expected);
-    ASSERT_GT(self.litPixels, 5000u);
-    ASSERT_GT(self.unlitPixels, 5000u);
+    ASSERT_GT(self.litPixels, 5000u) << self.litPixels;
+    ASSERT_GT(self.unlitPixels, 3000u) << self.unlitPixels;
     // Bounds: a smooth, untextured scene: what remains is fp32 vs double and
-    // the checker's filter width (quad differences vs rays) at the horizon.
-    expectPipelinesMatch(scene, renderer, s, {40.0, 0.005, 0.2, 0.2});
+    // the checker's filter width (quad differences vs rays) at the horizon
+    // (|bias| <= 0.04/255 measured), and on ambient-only pixels the G-buffer's
+    // 8-bit sRGB diffuse (+0.15/255 measured on these dark pixels). A 2%
+    // falloff change moves lit pixels by -0.26..-0.31/255, a 10% ambient
+    // change ambient-only ones by ~1/255.
+    expectPipelinesMatch(scene, renderer, s, {40.0, 0.005, 0.15, 0.3});
 }
 
 INSTANTIATE_TEST_SUITE_P(Reference, ReferenceProbeTest, ::testing::Values(1u, 4u),
