@@ -7,9 +7,10 @@
 //  - PSNR over RGB and the fraction of pixels with a channel more than
 //    kThreshold/255 apart: local disagreements (edges, highlights).
 //  - Mean signed error (GPU minus reference, in 1/255): a uniform bias that
-//    PSNR barely sees (a 2% falloff change is -0.5..-1/255 on lit pixels), on
-//    lit pixels and, separately, on covered pixels no light reaches (there
-//    the image is the ambient term alone, so a 10% ambient change is ~+2/255).
+//    PSNR barely sees (a 2% falloff change is -0.2..-0.7/255 on the paper
+//    scenes' lit pixels), on lit pixels and, separately, on covered pixels no
+//    light reaches (there the image is the ambient term alone: a 10% ambient
+//    change is +1.8/255 on the falloff probe's).
 #include <chrono>
 #include <map>
 #include <set>
