@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Regression check of two builds of visbuf on this machine: `visbuf bench`
-of the old and the new build alternated scene by scene for several rounds
-(the order flips every round), so both see the same machine load. Prints, per
+of the old and the new build alternated for each scene and sample count, for
+several rounds (the order flips every time), so both see the same machine load. Prints, per
 scene, sample count and pipeline, the median frame time of each build over
 all rounds and their ratio (new / old).
 
@@ -20,9 +20,9 @@ import sys
 import tempfile
 
 
-def bench(build, scene, args, out):
+def bench(build, scene, samples, args, out):
     env = dict(os.environ, VISBUF_SHADER_DIR=os.path.join(build, "shaders"))
-    cmd = [os.path.join(build, "visbuf"), "bench", "--scenes", scene, "--samples", args.samples,
+    cmd = [os.path.join(build, "visbuf"), "bench", "--scenes", scene, "--samples", samples,
            "--pipelines", args.pipelines, "--width", str(args.width), "--height", str(args.height),
            "--warmup", str(args.warmup), "--frames", str(args.frames), "--out", out]
     subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL)
@@ -54,17 +54,18 @@ def main():
     samples = {"old": {}, "new": {}}
     device = None
     with tempfile.TemporaryDirectory() as tmp:
+        configs = [(sc, n) for sc in args.scenes.split(",") for n in args.samples.split(",")]
         for r in range(args.rounds):
-            for i, scene in enumerate(args.scenes.split(",")):
+            for i, (scene, n) in enumerate(configs):
                 order = ["old", "new"] if (r + i) % 2 == 0 else ["new", "old"]
                 for which in order:
-                    device, times = bench(getattr(args, which), scene, args, os.path.join(tmp, which))
+                    device, times = bench(getattr(args, which), scene, n, args, os.path.join(tmp, which))
                     for k, v in times.items():
                         samples[which].setdefault(k, []).append(v)
-                print(f"round {r + 1}/{args.rounds}: {scene} done", file=sys.stderr)
+                print(f"round {r + 1}/{args.rounds}: {scene} {n} spp done", file=sys.stderr)
 
     print(f"device: {device}; {args.width}x{args.height}; {args.rounds} rounds x median of {args.frames} frames, "
-          f"builds alternated per scene\n")
+          f"builds alternated per scene and sample count\n")
     print("| scene | spp | pipeline | old ms | new ms | new / old |")
     print("|---|---|---|---|---|---|")
     rows = []

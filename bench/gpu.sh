@@ -18,11 +18,24 @@ if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f "$icd" ]; then export VK_DRIVER_FILES=$
 [ -x "$BUILD_DIR/visbuf" ] || build_visbuf
 "$BUILD_DIR/visbuf" info
 out=out/bench-gpu
+mkdir -p "$out"
+# First the GPU tests that compare every pipeline with the CPU reference, each
+# other and the worklist recomputation at every sample count (1, 2, 4, 8: a
+# count the device lacks fails rather than skips). Their result is filed with
+# the sweep's; a failure does not stop the sweep.
+tests=0
+if [ -x "$BUILD_DIR/tests/visbuf_gpu_tests" ]; then
+  VISBUF_ALL_SAMPLES=1 timeout 300 "$BUILD_DIR/tests/visbuf_gpu_tests" --gtest_brief=1 \
+    --gtest_filter='Reference*:Scenes/WorklistTest.*:Scenes/SamePicturesTest.*:FrameGraphTest.*' > "$out/gpu_tests.log" 2>&1 || tests=$?
+  tail -3 "$out/gpu_tests.log"
+  echo "GPU tests: exit status $tests (log: gpu_tests.log)"
+fi
 "$BUILD_DIR/visbuf" bench --out "$out" --warmup 3 --frames 21 "$@"
 device=$(sed -n 's/.*"name": "\(.*\)",/\1/p' "$out/bench.json" | head -1 | tr -c 'A-Za-z0-9\n' '-' | sed 's/-\+/-/g; s/^-//; s/-$//')
 dest=docs/results/$device
 mkdir -p "$dest"
 cp "$out"/bench.json "$out"/bench.csv "$dest"/
+[ -f "$out/gpu_tests.log" ] && cp "$out/gpu_tests.log" "$dest"/
 if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
   "$PYTHON" bench/report.py "$out" && cp "$out"/*.png "$out"/report.md "$out"/report.html "$dest"/
 else

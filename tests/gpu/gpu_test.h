@@ -17,6 +17,16 @@
 #include "render/visibility/readback.h"
 #include "scene/procedural.h"
 
+// At the top of a test that needs `samples` per pixel: skips where the device
+// lacks them (scripts/test.sh counts the skips), fails under --all-samples.
+#define VB_REQUIRE_SAMPLES(samples)                                                                          \
+    do {                                                                                                     \
+        if (!supports(samples)) {                                                                            \
+            if (allSamplesRequired()) FAIL() << (samples) << " samples unsupported on " << gpu().info().name; \
+            GTEST_SKIP() << (samples) << " samples unsupported on " << gpu().info().name;                    \
+        }                                                                                                    \
+    } while (0)
+
 namespace vb::test {
 
 inline Context& gpu() {
@@ -40,6 +50,14 @@ struct SceneCase {
     uint32_t samples;
 };
 inline void PrintTo(const SceneCase& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+// The paper's three scenes at every sample count of the paper (1, 2, 4, 8);
+// the counts a device lacks skip (VB_REQUIRE_SAMPLES).
+inline std::vector<SceneCase> paperSceneCases() {
+    std::vector<SceneCase> out;
+    for (const char* scene : {"warehouse", "ecosystem", "spheres"})
+        for (uint32_t spp : {1u, 2u, 4u, 8u}) out.push_back({scene, spp});
+    return out;
+}
 template <class C>
 std::string caseName(const ::testing::TestParamInfo<C>& info) {
     return info.param.scene + "_" + std::to_string(info.param.samples) + "spp";
@@ -60,6 +78,9 @@ protected:
         EXPECT_EQ(gpu().validationErrors(), errorsBefore_) << "Vulkan validation errors (see stderr)";
     }
     bool supports(uint32_t samples) const { return gpu().info().supportsSamples(samples); }
+    // scripts/test.sh --all-samples (VISBUF_ALL_SAMPLES=1): a sample count the
+    // device lacks fails the test instead of skipping it (for runs on a GPU).
+    static bool allSamplesRequired() { return std::getenv("VISBUF_ALL_SAMPLES") != nullptr; }
 
 private:
     uint32_t errorsBefore_ = 0;

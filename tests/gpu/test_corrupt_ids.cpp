@@ -23,7 +23,7 @@ class CorruptIdsTest : public GpuTest, public ::testing::WithParamInterface<Case
 
 TEST_P(CorruptIdsTest, OutOfRangeIdsAreBackgroundAndTheDeviceSurvives) {
     const Case c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
+    VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     FrameSettings s = smallFrame(scene, c.samples, 160, 96);
     GpuScene gs(gpu(), scene);

@@ -16,9 +16,9 @@ constexpr const char* kCovered = "covered samples";
 constexpr const char* kLightTotal = "tile light total";
 
 // Counts the samples of "visibility IDs" that hold an ID (count_ids.comp.glsl).
-class CountIdsPass : public Pass {
+class CountIdsPass : public ScenePass {
 public:
-    CountIdsPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s) : ctx_(ctx), scene_(scene), s_(s) {}
+    CountIdsPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s) : ScenePass(ctx, scene, s) {}
     void declare(FrameGraph& g) override {
         g.createBuffer(kCovered, 4);
         g.addStep({"count clear", StepKind::Transfer, {{kCovered, Use::TransferDst}}, {"count ids"},
@@ -28,7 +28,7 @@ public:
                    {"count ids"},
                    [this](VkCommandBuffer cmd) {
                        bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
-                       vkCmdDispatch(cmd, (s_.width + 15) / 16, (s_.height + 7) / 8, 1);
+                       vkCmdDispatch(cmd, (settings_.width + 15) / 16, (settings_.height + 7) / 8, 1);
                    }});
     }
     void build(const FrameGraph& g) override {
@@ -37,7 +37,7 @@ public:
                               {{vbgl::kBindTestIds, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
                                {vbgl::kBindTestOutput, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}},
                              0);
-        pipeline_.createCompute(s_.samples > 1 ? spv::count_ids_comp_ms1 : spv::count_ids_comp_ms0);
+        pipeline_.createCompute(settings_.samples > 1 ? spv::count_ids_comp_ms1 : spv::count_ids_comp_ms0);
         pool_ = DescriptorPool(ctx_.device(), 1);
         set_ = pool_.allocate(pipeline_.setLayout(vbgl::kSetPass));
         DescriptorWriter(set_)
@@ -48,9 +48,6 @@ public:
     }
 
 private:
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings s_;
     Pipeline pipeline_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
@@ -58,10 +55,10 @@ private:
 
 // Sums the lengths of the "tile light lists" (sum_tile_lights.comp.glsl).
 // declareRead = false leaves the read of the lists out of its declaration.
-class SumTileLightsPass : public Pass {
+class SumTileLightsPass : public ScenePass {
 public:
     SumTileLightsPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, bool declareRead)
-        : ctx_(ctx), scene_(scene), s_(s), declareRead_(declareRead) {}
+        : ScenePass(ctx, scene, s), declareRead_(declareRead) {}
     void declare(FrameGraph& g) override {
         g.createBuffer(kLightTotal, 4);
         g.addStep({"light total clear", StepKind::Transfer, {{kLightTotal, Use::TransferDst}}, {"light total"},
@@ -70,7 +67,7 @@ public:
         if (declareRead_) accesses.push_back({res::kTileLights, Use::StorageRead});
         g.addStep({"light total", StepKind::Compute, accesses, {"light total"}, [this](VkCommandBuffer cmd) {
                        bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
-                       const uint32_t tiles = ((s_.width + 15) / 16) * ((s_.height + 7) / 8);
+                       const uint32_t tiles = ((settings_.width + 15) / 16) * ((settings_.height + 7) / 8);
                        vkCmdDispatch(cmd, (tiles + 63) / 64, 1, 1);
                    }});
     }
@@ -90,9 +87,6 @@ public:
     }
 
 private:
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings s_;
     bool declareRead_;
     Pipeline pipeline_;
     DescriptorPool pool_;
@@ -177,6 +171,52 @@ TEST_F(FrameGraphTest, AnUndeclaredReadIsAHazardTheDeclarationRemoves) {
     auto [declared, errorsAfter] = hazards(true);
     EXPECT_EQ(declared, 0u);
     EXPECT_EQ(errorsAfter, errorsBefore) << "the declared pipeline is not validation clean";
+}
+
+// Each built-in pipeline's list of passes: its steps in order, the timer
+// scopes a frame reports (what the bench reads), its resources by name.
+TEST_F(FrameGraphTest, EveryBuiltInPipelineRunsItsPasses) {
+    const Scene& scene = paperScene("spheres");
+    GpuScene gs(gpu(), scene);
+    FrameSettings s = smallFrame(scene, 1, 64, 32);
+    struct Expect {
+        PipelineKind kind;
+        std::vector<std::string> scopes;  // without "frame" and the per-material "shading: <name>"
+        bool color, ids, counts;
+    };
+    for (const Expect& e : {Expect{PipelineKind::Visibility, {"visibility", "light lists", "worklist build", "worklist sort", "shading"}, true, true, true},
+                            Expect{PipelineKind::GBuffer, {"gbuffer", "light lists", "lighting"}, true, false, true},
+                            Expect{PipelineKind::Forward, {"depth", "light lists", "forward"}, true, false, false},
+                            Expect{PipelineKind::Depth, {"depth"}, false, false, false}}) {
+        auto r = makeRenderer(e.kind, gpu(), gs, s);
+        EXPECT_EQ(r->name(), pipelineName(e.kind));
+        FrameResult f = r->render();
+        std::vector<std::string> scopes;
+        uint32_t materials = 0;
+        for (auto& p : f.passes) {
+            if (p.name.rfind("shading: ", 0) == 0) ++materials;
+            else if (p.name != "frame") scopes.push_back(p.name);
+            EXPECT_GE(p.ms, 0.0) << p.name;
+        }
+        EXPECT_EQ(scopes, e.scopes) << r->name();
+        EXPECT_EQ(materials, e.kind == PipelineKind::Visibility ? gs.usedMaterials().size() : 0u) << r->name();
+        EXPECT_GT(f.frameMs, 0.0);
+        EXPECT_EQ(r->visibilityIds() != nullptr, e.ids) << r->name();
+        EXPECT_EQ(r->shadingCounts() != nullptr, e.counts) << r->name();
+        std::vector<std::string> names;
+        for (auto& res : r->resources()) {
+            names.push_back(res.name);
+            EXPECT_GT(res.bytes, 0u) << res.name;
+        }
+        EXPECT_EQ(names.front(), "depth") << r->name();
+        EXPECT_EQ(std::count(names.begin(), names.end(), "color"), e.color ? 1 : 0) << r->name();
+        if (e.color) {
+            auto pixels = readColorRGBA8(gpu(), r->color());
+            EXPECT_EQ(pixels.size(), size_t(s.width) * s.height * 4);
+        } else {
+            EXPECT_THROW(r->color(), Error);
+        }
+    }
 }
 
 // Declarations the graph refuses, each with one line naming the problem.

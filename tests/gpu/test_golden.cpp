@@ -31,7 +31,7 @@ class GoldenTest : public GpuTest, public ::testing::WithParamInterface<Case> {}
 
 TEST_P(GoldenTest, MatchesGoldenImage) {
     const Case c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
+    VB_REQUIRE_SAMPLES(c.samples);
     Scene loaded;
     if (!c.file.empty()) {
         std::string path = assimpGltf2(c.file);

@@ -1,7 +1,12 @@
-// Scene limits: buffers past the device's maxStorageBufferRange and more
-// materials than a worklist holds are refused with one clear line; many
+// Scene limits: buffers past the device's maxStorageBufferRange, more
+// materials than a worklist holds and more lights than a light list's
+// bitmask holds are refused with one clear line; a tile that more lights
+// reach than its list holds keeps the first kMaxTileLights and counts the
+// rest in droppedLights; many
 // textured materials (more than a stage could bind at once) render, since
 // each material's dispatch or draw binds only its own texture.
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gpu_test.h"
@@ -84,6 +89,47 @@ TEST_F(GpuTest, HundredsOfTexturedMaterialsRenderInEveryPipeline) {
     }
     scene.camera.position = {0, 0, 18};
     expectSamePictures(scene, 1, "300 textured materials");
+}
+
+TEST_F(GpuTest, MoreLightsThanALightListHoldsAreRefused) {
+    Scene scene = quadScene();
+    scene.materials.resize(1);
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    scene.lights.resize(vbgl::kMaxLights + 1, scene.lights[0]);
+    std::string m = errorOf(scene);
+    EXPECT_NE(m.find("1025 lights"), std::string::npos) << m;
+    EXPECT_NE(m.find("at most 1024"), std::string::npos) << m;
+    scene.lights.resize(vbgl::kMaxLights);
+    EXPECT_EQ(errorOf(scene), "");
+}
+
+// Every light reaches every tile of a quad that fills the view: each list is
+// cut at kMaxTileLights, keeps the lowest indices (lists are in ascending
+// order), and the cut entries are counted; at exactly the cap nothing drops.
+TEST_F(GpuTest, FullTileLightListsKeepTheFirstAndCountTheRest) {
+    for (uint32_t lights : {vbgl::kMaxTileLights + 44, vbgl::kMaxTileLights}) {
+        Scene scene = quadScene();
+        scene.meshes[0] = unitQuad(30.0f);
+        scene.materials.resize(1);
+        scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+        scene.lights.clear();
+        for (uint32_t i = 0; i < lights; ++i)
+            scene.lights.push_back({{float(i % 20) - 10.0f, float(i / 20) - 7.0f, 2.0f}, 100.0f, glm::vec3(0.01f)});
+        RenderedFrame f = renderVisibility(scene, smallFrame(scene, 1, 160, 96));
+        const FrameReadback& r = f.readback;
+        const uint32_t tiles = r.tilesX * r.tilesY;
+        uint32_t full = 0, ascending = 0;
+        for (uint32_t t = 0; t < tiles; ++t) {
+            const uint32_t* list = &r.tileLights[size_t(t) * vbgl::kTileLightStride];
+            full += list[0] == vbgl::kMaxTileLights;
+            bool firstOnes = true;
+            for (uint32_t k = 0; k < std::min(list[0], vbgl::kMaxTileLights); ++k) firstOnes = firstOnes && list[1 + k] == k;
+            ascending += firstOnes;
+        }
+        EXPECT_EQ(full, tiles) << lights << " lights";
+        EXPECT_EQ(ascending, tiles) << lights << " lights: lists do not hold lights 0.." << vbgl::kMaxTileLights - 1;
+        EXPECT_EQ(r.droppedLights, (lights - vbgl::kMaxTileLights) * tiles) << lights << " lights";
+    }
 }
 
 }  // namespace

@@ -29,13 +29,11 @@ class SamePicturesTest : public GpuTest, public ::testing::WithParamInterface<Ca
 
 TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
     const Case c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
+    VB_REQUIRE_SAMPLES(c.samples);
     expectSamePictures(paperScene(c.scene), c.samples, c.scene + " " + std::to_string(c.samples) + "spp");
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest,
-                         ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
-                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
+INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest, ::testing::ValuesIn(paperSceneCases()),
                          caseName<Case>);
 
 // The reverse view: surfaces facing world -z face the camera, the one

@@ -11,13 +11,16 @@
 //    scenes' lit pixels), on lit pixels and, separately, on covered pixels no
 //    light reaches (there the image is the ambient term alone: a 10% ambient
 //    change is +1.8/255 on the falloff probe's).
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gpu_test.h"
+#include "scene/load.h"
 #include "reference_renderer.h"
 
 namespace vb::test {
@@ -127,7 +130,7 @@ class ReferenceImageTest : public GpuTest, public ::testing::WithParamInterface<
 
 TEST_P(ReferenceImageTest, EveryPipelineMatchesTheReference) {
     const SceneCase c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
+    VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     FrameSettings s = smallFrame(scene, c.samples);
     auto t0 = std::chrono::steady_clock::now();
@@ -139,9 +142,7 @@ TEST_P(ReferenceImageTest, EveryPipelineMatchesTheReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Reference, ReferenceImageTest,
-                         ::testing::Values(SceneCase{"warehouse", 1}, SceneCase{"warehouse", 4},
-                                           SceneCase{"ecosystem", 1}, SceneCase{"ecosystem", 4},
-                                           SceneCase{"spheres", 1}, SceneCase{"spheres", 4}),
+                         ::testing::ValuesIn(paperSceneCases()),
                          caseName<SceneCase>);
 
 // A floor plane under one broad light (uv metres, repeating), seen at a low
@@ -194,7 +195,7 @@ class ReferenceProbeTest : public GpuTest, public ::testing::WithParamInterface<
 // Texture LOD and trilinear filtering (Vulkan spec rule) on the mip-colour floor.
 TEST_P(ReferenceProbeTest, MipSelectionFollowsTheVulkanRule) {
     const uint32_t samples = GetParam();
-    if (!supports(samples)) GTEST_SKIP();
+    VB_REQUIRE_SAMPLES(samples);
     Scene scene = probeScene("mip-probe", 0, glm::vec3(1.0f), SurfaceShader::Textured);
     scene.textures.push_back(mipColourTexture());
     scene.lights.push_back({{0.0f, 40.0f, -20.0f}, 400.0f, glm::vec3(3000.0f)});
@@ -223,7 +224,7 @@ TEST_P(ReferenceProbeTest, MipSelectionFollowsTheVulkanRule) {
 // the ambient term alone.
 TEST_P(ReferenceProbeTest, AmbientAndFalloffMatch) {
     const uint32_t samples = GetParam();
-    if (!supports(samples)) GTEST_SKIP();
+    VB_REQUIRE_SAMPLES(samples);
     Scene scene = probeScene("falloff-probe", -1, glm::vec3(0.8f, 0.7f, 0.6f), SurfaceShader::Checker);
     scene.materials[0].specular = glm::vec3(0.3f);
     scene.materials[0].exponent = 16.0f;
@@ -247,7 +248,7 @@ TEST_P(ReferenceProbeTest, AmbientAndFalloffMatch) {
     expectPipelinesMatch(scene, renderer, s, {40.0, 0.005, 0.15, 0.3});
 }
 
-INSTANTIATE_TEST_SUITE_P(Reference, ReferenceProbeTest, ::testing::Values(1u, 4u),
+INSTANTIATE_TEST_SUITE_P(Reference, ReferenceProbeTest, ::testing::Values(1u, 2u, 4u, 8u),
                          [](const auto& info) { return std::to_string(info.param) + "spp"; });
 
 // Tile light lists against the light-cull rule recomputed on the CPU from the
@@ -258,7 +259,7 @@ class ReferenceLightListTest : public GpuTest, public ::testing::WithParamInterf
 
 TEST_P(ReferenceLightListTest, TileListsFollowTheCullRule) {
     const SceneCase c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP();
+    VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     FrameSettings s = smallFrame(scene, c.samples);
     s.shadingStats = false;
@@ -334,10 +335,114 @@ TEST_P(ReferenceLightListTest, TileListsFollowTheCullRule) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Reference, ReferenceLightListTest,
-                         ::testing::Values(SceneCase{"warehouse", 1}, SceneCase{"warehouse", 4},
-                                           SceneCase{"ecosystem", 1}, SceneCase{"ecosystem", 4},
-                                           SceneCase{"spheres", 1}, SceneCase{"spheres", 4}),
+                         ::testing::ValuesIn(paperSceneCases()),
                          caseName<SceneCase>);
+
+// What the raster passes leave out, in the reference too: an alpha-masked
+// quad (a checker of alpha 0 and 255, bilinear: the cut-out edge falls
+// inside texels, where the filtered alpha crosses the cutoff), a single-sided
+// quad seen from behind (culled), and a single-sided quad mirrored by its
+// transform seen from the front (kept: the mirror flips the front face).
+TEST_P(ReferenceProbeTest, AlphaMaskAndSingleSidedMatch) {
+    const uint32_t samples = GetParam();
+    VB_REQUIRE_SAMPLES(samples);
+    Scene scene;
+    scene.name = "cutout probe";
+    scene.meshes.push_back(unitQuad());
+    Texture tex;
+    tex.name = "cutout";
+    tex.width = tex.height = 16;
+    tex.mips.emplace_back(16 * 16 * 4);
+    for (uint32_t y = 0; y < 16; ++y)
+        for (uint32_t x = 0; x < 16; ++x) {
+            uint8_t* p = &tex.mips[0][(y * 16 + x) * 4];
+            p[0] = 230, p[1] = 120, p[2] = 40, p[3] = ((x / 4) + (y / 4)) % 2 ? 0 : 255;
+        }
+    generateMips(tex);
+    scene.textures.push_back(tex);
+    Material cutout;
+    cutout.name = "cutout";
+    cutout.surface = SurfaceShader::Textured;
+    cutout.texture = 0;
+    cutout.alphaCutoff = 0.5f;
+    Material back;
+    back.name = "back";
+    back.diffuse = {0.2f, 0.5f, 0.9f};
+    Material single;
+    single.name = "single-sided";
+    single.diffuse = {0.9f, 0.9f, 0.2f};
+    single.doubleSided = false;
+    scene.materials = {cutout, back, single};
+    const glm::mat4 I(1.0f);
+    scene.instances.push_back({glm::translate(I, {-1.1f, 0, 0}), 0, 0});
+    scene.instances.push_back({glm::translate(I, {0, 0, -1.0f}) * glm::scale(I, glm::vec3(4.0f)), 0, 1});
+    scene.instances.push_back({glm::translate(I, {1.1f, 0.55f, 0}) * glm::scale(I, glm::vec3(0.5f)) *
+                                   glm::rotate(I, glm::radians(180.0f), {0, 1, 0}), 0, 2});  // faces away
+    scene.instances.push_back({glm::translate(I, {1.1f, -0.55f, 0}) * glm::scale(I, {-0.5f, 0.5f, 0.5f}), 0, 2});  // mirrored
+    scene.lights.push_back({{0, 0, 3}, 30.0f, glm::vec3(30.0f)});
+    scene.camera.position = {0, 0, 4};
+    scene.camera.target = {0, 0, 0};
+    ref::Renderer renderer(scene, 0.0f);
+    FrameSettings s = smallFrame(scene, samples);
+    ref::Frame f = renderer.render(referenceSettings(s, PipelineKind::Forward));
+    // The reference itself: which instance each region shows.
+    std::map<uint32_t, uint32_t> seen;
+    for (auto& id : f.ids) seen[id.x]++;
+    EXPECT_GT(seen[0], 0u) << "the cutout quad";
+    EXPECT_EQ(seen[2], 0u) << "a single-sided quad seen from behind is culled";
+    EXPECT_GT(seen[3], 0u) << "a mirrored single-sided quad seen from the front is kept";
+    // Measured: 53.4 dB (G-buffer) to 64.9 dB, no pixel over 8/255, mean signed within 0.15/255.
+    expectPipelinesMatch(scene, renderer, s, {50.0, 0.0001, 0.2, 0.4});
+}
+
+// Real glTF files (Debian's assimp-testmodels): textures with their samplers
+// and KHR_texture_transform, emissive textures, single-sided materials,
+// mirrored nodes, alpha masks, metallic-roughness mapped onto the BRDF.
+struct FileCase {
+    std::string file;
+    uint32_t samples;
+    Bounds bounds;
+};
+void PrintTo(const FileCase& c, std::ostream* os) { *os << c.file << " " << c.samples << " spp"; }
+
+class ReferenceFilesTest : public GpuTest, public ::testing::WithParamInterface<FileCase> {};
+
+TEST_P(ReferenceFilesTest, EveryPipelineMatchesTheReference) {
+    const FileCase c = GetParam();
+    VB_REQUIRE_SAMPLES(c.samples);
+    const std::string path = assimpGltf2(c.file);
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels (scripts/setup.sh)";
+    Scene scene = loadScene(path);
+    ref::Renderer renderer(scene, 0.0f);
+    expectPipelinesMatch(scene, renderer, smallFrame(scene, c.samples), c.bounds);
+}
+
+// Measured on lavapipe at 320x180, 1 and 4 spp, every pipeline: the small
+// textured files 62.5-76 dB, at most 0.005% of pixels over 8/255, mean signed
+// errors within 0.14/255. 2CylinderEngine (metal: specular-dominated
+// pixels, coplanar duplicate faces whose edges resolve differently from a
+// ray cast) 38.9-43.8 dB, 0.16-0.29% over, lit mean signed down to -0.46/255
+// in the G-buffer (its 8-bit specular and exponent), -0.24 elsewhere.
+constexpr Bounds kSmallFileBounds{60.0, 0.0001, 0.15, 0.4};
+constexpr Bounds kEngineBounds{38.0, 0.0035, 0.5, 0.4};
+
+std::vector<FileCase> fileCases() {
+    std::vector<FileCase> out;
+    for (uint32_t spp : {1u, 4u}) {
+        out.push_back({"2CylinderEngine-glTF-Binary/2CylinderEngine.glb", spp, kEngineBounds});
+        for (const char* f : {"BoxTextured-glTF/BoxTextured.gltf", "BoxTexcoords-glTF/boxTexcoords.gltf",
+                              "ClearCoat-glTF/ClearCoatTest.gltf", "cameras/Cameras.gltf",
+                              "textureTransform/TextureTransformTest.gltf"})
+            out.push_back({f, spp, kSmallFileBounds});
+    }
+    return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Assimp, ReferenceFilesTest, ::testing::ValuesIn(fileCases()), [](const auto& info) {
+    std::string n = info.param.file.substr(0, info.param.file.find('/'));
+    for (char& ch : n) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+    return n + "_" + std::to_string(info.param.samples) + "spp";
+});
 
 }  // namespace
 }  // namespace vb::test

@@ -14,7 +14,7 @@ class WorklistTest : public GpuTest, public ::testing::WithParamInterface<Case> 
 
 TEST_P(WorklistTest, MatchesCpuRecomputation) {
     const Case c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported on " << gpu().info().name;
+    VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     RenderedFrame f = renderVisibility(scene, smallFrame(scene, c.samples));
     const FrameReadback& r = f.readback;
@@ -63,7 +63,7 @@ TEST_P(WorklistTest, MatchesCpuRecomputation) {
 
 TEST_P(WorklistTest, ShadingSamplesMatchUniqueIds) {
     const Case c = GetParam();
-    if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported on " << gpu().info().name;
+    VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     RenderedFrame f = renderVisibility(scene, smallFrame(scene, c.samples));
     const FrameReadback& r = f.readback;
@@ -89,9 +89,7 @@ TEST_P(WorklistTest, ShadingSamplesMatchUniqueIds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, WorklistTest,
-                         ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
-                                           Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4},
-                                           Case{"spheres", 2}, Case{"spheres", 8}),
+                         ::testing::ValuesIn(paperSceneCases()),
                          caseName<Case>);
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -169,10 +170,6 @@ glm::dvec3 CameraRays::through(glm::dvec2 p) const {
 }
 
 Renderer::Renderer(const Scene& scene, float time) : scene_(scene), time_(time) {
-    for (const Material& m : scene.materials)
-        if (m.alphaMasked() || !m.doubleSided)
-            throw std::invalid_argument("reference renderer: material '" + m.name +
-                                        "' is alpha-masked or single-sided, which it does not model");
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("reference renderer: rtcNewDevice failed");
     rtc_ = rtcNewScene(device_);
@@ -183,6 +180,7 @@ Renderer::Renderer(const Scene& scene, float time) : scene_(scene), time_(time) 
         const Material& mat = scene.materials.at(inst.material);
         glm::dmat4 t(inst.transform);
         normalToWorld_.push_back(glm::transpose(glm::inverse(glm::dmat3(t))));
+        mirrored_.push_back(glm::determinant(glm::dmat3(t)) < 0.0);
         // The vertex shaders: static, or foliage swaying in the wind: a
         // horizontal offset growing with the square of the object-space
         // height, phase from the world position (x, z).
@@ -254,23 +252,84 @@ double Renderer::viewDepth(const CameraRays& rays, glm::dvec2 pixel, uint32_t in
     return glm::dot(planePoint(rays, pixel, instance, tri) - rays.origin, rays.forward);
 }
 
-glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 pixel) const {
-    glm::dvec3 d = rays.through(pixel);
+// The nearest surface along the ray through `sample`, skipping what the
+// raster passes would not keep there: back faces of single-sided materials
+// (front = counter-clockwise in object space, so a mirroring transform flips
+// it) and alpha-masked fragments whose alpha at the pixel centre, with the
+// 2x2 quad's uv differences, is under the cutoff.
+glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 sample) const {
+    glm::dvec3 d = rays.through(sample);
     double len = glm::length(d);
     glm::dvec3 u = d / len;
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    RTCRayHit rh{};
-    rh.ray.org_x = float(rays.origin.x), rh.ray.org_y = float(rays.origin.y), rh.ray.org_z = float(rays.origin.z);
-    rh.ray.dir_x = float(u.x), rh.ray.dir_y = float(u.y), rh.ray.dir_z = float(u.z);
-    rh.ray.tnear = float(rays.nearPlane * len);  // the near and far planes are view depths
-    rh.ray.tfar = float(rays.farPlane * len);
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(rtc_, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return glm::uvec2(kNone);
-    return {rh.hit.geomID, rh.hit.primID};
+    const glm::uvec2 pixel(uint32_t(std::floor(sample.x)), uint32_t(std::floor(sample.y)));
+    float tnear = float(rays.nearPlane * len);  // the near and far planes are view depths
+    for (int layer = 0; layer < 64; ++layer) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh{};
+        rh.ray.org_x = float(rays.origin.x), rh.ray.org_y = float(rays.origin.y), rh.ray.org_z = float(rays.origin.z);
+        rh.ray.dir_x = float(u.x), rh.ray.dir_y = float(u.y), rh.ray.dir_z = float(u.z);
+        rh.ray.tnear = tnear;
+        rh.ray.tfar = float(rays.farPlane * len);
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(rtc_, &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return glm::uvec2(kNone);
+        const uint32_t instance = rh.hit.geomID, tri = rh.hit.primID;
+        const Material& m = scene_.materials[scene_.instances[instance].material];
+        bool kept = true;
+        if (!m.doubleSided) {
+            auto t = triangle(instance, tri);
+            bool facesAway = glm::dot(glm::cross(t[1] - t[0], t[2] - t[0]), d) > 0.0;
+            kept = facesAway == mirrored_[instance];
+        }
+        if (kept && m.alphaMasked()) {
+            Settings quad;
+            quad.derivatives = Settings::Derivatives::QuadFine;
+            TexCoords tc = texCoords(quad, rays, pixel, instance, tri);
+            double a = m.opacity;
+            if (m.texture >= 0) a *= sampleTextureGrad(scene_.textures[size_t(m.texture)], tc.uv, tc.dx, tc.dy).a;
+            kept = a >= m.alphaCutoff;
+        }
+        if (kept) return {instance, tri};
+        tnear = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity());
+    }
+    return glm::uvec2(kNone);
+}
+
+Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance,
+                                        uint32_t tri) const {
+    const Instance& inst = scene_.instances[instance];
+    const Mesh& mesh = scene_.meshes[inst.mesh];
+    const Material& m = scene_.materials[inst.material];
+    auto t = triangle(instance, tri);
+    const Vertex* v[3] = {&mesh.vertices[mesh.indices[3 * tri]], &mesh.vertices[mesh.indices[3 * tri + 1]],
+                          &mesh.vertices[mesh.indices[3 * tri + 2]]};
+    auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
+    auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
+    const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
+    TexCoords tc;
+    tc.uv0 = uvAt(bary(centre));
+    // uv differentials: the neighbouring pixel centres' rays on the same
+    // plane, or the differences across the pixel's 2x2 quad (helper pixels
+    // outside the triangle extrapolate its plane, as attribute interpolation does).
+    if (s.derivatives == Settings::Derivatives::NeighbourRays) {
+        tc.dx0 = uvAt(bary(centre + glm::dvec2(1, 0))) - tc.uv0;
+        tc.dy0 = uvAt(bary(centre + glm::dvec2(0, 1))) - tc.uv0;
+    } else {
+        const glm::dvec2 q = glm::dvec2(pixel.x & ~1u, pixel.y & ~1u) + 0.5;
+        tc.dx0 = uvAt(bary({q.x + 1, centre.y})) - uvAt(bary({q.x, centre.y}));
+        tc.dy0 = uvAt(bary({centre.x, q.y + 1})) - uvAt(bary({centre.x, q.y}));
+    }
+    // The material's affine uv transform, then params.xy.
+    const glm::dvec2 scale(m.params.x, m.params.y);
+    auto xform = [&](glm::dvec2 p, double w) {
+        return glm::dvec2(m.uvRow0.x * p.x + m.uvRow0.y * p.y + m.uvRow0.z * w,
+                          m.uvRow1.x * p.x + m.uvRow1.y * p.y + m.uvRow1.z * w) * scale;
+    };
+    tc.uv = xform(tc.uv0, 1.0), tc.dx = xform(tc.dx0, 0.0), tc.dy = xform(tc.dy0, 0.0);
+    return tc;
 }
 
 glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri,
@@ -282,26 +341,13 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
     const Vertex* v[3] = {&mesh.vertices[mesh.indices[3 * tri]], &mesh.vertices[mesh.indices[3 * tri + 1]],
                           &mesh.vertices[mesh.indices[3 * tri + 2]]};
     auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
-    auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
     const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
     glm::dvec3 b = bary(centre);
     glm::dvec3 pos = b.x * t[0] + b.y * t[1] + b.z * t[2];
     const glm::dmat3& nw = normalToWorld_[instance];
     glm::dvec3 n = glm::normalize(b.x * (nw * dvec(v[0]->normal)) + b.y * (nw * dvec(v[1]->normal)) +
                                   b.z * (nw * dvec(v[2]->normal)));
-    glm::dvec2 uv0 = uvAt(b);
-    // uv differentials: the neighbouring pixel centres' rays on the same
-    // plane, or the differences across the pixel's 2x2 quad (helper pixels
-    // outside the triangle extrapolate its plane, as attribute interpolation does).
-    glm::dvec2 dUVdx, dUVdy;
-    if (s.derivatives == Settings::Derivatives::NeighbourRays) {
-        dUVdx = uvAt(bary(centre + glm::dvec2(1, 0))) - uv0;
-        dUVdy = uvAt(bary(centre + glm::dvec2(0, 1))) - uv0;
-    } else {
-        const glm::dvec2 q = glm::dvec2(pixel.x & ~1u, pixel.y & ~1u) + 0.5;
-        dUVdx = uvAt(bary({q.x + 1, centre.y})) - uvAt(bary({q.x, centre.y}));
-        dUVdy = uvAt(bary({centre.x, q.y + 1})) - uvAt(bary({centre.x, q.y}));
-    }
+    const TexCoords tc = texCoords(s, rays, pixel, instance, tri);
     glm::dvec3 viewDir = glm::normalize(rays.origin - pos);
 
     // Surface: material constants, the affine uv transform then params.xy.
@@ -310,13 +356,8 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
     double exponent = m.exponent;
     glm::dvec3 emissive = dvec(m.emissive);
     if (m.emissiveTexture >= 0)
-        emissive *= glm::dvec3(sampleTextureGrad(scene_.textures[size_t(m.emissiveTexture)], uv0, dUVdx, dUVdy, s.lodShift));
-    const glm::dvec2 scale(m.params.x, m.params.y);
-    auto xform = [&](glm::dvec2 p, double w) {
-        return glm::dvec2(m.uvRow0.x * p.x + m.uvRow0.y * p.y + m.uvRow0.z * w,
-                          m.uvRow1.x * p.x + m.uvRow1.y * p.y + m.uvRow1.z * w) * scale;
-    };
-    glm::dvec2 uv = xform(uv0, 1.0), dx = xform(dUVdx, 0.0), dy = xform(dUVdy, 0.0);
+        emissive *= glm::dvec3(sampleTextureGrad(scene_.textures[size_t(m.emissiveTexture)], tc.uv0, tc.dx0, tc.dy0, s.lodShift));
+    const glm::dvec2 uv = tc.uv, dx = tc.dx, dy = tc.dy;
     auto tex = [&]() {
         if (m.texture < 0) return glm::dvec4(1.0);  // a white texture where the material has none
         return sampleTextureGrad(scene_.textures[size_t(m.texture)], uv, dx, dy, s.lodShift);

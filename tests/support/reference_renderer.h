@@ -81,8 +81,7 @@ struct CameraRays {
 class Renderer {
 public:
     // World-space geometry at `time` (its own vertex shaders: transform and
-    // foliage sway). Throws std::invalid_argument for what it does not model:
-    // alpha-masked or single-sided materials.
+    // foliage sway).
     Renderer(const Scene& scene, float time);
     ~Renderer();
     Renderer(const Renderer&) = delete;
@@ -99,13 +98,19 @@ public:
     glm::dvec3 planePoint(const CameraRays& rays, glm::dvec2 pixel, uint32_t instance, uint32_t tri) const;
 
 private:
+    struct TexCoords {
+        glm::dvec2 uv0, dx0, dy0;  // the mesh's coordinates and their pixel differentials
+        glm::dvec2 uv, dx, dy;     // after the material's transform (the base color texture's)
+    };
+    TexCoords texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri) const;
     glm::dvec3 shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri, bool& lit) const;
-    glm::uvec2 cast(const CameraRays& rays, glm::dvec2 pixel) const;
+    glm::uvec2 cast(const CameraRays& rays, glm::dvec2 sample) const;
 
     const Scene& scene_;
     float time_;
     std::vector<std::vector<glm::dvec3>> positions_;  // per instance, per mesh vertex
     std::vector<glm::dmat3> normalToWorld_;           // per instance
+    std::vector<bool> mirrored_;                      // per instance: the transform flips winding
     RTCDevice device_ = nullptr;
     RTCScene rtc_ = nullptr;
 };

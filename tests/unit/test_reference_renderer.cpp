@@ -123,5 +123,43 @@ TEST(ReferenceRenderer, CentrePixelOfALitQuadByHand) {
     EXPECT_EQ(f.lightReached[0], 1);
 }
 
+// The coverage-weighted resolve at every sample count: a quad's edge through
+// one pixel at x = 0.6 covers the standard sample locations left of it (1 of
+// 1, 1 of 2, 2 of 4, 5 of 8), and the pixel is that share of the fully
+// covered pixel's colour plus the rest of the clear colour.
+TEST(ReferenceRenderer, EdgePixelIsTheCoveredShareAtEverySampleCount) {
+    Scene scene;
+    scene.clearColor = {0.2f, 0.4f, 0.6f};
+    scene.camera.position = {0, 0, 3};
+    scene.camera.target = {0, 0, 0};
+    const double tanHalf = std::tan(double(scene.camera.fovYDegrees) * 3.14159265358979 / 360.0);
+    const float edge = float((2.0 * 0.6 - 1.0) * tanHalf * 3.0);  // world x of the rays through pixel x = 0.6
+    auto quad = [](float right) {
+        Mesh m;
+        m.vertices = {{{-10, -10, 0}, {0, 0, 1}, {0, 1}}, {{right, -10, 0}, {0, 0, 1}, {1, 1}},
+                      {{right, 10, 0}, {0, 0, 1}, {1, 0}}, {{-10, 10, 0}, {0, 0, 1}, {0, 0}}};
+        m.indices = {0, 1, 2, 0, 2, 3};
+        return m;
+    };
+    scene.meshes = {quad(edge), quad(10.0f)};
+    scene.materials.resize(1);
+    scene.materials[0].diffuse = glm::vec3(0.9f, 0.5f, 0.1f);
+    Scene full = scene;
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    full.instances.push_back({glm::mat4(1.0f), 1, 0});
+    ref::Renderer partial(scene, 0.0f), covered(full, 0.0f);
+    const std::pair<uint32_t, uint32_t> expected[] = {{1, 1}, {2, 1}, {4, 2}, {8, 5}};
+    for (auto [n, k] : expected) {
+        ref::Settings s;
+        s.camera = scene.camera;
+        s.width = s.height = 1;
+        s.samples = n;
+        glm::dvec3 c = covered.render(s).linear[0], p = partial.render(s).linear[0];
+        glm::dvec3 want = (double(k) / n) * c + (1.0 - double(k) / n) * glm::dvec3(scene.clearColor);
+        for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(p[ch], want[ch], 1e-6) << n << " samples, channel " << ch;
+        EXPECT_GT(glm::length(c - glm::dvec3(scene.clearColor)), 0.1);
+    }
+}
+
 }  // namespace
 }  // namespace vb::test

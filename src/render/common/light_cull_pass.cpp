@@ -5,7 +5,7 @@
 namespace vb {
 
 LightCullPass::LightCullPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ctx_(ctx), scene_(scene), settings_(s) {
+    : ScenePass(ctx, scene, s) {
     tilesX_ = (s.width + kTileWidth - 1) / kTileWidth;
     tilesY_ = (s.height + kTileHeight - 1) / kTileHeight;
 }

@@ -4,21 +4,17 @@
 // then up to kMaxTileLights indices) and "light list stats".
 #pragma once
 
-#include "render/frame_graph.h"
-#include "render/gpu_scene.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
-class LightCullPass : public Pass {
+class LightCullPass : public ScenePass {
 public:
     LightCullPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
     void declare(FrameGraph& graph) override;
     void build(const FrameGraph& graph) override;
 
 private:
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     uint32_t tilesX_, tilesY_;
     Pipeline pipeline_;
     DescriptorPool pool_;

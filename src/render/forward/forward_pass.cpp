@@ -7,7 +7,7 @@
 namespace vb {
 
 ForwardPass::ForwardPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ctx_(ctx), scene_(scene), settings_(s) {}
+    : ScenePass(ctx, scene, s) {}
 
 void ForwardPass::declare(FrameGraph& g) {
     std::vector<Access> accesses = {{res::kDepth, Use::DepthTest}, {res::kTileLights, Use::StorageRead},

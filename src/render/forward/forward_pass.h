@@ -9,11 +9,11 @@
 #include <memory>
 
 #include "render/common/surface_draws.h"
-#include "render/frame_graph.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
-class ForwardPass : public Pass {
+class ForwardPass : public ScenePass {
 public:
     ForwardPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
     void declare(FrameGraph& graph) override;
@@ -22,9 +22,6 @@ public:
 private:
     void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
 
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     std::unique_ptr<SurfaceDraws> draws_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;

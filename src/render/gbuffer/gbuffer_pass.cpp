@@ -10,7 +10,7 @@
 namespace vb {
 
 GBufferPass::GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ctx_(ctx), scene_(scene), settings_(s) {}
+    : ScenePass(ctx, scene, s) {}
 
 std::vector<const char*> GBufferPass::colorTargets() const {
     std::vector<const char*> c = {res::kGbufferPosition, res::kGbufferNormal, res::kGbufferDiffuse,

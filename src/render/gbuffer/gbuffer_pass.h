@@ -7,11 +7,11 @@
 #include <memory>
 
 #include "render/common/surface_draws.h"
-#include "render/frame_graph.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
-class GBufferPass : public Pass {
+class GBufferPass : public ScenePass {
 public:
     GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
     void declare(FrameGraph& graph) override;
@@ -21,9 +21,6 @@ private:
     std::vector<const char*> colorTargets() const;  // in attachment (fragment output) order
     void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
 
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     std::unique_ptr<SurfaceDraws> draws_;
     DescriptorPool pool_;
     VkDescriptorSet emptySet_ = VK_NULL_HANDLE;

@@ -9,7 +9,7 @@
 namespace vb {
 
 LightingPass::LightingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ctx_(ctx), scene_(scene), settings_(s) {
+    : ScenePass(ctx, scene, s) {
     const uint32_t shared = vbgl::kTilePixels * s.samples * 12 + vbgl::kMaxTileLights * sizeof(vbgl::GpuLight) + 16;
     if (shared > ctx.info().maxComputeSharedMemory)
         throw Error(fmt::format("{} samples need {} bytes of compute shared memory; device '{}' has {}", s.samples,

@@ -3,21 +3,17 @@
 // "shading-sample counts".
 #pragma once
 
-#include "render/frame_graph.h"
-#include "render/gpu_scene.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
-class LightingPass : public Pass {
+class LightingPass : public ScenePass {
 public:
     LightingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
     void declare(FrameGraph& graph) override;
     void build(const FrameGraph& graph) override;
 
 private:
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     Pipeline pipeline_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;

@@ -17,7 +17,7 @@ uint32_t sharedBytes(uint32_t samples) {
 }  // namespace
 
 ShadingPass::ShadingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ctx_(ctx), scene_(scene), settings_(s) {
+    : ScenePass(ctx, scene, s) {
     if (sharedBytes(s.samples) > ctx.info().maxComputeSharedMemory)
         throw Error(fmt::format("{} samples need {} bytes of compute shared memory; device '{}' has {}", s.samples,
                                 sharedBytes(s.samples), ctx.info().name, ctx.info().maxComputeSharedMemory));

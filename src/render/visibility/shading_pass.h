@@ -7,12 +7,11 @@
 #include <map>
 #include <tuple>
 
-#include "render/frame_graph.h"
-#include "render/gpu_scene.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
-class ShadingPass : public Pass {
+class ShadingPass : public ScenePass {
 public:
     ShadingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
     void declare(FrameGraph& graph) override;
@@ -21,9 +20,6 @@ public:
 private:
     const Pipeline& kernel(const Material& m) const;
 
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     // One pipeline per (surface shader, vertex shader): the kernel of a material.
     std::map<std::tuple<uint32_t, uint32_t>, Pipeline> kernels_;
     DescriptorPool pool_;

@@ -8,7 +8,7 @@ namespace vb {
 
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
                                VisibilityOutput output)
-    : ctx_(ctx), scene_(scene), settings_(settings), ids_(output == VisibilityOutput::Ids) {}
+    : ScenePass(ctx, scene, settings), ids_(output == VisibilityOutput::Ids) {}
 
 void VisibilityPass::declare(FrameGraph& g) {
     std::vector<Access> accesses = {{res::kDepth, Use::DepthTarget}};

@@ -4,14 +4,13 @@
 // pipeline, the lower bound the paper compares the visibility pass to.
 #pragma once
 
-#include "render/frame_graph.h"
-#include "render/gpu_scene.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
 enum class VisibilityOutput { Ids, DepthOnly };
 
-class VisibilityPass : public Pass {
+class VisibilityPass : public ScenePass {
 public:
     VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, VisibilityOutput output);
     void declare(FrameGraph& graph) override;
@@ -20,9 +19,6 @@ public:
 private:
     void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
 
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     bool ids_;
     Pipeline pipeline_;
     // Alpha-tested materials: their own pipeline with the material texture (set 2).

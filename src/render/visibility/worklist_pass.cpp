@@ -14,7 +14,7 @@ uint32_t WorklistPass::recordCapacity(const GpuScene& scene, const FrameSettings
 }
 
 WorklistPass::WorklistPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ctx_(ctx), scene_(scene), settings_(s) {
+    : ScenePass(ctx, scene, s) {
     tilesX_ = (s.width + kTileWidth - 1) / kTileWidth;
     tilesY_ = (s.height + kTileHeight - 1) / kTileHeight;
     push_.recordCapacity = recordCapacity(scene, s);

@@ -3,12 +3,11 @@
 // offsets ("worklist counters") and the shading pass's "dispatch arguments".
 #pragma once
 
-#include "render/frame_graph.h"
-#include "render/gpu_scene.h"
+#include "render/scene_pass.h"
 
 namespace vb {
 
-class WorklistPass : public Pass {
+class WorklistPass : public ScenePass {
 public:
     WorklistPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
     void declare(FrameGraph& graph) override;
@@ -18,9 +17,6 @@ public:
     static uint32_t recordCapacity(const GpuScene& scene, const FrameSettings& settings);
 
 private:
-    const Context& ctx_;
-    const GpuScene& scene_;
-    FrameSettings settings_;
     uint32_t tilesX_, tilesY_;
     vbgl::WorklistPush push_{};
     Pipeline build_, sort_;
