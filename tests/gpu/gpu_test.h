@@ -102,10 +102,17 @@ inline FrameSettings smallFrame(const Scene& scene, uint32_t samples, uint32_t w
     return s;
 }
 
-// Cross-pipeline tolerance: PSNR and the fraction of pixels over a channel threshold.
-constexpr double kMinPsnr = 40.0;
+// Cross-pipeline tolerance: PSNR and the fraction of pixels over a channel
+// threshold (tests/gpu/test_pipelines.cpp: what it absorbs, what is measured).
+// 0.02% of 320x180 is 11 pixels. A case that cannot meet it passes its own,
+// measured PictureBound and says why beside it.
+constexpr double kMinPsnr = 50.0;
 constexpr int kChannelThreshold = 4;
-constexpr double kMaxFractionOver = 0.001;
+constexpr double kMaxFractionOver = 0.0002;
+struct PictureBound {
+    double minPsnr = kMinPsnr;
+    double maxFractionOver = kMaxFractionOver;
+};
 
 struct PipelineImage {
     Rgba8Image image;
@@ -121,7 +128,8 @@ inline PipelineImage renderWith(PipelineKind kind, GpuScene& scene, const FrameS
 }
 
 // The cross-pipeline bound (tests/gpu/test_pipelines.cpp says what it absorbs).
-inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const std::string& label) {
+inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const std::string& label,
+                               PictureBound bound = {}) {
     GpuScene gs(gpu(), scene);
     PipelineImage vis = renderWith(PipelineKind::Visibility, gs, s);
     PipelineImage gb = renderWith(PipelineKind::GBuffer, gs, s);
@@ -132,8 +140,8 @@ inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const
         ImageDifference d = compareImages(*p.a, *p.b, kChannelThreshold);
         std::printf("[pipelines] %s %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", label.c_str(), p.name, d.psnr,
                     100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);
-        EXPECT_GE(d.psnr, kMinPsnr) << label << " " << p.name;
-        EXPECT_LE(d.fractionOver, kMaxFractionOver) << label << " " << p.name;
+        EXPECT_GE(d.psnr, bound.minPsnr) << label << " " << p.name;
+        EXPECT_LE(d.fractionOver, bound.maxFractionOver) << label << " " << p.name;
     }
     // The G-buffer's worklist-free lighting and the per-material dispatches
     // shade the same records: one per unique ID per pixel.
@@ -145,10 +153,10 @@ inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const
 }
 
 inline void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label,
-                               const Camera* camera = nullptr) {
+                               const Camera* camera = nullptr, PictureBound bound = {}) {
     FrameSettings s = smallFrame(scene, samples);
     if (camera) s.camera = *camera;
-    expectSamePictures(scene, s, label);
+    expectSamePictures(scene, s, label, bound);
 }
 
 }  // namespace vb::test

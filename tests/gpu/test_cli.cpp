@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/image_io.h"
@@ -92,15 +93,26 @@ TEST(Cli, RenderWritesImageStatsAndIdDump) {
     EXPECT_GT(covered, words.size() / 8);
 }
 
+// Each --view writes that view's false colours of the frame: exactly
+// renderDebugView of the same frame rendered here, and not the shaded image.
 TEST(Cli, DebugViewsRender) {
+    const Scene& scene = paperScene("spheres");
+    RenderedFrame f = renderVisibility(scene, smallFrame(scene, 4, 64, 48));
     for (std::string view : {"ids", "instances", "materials", "tiles", "samples", "lights"}) {
         std::string png = tmp("view_" + view + ".png");
         CliRun r = visbuf("render --validate --scene spheres --samples 4 --width 64 --height 48 --view " + view + " --out " + png);
         ASSERT_EQ(r.status, 0) << view << ": " << r.err;
         Rgba8Image img = readPng(png);
-        bool colored = false;
-        for (size_t i = 0; i < img.pixels.size(); i += 4) colored |= img.pixels[i] > 40 || img.pixels[i + 1] > 40;
-        EXPECT_TRUE(colored) << view;
+        Rgba8Image want = renderDebugView(f.readback, parseDebugView(view));
+        ASSERT_EQ(img.pixels.size(), want.pixels.size()) << view;
+        size_t differing = 0;
+        for (size_t i = 0; i < img.pixels.size(); ++i) differing += img.pixels[i] != want.pixels[i];
+        EXPECT_EQ(differing, 0u) << view << ": bytes that are not the debug view's";
+        EXPECT_NE(img.pixels, f.color) << view << ": the shaded image";
+        std::set<uint32_t> colours;
+        for (size_t i = 0; i < img.pixels.size(); i += 4)
+            colours.insert(img.pixels[i] | img.pixels[i + 1] << 8 | img.pixels[i + 2] << 16);
+        EXPECT_GE(colours.size(), 2u) << view << ": one flat colour";
     }
 }
 

@@ -1,6 +1,9 @@
 // Golden images of the paper's scenes and of a few glTF files no one here
 // wrote (Debian's assimp-testmodels) at 1 and 4 samples per pixel, and
-// determinism (two renders are byte-identical).
+// determinism (two renders are byte-identical). The visibility pipeline's
+// goldens are named <scene>_<n>spp.png; the G-buffer and forward pipelines
+// have their own for the paper scenes (gbuffer_..., forward_...), so a change
+// that moved all three pipelines alike still shows.
 //
 // Tolerance: a pixel differs when any channel differs by more than 5/255; at
 // most 0.1% of pixels may differ. Renders are deterministic on one driver, so
@@ -24,8 +27,20 @@ struct Case {
     std::string scene;  // golden image name; a procedural scene unless `file` is set
     uint32_t samples;
     std::string file = {};  // under /usr/share/assimp/models/glTF2
+    PipelineKind pipeline = PipelineKind::Visibility;
+    // Golden file stem and test name: the visibility pipeline's unprefixed.
+    std::string name() const {
+        std::string prefix = pipeline == PipelineKind::Visibility ? "" : pipelineName(pipeline) + "_";
+        return prefix + scene + "_" + std::to_string(samples) + "spp";
+    }
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << " " << c.samples << " spp"; }
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name(); }
+
+std::vector<uint8_t> render(const Scene& scene, const FrameSettings& s, PipelineKind kind) {
+    if (kind == PipelineKind::Visibility) return renderVisibility(scene, s).color;
+    GpuScene gs(gpu(), scene);
+    return renderWith(kind, gs, s).image.pixels;
+}
 
 class GoldenTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
@@ -41,12 +56,12 @@ TEST_P(GoldenTest, MatchesGoldenImage) {
     const Scene& scene = c.file.empty() ? paperScene(c.scene) : loaded;
     FrameSettings s = smallFrame(scene, c.samples);
     s.shadingStats = false;
-    RenderedFrame a = renderVisibility(scene, s);
-    RenderedFrame b = renderVisibility(scene, s);
-    EXPECT_EQ(a.color, b.color) << "two renders differ";
+    std::vector<uint8_t> a = render(scene, s, c.pipeline);
+    std::vector<uint8_t> b = render(scene, s, c.pipeline);
+    EXPECT_EQ(a, b) << "two renders differ";
 
-    std::string golden = std::string(VB_SOURCE_DIR) + "/tests/golden/" + c.scene + "_" + std::to_string(c.samples) + "spp.png";
-    Rgba8Image img{s.width, s.height, a.color};
+    std::string golden = std::string(VB_SOURCE_DIR) + "/tests/golden/" + c.name() + ".png";
+    Rgba8Image img{s.width, s.height, a};
     if (std::getenv("VISBUF_UPDATE_GOLDEN")) {
         writePng(golden, img);
         GTEST_SKIP() << "wrote " << golden;
@@ -67,7 +82,7 @@ TEST_P(GoldenTest, MatchesGoldenImage) {
     EXPECT_LE(fraction, kMaxDifferingFraction) << differing << " pixels differ by more than " << kChannelTolerance
                                               << "/255 (max " << maxDiff << ")";
     if (fraction > kMaxDifferingFraction) {
-        std::string out = std::filesystem::temp_directory_path() / (c.scene + "_" + std::to_string(c.samples) + "spp_actual.png");
+        std::string out = std::filesystem::temp_directory_path() / (c.name() + "_actual.png");
         writePng(out, img);
         ADD_FAILURE() << "actual image written to " << out;
     }
@@ -79,8 +94,20 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,
                                            Case{"gltf_2CylinderEngine", 4, "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"},
                                            Case{"gltf_BoxTextured", 1, "BoxTextured-glTF/BoxTextured.gltf"},
                                            Case{"gltf_TextureTransformTest", 4, "textureTransform/TextureTransformTest.gltf"},
-                                           Case{"gltf_ClearCoatTest", 4, "ClearCoat-glTF/ClearCoatTest.gltf"}),
-                         caseName<Case>);
+                                           Case{"gltf_ClearCoatTest", 4, "ClearCoat-glTF/ClearCoatTest.gltf"},
+                                           Case{"warehouse", 1, {}, PipelineKind::GBuffer},
+                                           Case{"warehouse", 4, {}, PipelineKind::GBuffer},
+                                           Case{"ecosystem", 1, {}, PipelineKind::GBuffer},
+                                           Case{"ecosystem", 4, {}, PipelineKind::GBuffer},
+                                           Case{"spheres", 1, {}, PipelineKind::GBuffer},
+                                           Case{"spheres", 4, {}, PipelineKind::GBuffer},
+                                           Case{"warehouse", 1, {}, PipelineKind::Forward},
+                                           Case{"warehouse", 4, {}, PipelineKind::Forward},
+                                           Case{"ecosystem", 1, {}, PipelineKind::Forward},
+                                           Case{"ecosystem", 4, {}, PipelineKind::Forward},
+                                           Case{"spheres", 1, {}, PipelineKind::Forward},
+                                           Case{"spheres", 4, {}, PipelineKind::Forward}),
+                         [](const auto& info) { return info.param.name(); });
 
 }  // namespace
 }  // namespace vb::test

@@ -1,5 +1,6 @@
 // Independent oracle: visibility IDs decoded from the GPU buffer agree with an
-// Embree primary-ray cast at pixel centres on >= 99.5% of pixels, and the
+// Embree primary-ray cast at pixel centres on all but a measured few pixels
+// (kAgreement), never many on one instance, and the
 // shading pass's barycentrics agree with Embree's where both hit the same
 // triangle: on >= 99% of those pixels within 1e-3, and on every one within
 // max(1e-3, the fp32 floor of that ray and triangle). Both sides are fp32; a
@@ -9,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -20,8 +22,23 @@
 namespace vb::test {
 namespace {
 
+// Disagreements stay scattered: an instance may have at most 5 wrong pixels
+// or, one with many parts (a tree of thousands of leaves, a rack, the wide-ID
+// grid behind 40,000 sub-pixel triangles), wrong pixels along its many
+// silhouettes up to kMaxWrongShare of its pixels. A wrong ID over a whole
+// object (100% of it) fails either way.
+constexpr uint32_t kMaxWrongPerInstance = 5;
+constexpr double kMaxWrongShare = 0.02;  // measured at most 0.83% (the wide-ID grid; trees 0.71%)
+
 struct OracleResult {
     double agreement = 0;
+    // Pixels where the oracle and the pipeline name different instances,
+    // counted against each instance either side names (a different triangle
+    // of the same instance is an edge between neighbours: counted in
+    // `agreement` only). Of the instances with more than kMaxWrongPerInstance,
+    // the largest share of the instance's pixels that is wrong, and which.
+    uint32_t worstInstanceWrong = 0, worstInstance = kNoHit;
+    double worstWrongShare = 0;
     double maxBaryError = 0;
     double worstRatio = 0;  // barycentric error over its bound (1e-3 or the fp32 floor, whichever is larger)
     uint64_t hits = 0, within1e3 = 0;
@@ -37,12 +54,20 @@ OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float t
     auto hits = caster.castPrimary(camera, w, h);
     OracleResult out;
     uint64_t agree = 0;
+    std::map<uint32_t, uint32_t> wrongPerInstance, oraclePixels, pipelinePixels;
+    static_assert(kNoHit == vbgl::kBackgroundId);
     for (uint32_t y = 0; y < h; ++y)
         for (uint32_t x = 0; x < w; ++x) {
             const RayHit& e = hits[size_t(y) * w + x];
             glm::uvec2 id = f.readback.id(x, y, 0);
             bool same = e.hit() ? (id.x == e.instance && id.y == e.triangle) : id.x == vbgl::kBackgroundId;
             agree += same;
+            if (e.hit()) oraclePixels[e.instance]++;
+            if (id.x != vbgl::kBackgroundId) pipelinePixels[id.x]++;
+            if (id.x != e.instance) {  // kNoHit == kBackgroundId: both mean a miss
+                if (e.hit()) wrongPerInstance[e.instance]++;
+                if (id.x != vbgl::kBackgroundId) wrongPerInstance[id.x]++;
+            }
             if (same && e.hit()) {
                 glm::vec2 b = f.readback.barycentrics[size_t(y) * w + x];
                 double err = std::max(std::abs(b.x - e.u), std::abs(b.y - e.v));
@@ -67,6 +92,11 @@ OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float t
             }
         }
     out.agreement = double(agree) / double(w * h);
+    for (auto [instance, wrong] : wrongPerInstance) {
+        if (wrong <= kMaxWrongPerInstance) continue;
+        double share = double(wrong) / double(std::max(oraclePixels[instance], pipelinePixels[instance]));
+        if (share > out.worstWrongShare) out.worstWrongShare = share, out.worstInstanceWrong = wrong, out.worstInstance = instance;
+    }
     return out;
 }
 
@@ -77,22 +107,43 @@ Camera orbit(const Camera& c, float radians, float scale) {
     return o;
 }
 
+// ID agreement per scene and camera, 0.1 percentage point below what
+// lavapipe measures at 320x180 (in the comment; 0.1 pp is 58 pixels), or the
+// earlier 99.5% floor where that is higher.
+// The disagreements are pixel centres on or within fp32 of an edge, where
+// the rasterizer's fixed-point edge functions and Embree's watertight test
+// may pick different neighbours, and sub-pixel leaves and debris.
+struct AgreementBound {
+    const char* scene;
+    double camera[2];  // the scene camera at time 0; orbited at time 2.5
+};
+constexpr AgreementBound kAgreement[] = {
+    {"warehouse", {0.99788, 0.99891}},  // measured 99.8889%, 99.9913%
+    {"ecosystem", {0.995, 0.99525}},    // measured 99.5833%, 99.6250%
+    {"spheres", {0.99813, 0.99808}},    // measured 99.9132%, 99.9080%
+};
+
 class OracleTest : public GpuTest, public ::testing::WithParamInterface<std::string> {};
 
 TEST_P(OracleTest, IdsAndBarycentricsMatchEmbree) {
     const Scene& scene = paperScene(GetParam());
+    const AgreementBound* bound = nullptr;
+    for (const AgreementBound& b : kAgreement)
+        if (GetParam() == b.scene) bound = &b;
+    ASSERT_NE(bound, nullptr);
     struct View { Camera camera; float time; };
     std::vector<View> views = {{scene.camera, 0.0f}, {orbit(scene.camera, 0.5f, 0.8f), 2.5f}};
     for (size_t i = 0; i < views.size(); ++i) {
         OracleResult r = compareWithEmbree(scene, views[i].camera, views[i].time);
         SCOPED_TRACE("camera " + std::to_string(i));
-        EXPECT_GE(r.agreement, 0.995);
+        EXPECT_GE(r.agreement, bound->camera[i]);
+        EXPECT_LE(r.worstWrongShare, kMaxWrongShare) << r.worstInstanceWrong << " wrong pixels on instance " << r.worstInstance;
         EXPECT_GT(r.hits, 320u * 180u / 4) << "camera sees too little geometry to be a useful check";
         EXPECT_LE(r.worstRatio, 1.0) << "a barycentric differs by more than max(1e-3, fp32 floor)";
         EXPECT_GE(double(r.within1e3), 0.99 * double(r.hits)) << "fewer than 99% of shared hits within 1e-3";
-        std::printf("[oracle] %s camera %zu: %.4f%% of pixels agree; barycentrics within 1e-3 on %.3f%% of %llu "
+        std::printf("[oracle] %s camera %zu: %.4f%% of pixels agree, %u wrong on instance %u (%.2f%% of it); barycentrics within 1e-3 on %.3f%% of %llu "
                     "shared hits, max error %.2e, worst error/bound %.2f\n",
-                    GetParam().c_str(), i, 100.0 * r.agreement, 100.0 * double(r.within1e3) / double(r.hits),
+                    GetParam().c_str(), i, 100.0 * r.agreement, r.worstInstanceWrong, r.worstInstance, 100.0 * r.worstWrongShare, 100.0 * double(r.within1e3) / double(r.hits),
                     (unsigned long long)r.hits, r.maxBaryError, r.worstRatio);
     }
 }
@@ -136,7 +187,10 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
     GpuScene probe(gpu(), scene);
     ASSERT_TRUE(probe.ids().wide) << probe.ids().describe();
     OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
-    EXPECT_GE(r.agreement, 0.995);
+    std::printf("[oracle] wide ids: %.4f%% of pixels agree, %u wrong on instance %u (%.2f%% of it), max error %.2e\n",
+                100.0 * r.agreement, r.worstInstanceWrong, r.worstInstance, 100.0 * r.worstWrongShare, r.maxBaryError);
+    EXPECT_GE(r.agreement, 0.995);  // measured 99.5781%
+    EXPECT_LE(r.worstWrongShare, kMaxWrongShare) << r.worstInstanceWrong << " wrong pixels on instance " << r.worstInstance;
     EXPECT_LE(r.maxBaryError, 1e-3);  // large triangles near the camera: no fp32 floor to speak of
 }
 
@@ -185,7 +239,10 @@ TEST_F(GpuTest, WideIdsFromAGeneratedGltfFileMatchEmbree) {
     GpuScene probe(gpu(), scene);
     ASSERT_TRUE(probe.ids().wide) << probe.ids().describe();
     OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
-    EXPECT_GE(r.agreement, 0.995);
+    std::printf("[oracle] wide ids from glTF: %.4f%% of pixels agree, %u wrong on instance %u (%.2f%% of it), max error %.2e\n",
+                100.0 * r.agreement, r.worstInstanceWrong, r.worstInstance, 100.0 * r.worstWrongShare, r.maxBaryError);
+    EXPECT_GE(r.agreement, 0.995);  // measured 99.5781%
+    EXPECT_LE(r.worstWrongShare, kMaxWrongShare) << r.worstInstanceWrong << " wrong pixels on instance " << r.worstInstance;
     EXPECT_LE(r.maxBaryError, 1e-3);
 }
 

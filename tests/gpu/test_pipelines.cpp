@@ -1,7 +1,9 @@
 // The visibility, G-buffer and forward pipelines draw the same pictures.
 //
-// Tolerance (every pair, each scene, 1 and 4 samples): PSNR >= 40 dB and at
-// most 0.1% of pixels with a channel more than 4/255 apart. What remains:
+// Tolerance (every pair, each scene, 1 and 4 samples): PSNR >= 50 dB and at
+// most 0.02% of pixels (11 of 320x180) with a channel more than 4/255 apart
+// (gpu_test.h). Measured on lavapipe: 52.7-77 dB; 0 to 0.0191% over, except
+// the two cases below with their own stated bound. What remains:
 //  - G-buffer storage: positions in half precision (refined by w, see
 //    gbuffer_layout.glsl), sphere-map normals in two halves, colors and the
 //    specular exponent in 8 bits: small shifts of sharp highlights.
@@ -27,16 +29,49 @@ using Case = SceneCase;
 
 class SamePicturesTest : public GpuTest, public ::testing::WithParamInterface<Case> {};
 
+// Spheres at 1 spp: the checker spheres' box filter (filteredChecker) widens
+// with the uv footprint, so the visibility pipeline's ray differentials and
+// the raster pipelines' one-sided 2x2-quad differences give it different
+// widths on the small, curved checks: 22 isolated pixels (0.0382%) differ by
+// 5-11/255 between visibility and G-buffer, 17 (0.0295%) against forward;
+// with the checker made flat, 2 (0.0035%). At 4 spp the resolve averages it
+// to 0.0191%, within the general bound.
+constexpr PictureBound kSpheres1spp{kMinPsnr, 0.0005};
+
 TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
     const Case c = GetParam();
     if (!supports(c.samples)) GTEST_SKIP() << c.samples << " samples unsupported";
-    expectSamePictures(paperScene(c.scene), c.samples, c.scene + " " + std::to_string(c.samples) + "spp");
+    PictureBound bound = c.scene == "spheres" && c.samples == 1 ? kSpheres1spp : PictureBound{};
+    expectSamePictures(paperScene(c.scene), c.samples, c.scene + " " + std::to_string(c.samples) + "spp", nullptr, bound);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest,
                          ::testing::Values(Case{"warehouse", 1}, Case{"warehouse", 4}, Case{"ecosystem", 1},
                                            Case{"ecosystem", 4}, Case{"spheres", 1}, Case{"spheres", 4}),
                          caseName<Case>);
+
+// At a second animation time: the ecosystem's foliage sways, and the
+// G-buffer and forward pipelines must move it as the visibility pipeline does.
+// The sway changes far more pixels between time 0 and 1.7 than the bound
+// lets differ, so a pipeline that ignored the time would fail.
+TEST_F(GpuTest, PipelinesAgreeWhileFoliageSways) {
+    const Scene& scene = paperScene("ecosystem");
+    FrameSettings s = smallFrame(scene, 1);
+    GpuScene gs(gpu(), scene);
+    Rgba8Image still = renderWith(PipelineKind::Visibility, gs, s).image;
+    s.time = 1.7f;
+    Rgba8Image swayed = renderWith(PipelineKind::Visibility, gs, s).image;
+    ImageDifference moved = compareImages(still, swayed, kChannelThreshold);
+    std::printf("[pipelines] ecosystem time 0 vs 1.7: %.3f%% of pixels over %d/255\n", 100.0 * moved.fractionOver,
+                kChannelThreshold);
+    EXPECT_GT(moved.fractionOver, 10 * kMaxFractionOver) << "the sway hardly shows: the test would not see a pipeline ignore time";
+    for (uint32_t samples : {1u, 4u}) {
+        if (!supports(samples)) continue;
+        FrameSettings t = smallFrame(scene, samples);
+        t.time = 1.7f;
+        expectSamePictures(scene, t, "ecosystem time 1.7 " + std::to_string(samples) + "spp");
+    }
+}
 
 // The reverse view: surfaces facing world -z face the camera, the one
 // direction a world-space sphere-map normal encoding cannot hold.
@@ -151,12 +186,21 @@ TEST_F(GpuTest, GrazingCheckerboardLodMatchesHardwareDerivatives) {
 // scripts/setup.sh), at their own cameras or framed from their bounds.
 class RealFilesTest : public GpuTest, public ::testing::WithParamInterface<std::string> {};
 
+// BoxTextured seen from its own camera has its top face at a grazing angle:
+// in a one-pixel strip (rows 41 and 43, the lower row of 2x2 quads) the
+// texture LOD from quad differences and from ray differentials differs and
+// the logo's mips differ by 5-10/255 there. 11 pixels (0.0191%) in the plain
+// files; the pbrSpecularGlossiness variant's material makes it 12-13
+// (0.0208%, 0.0226%).
+constexpr PictureBound kGrazingBoxTop{kMinPsnr, 0.0003};
+
 TEST_P(RealFilesTest, PipelinesAgree) {
     const std::string path = assimpGltf2(GetParam());
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels (scripts/setup.sh)";
     Scene scene = loadScene(path);
-    expectSamePictures(scene, 1, GetParam() + " 1spp");
-    if (supports(4)) expectSamePictures(scene, 4, GetParam() + " 4spp");
+    PictureBound bound = GetParam().find("pbrSpecularGlossiness") != std::string::npos ? kGrazingBoxTop : PictureBound{};
+    expectSamePictures(scene, 1, GetParam() + " 1spp", nullptr, bound);
+    if (supports(4)) expectSamePictures(scene, 4, GetParam() + " 4spp", nullptr, bound);
 }
 
 INSTANTIATE_TEST_SUITE_P(

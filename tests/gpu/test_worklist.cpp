@@ -20,6 +20,27 @@ TEST_P(WorklistTest, MatchesCpuRecomputation) {
     const FrameReadback& r = f.readback;
     const uint32_t materials = uint32_t(scene.materials.size());
 
+    // Every raw word names a triangle of the scene or is the background. The
+    // raw words, not r.ids: readFrame already maps out-of-range IDs to
+    // background. Decoded here by the layout's definition (id_layout.h).
+    const IdLayout& layout = f.scene->ids();
+    const std::vector<uint32_t> raw = readRawIds(gpu(), *f.pipeline);
+    const size_t words = layout.wide ? 2 : 1, count = size_t(r.width) * r.height * r.samples;
+    ASSERT_EQ(raw.size(), count * words);
+    for (size_t i = 0; i < count; ++i) {
+        uint64_t instance, triangle;
+        if (layout.wide) {
+            if (raw[2 * i] == vbgl::kBackgroundId && raw[2 * i + 1] == vbgl::kBackgroundId) continue;
+            instance = raw[2 * i], triangle = raw[2 * i + 1];
+        } else {
+            if (raw[i] == vbgl::kBackgroundId) continue;
+            instance = raw[i] >> layout.triangleBits, triangle = raw[i] & ((1ull << layout.triangleBits) - 1);
+        }
+        ASSERT_LT(instance, scene.instances.size()) << "sample " << i << " raw " << raw[words * i];
+        ASSERT_LT(triangle, scene.meshes[scene.instances[instance].mesh].triangleCount()) << "sample " << i;
+        ASSERT_EQ(r.ids[i], glm::uvec2(uint32_t(instance), uint32_t(triangle))) << "sample " << i;
+    }
+
     // CPU: the set of (tile, material) with at least one sample.
     std::set<std::pair<uint32_t, uint32_t>> expected;
     for (uint32_t y = 0; y < r.height; ++y)
@@ -27,8 +48,6 @@ TEST_P(WorklistTest, MatchesCpuRecomputation) {
             for (uint32_t s = 0; s < r.samples; ++s) {
                 glm::uvec2 id = r.id(x, y, s);
                 if (id.x == vbgl::kBackgroundId) continue;
-                ASSERT_LT(id.x, scene.instances.size());
-                ASSERT_LT(id.y, scene.meshes[scene.instances[id.x].mesh].triangleCount());
                 uint32_t tile = (y / vbgl::kTileHeight) * r.tilesX + x / vbgl::kTileWidth;
                 expected.insert({tile, scene.instances[id.x].material});
             }

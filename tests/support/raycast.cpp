@@ -12,6 +12,8 @@
 #include <embree3/rtcore.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "foliage_sway.h"
+
 namespace vb::test {
 
 namespace {
@@ -85,7 +87,16 @@ RayCaster::RayCaster(const Scene& scene, float time) : errors_(std::make_unique<
             const uint32_t triCount = mesh.triangleCount();
             std::vector<glm::vec3>& pos = positions_[i];
             pos.reserve(mesh.vertices.size());
-            for (const Vertex& v : mesh.vertices) pos.push_back(worldPosition(scene, inst, v, time));
+            // The instance transform, then the foliage sway from the tests' own
+            // definition (foliage_sway.h), not the GPU's header.
+            const Material* mat = inst.material < scene.materials.size() ? &scene.materials[inst.material] : nullptr;
+            const bool foliage = mat && mat->vertex == VertexShader::Foliage;
+            for (const Vertex& v : mesh.vertices) {
+                glm::vec3 p(inst.transform * glm::vec4(v.position, 1.0f));
+                if (foliage)
+                    p += glm::vec3(foliageSway(glm::dvec3(p), v.position.y, time, mat->vertexParams.x, mat->vertexParams.y));
+                pos.push_back(p);
+            }
             indices_[i].assign(mesh.indices.begin(), mesh.indices.begin() + size_t(triCount) * 3);
             for (uint32_t idx : indices_[i]) {
                 if (idx >= pos.size()) {

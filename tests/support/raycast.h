@@ -30,8 +30,9 @@ struct RayHit {
 
 class RayCaster {
 public:
-    // World-space triangles of every instance at `time` (vb::worldPosition per
-    // vertex, so animated foliage is included). One Embree geometry per
+    // World-space triangles of every instance at `time`: the instance transform
+    // and, for foliage materials, the sway of foliage_sway.h (the tests' own
+    // definition, not the GPU's). One Embree geometry per
     // instance with geomID == instance index, primID == mesh triangle index.
     // Instances of empty meshes get no geometry. Throws std::runtime_error on
     // Embree errors or out-of-range indices.

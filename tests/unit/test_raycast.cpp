@@ -279,8 +279,10 @@ TEST(RayCastTest, PrimaryNearFarClip) {
     EXPECT_GT(r.dir.y, 0.0f);  // top
 }
 
-// The oracle goes through vb::worldPosition, so animated foliage is included.
-TEST(RayCastTest, UsesWorldPositionAtTime) {
+// The oracle sways foliage by its own definition (foliage_sway.h): its
+// triangles are the canopy at time 1.7 as worked out from the formula (the
+// numbers below), and agree with the GPU's header (vb::worldPosition) to fp32.
+TEST(RayCastTest, SwaysFoliageAtTime) {
     Scene s;
     Material leaf = staticMaterial();
     leaf.name = "leaf";
@@ -295,12 +297,20 @@ TEST(RayCastTest, UsesWorldPositionAtTime) {
     const float time = 1.7f;
     const RayCaster rc(s, time);
     const Mesh& mesh = s.meshes[0];
+    // Vertex (x, y, 0) at world (x + 3, y, 0), phase 0.37 (x + 3), offset
+    // 0.1 y^2 (sin(2 * 1.7 + phase), 0, 0.6 cos(0.7 * 2 * 1.7 + 1.3 phase)).
+    const glm::vec3 expected[4] = {{1.978984765f, 0.5f, -0.014699784f},
+                                   {3.975350347f, 0.5f, -0.005956970f},
+                                   {3.778153121f, 1.5f, -0.053612727f},
+                                   {1.810862884f, 1.5f, -0.132298052f}};
     float maxWind = 0.0f;  // displacement from the static transform
     for (uint32_t t = 0; t < mesh.triangleCount(); ++t) {
         const auto tri = rc.worldTriangle(0, t);
         for (int k = 0; k < 3; ++k) {
-            const Vertex& v = mesh.vertices[mesh.indices[3 * t + k]];
-            expectNear(tri[k], worldPosition(s, tree, v, time), 1e-6f);
+            const uint32_t index = mesh.indices[3 * t + k];
+            const Vertex& v = mesh.vertices[index];
+            expectNear(tri[k], expected[index], 2e-6f);
+            expectNear(tri[k], worldPosition(s, tree, v, time), 2e-6f);  // a few fp32 ulps at |x| = 4
             maxWind = std::max(maxWind, glm::length(tri[k] - glm::vec3(tree.transform * glm::vec4(v.position, 1.0f))));
         }
         // Aim at the animated centroid.

@@ -17,7 +17,7 @@
 #include "scene/procedural.h"
 #include "scene/scene.h"
 #include "scene/scene_io.h"
-#include "shared/foliage.h"
+#include "foliage_sway.h"
 
 namespace vb {
 namespace {
@@ -107,8 +107,35 @@ TEST_P(ProceduralScene, StatsMatchTable1) {
     EXPECT_TRUE(near(st.uniqueVertices, paper.uniqueVertices)) << st.uniqueVertices;
     EXPECT_TRUE(near(st.uniqueTriangles, paper.uniqueTriangles)) << st.uniqueTriangles;
     EXPECT_TRUE(near(st.rasterizedTriangles, paper.rasterizedTriangles)) << st.rasterizedTriangles;
-    EXPECT_EQ(st.instances, s.instances.size());
+    // Rasterized triangles recounted here from the index lists, instance by instance.
+    uint64_t rasterized = 0;
+    for (const Instance& inst : s.instances) rasterized += s.meshes[inst.mesh].indices.size() / 3;
+    EXPECT_EQ(st.rasterizedTriangles, rasterized);
     EXPECT_GT(st.lights, 0u);
+}
+
+// computeStats on a scene whose counts are known by construction: mesh 0
+// (4 vertices, 2 triangles) drawn three times, mesh 1 (3, 1) once, mesh 2
+// (3, 1) never; unique counts take each drawn mesh once.
+TEST(Stats, CountsAHandBuiltScene) {
+    Scene s;
+    Mesh quad, tri;
+    quad.vertices.resize(4);
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    tri.vertices.resize(3);
+    tri.indices = {0, 1, 2};
+    s.meshes = {quad, tri, tri};
+    s.materials.resize(2);
+    s.lights.resize(5);
+    s.instances = {{glm::mat4(1.0f), 0, 0}, {glm::mat4(1.0f), 0, 1}, {glm::mat4(1.0f), 1, 1}, {glm::mat4(1.0f), 0, 0}};
+    SceneStats st = computeStats(s);
+    EXPECT_EQ(st.instances, 4u);
+    EXPECT_EQ(st.materials, 2u);
+    EXPECT_EQ(st.lights, 5u);
+    EXPECT_EQ(st.uniqueVertices, 7u);
+    EXPECT_EQ(st.uniqueTriangles, 3u);
+    EXPECT_EQ(st.rasterizedTriangles, 7u);
+    EXPECT_EQ(st.maxMeshTriangles, 2u);
 }
 
 TEST_P(ProceduralScene, Validates) { EXPECT_NO_THROW(validateScene(cached(GetParam()))); }
@@ -331,7 +358,10 @@ TEST(WorldPosition, FoliageSwaysStaticDoesNot) {
         EXPECT_FLOAT_EQ(p.y, topWorld.y);
         EXPECT_LE(glm::distance(p, topWorld), 0.15f * std::sqrt(1.0f + 0.36f) + 1e-5f);
     }
-    EXPECT_EQ(b, topWorld + vbgl::foliageOffset(topWorld, 1.0f, 1.3f, 0.15f, 1.7f));
+    // The displacement is the wind as the tests define it (foliage_sway.h,
+    // written apart from the GPU's foliage.h): to fp32 rounding at |p| ~ 10.
+    glm::dvec3 want = glm::dvec3(topWorld) + test::foliageSway(glm::dvec3(topWorld), 1.0, 1.3, 0.15, 1.7);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(b[c], want[c], 1e-5) << "component " << c;
 }
 
 // ------------------------------------------------------------ mips
