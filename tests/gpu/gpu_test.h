@@ -128,9 +128,7 @@ inline PipelineImage renderWith(PipelineKind kind, GpuScene& scene, const FrameS
 }
 
 // The cross-pipeline bound (tests/gpu/test_pipelines.cpp says what it absorbs).
-inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const std::string& label,
-                               PictureBound bound = {}) {
-    GpuScene gs(gpu(), scene);
+inline void expectSamePictures(GpuScene& gs, const FrameSettings& s, const std::string& label, PictureBound bound = {}) {
     PipelineImage vis = renderWith(PipelineKind::Visibility, gs, s);
     PipelineImage gb = renderWith(PipelineKind::GBuffer, gs, s);
     PipelineImage fw = renderWith(PipelineKind::Forward, gs, s);
@@ -150,6 +148,12 @@ inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const
     uint64_t total = 0;
     for (uint32_t c : vis.shadingCounts) total += c;
     EXPECT_GT(total, 0u);
+}
+
+inline void expectSamePictures(const Scene& scene, const FrameSettings& s, const std::string& label,
+                               PictureBound bound = {}) {
+    GpuScene gs(gpu(), scene);
+    expectSamePictures(gs, s, label, bound);
 }
 
 inline void expectSamePictures(const Scene& scene, uint32_t samples, const std::string& label,

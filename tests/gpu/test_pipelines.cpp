@@ -60,17 +60,15 @@ TEST_F(GpuTest, PipelinesAgreeWhileFoliageSways) {
     GpuScene gs(gpu(), scene);
     Rgba8Image still = renderWith(PipelineKind::Visibility, gs, s).image;
     s.time = 1.7f;
+    const FrameSettings swayedSettings = s;
     Rgba8Image swayed = renderWith(PipelineKind::Visibility, gs, s).image;
     ImageDifference moved = compareImages(still, swayed, kChannelThreshold);
     std::printf("[pipelines] ecosystem time 0 vs 1.7: %.3f%% of pixels over %d/255\n", 100.0 * moved.fractionOver,
                 kChannelThreshold);
     EXPECT_GT(moved.fractionOver, 10 * kMaxFractionOver) << "the sway hardly shows: the test would not see a pipeline ignore time";
-    for (uint32_t samples : {1u, 4u}) {
-        if (!supports(samples)) continue;
-        FrameSettings t = smallFrame(scene, samples);
-        t.time = 1.7f;
-        expectSamePictures(scene, t, "ecosystem time 1.7 " + std::to_string(samples) + "spp");
-    }
+    // One sample: the sway is in the vertex stage, which sample counts do not
+    // change (SamePicturesTest covers 4 spp at time 0).
+    expectSamePictures(gs, swayedSettings, "ecosystem time 1.7 1spp");
 }
 
 // The reverse view: surfaces facing world -z face the camera, the one
