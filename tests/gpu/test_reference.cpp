@@ -266,7 +266,7 @@ TEST_P(ReferenceLightListTest, TileListsFollowTheCullRule) {
     RenderedFrame f = renderVisibility(scene, s);
     const FrameReadback& rb = f.readback;
     ASSERT_EQ(rb.droppedLights, 0u);
-    const uint32_t stride = vbgl::kMaxTileLights + 1;
+    const uint32_t stride = vbgl::kTileLightStride;
     ASSERT_EQ(rb.tileLights.size(), size_t(rb.tilesX) * rb.tilesY * stride);
     const ref::Renderer& renderer = reference(c.scene);
     const ref::CameraRays rays(s.camera, s.width, s.height);
@@ -328,8 +328,9 @@ TEST_P(ReferenceLightListTest, TileListsFollowTheCullRule) {
     EXPECT_EQ(unreached, 0u) << "a light that reaches a sample is missing from its tile's list";
     EXPECT_EQ(missing, 0u) << "the cull rule keeps a light the GPU list lacks";
     EXPECT_EQ(extra, 0u) << "the GPU list holds a light the cull rule rejects";
-    // Exact equality absorbs borderline spheres and cells the margins cover.
-    EXPECT_GE(equal / tiles, 0.98);
+    // Exact equality absorbs borderline spheres and cells the margins cover
+    // (measured: every tile equal, but 2 of 460 in the warehouse at 1 spp).
+    EXPECT_GE(equal / tiles, 0.99);
     EXPECT_GT(needed, 0u);
     EXPECT_LT(listed / tiles, double(scene.lights.size())) << "nothing was culled";
 }
