@@ -2,9 +2,8 @@
 // and sharing no source with the GPU's src/shaders/shared/foliage.h: a
 // horizontal offset growing with the square of the vertex's object-space
 // height (trunks and roots, at height <= 0, stay still), phase from the
-// world position (x, z). Used by the Embree oracle (raycast.cpp) and the unit
-// tests, so a change of the GPU's sway shows there. The CPU reference renderer
-// (reference_renderer.cpp) states the same formula inline.
+// world position (x, z). Used by the Embree oracle (raycast.cpp), the CPU
+// reference renderer and the unit tests, so a change of the GPU's sway shows there.
 #pragma once
 
 #include <algorithm>

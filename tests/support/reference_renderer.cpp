@@ -13,6 +13,8 @@
 //  - Harada 2012 "2.5D culling" as the light-cull pass states it.
 #include "reference_renderer.h"
 
+#include "foliage_sway.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -181,19 +183,12 @@ Renderer::Renderer(const Scene& scene, float time) : scene_(scene), time_(time) 
         glm::dmat4 t(inst.transform);
         normalToWorld_.push_back(glm::transpose(glm::inverse(glm::dmat3(t))));
         mirrored_.push_back(glm::determinant(glm::dmat3(t)) < 0.0);
-        // The vertex shaders: static, or foliage swaying in the wind: a
-        // horizontal offset growing with the square of the object-space
-        // height, phase from the world position (x, z).
+        // The vertex shaders: static, or foliage swaying in the wind (foliage_sway.h).
         std::vector<glm::dvec3>& pos = positions_.emplace_back();
         for (const Vertex& v : mesh.vertices) {
             glm::dvec3 p = glm::dvec3(t * glm::dvec4(dvec(v.position), 1.0));
-            if (mat.vertex == VertexShader::Foliage) {
-                double amp = mat.vertexParams.x, freq = mat.vertexParams.y, tm = time_;
-                double phase = 0.37 * p.x + 0.53 * p.z;
-                double h = std::max(double(v.position.y), 0.0);
-                double s = amp * h * h;
-                p += glm::dvec3(s * std::sin(freq * tm + phase), 0.0, 0.6 * s * std::cos(0.7 * freq * tm + 1.3 * phase));
-            }
+            if (mat.vertex == VertexShader::Foliage)
+                p += foliageSway(p, v.position.y, time_, mat.vertexParams.x, mat.vertexParams.y);
             pos.push_back(p);
         }
         const uint32_t tris = mesh.triangleCount();
