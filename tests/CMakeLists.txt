@@ -22,7 +22,10 @@ if(VB_GPU_TESTS)
     target_link_libraries(visbuf_gpu_tests PRIVATE visbuf_gpu visbuf_test_support GTest::gtest_main)
     target_compile_definitions(visbuf_gpu_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         VB_VISBUF_EXE="$<TARGET_FILE:visbuf>")
-    add_dependencies(visbuf_gpu_tests visbuf)
+    # The CLI tests run the program; the sanitizer tree runs a GPU subset without them.
+    if(NOT VB_SANITIZE)
+        add_dependencies(visbuf_gpu_tests visbuf)
+    endif()
     gtest_discover_tests(visbuf_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu TIMEOUT 600)
     # The same passes again under synchronization validation (hazards are errors).
     add_test(NAME gpu_sync_validation
