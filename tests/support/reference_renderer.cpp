@@ -293,14 +293,17 @@ glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 sample) const {
     return glm::uvec2(kNone);
 }
 
+std::array<const Vertex*, 3> Renderer::corners(uint32_t instance, uint32_t tri) const {
+    const Mesh& mesh = scene_.meshes[scene_.instances[instance].mesh];
+    return {&mesh.vertices[mesh.indices[3 * tri]], &mesh.vertices[mesh.indices[3 * tri + 1]],
+            &mesh.vertices[mesh.indices[3 * tri + 2]]};
+}
+
 Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance,
                                         uint32_t tri) const {
-    const Instance& inst = scene_.instances[instance];
-    const Mesh& mesh = scene_.meshes[inst.mesh];
-    const Material& m = scene_.materials[inst.material];
+    const Material& m = scene_.materials[scene_.instances[instance].material];
     auto t = triangle(instance, tri);
-    const Vertex* v[3] = {&mesh.vertices[mesh.indices[3 * tri]], &mesh.vertices[mesh.indices[3 * tri + 1]],
-                          &mesh.vertices[mesh.indices[3 * tri + 2]]};
+    const std::array<const Vertex*, 3> v = corners(instance, tri);
     auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
     auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
     const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
@@ -329,12 +332,9 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
 
 glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri,
                                  bool& lit) const {
-    const Instance& inst = scene_.instances[instance];
-    const Mesh& mesh = scene_.meshes[inst.mesh];
-    const Material& m = scene_.materials[inst.material];
+    const Material& m = scene_.materials[scene_.instances[instance].material];
     auto t = triangle(instance, tri);
-    const Vertex* v[3] = {&mesh.vertices[mesh.indices[3 * tri]], &mesh.vertices[mesh.indices[3 * tri + 1]],
-                          &mesh.vertices[mesh.indices[3 * tri + 2]]};
+    const std::array<const Vertex*, 3> v = corners(instance, tri);
     auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
     const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
     glm::dvec3 b = bary(centre);

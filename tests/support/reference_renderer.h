@@ -102,6 +102,7 @@ private:
         glm::dvec2 uv0, dx0, dy0;  // the mesh's coordinates and their pixel differentials
         glm::dvec2 uv, dx, dy;     // after the material's transform (the base color texture's)
     };
+    std::array<const Vertex*, 3> corners(uint32_t instance, uint32_t tri) const;  // the mesh's vertices
     TexCoords texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri) const;
     glm::dvec3 shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri, bool& lit) const;
     glm::uvec2 cast(const CameraRays& rays, glm::dvec2 sample) const;
