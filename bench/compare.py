@@ -6,6 +6,7 @@ scene, sample count and pipeline, the median frame time of each build over
 all rounds and their ratio (new / old).
 
     bench/compare.py OLD_BUILD NEW_BUILD [--rounds 3] [--frames 5] [--samples 1,4]
+                     [--new-args "--shading paper"]
 
 A build is a folder with the `visbuf` program and its `shaders/` (a copy of
 build/ from another revision does). Run it from scripts/env.sh's environment
@@ -20,11 +21,11 @@ import sys
 import tempfile
 
 
-def bench(build, scene, samples, args, out):
+def bench(build, scene, samples, args, out, extra):
     env = dict(os.environ, VISBUF_SHADER_DIR=os.path.join(build, "shaders"))
     cmd = [os.path.join(build, "visbuf"), "bench", "--scenes", scene, "--samples", samples,
            "--pipelines", args.pipelines, "--width", str(args.width), "--height", str(args.height),
-           "--warmup", str(args.warmup), "--frames", str(args.frames), "--out", out]
+           "--warmup", str(args.warmup), "--frames", str(args.frames), "--out", out] + extra
     subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "bench.json")) as f:
         data = json.load(f)
@@ -32,7 +33,8 @@ def bench(build, scene, samples, args, out):
     for s in data["scenes"]:
         for run in s["runs"]:
             for p in run["pipelines"]:
-                times[(s["name"], run["samples"], p["pipeline"])] = p["frame_median_ms"]
+                # One strategy per run (--new-args "--shading X"): "visibility:X" compares with "visibility".
+                times[(s["name"], run["samples"], p["pipeline"].split(":")[0])] = p["frame_median_ms"]
     return data["device"]["name"], times
 
 
@@ -49,6 +51,7 @@ def main():
     ap.add_argument("--warmup", type=int, default=1)
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--json", help="also write every measurement here")
+    ap.add_argument("--new-args", default="", help="extra arguments for the new build only (e.g. its --shading)")
     args = ap.parse_args()
 
     samples = {"old": {}, "new": {}}
@@ -59,7 +62,8 @@ def main():
             for i, (scene, n) in enumerate(configs):
                 order = ["old", "new"] if (r + i) % 2 == 0 else ["new", "old"]
                 for which in order:
-                    device, times = bench(getattr(args, which), scene, n, args, os.path.join(tmp, which))
+                    extra = args.new_args.split() if which == "new" else []
+                    device, times = bench(getattr(args, which), scene, n, args, os.path.join(tmp, which), extra)
                     for k, v in times.items():
                         samples[which].setdefault(k, []).append(v)
                 print(f"round {r + 1}/{args.rounds}: {scene} {n} spp done", file=sys.stderr)

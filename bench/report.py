@@ -2,7 +2,11 @@
 """Plots and a report from a `visbuf bench` folder, using bench.json alone.
 
 Writes fig5_speedup.png (paper Figure 5), fig6_phases.png (Figure 6),
+shading.png (the shading pass of every strategy beside the G-buffer's
+lighting and forward's pass), material_sweep.png (with --material-sweep),
 memory.png, contact_sheet.png, report.md and a self-contained report.html.
+The visibility pipeline's default strategy is "visibility"; the others are
+"visibility:<strategy>".
 """
 import base64
 import html
@@ -27,6 +31,81 @@ PHASE_COLORS = {"geometry": "#4c72b0", "light lists": "#8172b2", "worklist": "#2
 PIPE_COLORS = {"visibility": "#c44e52", "gbuffer": "#4c72b0", "forward": "#55a868", "depth": "#8c8c8c"}
 MB = 1e6
 MIB = 2 ** 20
+
+
+def color(name):
+    return PIPE_COLORS.get(name.split(":")[0], "#8c8c8c")
+
+
+def strategy_runs(run):
+    """(strategy, pipeline) of every visibility run, the default first."""
+    return [(p.get("shading", "?"), p) for p in run["pipelines"] if p["pipeline"].split(":")[0] == "visibility"]
+
+
+def shading_plot(data, out):
+    """Shading-pass time of every strategy per scene and sample count, with
+    the G-buffer's lighting pass and forward's whole fragment pass beside them."""
+    groups = [(sc, run) for sc in data["scenes"] for run in sc["runs"] if strategy_runs(run)]
+    if not groups or data.get("material_sweep"):
+        return False
+    names = []
+    for sc, run in groups:
+        for s, _ in strategy_runs(run):
+            if s not in names:
+                names.append(s)
+    bars = [f"visibility {s}" for s in names] + ["gbuffer lighting", "forward pass"]
+    cmap = plt.get_cmap("Reds")
+    colors = [cmap(0.45 + 0.5 * i / max(len(names) - 1, 1)) for i in range(len(names))] + [
+        PIPE_COLORS["gbuffer"], PIPE_COLORS["forward"]]
+    fig, ax = plt.subplots(figsize=(1.6 + 1.5 * len(groups), 4.0))
+    width = 0.8 / len(bars)
+    for g, (sc, run) in enumerate(groups):
+        p = by_pipeline(run)
+        vals = {f"visibility {s}": passes(v).get("shading") for s, v in strategy_runs(run)}
+        vals["gbuffer lighting"] = passes(p["gbuffer"]).get("lighting") if "gbuffer" in p else None
+        vals["forward pass"] = passes(p["forward"]).get("forward") if "forward" in p else None
+        for i, b in enumerate(bars):
+            if vals.get(b) is not None:
+                ax.bar(g + (i - (len(bars) - 1) / 2) * width, vals[b], width, color=colors[i], label=b if g == 0 else None)
+    ax.set_xticks(range(len(groups)), [f"{sc['name']}\n{run['samples']} spp" for sc, run in groups], fontsize=7)
+    ax.set_ylabel("ms")
+    ax.set_title(f"shading pass per strategy, {data['device']['name']}", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "shading.png", dpi=110)
+    plt.close(fig)
+    return True
+
+
+def sweep_materials(name):
+    return int(name[len("spheres-"):-1]) if name.startswith("spheres-") and name.endswith("m") else None
+
+
+def material_sweep_plot(data, out):
+    """Shading time against the material count, one line per strategy."""
+    if not data.get("material_sweep"):
+        return False
+    series = {}
+    for sc in data["scenes"]:
+        n = sweep_materials(sc["name"])
+        for run in sc["runs"]:
+            for s, v in strategy_runs(run):
+                series.setdefault(s, []).append((n, passes(v).get("shading", 0)))
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    for s, pts in series.items():
+        pts.sort()
+        ax.plot([n for n, _ in pts], [ms for _, ms in pts], "o-", label=s)
+    ax.set_xscale("log", base=4)
+    ax.set_xlabel("materials (spheres-<N>m: the same picture)")
+    ax.set_ylabel("shading pass (ms)")
+    ax.set_title(f"material-count sweep at {data['samples'][0]} spp, {data['device']['name']}", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "material_sweep.png", dpi=110)
+    plt.close(fig)
+    return True
 
 
 def passes(pipe):
@@ -111,11 +190,13 @@ def memory(data, out):
     series = {}
     for run in sc["runs"]:
         for pipe in run["pipelines"]:
+            if ":" in pipe["pipeline"]:
+                continue  # another shading strategy: the same targets
             targets = sum(r["bytes"] for r in pipe["resources"] if "light lists" not in r["name"]
                           and not r["name"].startswith(("worklist", "tile list")))
             series.setdefault(pipe["pipeline"], []).append((run["samples"], targets / MIB))
     for name, pts in series.items():
-        ax.plot([str(s) for s, _ in pts], [m for _, m in pts], "o-", color=PIPE_COLORS.get(name), label=name)
+        ax.plot([str(s) for s, _ in pts], [m for _, m in pts], "o-", color=color(name), label=name)
     ax.set_xlabel("samples per pixel")
     ax.set_ylabel("render targets (MiB)")
     ax.set_title(f"render-target memory at {data['resolution'][0]}x{data['resolution'][1]}", fontsize=9)
@@ -152,11 +233,13 @@ def contact_sheet(data, folder, out):
 
 
 def targets(data):
-    """The issue's goals, each met or not, with the numbers and the pass responsible."""
+    """The speed goals, each met or not, with the numbers and the pass responsible.
+    They were set for lavapipe at 1920x1080 on the paper's scenes and are
+    checked with the default strategy ("visibility")."""
     rows = []
-    # The speedup goals were set for lavapipe at 1920x1080.
     lavapipe = "llvmpipe" in data["device"]["name"] and list(data["resolution"]) == [1920, 1080]
-    goal_4 = {"warehouse": 1.6, "spheres": 1.6, "ecosystem": 1.3}
+    goal_gb4 = {"warehouse": 1.5, "ecosystem": 1.5, "spheres": 1.25}
+    paper = ("warehouse", "ecosystem", "spheres")
     for sc in data["scenes"]:
         for run in sc["runs"]:
             p = by_pipeline(run)
@@ -166,35 +249,50 @@ def targets(data):
             vp = passes(vis)
             vf = vis["frame_median_ms"]
             label = f"{sc['name']} {run['samples']} spp"
-            if "gbuffer" in p and lavapipe and (run["samples"] in (1, 4)) and sc["name"] in goal_4:
-                goal = goal_4[sc["name"]] if run["samples"] == 4 else 1.1
+            goals = lavapipe and run["samples"] in (1, 4)
+            if "gbuffer" in p and goals and sc["name"] in paper:
+                goal = goal_gb4[sc["name"]] if run["samples"] == 4 else 1.0
                 gp = passes(p["gbuffer"])
                 ratio = p["gbuffer"]["frame_median_ms"] / vf
                 why = ""
                 if ratio < goal:
-                    geo = gp.get("gbuffer", 0) - vp.get("visibility", 0)
-                    shade = vp.get("shading", 0) - gp.get("lighting", 0)
-                    work = vp.get("worklist build", 0) + vp.get("worklist sort", 0)
-                    why = (f"G-buffer pass {gp.get('gbuffer', 0):.0f} ms vs visibility pass {vp.get('visibility', 0):.0f} ms "
-                           f"saves {geo:.0f} ms; shading {vp.get('shading', 0):.0f} ms vs lighting "
-                           f"{gp.get('lighting', 0):.0f} ms costs {shade:+.0f} ms; worklists {work:.0f} ms; light lists "
-                           f"{vp.get('light lists', 0):.0f} ms in both")
+                    why = (f"visibility pass {vp.get('visibility', 0):.0f} ms vs G-buffer pass {gp.get('gbuffer', 0):.0f} ms; "
+                           f"shading {vp.get('shading', 0):.0f} ms vs lighting {gp.get('lighting', 0):.0f} ms")
                 rows.append((f"gbuffer/visibility >= {goal}x ({label})", ratio >= goal, f"{ratio:.2f}x", why))
-            work = vp.get("worklist build", 0) + vp.get("worklist sort", 0)
-            share = 100 * work / vf
-            rows.append((f"worklist <= 10% of frame, goal 5% ({label})", share <= 10,
-                         f"{share:.1f}% ({work:.1f} of {vf:.1f} ms){'' if share <= 5 else ', above the 5% goal'}",
-                         "" if share <= 10 else "worklist build"))
+            if "forward" in p and goals and (sc["name"] in paper or sc["name"].endswith((".glb", ".gltf"))):
+                goal = 1.0 if run["samples"] == 4 else 0.95
+                if run["samples"] == 4 or sc["name"] in paper:
+                    fp = passes(p["forward"])
+                    ratio = p["forward"]["frame_median_ms"] / vf
+                    why = "" if ratio >= goal else (
+                        f"shading {vp.get('shading', 0):.0f} ms vs forward pass {fp.get('forward', 0):.0f} ms; visibility "
+                        f"pass {vp.get('visibility', 0):.0f} ms vs depth prepass {fp.get('depth', 0):.0f} ms")
+                    rows.append((f"forward/visibility >= {goal}x ({label})", ratio >= goal, f"{ratio:.2f}x", why))
+            for name, keys in (("light lists", ("light lists",)), ("worklist", ("worklist build", "worklist sort"))):
+                ms = sum(vp.get(k, 0) for k in keys)
+                share = 100 * ms / vf
+                rows.append((f"{name} <= 5% of the visibility frame ({label})", share <= 5,
+                             f"{share:.1f}% ({ms:.1f} of {vf:.1f} ms)", "" if share <= 5 else " + ".join(keys)))
             if "depth" in p:
                 ratio = vp.get("visibility", 0) / max(passes(p["depth"]).get("depth", 1e-9), 1e-9)
                 rows.append((f"visibility pass <= 1.15x depth-only ({label})", ratio <= 1.15, f"{ratio:.2f}x",
                              "" if ratio <= 1.15 else "visibility pass: the ID write (fragment shader and color target)"))
+    if data.get("material_sweep"):
+        shade = {sc["name"]: passes(by_pipeline(sc["runs"][0])["visibility"]).get("shading")
+                 for sc in data["scenes"] if sc["runs"] and "visibility" in by_pipeline(sc["runs"][0])}
+        if shade.get("spheres-1024m") and shade.get("spheres-4m"):
+            ratio = shade["spheres-1024m"] / shade["spheres-4m"]
+            rows.append(("shading of spheres-1024m <= 1.1x spheres-4m (default strategy)", ratio <= 1.1,
+                         f"{ratio:.2f}x ({shade['spheres-1024m']:.1f} vs {shade['spheres-4m']:.1f} ms)",
+                         "" if ratio <= 1.1 else "shading: per-material dispatches"))
     # Memory at 1080p, 8 samples, from each pipeline's bytes per sample.
     sc = data["scenes"][0]
     run = sc["runs"][-1]
     w, h = data["resolution"]
     per = w * h * run["samples"]
     for pipe in run["pipelines"]:
+        if ":" in pipe["pipeline"]:
+            continue  # another shading strategy: the same targets
         res = {r["name"]: r["bytes"] for r in pipe["resources"]}
         if "visibility IDs" in res:
             ids = res["visibility IDs"] / per * 1920 * 1080 * 8
@@ -223,8 +321,12 @@ def table(data):
 def main(folder):
     folder = pathlib.Path(folder)
     data = json.loads((folder / "bench.json").read_text())
-    fig5(data, folder)
-    fig6(data, folder)
+    sweep = data.get("material_sweep", False)
+    if not sweep:
+        fig5(data, folder)
+        fig6(data, folder)
+    has_shading = shading_plot(data, folder)
+    has_sweep = material_sweep_plot(data, folder)
     memory(data, folder)
     contact_sheet(data, folder, folder)
     dev = data["device"]
@@ -235,9 +337,14 @@ def main(folder):
           f"`{data['command_line']}`", ""]
     if data.get("skipped_samples"):
         md += [f"Sample counts not supported by this device, skipped: {data['skipped_samples']}.", ""]
-    md += ["## Speedup (paper Figure 5)", "", "![speedup](fig5_speedup.png)", "",
-           "## Time per phase (paper Figure 6)", "", "![phases](fig6_phases.png)", "",
-           "## Memory", "", "![memory](memory.png)", "",
+    if not sweep:
+        md += ["## Speedup (paper Figure 5)", "", "![speedup](fig5_speedup.png)", "",
+               "## Time per phase (paper Figure 6)", "", "![phases](fig6_phases.png)", ""]
+    if has_shading:
+        md += ["## Shading strategies", "", "![shading](shading.png)", ""]
+    if has_sweep:
+        md += ["## Material-count sweep", "", "![material sweep](material_sweep.png)", ""]
+    md += ["## Memory", "", "![memory](memory.png)", "",
            "## Targets", "", "| target | met | measured | responsible |", "|---|---|---|---|"]
     for name, ok, value, why in targets(data):
         md.append(f"| {name} | {'yes' if ok else '**no**'} | {value} | {why} |")

@@ -3,6 +3,7 @@
 // (A B C D A B C D ...) so drift on a noisy machine hits all alike; GPU
 // timestamps around every pass. Writes bench.json (docs/bench.md has the
 // schema), bench.csv (one row per frame and pass) and the images.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -90,14 +91,30 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     if (o.quick) {
         o.width = 160, o.height = 90, o.frames = 2, o.warmup = 1;
     }
+    // The visibility pipeline runs once per shading strategy, as a pipeline of its own.
     std::vector<PipelineKind> kinds;
-    for (auto& p : o.pipelines) kinds.push_back(parsePipeline(p));
+    std::vector<ShadingStrategy> strategies;
+    if (o.shading.empty()) throw Error("--shading: name at least one strategy");
+    for (auto& p : o.pipelines) {
+        PipelineKind k = parsePipeline(p);
+        if (k != PipelineKind::Visibility) {
+            kinds.push_back(k), strategies.push_back(defaultShading());
+            continue;
+        }
+        for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s));
+    }
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
+    const size_t firstVisibility = size_t(std::find(kinds.begin(), kinds.end(), PipelineKind::Visibility) - kinds.begin());
     for (uint32_t s : o.samples)
         if (s != 1 && s != 2 && s != 4 && s != 8) throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", s));
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(o.out) / "images", ec);
     if (ec) throw Error(fmt::format("{}: cannot create output folder ({})", o.out, ec.message()));
+    if (o.materialSweep) {
+        if (o.samples.empty()) throw Error("--samples: name at least one sample count");
+        o.scenes = materialSweepSceneNames();
+        o.samples = {o.samples.front()};
+    }
     for (auto& name : o.scenes) loadScene(name), (void)0;  // fail on a bad name before any GPU work
 
     Context ctx(contextOptions(common, o.scenes));
@@ -121,6 +138,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["samples"] = samples;
     j["skipped_samples"] = skipped;
     j["pipelines"] = o.pipelines;
+    j["shading"] = o.shading;
+    j["material_sweep"] = o.materialSweep;
     j["command_line"] = common.commandLine;
     j["date"] = utcNow();
     j["git_revision"] = gitRevision();
@@ -158,7 +177,10 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
             fs.camera = camera;
             fs.shadingStats = true;  // one extra store per pixel, in both record-based pipelines alike
             std::vector<std::unique_ptr<Renderer>> renderers;
-            for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
+            for (size_t k = 0; k < kinds.size(); ++k) {
+                fs.shading = strategies[k];
+                renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
+            }
             std::string label = fmt::format("{} {} spp", scene.name, spp);
             for (uint32_t i = 0; i < o.warmup; ++i)
                 for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
@@ -179,6 +201,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 Renderer& r = *renderers[k];
                 nlohmann::json p;
                 p["pipeline"] = r.name();
+                if (kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
                 p["frame_median_ms"] = timings[k].frame();
                 p["passes"] = passStats(timings[k]);
                 nlohmann::json res = nlohmann::json::array();
@@ -197,7 +220,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                              {o.width, o.height, readColorRGBA8(ctx, r.color())});
                     p["image"] = img;
                 }
-                if (kinds[k] == PipelineKind::Visibility) {
+                if (k == firstVisibility) {  // light lists and coverage: the same for every strategy
                     FrameReadback fr = readFrame(ctx, r);
                     run["lights_per_covered_pixel"] = fr.lightsPerCoveredPixel();
                     run["covered_pixels"] = fr.coveredPixels();

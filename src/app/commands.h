@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gpu/context.h"
+#include "render/shading_strategy.h"
 #include "render/targets.h"
 #include "scene/scene.h"
 #include "view/viewer.h"
@@ -24,6 +25,7 @@ struct RenderOptions {
     std::string pipeline = "visibility";
     uint32_t samples = 1, width = 1920, height = 1080;
     std::string out, camera, view, dumpIds, stats;
+    std::string shading = shadingName(defaultShading());
     uint32_t warmup = 0, frames = 1;
 };
 
@@ -31,9 +33,11 @@ struct BenchOptions {
     std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres"};
     std::vector<std::string> pipelines = pipelineNames();
     std::vector<uint32_t> samples = {1, 2, 4, 8};
+    std::vector<std::string> shading = shadingNames();  // the visibility pipeline runs once per strategy
     uint32_t width = 1920, height = 1080;
     uint32_t warmup = 1, frames = 5;
     bool quick = false;
+    bool materialSweep = false;  // the spheres-<N>m scenes at the first sample count instead of --scenes
     std::string out = "out/bench", camera;
 };
 

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
                        "images side by side plus a difference image", fmt::join(vb::pipelineNames(), "|")))
         ->check(CLI::IsMember(renderPipelines))
         ->capture_default_str();
+    render->add_option("--shading", ro.shading, fmt::format("the visibility pipeline's shading strategy: {}",
+                                                           fmt::join(vb::shadingNames(), "|")))
+        ->check(CLI::IsMember(vb::shadingNames()))
+        ->capture_default_str();
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -59,6 +63,10 @@ int main(int argc, char** argv) {
     bench->add_option("--scenes", bo.scenes, "scenes")->delimiter(',')->capture_default_str();
     bench->add_option("--pipelines", bo.pipelines, "pipelines")->delimiter(',')
         ->check(CLI::IsMember(vb::pipelineNames()))->capture_default_str();
+    bench->add_option("--shading", bo.shading, "shading strategies of the visibility pipeline (each runs as a pipeline)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(vb::shadingNames()))
+        ->capture_default_str();
     bench->add_option("--samples", bo.samples, "sample counts (unsupported ones are skipped and reported)")
         ->delimiter(',')->capture_default_str();
     bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -66,6 +74,9 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", bo.warmup, "untimed frames per pipeline first")->capture_default_str();
     bench->add_option("--frames", bo.frames, "timed frames per pipeline")->check(CLI::Range(1u, 10000u))->capture_default_str();
     bench->add_option("--camera", bo.camera, "camera JSON file for every scene");
+    bench->add_flag("--material-sweep", bo.materialSweep,
+                    "the spheres picture with 1, 4, 16, 64, 256 and 1024 materials (spheres-<N>m) instead of "
+                    "--scenes, at the first sample count of --samples");
     bench->add_flag("--quick", bo.quick, "small sweep for smoke tests (160x90, 1 warm-up, 2 frames)");
     bench->add_option("--out", bo.out, "output folder")->capture_default_str();
 
@@ -83,6 +94,10 @@ int main(int argc, char** argv) {
     view->add_option("--pipeline", vo.pipeline, "initial pipeline")
         ->check(CLI::IsMember({"visibility", "gbuffer", "forward"}))->capture_default_str();
     view->add_option("--samples", vo.samples, "initial samples per pixel")->capture_default_str();
+    view->add_option("--shading", vo.shading, fmt::format("initial shading strategy of the visibility pipeline: {} "
+                                                          "(default: {})", fmt::join(vb::shadingNames(), "|"),
+                                                          vb::shadingName(vb::defaultShading())))
+        ->check(CLI::IsMember(vb::shadingNames()));
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();

@@ -143,6 +143,8 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     if (!f.features.geometryShader) d.missing.push_back("geometryShader (gl_PrimitiveID in fragment shaders)");
     if (!d.timestamps) d.missing.push_back("timestamps on the graphics queue");
     d.multiDrawIndirect = f.features.multiDrawIndirect;
+    d.fragmentStores = f.features.fragmentStoresAndAtomics;
+    d.sampleRateShading = f.features.sampleRateShading;
     d.robustness2 = robExt && rob.robustBufferAccess2 && f.features.robustBufferAccess;
 
     // Sample counts: every format and usage the pipelines put on a multisampled image.
@@ -309,6 +311,8 @@ void Context::init(const ContextOptions& options) {
     VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
+    f.features.fragmentStoresAndAtomics = info_.fragmentStores;
+    f.features.sampleRateShading = info_.sampleRateShading;
     std::vector<const char*> exts;
     for (auto& e : options.deviceExtensions) exts.push_back(e.c_str());
     // robustBufferAccess2 is a second line of defence behind the CPU's scene

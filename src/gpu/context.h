@@ -42,6 +42,8 @@ struct DeviceInfo {
     uint32_t subgroupSize = 0;
     bool robustness2 = false;
     bool multiDrawIndirect = false;
+    bool fragmentStores = false;    // fragmentStoresAndAtomics (the material-depth shading strategy)
+    bool sampleRateShading = false; // (its material depth at more than 1 sample per pixel)
     std::vector<std::string> missing;  // required features or limits this device lacks
 
     std::vector<uint32_t> supportedSampleCounts() const;

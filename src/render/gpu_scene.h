@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gpu/pipeline.h"
+#include "render/shading_strategy.h"
 #include "scene/id_layout.h"
 #include "scene/scene.h"
 #include "shared/bindings.h"
@@ -33,6 +34,7 @@ struct FrameSettings {
     bool barycentrics = false;   // per-pixel barycentrics (1 sample per pixel)
     uint32_t maxGroupsX = 0;     // shading dispatch width limit; 0 = the device's (tests lower it)
     bool corruptIds = false;     // test hook: the visibility pass writes corrupted IDs (visibility_pass.frag.glsl)
+    ShadingStrategy shading = defaultShading();  // the visibility pipeline's shading pass
 };
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).

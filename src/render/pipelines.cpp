@@ -7,13 +7,25 @@
 #include "render/gbuffer/gbuffer_pass.h"
 #include "render/gbuffer/lighting_pass.h"
 #include "render/renderer.h"
+#include "render/visibility/material_depth_pass.h"
 #include "render/visibility/shading_pass.h"
+#include "render/visibility/shading_raster_pass.h"
 #include "render/visibility/visibility_pass.h"
 #include "render/visibility/worklist_pass.h"
 
 namespace vb {
 
 namespace {
+// The visibility pipeline's shading: the strategy's passes.
+void addShading(std::vector<std::unique_ptr<Pass>>& out, const Context& ctx, GpuScene& scene, const FrameSettings& s) {
+    if (s.shading == ShadingStrategy::MaterialDepth) {
+        out.push_back(std::make_unique<MaterialDepthPass>(ctx, scene, s));
+        out.push_back(std::make_unique<ShadingRasterPass>(ctx, scene, s));
+        return;
+    }
+    out.push_back(std::make_unique<ShadingPass>(ctx, scene, s));  // the compute strategies
+}
+
 template <class... P>
 std::vector<std::unique_ptr<Pass>> passes(std::unique_ptr<P>... p) {
     std::vector<std::unique_ptr<Pass>> out;
@@ -25,13 +37,15 @@ std::vector<std::unique_ptr<Pass>> passes(std::unique_ptr<P>... p) {
 PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& s) {
     PipelineDesc d;
     d.name = pipelineName(kind);
+    // A strategy other than the default is a pipeline of its own in the bench and the images.
+    if (kind == PipelineKind::Visibility && s.shading != defaultShading()) d.name += ":" + shadingName(s.shading);
     d.targets = pipelineTargets(kind, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
     switch (kind) {
         case PipelineKind::Visibility:  // the paper (Figure 2, bottom)
             d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::Ids),
                               std::make_unique<LightCullPass>(ctx, scene, s),
-                              std::make_unique<WorklistPass>(ctx, scene, s),
-                              std::make_unique<ShadingPass>(ctx, scene, s));
+                              std::make_unique<WorklistPass>(ctx, scene, s));
+            addShading(d.passes, ctx, scene, s);
             break;
         case PipelineKind::GBuffer:  // the paper's reference (§3.1, Figure 2, top)
             d.passes = passes(std::make_unique<GBufferPass>(ctx, scene, s), std::make_unique<LightCullPass>(ctx, scene, s),

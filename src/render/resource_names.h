@@ -24,6 +24,10 @@ inline constexpr const char* kWorklistCounters = "worklist counters";  // Workli
 inline constexpr const char* kWorklistRecords = "worklist records";    // (tile, material) pairs
 inline constexpr const char* kTileList = "tile list";                  // tiles packed by material
 inline constexpr const char* kDispatchArgs = "dispatch arguments";     // DispatchArgs per material
+inline constexpr const char* kDrawArgs = "draw arguments";             // DrawArgs per material (material-depth shading)
+// The material-depth shading strategy's targets (visibility/material_depth_pass, shading_raster_pass).
+inline constexpr const char* kMaterialDepth = "material depth";                // D32 per sample: the sample's material
+inline constexpr const char* kShadingColorMultisampled = "shading color (multisampled)";
 inline constexpr const char* kShadingCounts = "shading-sample counts"; // uint per pixel (FrameSettings::shadingStats)
 inline constexpr const char* kBarycentrics = "barycentrics";           // vec2 per pixel (FrameSettings::barycentrics)
 

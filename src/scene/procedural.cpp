@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "scene/procgen.h"
+#include "shared/gpu_types.h"
 
 namespace vb {
 
@@ -12,17 +13,48 @@ const std::vector<std::string>& proceduralSceneNames() {
     return names;
 }
 
+const std::vector<std::string>& materialSweepSceneNames() {
+    static const std::vector<std::string> names{"spheres-1m", "spheres-4m", "spheres-16m",
+                                                "spheres-64m", "spheres-256m", "spheres-1024m"};
+    return names;
+}
+
+namespace {
+// "spheres-<N>m": N materials, 1 or a multiple of 4 up to kMaxMaterials; 0 when the name is another.
+uint32_t sweepMaterials(const std::string& name) {
+    const std::string prefix = "spheres-";
+    if (name.size() < prefix.size() + 2 || name.rfind(prefix, 0) != 0 || name.back() != 'm') return 0;
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - 1);
+    if (digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos || digits[0] == '0') return 0;
+    const uint32_t n = uint32_t(std::stoul(digits));
+    if (n != 1 && (n % 4 != 0 || n > vbgl::kMaxMaterials))
+        throw Error(fmt::format("scene '{}': the material count must be 1 or a multiple of 4 up to {}", name,
+                                vbgl::kMaxMaterials));
+    return n;
+}
+}  // namespace
+
 bool isProceduralScene(const std::string& name) {
     for (const std::string& n : proceduralSceneNames())
         if (n == name) return true;
-    return false;
+    try {
+        return sweepMaterials(name) != 0;
+    } catch (const Error&) {
+        return true;  // a sweep scene with a bad count: makeProceduralScene names the problem
+    }
 }
 
 Scene makeProceduralScene(const std::string& name) {
     if (name == "warehouse") return procgen::makeWarehouse();
     if (name == "ecosystem") return procgen::makeEcosystem();
     if (name == "spheres") return procgen::makeSpheres();
-    throw Error(fmt::format("unknown scene '{}' (known: {})", name, fmt::join(proceduralSceneNames(), ", ")));
+    if (uint32_t n = sweepMaterials(name)) {
+        Scene s = procgen::makeSpheres(n);
+        s.name = name;
+        return s;
+    }
+    throw Error(fmt::format("unknown scene '{}' (known: {}, spheres-<N>m with N materials)", name,
+                            fmt::join(proceduralSceneNames(), ", ")));
 }
 
 }  // namespace vb

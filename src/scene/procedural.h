@@ -9,6 +9,10 @@
 namespace vb {
 
 const std::vector<std::string>& proceduralSceneNames();  // warehouse, ecosystem, spheres
+// The material-count sweep (`visbuf bench --material-sweep`): the spheres
+// picture with 1, 4, ..., 1024 materials ("spheres-<N>m" for any N that is 1
+// or a multiple of 4 up to kMaxMaterials).
+const std::vector<std::string>& materialSweepSceneNames();
 bool isProceduralScene(const std::string& name);
 // Throws vb::Error naming the known scenes if `name` is not one of them.
 Scene makeProceduralScene(const std::string& name);

@@ -98,6 +98,9 @@ void addInstance(Scene& scene, uint32_t mesh, uint32_t material, const glm::mat4
 
 Scene makeWarehouse();
 Scene makeEcosystem();
-Scene makeSpheres();
+// materialCount: 4 is the paper's scene; 1 gives every sphere one material,
+// a multiple of 4 splits the four into copies of identical parameters
+// ("spheres-<N>m", the material-count sweep).
+Scene makeSpheres(uint32_t materialCount = 4);
 
 }  // namespace vb::procgen

@@ -2,6 +2,9 @@
 // instanced 122 times (92,720 rasterized triangles), minimal unique geometry
 // under non-trivial lighting: every covered pixel is lit by all 32 lights.
 #include <cmath>
+#include <map>
+
+#include <fmt/format.h>
 
 #include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -55,13 +58,29 @@ Mesh sphereMesh() {
     return mesh;
 }
 
+// The sphere's triangles cut into `parts` contiguous ranges, each a mesh with
+// the sphere's vertices: together they rasterize exactly as the whole sphere.
+std::vector<Mesh> splitMesh(const Mesh& mesh, uint32_t parts) {
+    std::vector<Mesh> out;
+    const uint32_t n = mesh.triangleCount();
+    for (uint32_t p = 0; p < parts; ++p) {
+        Mesh m;
+        m.name = fmt::format("{} part {} of {}", mesh.name, p + 1, parts);
+        m.vertices = mesh.vertices;
+        m.indices.assign(mesh.indices.begin() + 3 * (n * p / parts), mesh.indices.begin() + 3 * (n * (p + 1) / parts));
+        out.push_back(std::move(m));
+    }
+    return out;
+}
+
 }  // namespace
 
-Scene makeSpheres() {
+Scene makeSpheres(uint32_t materialCount) {
     Scene scene;
-    scene.name = "spheres";
+    scene.name = materialCount == 4 ? "spheres" : fmt::format("spheres-{}m", materialCount);
     scene.clearColor = {0.015f, 0.015f, 0.025f};
-    uint32_t mesh = add(scene, sphereMesh());
+    const Mesh sphere = sphereMesh();
+    uint32_t mesh = add(scene, sphere);
 
     Material plastic{.name = "red_plastic",
                      .surface = SurfaceShader::Constant,
@@ -81,7 +100,31 @@ Scene makeSpheres() {
                    .diffuse = glm::vec3(0.6f),
                    .specular = glm::vec3(0.8f),
                    .exponent = 128.0f};
-    const uint32_t materials[4] = {add(scene, plastic), add(scene, checker), add(scene, stripes), add(scene, metal)};
+    const Material bases[4] = {plastic, checker, stripes, metal};
+    // Sphere i wears bases[i % 4]. With more materials, each base becomes
+    // materialCount / 4 copies of identical parameters, spread over its
+    // spheres, and over parts of them where a base has more copies than
+    // spheres: the same picture, only the material count changes.
+    const uint32_t copies = materialCount == 1 ? 1 : materialCount / 4;
+    std::vector<uint32_t> materials[4];
+    for (uint32_t b = 0; b < (materialCount == 1 ? 1u : 4u); ++b)
+        for (uint32_t c = 0; c < copies; ++c) {
+            Material m = bases[b];
+            if (copies > 1) m.name += fmt::format("#{}", c);
+            materials[b].push_back(add(scene, m));
+        }
+    std::map<uint32_t, std::vector<uint32_t>> partMeshes;  // parts per sphere -> their meshes
+    auto parts = [&](uint32_t n) -> const std::vector<uint32_t>& {
+        auto it = partMeshes.find(n);
+        if (it != partMeshes.end()) return it->second;
+        std::vector<uint32_t> ids;
+        if (n == 1) ids = {mesh};
+        else for (Mesh& m : splitMesh(sphere, n)) ids.push_back(add(scene, std::move(m)));
+        return partMeshes.emplace(n, ids).first->second;
+    };
+    uint32_t perBase[4] = {};  // spheres wearing each base
+    for (int i = 0; i < kSphereCount; ++i) perBase[i % 4]++;
+    uint32_t seen[4] = {};
 
     // Random sequential placement without overlaps: a cloud, not a lattice.
     Rng rng(0x5EED0003);
@@ -99,7 +142,14 @@ Scene makeSpheres() {
         }
         spheres.push_back(s);
         glm::mat4 m = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(s)), glm::vec3(s.w));
-        addInstance(scene, mesh, materials[i % 4], m);
+        if (materialCount == 1) {  // one material: one look for every sphere
+            addInstance(scene, mesh, materials[0][0], m);
+            continue;
+        }
+        const uint32_t b = uint32_t(i % 4), j = seen[b]++;
+        const std::vector<uint32_t>& pieces = parts((copies + perBase[b] - 1) / perBase[b]);
+        for (uint32_t p = 0; p < pieces.size(); ++p)
+            addInstance(scene, pieces[p], materials[b][(j * pieces.size() + p) % copies], m);
     }
 
     for (int i = 0; i < kSpheresLightCount; ++i) {

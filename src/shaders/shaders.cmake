@@ -4,10 +4,15 @@
 vb_shader(visibility_pass.vert.glsl VARIANT opaque MASKED=0 VARIANT masked MASKED=1)
 vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 VARIANT ids_masked MASKED=1 DEPTH_ONLY=0
           VARIANT depth_masked MASKED=1 DEPTH_ONLY=1)
-foreach(s light_cull_pass worklist_build shading_pass vis_readback)
+foreach(s light_cull_pass worklist_build shading_pass shading_pixel vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()
 vb_shader(worklist_sort.comp.glsl)
+# Material-depth shading strategy.
+vb_shader(fullscreen.vert.glsl)
+vb_shader(material_depth.frag.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
+vb_shader(shading_raster.vert.glsl)
+vb_shader(shading_raster.frag.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 vb_shader(surface_pass.vert.glsl)
 # G-buffer pass: Listing 1's targets, and plus an emissive texel target for scenes with emissive textures.
 vb_shader(gbuffer_pass.frag.glsl VARIANT listing1 EMISSIVE=0 VARIANT emissive EMISSIVE=1)

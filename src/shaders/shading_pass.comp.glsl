@@ -7,11 +7,6 @@
 // and blended into the color target.
 #include "common.glsl"
 #include "vis_sampling.glsl"
-#include "intersect.glsl"
-#include "fragments/vertex.glsl"
-#include "fragments/surface.glsl"
-#include "fragments/light.glsl"
-#include "fragments/brdf.glsl"
 
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
@@ -34,41 +29,9 @@ shared GpuLight sLights[kMaxTileLights];  // the tile's light list, loaded once 
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
-Vertex loadVertex(GpuInstance inst, uint corner, uint triangle) {
-    return vertices[inst.vertexBase + indices[inst.indexBase + 3u * triangle + corner]];
-}
-
-vec3 shadeRecord(uvec2 id, ivec2 pixel) {
-    GpuInstance inst = instances[id.x];
-    GpuMaterial mat = materials[inst.material];
-    // Reload the triangle and rerun the vertex shader on its corners, so the
-    // intersection sees the triangle the rasterizer saw (animated foliage too).
-    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 0u, id.y));
-    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 1u, id.y));
-    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 2u, id.y));
-    vec3 instanceOrigin = inst.objectToWorld[3];
-    vec3 origin = frame.cameraPos - instanceOrigin;  // the ray in the vertices' instance-relative frame
-    vec2 centre = vec2(pixel) + 0.5;
-    vec3 b = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre));
-    // Texture-coordinate differentials from the rays through the neighbouring
-    // pixel centres on the same plane: what a 2x2 quad's finite differences see.
-    vec3 bx = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(1, 0)));
-    vec3 by = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(0, 1)));
-    ShadedVertex v;
-    v.local = b.x * v0.local + b.y * v1.local + b.z * v2.local;
-    v.position = v.local + instanceOrigin;
-    v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
-    v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
-    vec2 dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
-    vec2 dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
-    if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
-
-    vec3 viewDir = normalize(origin - v.local);
-    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, dUVdx, dUVdy);
-    vec3 color = ShadeAmbient(s);
-    for (uint i = 0; i < sLightCount; ++i) color += ShadeBRDF(s, ShadeLightSource(s, sLights[i]), viewDir);
-    return color;
-}
+#define TILE_LIGHT_COUNT sLightCount
+#define TILE_LIGHT(i) sLights[i]
+#include "shade_record.glsl"
 
 void main() {
     uint local = gl_LocalInvocationIndex;
@@ -109,7 +72,7 @@ void main() {
     for (uint r = local; r < n; r += kTilePixels) {
         uint lp = sRecordPixel[r] & 0xFFu;
         ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
-        vec3 c = shadeRecord(sRecordData[r], p);
+        vec3 c = shadeRecord(sRecordData[r], p, pc.material);
         sRecordData[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
     }
     barrier();

@@ -1,7 +1,7 @@
 #version 460
 // Worklist pass, phase 2 (paper §3.2): a counting sort of the records by
 // material into one packed tile list, the per-material offsets into it, and
-// the indirect dispatch arguments of the shading pass. One workgroup; the
+// the indirect dispatch (and draw) arguments of the shading pass. One workgroup; the
 // histogram and the scatter cursors live in shared memory. No CPU readback.
 #include "common.glsl"
 
@@ -10,6 +10,7 @@ layout(set = kSetPass, binding = kBindWorklistWork, scalar) buffer Work { Workli
 layout(set = kSetPass, binding = kBindWorklistRecords, scalar) readonly buffer Records { uvec2 records[]; };
 layout(set = kSetPass, binding = kBindWorklistTileList, scalar) writeonly buffer TileList { uint tileList[]; };
 layout(set = kSetPass, binding = kBindWorklistDispatch, scalar) writeonly buffer Dispatch { DispatchArgs dispatchArgs[]; };
+layout(set = kSetPass, binding = kBindWorklistDraws, scalar) writeonly buffer Draws { DrawArgs drawArgs[]; };
 layout(push_constant, scalar) uniform Push { WorklistPush pc; };
 
 shared uint sCount[kMaxMaterials];   // tiles per material, then the scatter cursor
@@ -46,6 +47,7 @@ void main() {
         // Two-dimensional when a material covers more tiles than one dimension
         // of a dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least).
         dispatchArgs[m] = DispatchArgs(min(count, pc.maxGroupsX), (count + pc.maxGroupsX - 1u) / pc.maxGroupsX, 1u);
+        drawArgs[m] = DrawArgs(6u, count, 0u, running);  // a rectangle per tile; gl_InstanceIndex indexes the tile list
         sCount[m] = running;  // becomes the material's scatter cursor
         running += count;
     }

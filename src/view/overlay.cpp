@@ -168,6 +168,7 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st, const ScriptedMouse& 
         for (float f : resolutionScales()) scales.push_back(fmt::format("{:.0f}%", 100 * f));
         combo("pipeline (F2)", s.pipeline, pipes);
         if (combo("samples (F3)", sampleIndex, samples)) s.samples = st.supportedSamples[sampleIndex];
+        combo("shading strategy", s.shading, shadingNames());
         combo("resolution scale (F5)", s.scale, scales);
         combo("debug view (F4)", s.debugView, debugViewNames());
         size_t mode = s.cameraMode == CameraMode::Fly ? 0 : 1;

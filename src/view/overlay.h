@@ -24,6 +24,7 @@ const std::vector<float>& resolutionScales();
 struct ViewSettings {
     size_t pipeline = 0;  // into viewPipelines()
     uint32_t samples = 1;
+    size_t shading = 0;   // into allShadingStrategies() (the visibility pipeline's)
     size_t scale = 3;     // into resolutionScales() (1.0)
     size_t debugView = 0; // into debugViewNames()
     CameraMode cameraMode = CameraMode::Fly;

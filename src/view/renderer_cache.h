@@ -12,6 +12,7 @@ namespace vb::view {
 struct RendererKey {
     PipelineKind pipeline = PipelineKind::Visibility;
     uint32_t samples = 1, width = 0, height = 0;
+    ShadingStrategy shading = defaultShading();
     bool shadingStats = false;
     bool operator==(const RendererKey&) const = default;
 };

@@ -125,6 +125,8 @@ Viewer::Viewer(ContextOptions base, const ViewerOptions& o, std::vector<ScriptEv
     for (PipelineKind k : viewPipelines()) pipes.push_back(pipelineName(k));
     settings_.pipeline = indexOf(pipes, o.pipeline, "pipeline");
     settings_.samples = o.samples;
+    settings_.shading = indexOf(shadingNames(), o.shading.empty() ? shadingName(defaultShading()) : o.shading,
+                                "shading strategy");
     auto sc = std::find(resolutionScales().begin(), resolutionScales().end(), o.scale);
     settings_.scale = size_t(sc - resolutionScales().begin());
     settings_.debugView = indexOf(debugViewNames(), o.debugView, "debug view");
@@ -157,6 +159,7 @@ RendererKey Viewer::wantedKey() const {
     RendererKey k;
     k.pipeline = viewPipelines()[settings_.pipeline];
     k.samples = settings_.samples;
+    k.shading = allShadingStrategies()[settings_.shading];
     k.width = std::max(1u, uint32_t(std::lround(double(e.width) * s)));
     k.height = std::max(1u, uint32_t(std::lround(double(e.height) * s)));
     k.shadingStats = debugViewNames()[settings_.debugView] == "samples";
@@ -168,6 +171,7 @@ FrameSettings Viewer::frameSettings(const RendererKey& k) const {
     fs.width = k.width;
     fs.height = k.height;
     fs.samples = k.samples;
+    fs.shading = k.shading;
     fs.time = o_.time;
     fs.camera = camera_.camera();
     fs.shadingStats = k.shadingStats;
@@ -252,7 +256,8 @@ bool Viewer::ensureRenderer() {
     const RendererKey want = wantedKey();
     if (renderer_ && want == rendererKey_) return true;
     auto describe = [](const RendererKey& k) {
-        return fmt::format("{}, {} spp, {}x{}{}", pipelineName(k.pipeline), k.samples, k.width, k.height,
+        return fmt::format("{}, {} spp, {}x{}{}{}", pipelineName(k.pipeline), k.samples, k.width, k.height,
+                           k.pipeline == PipelineKind::Visibility ? ", " + shadingName(k.shading) + " shading" : "",
                            k.shadingStats ? ", shading statistics" : "");
     };
     if (Renderer* cached = cache_.find(want)) {

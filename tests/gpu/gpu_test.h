@@ -4,13 +4,16 @@
 #pragma once
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "core/image_compare.h"
+#include "core/image_io.h"
 #include "gpu/context.h"
 #include "render/renderer.h"
 #include "render/gpu_scene.h"
@@ -102,6 +105,56 @@ inline RenderedFrame renderVisibility(const Scene& scene, FrameSettings s) {
     f.readback = readFrame(gpu(), *f.pipeline);
     f.color = readColorRGBA8(gpu(), f.pipeline->color());
     return f;
+}
+
+// Per pixel, the number of distinct visibility IDs among its samples (paper
+// §3.3: the shading records a pixel must get), recomputed from the read-back IDs.
+inline std::vector<uint32_t> cpuUniqueIdCounts(const FrameReadback& r) {
+    std::vector<uint32_t> out(size_t(r.width) * r.height);
+    for (uint32_t y = 0; y < r.height; ++y)
+        for (uint32_t x = 0; x < r.width; ++x) {
+            std::set<std::pair<uint32_t, uint32_t>> unique;
+            for (uint32_t s = 0; s < r.samples; ++s) {
+                glm::uvec2 id = r.id(x, y, s);
+                if (id.x != vbgl::kBackgroundId) unique.insert({id.x, id.y});
+            }
+            out[size_t(y) * r.width + x] = uint32_t(unique.size());
+        }
+    return out;
+}
+
+// The golden images (tests/golden/<name>.png) and their tolerance: a pixel
+// differs when any channel differs by more than 5/255; at most 0.1% may.
+// Renders are deterministic on one driver: the tolerance absorbs driver and
+// rasterizer differences (edge coverage, transcendental precision).
+constexpr int kGoldenChannelTolerance = 5;
+constexpr double kGoldenMaxDifferingFraction = 0.001;
+inline std::string goldenPath(const std::string& name) {
+    return std::string(VB_SOURCE_DIR) + "/tests/golden/" + name + ".png";
+}
+// Fails the test where `img` is outside the tolerance of golden `name`, and writes it beside the temp files.
+inline void expectMatchesGolden(const std::string& name, const Rgba8Image& img) {
+    const std::string golden = goldenPath(name);
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing (VISBUF_UPDATE_GOLDEN=1 writes it)";
+    Rgba8Image ref = readPng(golden);
+    ASSERT_EQ(ref.width, img.width);
+    ASSERT_EQ(ref.height, img.height);
+    uint64_t differing = 0;
+    int maxDiff = 0;
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i) {
+        int d = 0;
+        for (int ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(int(img.pixels[4 * i + ch]) - int(ref.pixels[4 * i + ch])));
+        differing += d > kGoldenChannelTolerance;
+        maxDiff = std::max(maxDiff, d);
+    }
+    double fraction = double(differing) / double(uint64_t(img.width) * img.height);
+    EXPECT_LE(fraction, kGoldenMaxDifferingFraction) << name << ": " << differing << " pixels differ by more than "
+                                                     << kGoldenChannelTolerance << "/255 (max " << maxDiff << ")";
+    if (fraction > kGoldenMaxDifferingFraction) {
+        std::string out = std::filesystem::temp_directory_path() / (name + "_actual.png");
+        writePng(out, img);
+        ADD_FAILURE() << "actual image written to " << out;
+    }
 }
 
 // The square [-1, 1]^2 in the z = 0 plane, facing +z, uv (0, 0) at its top left.

@@ -289,7 +289,8 @@ TEST_F(FrameGraphTest, ShaderInterfaceMismatchesFailAtPipelineCreation) {
                   Pipeline p(gpu().device(),
                              {sceneSetBindings(), {{vbgl::kBindWorklistWork, storage}, {vbgl::kBindWorklistRecords, storage},
                                                    {vbgl::kBindWorklistTileList, storage},
-                                                   {vbgl::kBindWorklistDispatch, storage}}},
+                                                   {vbgl::kBindWorklistDispatch, storage},
+                                                   {vbgl::kBindWorklistDraws, storage}}},
                              4);
                   p.createCompute(spv::worklist_sort_comp);
               }).find("the push-constant block is 8 bytes, the pipeline layout has 4"),

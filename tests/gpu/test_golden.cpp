@@ -5,11 +5,10 @@
 // have their own for the paper scenes (gbuffer_..., forward_...), so a change
 // that moved all three pipelines alike still shows.
 //
-// Tolerance: a pixel differs when any channel differs by more than 5/255; at
-// most 0.1% of pixels may differ. Renders are deterministic on one driver, so
-// the tolerance only absorbs driver/rasterizer differences (edge coverage,
-// transcendental precision). Regenerate with VISBUF_UPDATE_GOLDEN=1 after an
-// intended change, and look at the images before committing them.
+// Tolerance: expectMatchesGolden (gpu_test.h). Regenerate with
+// VISBUF_UPDATE_GOLDEN=1 after an intended change, and look at the images
+// before committing them. The visibility goldens are of the paper's shading
+// strategy; test_shading_strategies.cpp holds every strategy to them.
 #include <cstdlib>
 #include <filesystem>
 
@@ -19,9 +18,6 @@
 
 namespace vb::test {
 namespace {
-
-constexpr int kChannelTolerance = 5;
-constexpr double kMaxDifferingFraction = 0.001;
 
 struct Case {
     std::string scene;  // golden image name; a procedural scene unless `file` is set
@@ -56,36 +52,17 @@ TEST_P(GoldenTest, MatchesGoldenImage) {
     const Scene& scene = c.file.empty() ? paperScene(c.scene) : loaded;
     FrameSettings s = smallFrame(scene, c.samples);
     s.shadingStats = false;
+    s.shading = ShadingStrategy::Paper;
     std::vector<uint8_t> a = render(scene, s, c.pipeline);
     std::vector<uint8_t> b = render(scene, s, c.pipeline);
     EXPECT_EQ(a, b) << "two renders differ";
 
-    std::string golden = std::string(VB_SOURCE_DIR) + "/tests/golden/" + c.name() + ".png";
     Rgba8Image img{s.width, s.height, a};
     if (std::getenv("VISBUF_UPDATE_GOLDEN")) {
-        writePng(golden, img);
-        GTEST_SKIP() << "wrote " << golden;
+        writePng(goldenPath(c.name()), img);
+        GTEST_SKIP() << "wrote " << goldenPath(c.name());
     }
-    ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing (VISBUF_UPDATE_GOLDEN=1 writes it)";
-    Rgba8Image ref = readPng(golden);
-    ASSERT_EQ(ref.width, s.width);
-    ASSERT_EQ(ref.height, s.height);
-    uint64_t differing = 0;
-    int maxDiff = 0;
-    for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
-        int d = 0;
-        for (int ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(int(img.pixels[4 * i + ch]) - int(ref.pixels[4 * i + ch])));
-        differing += d > kChannelTolerance;
-        maxDiff = std::max(maxDiff, d);
-    }
-    double fraction = double(differing) / double(s.width * s.height);
-    EXPECT_LE(fraction, kMaxDifferingFraction) << differing << " pixels differ by more than " << kChannelTolerance
-                                              << "/255 (max " << maxDiff << ")";
-    if (fraction > kMaxDifferingFraction) {
-        std::string out = std::filesystem::temp_directory_path() / (c.name() + "_actual.png");
-        writePng(out, img);
-        ADD_FAILURE() << "actual image written to " << out;
-    }
+    expectMatchesGolden(c.name(), img);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenTest,

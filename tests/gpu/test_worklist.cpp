@@ -87,19 +87,13 @@ TEST_P(WorklistTest, ShadingSamplesMatchUniqueIds) {
     RenderedFrame f = renderVisibility(scene, smallFrame(scene, c.samples));
     const FrameReadback& r = f.readback;
     ASSERT_EQ(r.shadingCounts.size(), size_t(r.width) * r.height);
+    const std::vector<uint32_t> expected = cpuUniqueIdCounts(r);
     uint64_t mismatches = 0, total = 0, multi = 0;
-    for (uint32_t y = 0; y < r.height; ++y)
-        for (uint32_t x = 0; x < r.width; ++x) {
-            std::set<std::pair<uint32_t, uint32_t>> unique;
-            for (uint32_t s = 0; s < r.samples; ++s) {
-                glm::uvec2 id = r.id(x, y, s);
-                if (id.x != vbgl::kBackgroundId) unique.insert({id.x, id.y});
-            }
-            uint32_t gpuCount = r.shadingCounts[size_t(y) * r.width + x];
-            mismatches += gpuCount != unique.size();
-            total += unique.size();
-            multi += unique.size() > 1;
-        }
+    for (size_t i = 0; i < expected.size(); ++i) {
+        mismatches += r.shadingCounts[i] != expected[i];
+        total += expected[i];
+        multi += expected[i] > 1;
+    }
     EXPECT_EQ(mismatches, 0u);
     EXPECT_GT(total, 0u);
     if (c.samples > 1) {

@@ -170,8 +170,52 @@ TEST(Procedural, NamesAndUnknownScene) {
     EXPECT_EQ(proceduralSceneNames(), (std::vector<std::string>{"warehouse", "ecosystem", "spheres"}));
     EXPECT_TRUE(isProceduralScene("spheres"));
     EXPECT_FALSE(isProceduralScene("Spheres"));
-    EXPECT_EQ(errorOf([] { makeProceduralScene("x"); }), "unknown scene 'x' (known: warehouse, ecosystem, spheres)");
+    EXPECT_EQ(errorOf([] { makeProceduralScene("x"); }),
+              "unknown scene 'x' (known: warehouse, ecosystem, spheres, spheres-<N>m with N materials)");
     EXPECT_FALSE(paperStats("x").has_value());
+}
+
+// The material-count sweep: the spheres' geometry, instances and lights, the
+// materials split into copies of identical parameters (every one used), and
+// the triangles each instance of the paper's scene drew drawn exactly once.
+TEST(Procedural, MaterialSweepScenesSplitOnlyTheMaterials) {
+    const Scene& base = cached("spheres");
+    EXPECT_TRUE(isProceduralScene("spheres-16m"));
+    for (const std::string& name : materialSweepSceneNames()) {
+        const uint32_t n = uint32_t(std::stoul(name.substr(8)));
+        Scene s = makeProceduralScene(name);
+        EXPECT_EQ(s.name, name);
+        ASSERT_EQ(s.materials.size(), n) << name;
+        EXPECT_NO_THROW(validateScene(s)) << name;
+        EXPECT_EQ(s.lights.size(), base.lights.size());
+        std::vector<uint32_t> used(n, 0);
+        std::map<std::pair<float, float>, uint32_t> triangles;  // per sphere (its centre's x, z): triangles drawn
+        for (const Instance& inst : s.instances) {
+            used[inst.material]++;
+            triangles[{inst.transform[3].x, inst.transform[3].z}] += s.meshes[inst.mesh].triangleCount();
+            const Material& m = s.materials[inst.material];
+            // The copy has its base's parameters: the name up to '#' is the base's.
+            const std::string baseName = m.name.substr(0, m.name.find('#'));
+            bool known = false;
+            for (const Material& b : base.materials)
+                if (b.name == baseName) {
+                    known = true;
+                    EXPECT_EQ(b.diffuse, m.diffuse);
+                    EXPECT_EQ(b.surface, m.surface);
+                    EXPECT_EQ(b.params, m.params);
+                }
+            EXPECT_TRUE(known) << m.name;
+        }
+        for (uint32_t m = 0; m < n; ++m) EXPECT_GT(used[m], 0u) << name << " material " << m << " unused";
+        EXPECT_EQ(triangles.size(), base.instances.size()) << name;
+        for (auto& [centre, count] : triangles) EXPECT_EQ(count, 760u) << name;
+    }
+    // 4 materials are the paper's scene itself.
+    EXPECT_EQ(makeProceduralScene("spheres-4m").instances.size(), base.instances.size());
+    for (const char* bad : {"spheres-3m", "spheres-2048m", "spheres-0m", "spheres-m", "spheres-04m", "spheres-4"})
+        EXPECT_THROW(makeProceduralScene(bad), Error) << bad;
+    EXPECT_EQ(errorOf([] { makeProceduralScene("spheres-6m"); }),
+              "scene 'spheres-6m': the material count must be 1 or a multiple of 4 up to 1024");
 }
 
 TEST(Procedural, SpheresExactlyTable1) {

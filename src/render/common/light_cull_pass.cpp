@@ -20,7 +20,7 @@ void LightCullPass::declare(FrameGraph& g) {
                {"light lists"},
                [this](VkCommandBuffer cmd) {
                    bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
-                   vkCmdDispatch(cmd, tilesX_, tilesY_, 1);
+                   vkCmdDispatch(cmd, (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup, 1, 1);
                }});
 }
 

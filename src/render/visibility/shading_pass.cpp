@@ -18,7 +18,7 @@ uint32_t sharedBytes(uint32_t samples) {
 
 ShadingPass::ShadingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
     : ScenePass(ctx, scene, s) {
-    if (sharedBytes(s.samples) > ctx.info().maxComputeSharedMemory)
+    if (s.shading == ShadingStrategy::Paper && sharedBytes(s.samples) > ctx.info().maxComputeSharedMemory)
         throw Error(fmt::format("{} samples need {} bytes of compute shared memory; device '{}' has {}", s.samples,
                                 sharedBytes(s.samples), ctx.info().name, ctx.info().maxComputeSharedMemory));
     if (s.barycentrics && s.samples != 1)
@@ -78,7 +78,10 @@ void ShadingPass::build(const FrameGraph& g) {
          {kBindShadingColor, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}, {kBindShadingCounts, storage},
          {kBindShadingBarycentrics, storage}},
         materialSetBindings()};
-    const ShaderName spv = settings_.samples > 1 ? spv::shading_pass_comp_ms1 : spv::shading_pass_comp_ms0;
+    const bool ms = settings_.samples > 1;
+    const ShaderName spv = settings_.shading == ShadingStrategy::Pixel
+                               ? (ms ? spv::shading_pixel_comp_ms1 : spv::shading_pixel_comp_ms0)
+                               : (ms ? spv::shading_pass_comp_ms1 : spv::shading_pass_comp_ms0);
     for (uint32_t m : scene_.usedMaterials()) {
         const Material& mat = scene_.scene().materials[m];
         auto key = std::make_tuple(uint32_t(mat.surface), uint32_t(mat.vertex));

@@ -28,6 +28,7 @@ void WorklistPass::declare(FrameGraph& g) {
     g.createBuffer(res::kWorklistRecords, uint64_t(push_.recordCapacity) * 8);
     g.createBuffer(res::kTileList, uint64_t(push_.recordCapacity) * 4);
     g.createBuffer(res::kDispatchArgs, uint64_t(materials) * sizeof(vbgl::DispatchArgs));
+    g.createBuffer(res::kDrawArgs, uint64_t(materials) * sizeof(vbgl::DrawArgs));
     g.addStep({"worklist clear", StepKind::Transfer, {{res::kWorklistCounters, Use::TransferDst}}, {"worklist build"},
                [this, &g](VkCommandBuffer cmd) {
                    vkCmdFillBuffer(cmd, g.buffer(res::kWorklistCounters).handle(), 0, VK_WHOLE_SIZE, 0);
@@ -39,11 +40,12 @@ void WorklistPass::declare(FrameGraph& g) {
                [this](VkCommandBuffer cmd) {
                    bindSets(cmd, build_, {scene_.sceneSet(), buildSet_});
                    pushConstants(cmd, build_, push_);
-                   vkCmdDispatch(cmd, tilesX_, tilesY_, 1);
+                   vkCmdDispatch(cmd, (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup, 1, 1);
                }});
     g.addStep({"worklist sort", StepKind::Compute,
                {{res::kWorklistCounters, Use::StorageReadWrite}, {res::kWorklistRecords, Use::StorageRead},
-                {res::kTileList, Use::StorageWrite}, {res::kDispatchArgs, Use::StorageWrite}},
+                {res::kTileList, Use::StorageWrite}, {res::kDispatchArgs, Use::StorageWrite},
+                {res::kDrawArgs, Use::StorageWrite}},
                {"worklist sort"},
                [this](VkCommandBuffer cmd) {
                    bindSets(cmd, sort_, {scene_.sceneSet(), sortSet_});
@@ -64,7 +66,7 @@ void WorklistPass::build(const FrameGraph& g) {
     sort_ = Pipeline(ctx_.device(),
                      {sceneSetBindings(),
                       {{kBindWorklistWork, storage}, {kBindWorklistRecords, storage}, {kBindWorklistTileList, storage},
-                       {kBindWorklistDispatch, storage}}},
+                       {kBindWorklistDispatch, storage}, {kBindWorklistDraws, storage}}},
                      sizeof(WorklistPush));
     sort_.createCompute(spv::worklist_sort_comp);
 
@@ -82,6 +84,7 @@ void WorklistPass::build(const FrameGraph& g) {
         .storage(kBindWorklistRecords, g.buffer(res::kWorklistRecords))
         .storage(kBindWorklistTileList, g.buffer(res::kTileList))
         .storage(kBindWorklistDispatch, g.buffer(res::kDispatchArgs))
+        .storage(kBindWorklistDraws, g.buffer(res::kDrawArgs))
         .update(ctx_.device());
 }
 

@@ -36,6 +36,7 @@ VB_CONST uint kBindWorklistWork = 1u;
 VB_CONST uint kBindWorklistRecords = 2u;
 VB_CONST uint kBindWorklistTileList = 3u;
 VB_CONST uint kBindWorklistDispatch = 4u;
+VB_CONST uint kBindWorklistDraws = 5u;
 
 // Set 1 of shading_pass.comp.glsl.
 VB_CONST uint kBindShadingIds = 0u;
@@ -45,6 +46,16 @@ VB_CONST uint kBindShadingTileLights = 3u;
 VB_CONST uint kBindShadingColor = 4u;
 VB_CONST uint kBindShadingCounts = 5u;
 VB_CONST uint kBindShadingBarycentrics = 6u;
+
+// Set 1 of material_depth.frag.glsl.
+VB_CONST uint kBindMaterialDepthIds = 0u;
+
+// Set 1 of shading_raster.{vert,frag}.glsl (the material-depth shading strategy).
+VB_CONST uint kBindRasterIds = 0u;
+VB_CONST uint kBindRasterTileList = 1u;
+VB_CONST uint kBindRasterTileLights = 2u;
+VB_CONST uint kBindRasterCounts = 3u;
+VB_CONST uint kBindRasterBarycentrics = 4u;
 
 // Set 1 of lighting_pass.comp.glsl (the G-buffer's lighting).
 VB_CONST uint kBindLightingIds = 0u;

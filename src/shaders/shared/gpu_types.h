@@ -15,6 +15,11 @@ VB_CONST uint kMaxLights = 1024u;       // per scene: light lists use a bitmask 
 VB_CONST uint kMaxTileLights = 256u;    // per tile list; more are dropped and counted
 VB_CONST uint kTileLightStride = kMaxTileLights + 1u;  // uints per tile list: the count, then the indices
 VB_CONST uint kMaxMaterials = 1024u;    // per scene: worklist build uses a bitmask of this many bits
+// The material-depth shading strategy: material m's depth, exact in D32_SFLOAT
+// and below the background's 1.0 for every m < kMaxMaterials.
+VB_CONST float kMaterialDepthScale = 1.0 / 2048.0;
+// Tile passes run one invocation per tile, this many tiles a workgroup.
+VB_CONST uint kCullTilesPerGroup = 64u;
 
 // FrameConstants.flags
 VB_CONST uint kFlagShadingStats = 1u;   // write per-pixel shading-sample counts
@@ -129,6 +134,15 @@ struct DispatchArgs {
     uint z;
 };
 
+// One indirect draw (VkDrawIndirectCommand): the raster shading strategy's per
+// material, an instance per tile of its worklist.
+struct DrawArgs {
+    uint vertexCount;
+    uint instanceCount;
+    uint firstVertex;
+    uint firstInstance;
+};
+
 // Push constants of both worklist phases.
 struct WorklistPush {
     uint recordCapacity;  // records the buffer holds; more are counted, not written
@@ -152,6 +166,7 @@ static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
 static_assert(sizeof(vbgl::DispatchArgs) == 12);
+static_assert(sizeof(vbgl::DrawArgs) == 16);
 static_assert(sizeof(vbgl::WorklistPush) == 8);
 static_assert(sizeof(vbgl::ShadingPush) == 4);
 #endif

@@ -1,0 +1,55 @@
+// One shading record (paper Figure 3, §3.3), shared by every shading
+// strategy: the visibility ID's triangle is reloaded and its corners run
+// through the vertex shader, the pixel centre's ray intersects it for the
+// barycentrics and uv differentials, and the material's surface shader and
+// the tile's lights give the color. The includer defines SURFACE_SHADER,
+// VERTEX_SHADER, TILE_LIGHT_COUNT and TILE_LIGHT(i) (the i-th light of the
+// tile's list: group-shared or straight from the list) and binds the
+// barycentrics buffer.
+#ifndef VB_SHADE_RECORD_GLSL
+#define VB_SHADE_RECORD_GLSL
+#include "intersect.glsl"
+#include "fragments/vertex.glsl"
+#include "fragments/surface.glsl"
+#include "fragments/light.glsl"
+#include "fragments/brdf.glsl"
+
+Vertex loadVertex(GpuInstance inst, uint corner, uint triangle) {
+    return vertices[inst.vertexBase + indices[inst.indexBase + 3u * triangle + corner]];
+}
+
+// `material` is the instance's material, passed by the caller as the
+// dispatch's or draw's own (push constant): a uniform load of the material's
+// parameters, as in the raster pipelines, not a gather through the instance.
+vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
+    GpuInstance inst = instances[id.x];
+    GpuMaterial mat = materials[material];
+    // Reload the triangle and rerun the vertex shader on its corners, so the
+    // intersection sees the triangle the rasterizer saw (animated foliage too).
+    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 0u, id.y));
+    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 1u, id.y));
+    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 2u, id.y));
+    vec3 instanceOrigin = inst.objectToWorld[3];
+    vec3 origin = frame.cameraPos - instanceOrigin;  // the ray in the vertices' instance-relative frame
+    vec2 centre = vec2(pixel) + 0.5;
+    vec3 b = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre));
+    // Texture-coordinate differentials from the rays through the neighbouring
+    // pixel centres on the same plane: what a 2x2 quad's finite differences see.
+    vec3 bx = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(1, 0)));
+    vec3 by = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(0, 1)));
+    ShadedVertex v;
+    v.local = b.x * v0.local + b.y * v1.local + b.z * v2.local;
+    v.position = v.local + instanceOrigin;
+    v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
+    v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
+    vec2 dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
+    vec2 dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
+    if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
+
+    vec3 viewDir = normalize(origin - v.local);
+    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, dUVdx, dUVdy);
+    vec3 color = ShadeAmbient(s);
+    for (uint i = 0; i < TILE_LIGHT_COUNT; ++i) color += ShadeBRDF(s, ShadeLightSource(s, TILE_LIGHT(i)), viewDir);
+    return color;
+}
+#endif

@@ -1,0 +1,64 @@
+#version 460
+// Shading strategy "pixel": the paper's per-material dispatches over the
+// worklist's tiles (§3.2), but each invocation shades its own pixel's records
+// of the material, with the tile's lights read from the light list as the
+// forward pass reads them. No group-shared memory and no barriers: a
+// workgroup costs what its pixels cost, at the price of idle invocations
+// where a tile's pixels belong to other materials.
+#include "common.glsl"
+#include "vis_sampling.glsl"
+
+layout(local_size_x = 16, local_size_y = 8) in;
+layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
+layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
+#include "unique_samples.glsl"
+
+layout(set = kSetPass, binding = kBindShadingIds) uniform VB_USAMPLER visIds;
+layout(set = kSetPass, binding = kBindShadingWork, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = kSetPass, binding = kBindShadingTileList, scalar) readonly buffer TileList { uint tileList[]; };
+layout(set = kSetPass, binding = kBindShadingTileLights, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindShadingColor, rgba16f) uniform image2D colorImage;
+layout(set = kSetPass, binding = kBindShadingCounts, scalar) buffer ShadingCounts { uint shadingCounts[]; };
+layout(set = kSetPass, binding = kBindShadingBarycentrics, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
+layout(push_constant, scalar) uniform Push { ShadingPush pc; };
+
+uint gLightBase, gLightCount;
+#define TILE_LIGHT_COUNT gLightCount
+#define TILE_LIGHT(i) lights[tileLights[gLightBase + 1u + (i)]]
+#include "shade_record.glsl"
+
+void main() {
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (group >= work[pc.material].tileCount) return;  // the last row of a 2D dispatch
+    uint tile = tileList[work[pc.material].tileOffset + group];
+    ivec2 pixel = ivec2(uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight) +
+                        gl_LocalInvocationID.xy);
+    if (any(greaterThanEqual(pixel, ivec2(frame.width, frame.height)))) return;
+    gLightBase = tile * kTileLightStride;
+    gLightCount = min(tileLights[gLightBase], kMaxTileLights);
+
+    // §3.3: one record per unique ID among the pixel's samples, weighted by its sample count.
+    uvec2 raw[kMaxSamples];
+    uint weight[kMaxSamples];
+    for (uint s = 0; s < SAMPLES; ++s) raw[s] = VB_FETCH(visIds, pixel, s).xy;
+    uniqueSamples(raw, weight);
+    vec3 sum = vec3(0.0);
+    uint recordCount = 0u;
+    for (uint s = 0; s < SAMPLES; ++s) {
+        if (weight[s] == 0u) continue;
+        uvec2 id = decodeSample(raw[s]);
+        if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
+        vec3 c = shadeRecord(id, pixel, pc.material);
+        // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree exactly.
+        c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
+        sum += float(weight[s]) * (c - frame.clearColor.rgb);
+        recordCount++;
+    }
+    if (recordCount == 0u) return;
+    // The target starts as the clear color; each record replaces its share of background samples.
+    vec4 acc = imageLoad(colorImage, pixel);
+    acc.rgb += sum / float(SAMPLES);
+    imageStore(colorImage, pixel, acc);
+    if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += recordCount;
+}

@@ -1,0 +1,88 @@
+// Every shading strategy of the visibility pipeline shades the same records
+// with the same fragments: per paper scene at 1 and 4 samples, each strategy's
+// per-pixel shading-sample counts equal a CPU count of unique IDs (§3.3), its
+// image matches the visibility golden (the paper strategy's, golden tolerance),
+// the paper strategy's image (tight bound below) and the G-buffer's and
+// forward's (the cross-pipeline bound of the strategies: PSNR >= 40 dB and at
+// most 0.1% of pixels over 4/255).
+//
+// Strategy vs paper, measured on lavapipe: "pixel" is byte-identical (the
+// same arithmetic, the same half rounding); "material-depth" differs by at
+// most 3/255 on up to half the pixels of a picture (>= 54 dB): it writes each
+// record's color where the paper blends onto the clear color and subtracts it
+// again, and at 4 samples the resolve averages what the paper's records sum,
+// so the last bit of the half-float color rounds differently.
+#include "gpu_test.h"
+
+namespace vb::test {
+namespace {
+
+constexpr PictureBound kVsPaper{50.0, 0.0};  // not one pixel over 4/255
+constexpr PictureBound kCrossPipeline{40.0, 0.001};
+
+class ShadingStrategyTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
+
+TEST_P(ShadingStrategyTest, SameRecordsAndPictures) {
+    const SceneCase c = GetParam();
+    VB_REQUIRE_SAMPLES(c.samples);
+    const Scene& scene = paperScene(c.scene);
+    const std::string label = c.scene + " " + std::to_string(c.samples) + "spp";
+    FrameSettings s = smallFrame(scene, c.samples);
+    GpuScene gs(gpu(), scene);
+    const Rgba8Image gbuffer = renderWith(PipelineKind::GBuffer, gs, s).image;
+    const Rgba8Image forward = renderWith(PipelineKind::Forward, gs, s).image;
+    Rgba8Image paper;
+    for (ShadingStrategy strategy : allShadingStrategies()) {
+        const std::string name = label + " " + shadingName(strategy);
+        s.shading = strategy;
+        auto r = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+        r->render();
+        const FrameReadback rb = readFrame(gpu(), *r);
+        const std::vector<uint32_t> expected = cpuUniqueIdCounts(rb);
+        ASSERT_EQ(rb.shadingCounts.size(), expected.size());
+        uint64_t fewer = 0, more = 0;
+        for (size_t i = 0; i < expected.size(); ++i) fewer += rb.shadingCounts[i] < expected[i], more += rb.shadingCounts[i] > expected[i];
+        EXPECT_EQ(fewer + more, 0u) << name << ": shading-sample counts differ from the CPU's in " << fewer
+                                    << " pixels with fewer, " << more << " with more";
+        const Rgba8Image img{s.width, s.height, readColorRGBA8(gpu(), r->color())};
+        expectMatchesGolden(c.scene + "_" + std::to_string(c.samples) + "spp", img);
+        if (strategy == ShadingStrategy::Paper) paper = img;
+        struct Pair { const char* what; const Rgba8Image* other; PictureBound bound; };
+        for (Pair p : {Pair{"paper", &paper, kVsPaper}, Pair{"gbuffer", &gbuffer, kCrossPipeline},
+                       Pair{"forward", &forward, kCrossPipeline}}) {
+            ImageDifference d = compareImages(img, *p.other, kChannelThreshold);
+            std::printf("[strategies] %s vs %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", name.c_str(), p.what,
+                        d.psnr, 100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);
+            EXPECT_GE(d.psnr, p.bound.minPsnr) << name << " vs " << p.what;
+            EXPECT_LE(d.fractionOver, p.bound.maxFractionOver) << name << " vs " << p.what;
+        }
+    }
+}
+
+// The material-count sweep's scenes draw the spheres picture itself (1 is
+// one material for every sphere, another picture), and each material's
+// shading ran: the default strategy at 1 sample.
+TEST_F(GpuTest, MaterialSweepScenesDrawTheSpheresPicture) {
+    const Scene& spheres = paperScene("spheres");
+    FrameSettings s = smallFrame(spheres, 1, 160, 90);
+    const std::vector<uint8_t> reference = renderVisibility(spheres, s).color;
+    for (const char* name : {"spheres-16m", "spheres-1024m"}) {
+        Scene scene = makeProceduralScene(name);
+        RenderedFrame f = renderVisibility(scene, s);
+        EXPECT_EQ(f.color, reference) << name;
+        uint32_t shaded = 0;
+        for (uint32_t count : f.readback.worklist.tileCount) shaded += count > 0;
+        EXPECT_GT(shaded, scene.materials.size() / 2) << name << ": materials with tiles";
+    }
+}
+
+std::vector<SceneCase> cases() {
+    std::vector<SceneCase> out;
+    for (const char* scene : {"warehouse", "ecosystem", "spheres"})
+        for (uint32_t spp : {1u, 4u}) out.push_back({scene, spp});
+    return out;
+}
+INSTANTIATE_TEST_SUITE_P(Scenes, ShadingStrategyTest, ::testing::ValuesIn(cases()), caseName<SceneCase>);
+
+}  // namespace
+}  // namespace vb::test
