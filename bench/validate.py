@@ -13,8 +13,12 @@ def main(path):
     jsonschema.validate(data, schema)
     for scene in data["scenes"]:
         for run in scene["runs"]:
-            names = [p["pipeline"] for p in run["pipelines"]]
-            assert names == data["pipelines"], f"{scene['name']} {run['samples']} spp: pipelines {names}"
+            # The visibility pipeline once per strategy, in --shading order, then the others.
+            names = [p["pipeline"].split(":")[0] for p in run["pipelines"]]
+            expected = [n for n in data["pipelines"] for _ in (data["shading"] if n == "visibility" else [n])]
+            assert names == expected, f"{scene['name']} {run['samples']} spp: pipelines {names}"
+            shading = [p["shading"] for p in run["pipelines"] if p["pipeline"].startswith("visibility")]
+            assert shading == (data["shading"] if "visibility" in data["pipelines"] else []), shading
             for p in run["pipelines"]:
                 stats = {x["name"]: x for x in p["passes"]}
                 assert "frame" in stats, f"{p['pipeline']}: no frame time"

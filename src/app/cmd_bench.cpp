@@ -98,7 +98,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     for (auto& p : o.pipelines) {
         PipelineKind k = parsePipeline(p);
         if (k != PipelineKind::Visibility) {
-            kinds.push_back(k), strategies.push_back(defaultShading());
+            kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
             continue;
         }
         for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s));

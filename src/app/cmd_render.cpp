@@ -77,7 +77,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.time = common.time;
     fs.camera = camera;
     fs.shadingStats = !o.stats.empty() || o.view == "samples";
-    fs.shading = parseShading(o.shading);
+    fs.shading = o.shading.empty() ? defaultShading(ctx.info(), o.samples) : parseShading(o.shading);
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 

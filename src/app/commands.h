@@ -25,7 +25,7 @@ struct RenderOptions {
     std::string pipeline = "visibility";
     uint32_t samples = 1, width = 1920, height = 1080;
     std::string out, camera, view, dumpIds, stats;
-    std::string shading = shadingName(defaultShading());
+    std::string shading;  // empty: defaultShading()
     uint32_t warmup = 0, frames = 1;
 };
 

@@ -41,10 +41,11 @@ int main(int argc, char** argv) {
                        "images side by side plus a difference image", fmt::join(vb::pipelineNames(), "|")))
         ->check(CLI::IsMember(renderPipelines))
         ->capture_default_str();
-    render->add_option("--shading", ro.shading, fmt::format("the visibility pipeline's shading strategy: {}",
-                                                           fmt::join(vb::shadingNames(), "|")))
-        ->check(CLI::IsMember(vb::shadingNames()))
-        ->capture_default_str();
+    render->add_option("--shading", ro.shading,
+                       fmt::format("the visibility pipeline's shading strategy: {} (default: material-depth at 1 "
+                                   "sample where the device supports it, paper above)",
+                                   fmt::join(vb::shadingNames(), "|")))
+        ->check(CLI::IsMember(vb::shadingNames()));
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -94,9 +95,9 @@ int main(int argc, char** argv) {
     view->add_option("--pipeline", vo.pipeline, "initial pipeline")
         ->check(CLI::IsMember({"visibility", "gbuffer", "forward"}))->capture_default_str();
     view->add_option("--samples", vo.samples, "initial samples per pixel")->capture_default_str();
-    view->add_option("--shading", vo.shading, fmt::format("initial shading strategy of the visibility pipeline: {} "
-                                                          "(default: {})", fmt::join(vb::shadingNames(), "|"),
-                                                          vb::shadingName(vb::defaultShading())))
+    view->add_option("--shading", vo.shading,
+                     fmt::format("initial shading strategy of the visibility pipeline: {} (default: as render's)",
+                                 fmt::join(vb::shadingNames(), "|")))
         ->check(CLI::IsMember(vb::shadingNames()));
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();

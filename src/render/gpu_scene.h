@@ -34,7 +34,8 @@ struct FrameSettings {
     bool barycentrics = false;   // per-pixel barycentrics (1 sample per pixel)
     uint32_t maxGroupsX = 0;     // shading dispatch width limit; 0 = the device's (tests lower it)
     bool corruptIds = false;     // test hook: the visibility pass writes corrupted IDs (visibility_pass.frag.glsl)
-    ShadingStrategy shading = defaultShading();  // the visibility pipeline's shading pass
+    // The visibility pipeline's shading; the CLI, bench and viewer pass defaultShading().
+    ShadingStrategy shading = ShadingStrategy::Paper;
 };
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).

@@ -38,7 +38,8 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     PipelineDesc d;
     d.name = pipelineName(kind);
     // A strategy other than the default is a pipeline of its own in the bench and the images.
-    if (kind == PipelineKind::Visibility && s.shading != defaultShading()) d.name += ":" + shadingName(s.shading);
+    if (kind == PipelineKind::Visibility && s.shading != defaultShading(ctx.info(), s.samples))
+        d.name += ":" + shadingName(s.shading);
     d.targets = pipelineTargets(kind, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
     switch (kind) {
         case PipelineKind::Visibility:  // the paper (Figure 2, bottom)

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "gpu/context.h"
 
 namespace vb {
 
@@ -45,6 +46,8 @@ ShadingStrategy parseShading(const std::string& name) {
     throw Error(fmt::format("unknown shading strategy '{}' (strategies: {})", name, fmt::join(shadingNames(), ", ")));
 }
 
-ShadingStrategy defaultShading() { return ShadingStrategy::Paper; }
+ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples) {
+    return samples == 1 && device.fragmentStores ? ShadingStrategy::MaterialDepth : ShadingStrategy::Paper;
+}
 
 }  // namespace vb

@@ -18,7 +18,11 @@ const std::vector<ShadingStrategy>& allShadingStrategies();
 const std::vector<std::string>& shadingNames();  // in allShadingStrategies() order
 std::string shadingName(ShadingStrategy s);
 ShadingStrategy parseShading(const std::string& name);  // throws vb::Error listing the names
-// The default: the fastest measured (docs/results/, README "Shading strategies").
-ShadingStrategy defaultShading();
+struct DeviceInfo;
+// The default of the CLI, the bench and the viewer: the fastest measured on
+// lavapipe at 1920x1080 (docs/results/llvmpipe-2core/shading_strategies.md):
+// material-depth at 1 sample per pixel where the device has what it needs,
+// paper above (its packed records win where pixels hold several).
+ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples);
 
 }  // namespace vb

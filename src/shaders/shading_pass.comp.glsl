@@ -5,23 +5,7 @@
 // samples (weighted by sample count); records are packed in group-shared
 // memory and redistributed over all threads, shaded once at the pixel centre,
 // and blended into the color target.
-#include "common.glsl"
-#include "vis_sampling.glsl"
-
-layout(local_size_x = 16, local_size_y = 8) in;
-layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
-layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
-layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
-#include "unique_samples.glsl"
-
-layout(set = kSetPass, binding = kBindShadingIds) uniform VB_USAMPLER visIds;
-layout(set = kSetPass, binding = kBindShadingWork, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
-layout(set = kSetPass, binding = kBindShadingTileList, scalar) readonly buffer TileList { uint tileList[]; };
-layout(set = kSetPass, binding = kBindShadingTileLights, scalar) readonly buffer TileLights { uint tileLights[]; };
-layout(set = kSetPass, binding = kBindShadingColor, rgba16f) uniform image2D colorImage;
-layout(set = kSetPass, binding = kBindShadingCounts, scalar) buffer ShadingCounts { uint shadingCounts[]; };
-layout(set = kSetPass, binding = kBindShadingBarycentrics, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
-layout(push_constant, scalar) uniform Push { ShadingPush pc; };
+#include "shading_bindings.glsl"
 
 shared uint sRecordCount;
 shared uint sLightCount;

@@ -12,7 +12,7 @@ namespace vb::view {
 struct RendererKey {
     PipelineKind pipeline = PipelineKind::Visibility;
     uint32_t samples = 1, width = 0, height = 0;
-    ShadingStrategy shading = defaultShading();
+    ShadingStrategy shading = ShadingStrategy::Paper;
     bool shadingStats = false;
     bool operator==(const RendererKey&) const = default;
 };

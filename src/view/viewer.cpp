@@ -125,7 +125,8 @@ Viewer::Viewer(ContextOptions base, const ViewerOptions& o, std::vector<ScriptEv
     for (PipelineKind k : viewPipelines()) pipes.push_back(pipelineName(k));
     settings_.pipeline = indexOf(pipes, o.pipeline, "pipeline");
     settings_.samples = o.samples;
-    settings_.shading = indexOf(shadingNames(), o.shading.empty() ? shadingName(defaultShading()) : o.shading,
+    settings_.shading = indexOf(shadingNames(),
+                                o.shading.empty() ? shadingName(defaultShading(ctx_.info(), o.samples)) : o.shading,
                                 "shading strategy");
     auto sc = std::find(resolutionScales().begin(), resolutionScales().end(), o.scale);
     settings_.scale = size_t(sc - resolutionScales().begin());

@@ -179,6 +179,10 @@ TEST(Cli, BadInputGetsOneClearLine) {
     expectCleanError(visbuf("render --scene spheres --camera " + cam + " --out " + tmp("x.png")), 2, cam);
     expectCleanError(visbuf("render --scene spheres --view nosuch --out " + tmp("x.png")), 2, "--view");
     expectCleanError(visbuf("export --scene nosuch --out " + tmp("x.obj")), 2, "unknown scene");
+    expectCleanError(visbuf("render --scene spheres --shading nosuch --out " + tmp("x.png")), 2, "--shading");
+    expectCleanError(visbuf("bench --shading paper,nosuch --quick --out " + tmp("b")), 2, "--shading");
+    expectCleanError(visbuf("render --scene spheres-6m --out " + tmp("x.png")), 2,
+                     "the material count must be 1 or a multiple of 4");
 }
 
 // Every command that takes a scene takes a glTF file, and refuses a bad one

@@ -189,7 +189,9 @@ TEST_F(FrameGraphTest, EveryBuiltInPipelineRunsItsPasses) {
                             Expect{PipelineKind::Forward, {"depth", "light lists", "forward"}, true, false, false},
                             Expect{PipelineKind::Depth, {"depth"}, false, false, false}}) {
         auto r = makeRenderer(e.kind, gpu(), gs, s);
-        EXPECT_EQ(r->name(), pipelineName(e.kind));
+        // The paper strategy (FrameSettings' default) carries its name where it is not the device's default.
+        const bool named = e.kind == PipelineKind::Visibility && defaultShading(gpu().info(), 1) != ShadingStrategy::Paper;
+        EXPECT_EQ(r->name(), pipelineName(e.kind) + (named ? ":paper" : ""));
         FrameResult f = r->render();
         std::vector<std::string> scopes;
         uint32_t materials = 0;

@@ -1,0 +1,23 @@
+// Set 1 and the push constants of the compute shading strategies
+// (shading_pass.comp.glsl: paper, shading_pixel.comp.glsl: pixel), and their
+// specialization constants: the material's kernel and the sample count.
+#ifndef VB_SHADING_BINDINGS_GLSL
+#define VB_SHADING_BINDINGS_GLSL
+#include "common.glsl"
+#include "vis_sampling.glsl"
+
+layout(local_size_x = 16, local_size_y = 8) in;
+layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
+layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
+#include "unique_samples.glsl"
+
+layout(set = kSetPass, binding = kBindShadingIds) uniform VB_USAMPLER visIds;
+layout(set = kSetPass, binding = kBindShadingWork, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };
+layout(set = kSetPass, binding = kBindShadingTileList, scalar) readonly buffer TileList { uint tileList[]; };
+layout(set = kSetPass, binding = kBindShadingTileLights, scalar) readonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindShadingColor, rgba16f) uniform image2D colorImage;
+layout(set = kSetPass, binding = kBindShadingCounts, scalar) buffer ShadingCounts { uint shadingCounts[]; };
+layout(set = kSetPass, binding = kBindShadingBarycentrics, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
+layout(push_constant, scalar) uniform Push { ShadingPush pc; };
+#endif
