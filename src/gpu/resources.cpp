@@ -187,6 +187,19 @@ VkRenderingAttachmentInfo attachmentInfo(VkImageView view, VkImageLayout layout,
     return a;
 }
 
+VkRenderingAttachmentInfo clearedColorAttachment(VkImageView target, VkImageView resolve, VkImageLayout layout,
+                                                 VkClearColorValue clear) {
+    VkRenderingAttachmentInfo a = attachmentInfo(target, layout, VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                                 resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE);
+    a.clearValue.color = clear;
+    if (resolve) {
+        a.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        a.resolveImageView = resolve;
+        a.resolveImageLayout = layout;
+    }
+    return a;
+}
+
 void beginRendering(VkCommandBuffer cmd, uint32_t width, uint32_t height,
                     const std::vector<VkRenderingAttachmentInfo>& colors, const VkRenderingAttachmentInfo* depth) {
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};

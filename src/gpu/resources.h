@@ -105,6 +105,10 @@ namespace vb {
 // One attachment of a dynamic-rendering pass (clear values set by the caller).
 VkRenderingAttachmentInfo attachmentInfo(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
                                          VkAttachmentStoreOp store);
+// A color attachment cleared to `clear`; with `resolve` (not VK_NULL_HANDLE)
+// `target` is multisampled, averaged into `resolve` at the end and not stored.
+VkRenderingAttachmentInfo clearedColorAttachment(VkImageView target, VkImageView resolve, VkImageLayout layout,
+                                                 VkClearColorValue clear);
 // Begins rendering over the whole width x height with viewport and scissor set to it.
 void beginRendering(VkCommandBuffer cmd, uint32_t width, uint32_t height,
                     const std::vector<VkRenderingAttachmentInfo>& colors, const VkRenderingAttachmentInfo* depth);

@@ -35,15 +35,10 @@ void ForwardPass::build(const FrameGraph& g) {
 void ForwardPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     const bool ms = settings_.samples > 1;
     const glm::vec3 bg = scene_.scene().clearColor;
-    VkRenderingAttachmentInfo color =
-        attachmentInfo(g.image(ms ? res::kColorMultisampled : res::kColor).view(), FrameGraph::layout(Use::ColorTarget),
-                       VK_ATTACHMENT_LOAD_OP_CLEAR, ms ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE);
-    color.clearValue.color = {{bg.r, bg.g, bg.b, 1.0f}};
-    if (ms) {  // hardware resolve: background samples blend with the clear color
-        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-        color.resolveImageView = g.image(res::kColor).view();
-        color.resolveImageLayout = FrameGraph::layout(Use::ColorTarget);
-    }
+    // Hardware resolve above 1 sample: background samples blend with the clear color.
+    VkRenderingAttachmentInfo color = clearedColorAttachment(
+        g.image(ms ? res::kColorMultisampled : res::kColor).view(), ms ? g.image(res::kColor).view() : VK_NULL_HANDLE,
+        FrameGraph::layout(Use::ColorTarget), {{bg.r, bg.g, bg.b, 1.0f}});
     VkRenderingAttachmentInfo depth = attachmentInfo(g.image(res::kDepth).view(), FrameGraph::layout(Use::DepthTest),
                                                      VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
     beginRendering(cmd, settings_.width, settings_.height, {color}, &depth);
