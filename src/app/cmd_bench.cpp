@@ -115,7 +115,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         o.scenes = materialSweepSceneNames();
         o.samples = {o.samples.front()};
     }
-    for (auto& name : o.scenes) loadScene(name), (void)0;  // fail on a bad name before any GPU work
+    for (auto& name : o.scenes) loadScene(common, name), (void)0;  // fail on a bad name before any GPU work
 
     Context ctx(contextOptions(common, o.scenes));
     const DeviceInfo& dev = ctx.info();
@@ -140,6 +140,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["pipelines"] = o.pipelines;
     j["shading"] = o.shading;
     j["material_sweep"] = o.materialSweep;
+    j["mesh_processing"] = common.meshProcessing;
     j["command_line"] = common.commandLine;
     j["date"] = utcNow();
     j["git_revision"] = gitRevision();
@@ -152,7 +153,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
     nlohmann::json scenes = nlohmann::json::array();
     for (const std::string& name : o.scenes) {
-        Scene scene = loadScene(name);
+        Scene scene = loadScene(common, name);
         Camera camera = cameraFor(scene, o.camera);
         GpuScene gpuScene(ctx, scene);
         const SceneStats& st = gpuScene.stats();

@@ -7,7 +7,7 @@
 namespace vb::app {
 
 int runExport(const CommonOptions& common, const std::string& sceneName, const std::string& out) {
-    Scene scene = loadScene(sceneName);
+    Scene scene = loadScene(common, sceneName);
     validateScene(scene);
     exportObj(scene, common.time, out);
     fmt::print("wrote {} ({} objects) and its camera\n", out, scene.instances.size());

@@ -19,6 +19,10 @@ ContextOptions contextOptions(const CommonOptions& common, const std::vector<std
     return o;
 }
 
+Scene loadScene(const CommonOptions& common, const std::string& nameOrPath) {
+    return vb::loadScene(nameOrPath, {.meshProcessing = common.meshProcessing});
+}
+
 int runInfo(const CommonOptions&) {
     auto devices = enumerateDevices();
     if (devices.empty()) throw Error("no Vulkan device found (install mesa-vulkan-drivers for lavapipe)");

@@ -64,7 +64,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     checkWritable(o.stats, "statistics");
 
     auto t0 = std::chrono::steady_clock::now();
-    Scene scene = loadScene(o.scene);
+    Scene scene = loadScene(common, o.scene);
     Camera camera = cameraFor(scene, o.camera);
     double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -138,6 +138,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
         j["height"] = o.height;
         j["samples"] = o.samples;
         j["time"] = common.time;
+        j["mesh_processing"] = common.meshProcessing;
         j["frames"] = o.frames;
         j["warmup"] = o.warmup;
         j["scene_load_seconds"] = loadSeconds;

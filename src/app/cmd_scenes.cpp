@@ -15,10 +15,10 @@ std::string versus(uint64_t ours, std::optional<uint64_t> paper) {
 }
 }  // namespace
 
-int runScenes(const CommonOptions&, const std::vector<std::string>& names) {
+int runScenes(const CommonOptions& common, const std::vector<std::string>& names) {
     const std::vector<std::string>& list = names.empty() ? proceduralSceneNames() : names;
     for (const std::string& name : list) {
-        Scene scene = loadScene(name);
+        Scene scene = loadScene(common, name);
         validateScene(scene);
         SceneStats s = computeStats(scene);
         auto paper = paperStats(scene.name);

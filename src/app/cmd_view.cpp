@@ -7,6 +7,7 @@ namespace vb::app {
 int runView(const CommonOptions& common, const view::ViewerOptions& options) {
     view::ViewerOptions o = options;
     o.time = common.time;
+    o.meshProcessing = common.meshProcessing;
     return view::runViewer(contextOptions(common, {o.scene}), o);
 }
 

@@ -17,6 +17,7 @@ struct CommonOptions {
     bool validate = false;
     bool robust = false;
     float time = 0;
+    bool meshProcessing = true;  // --mesh-processing on|off (scene files only; scene/load.h)
     std::string commandLine;
 };
 
@@ -52,5 +53,7 @@ int runView(const CommonOptions& common, const view::ViewerOptions& options);
 Camera cameraFor(const Scene& scene, const std::string& cameraFile);
 // `scenes`: what will be drawn; a scene file turns robustBufferAccess2 on.
 ContextOptions contextOptions(const CommonOptions& common, const std::vector<std::string>& scenes = {});
+// loadScene with the common options (--mesh-processing).
+Scene loadScene(const CommonOptions& common, const std::string& nameOrPath);
 
 }  // namespace vb::app

@@ -13,6 +13,14 @@ int main(int argc, char** argv) {
     CLI::App app{"visbuf: the visibility buffer (Burns & Hunt, JCGT 2013) on Vulkan"};
     app.require_subcommand(1);
     CommonOptions common;
+    std::string meshProcessing = "on";
+    auto addMeshProcessing = [&](CLI::App* cmd) {
+        cmd->add_option("--mesh-processing", meshProcessing,
+                        "glTF files: weld identical vertices, then vertex-cache and vertex-fetch order every mesh "
+                        "(meshoptimizer); off: meshes as the file stores them. Procedural scenes are never processed")
+            ->check(CLI::IsMember({"on", "off"}))
+            ->capture_default_str();
+    };
     auto addCommon = [&](CLI::App* cmd, bool gpu) {
         if (gpu) {
             cmd->add_option("--device", common.device, "Vulkan device: index or name substring (see `visbuf info`)");
@@ -30,10 +38,12 @@ int main(int argc, char** argv) {
     auto* scenes = app.add_subcommand("scenes", "print scene statistics beside the paper's Table 1");
     scenes->add_option("names", sceneNames, "scenes (default: the paper's three)");
     addCommon(scenes, false);
+    addMeshProcessing(scenes);
 
     RenderOptions ro;
     auto* render = app.add_subcommand("render", "render a scene to a PNG");
     addCommon(render, true);
+    addMeshProcessing(render);
     render->add_option("--scene", ro.scene, "scene name")->capture_default_str();
     std::vector<std::string> renderPipelines = vb::pipelineNames();
     renderPipelines.push_back("all");
@@ -61,6 +71,7 @@ int main(int argc, char** argv) {
     BenchOptions bo;
     auto* bench = app.add_subcommand("bench", "the paper's evaluation: scenes x pipelines x sample counts, interleaved");
     addCommon(bench, true);
+    addMeshProcessing(bench);
     bench->add_option("--scenes", bo.scenes, "scenes")->delimiter(',')->capture_default_str();
     bench->add_option("--pipelines", bo.pipelines, "pipelines")->delimiter(',')
         ->check(CLI::IsMember(vb::pipelineNames()))->capture_default_str();
@@ -91,6 +102,7 @@ int main(int argc, char** argv) {
     std::string reloadCommand;
     auto* view = app.add_subcommand("view", "interactive window: fly through a scene, switch pipelines, watch pass times");
     addCommon(view, true);
+    addMeshProcessing(view);
     view->add_option("--scene", vo.scene, "scene name or .gltf/.glb file")->capture_default_str();
     view->add_option("--pipeline", vo.pipeline, "initial pipeline")
         ->check(CLI::IsMember({"visibility", "gbuffer", "forward"}))->capture_default_str();
@@ -125,6 +137,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "visbuf: error: %s (see --help)\n", e.what());
         return 2;
     }
+    common.meshProcessing = meshProcessing == "on";
     for (int i = 0; i < argc; ++i) common.commandLine += (i ? " " : "") + std::string(argv[i]);
     try {
         if (*info) return runInfo(common);

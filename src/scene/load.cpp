@@ -1,12 +1,17 @@
 #include "scene/load.h"
 
 #include "scene/gltf_loader.h"
+#include "scene/mesh_processing.h"
 #include "scene/procedural.h"
 
 namespace vb {
 
-Scene loadScene(const std::string& nameOrPath) {
-    if (isGltfPath(nameOrPath)) return loadGltf(nameOrPath);
+Scene loadScene(const std::string& nameOrPath, const LoadOptions& options) {
+    if (isGltfPath(nameOrPath)) {
+        Scene scene = loadGltf(nameOrPath);
+        if (options.meshProcessing) processMeshes(scene);
+        return scene;
+    }
     return makeProceduralScene(nameOrPath);
 }
 

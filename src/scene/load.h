@@ -7,10 +7,16 @@
 
 namespace vb {
 
+struct LoadOptions {
+    // Scene files only: weld, vertex-cache and vertex-fetch order every mesh
+    // (mesh_processing.h). The procedural scenes are never processed.
+    bool meshProcessing = true;
+};
+
 // A path ending in .gltf or .glb (any case) loads a glTF 2.0 file
 // (gltf_loader.h); anything else is a procedural scene name (warehouse,
 // ecosystem, spheres). Throws vb::Error naming the known scenes otherwise.
-Scene loadScene(const std::string& nameOrPath);
+Scene loadScene(const std::string& nameOrPath, const LoadOptions& options = {});
 
 // True when `nameOrPath` names a scene file (untrusted input) rather than a
 // procedural scene.

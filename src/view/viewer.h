@@ -26,6 +26,7 @@ struct ViewerOptions {
     std::string surfaceFormat = "srgb";  // srgb | unorm: which swapchain format to prefer
     std::string reloadCommand;        // R's shader build; "default": defaultShaderBuildCommand()
     float time = 0;                   // animation time
+    bool meshProcessing = true;       // scene files: weld and reorder meshes (scene/load.h)
 };
 
 // `base`: device, validation, robustness (app/commands.h contextOptions).

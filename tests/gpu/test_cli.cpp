@@ -183,6 +183,34 @@ TEST(Cli, BadInputGetsOneClearLine) {
     expectCleanError(visbuf("bench --shading paper,nosuch --quick --out " + tmp("b")), 2, "--shading");
     expectCleanError(visbuf("render --scene spheres-6m --out " + tmp("x.png")), 2,
                      "the material count must be 1 or a multiple of 4");
+    expectCleanError(visbuf("render --scene spheres --mesh-processing maybe --out " + tmp("x.png")), 2, "--mesh-processing");
+    expectCleanError(visbuf("bench --mesh-processing 1 --quick --out " + tmp("b")), 2, "--mesh-processing");
+    expectCleanError(visbuf("view --mesh-processing yes --frames 1"), 2, "--mesh-processing");
+}
+
+// --mesh-processing off shows a file's meshes as stored: simple_skin's 24
+// vertices hold 10 distinct ones, which processing (the default) welds.
+TEST(Cli, MeshProcessingSwitch) {
+    const std::string file = assimpGltf2("simple_skin/simple_skin.gltf");
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "assimp-testmodels not installed";
+    auto vertices = [](const std::string& out) {
+        size_t at = out.find("unique vertices");
+        return at == std::string::npos ? std::string() : std::to_string(std::stoull(out.substr(at + 15)));
+    };
+    CliRun on = visbuf("scenes " + file), off = visbuf("scenes " + file + " --mesh-processing off");
+    ASSERT_EQ(on.status, 0) << on.err;
+    ASSERT_EQ(off.status, 0) << off.err;
+    EXPECT_EQ(vertices(on.out), "10") << on.out;
+    EXPECT_EQ(vertices(off.out), "24") << off.out;
+    EXPECT_EQ(vertices(visbuf("scenes " + file + " --mesh-processing on").out), "10");
+    std::string stats = tmp("skin.json");
+    CliRun r = visbuf("render --validate --scene " + file + " --mesh-processing off --width 32 --height 32 --out " +
+                      tmp("skin.png") + " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream in(stats);
+    std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(json.find("\"mesh_processing\": false"), std::string::npos) << json;
+    EXPECT_NE(visbuf("render --help").out.find("--mesh-processing"), std::string::npos);
 }
 
 // Every command that takes a scene takes a glTF file, and refuses a bad one

@@ -1,5 +1,9 @@
 #include "gltf_writer.h"
 
+#include <cmath>
+#include <initializer_list>
+#include <utility>
+
 #include <stb_image_write.h>
 
 namespace vb::test::gltf {
@@ -99,6 +103,44 @@ std::vector<uint8_t> jpegBytes(int w, int h, const std::vector<uint8_t>& rgba) {
         appendBytes,
         &out, w, h, 4, rgba.data(), 95);
     return out;
+}
+
+json soupGridDoc(Bin& bin, int n) {
+    std::vector<float> pos, nrm, uv;
+    auto corner = [&](int i, int j) {
+        float x = -1.0f + 2.0f * float(i) / float(n), y = -1.0f + 2.0f * float(j) / float(n);
+        float z = 0.15f * std::sin(3.0f * x) * std::cos(2.0f * y);
+        float dzdx = 0.45f * std::cos(3.0f * x) * std::cos(2.0f * y), dzdy = -0.3f * std::sin(3.0f * x) * std::sin(2.0f * y);
+        float len = std::sqrt(dzdx * dzdx + dzdy * dzdy + 1.0f);
+        pos.insert(pos.end(), {x, y, z});
+        nrm.insert(nrm.end(), {-dzdx / len, -dzdy / len, 1.0f / len});
+        uv.insert(uv.end(), {float(i) / float(n) * 2.0f, float(n - j) / float(n) * 2.0f});
+    };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+            for (auto [ci, cj] : std::initializer_list<std::pair<int, int>>{
+                     {i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j}, {i + 1, j + 1}, {i, j + 1}})
+                corner(ci, cj);
+    json d = doc();
+    uint64_t count = pos.size() / 3;
+    int pa = addAccessor(d, addView(d, bin.add(pos), pos.size() * 4), kFloat, count, "VEC3");
+    d["accessors"][pa]["min"] = {-1, -1, -0.15};
+    d["accessors"][pa]["max"] = {1, 1, 0.15};
+    int na = addAccessor(d, addView(d, bin.add(nrm), nrm.size() * 4), kFloat, count, "VEC3");
+    int ta = addAccessor(d, addView(d, bin.add(uv), uv.size() * 4), kFloat, count, "VEC2");
+    std::vector<uint8_t> rgba(16 * 16 * 4);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            bool on = ((x / 2) + (y / 2)) % 2;
+            uint8_t* p = &rgba[size_t(y * 16 + x) * 4];
+            p[0] = on ? 230 : 40, p[1] = on ? 200 : 90, p[2] = uint8_t(x * 16), p[3] = 255;
+        }
+    d["images"] = json::array({{{"uri", "data:image/png;base64," + base64(pngBytes(16, 16, rgba))}}});
+    d["textures"] = json::array({{{"source", 0}}});
+    d["materials"] = json::array({{{"name", "checker"}, {"doubleSided", true},
+                                   {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}}}}});
+    addSingleMesh(d, {{"attributes", {{"POSITION", pa}, {"NORMAL", na}, {"TEXCOORD_0", ta}}}, {"material", 0}});
+    return d;
 }
 
 std::string embedded(json d, const Bin& bin) {

@@ -41,6 +41,11 @@ json triangleDoc(Bin& bin);
 std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin);
 std::vector<uint8_t> pngBytes(int w, int h, const std::vector<uint8_t>& rgba);
 std::vector<uint8_t> jpegBytes(int w, int h, const std::vector<uint8_t>& rgba);  // quality 95
+// A wavy n x n grid over [-1, 1]^2 (facing +z) with smooth normals and a
+// checker texture, written as a triangle soup: no indices, three vertices of
+// its own per triangle, so every interior grid point is stored six times with
+// bit-identical position, normal and uv. It welds to (n + 1)^2 vertices.
+json soupGridDoc(Bin& bin, int n);
 // `d` with `bin` embedded as buffer 0 in a data URI, as .gltf text.
 std::string embedded(json d, const Bin& bin);
 
