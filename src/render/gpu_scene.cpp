@@ -46,12 +46,14 @@ VkSampler makeSampler(VkDevice device, const Texture& t) {
     return s;
 }
 
-// RGBA8 sRGB texture with all its mips, left in SHADER_READ_ONLY_OPTIMAL.
+// RGBA8 texture with all its mips, left in SHADER_READ_ONLY_OPTIMAL: _SRGB for
+// color data (the sampler decodes to linear), _UNORM for linear data (Texture::srgb).
 Image uploadTexture(const Context& ctx, const Texture& tex) {
     VkDeviceSize total = 0;
     for (auto& m : tex.mips) total += m.size();
     Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, Memory::Host, tex.name + " (staging)");
-    Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, tex.width, tex.height, uint32_t(tex.mips.size()), VK_SAMPLE_COUNT_1_BIT,
+    const VkFormat format = tex.srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+    Image image(ctx, {format, tex.width, tex.height, uint32_t(tex.mips.size()), VK_SAMPLE_COUNT_1_BIT,
                       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, tex.name});
     std::vector<VkBufferImageCopy> regions;
     VkDeviceSize offset = 0;

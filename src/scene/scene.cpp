@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <stb_image_resize.h>
 
 #include "core/error.h"
 #include "shared/foliage.h"
@@ -183,21 +184,17 @@ void generateMips(Texture& tex) {
         uint32_t dw = std::max(1u, sw / 2), dh = std::max(1u, sh / 2);
         const std::vector<uint8_t>& src = tex.mips.back();
         std::vector<uint8_t> dst(size_t(dw) * dh * 4);
-        // Destination texel i covers source [i*s/d, (i+1)*s/d): 2 texels, 3 at
-        // the end of an odd row, so every source texel contributes.
-        for (uint32_t y = 0; y < dh; ++y) {
-            uint32_t y0 = y * sh / dh, y1 = (y + 1) * sh / dh;
-            for (uint32_t x = 0; x < dw; ++x) {
-                uint32_t x0 = x * sw / dw, x1 = (x + 1) * sw / dw;
-                uint32_t n = (x1 - x0) * (y1 - y0);
-                for (int c = 0; c < 4; ++c) {
-                    uint32_t sum = 0;
-                    for (uint32_t sy = y0; sy < y1; ++sy)
-                        for (uint32_t sx = x0; sx < x1; ++sx) sum += src[(size_t(sy) * sw + sx) * 4 + c];
-                    dst[(size_t(y) * dw + x) * 4 + c] = uint8_t((sum + n / 2) / n);
-                }
-            }
-        }
+        // stb_image_resize (Debian libstb): a box filter (exactly 2x2 texels
+        // for even sizes; every source texel contributes at odd ones). Color
+        // data is averaged in linear light: the 8-bit texels are sRGB-encoded,
+        // and averaging the encoded values would darken every mip of a
+        // high-contrast texture (black/white gives 128, not sRGB(0.5) = 188).
+        // Alpha (channel 3) stays linear; PREMULTIPLIED: alpha does not
+        // weight the colors, every channel is filtered on its own.
+        int ok = stbir_resize_uint8_generic(src.data(), int(sw), int(sh), 0, dst.data(), int(dw), int(dh), 0, 4, 3,
+                                            STBIR_FLAG_ALPHA_PREMULTIPLIED, STBIR_EDGE_CLAMP, STBIR_FILTER_BOX,
+                                            tex.srgb ? STBIR_COLORSPACE_SRGB : STBIR_COLORSPACE_LINEAR, nullptr);
+        if (!ok) throw Error(fmt::format("texture '{}': could not filter mip level {}", tex.name, tex.mips.size()));
         tex.mips.push_back(std::move(dst));
         sw = dw;
         sh = dh;

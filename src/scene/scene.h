@@ -36,6 +36,10 @@ struct Texture {
     bool magNearest = false, minNearest = false;
     bool mipNearest = false;  // nearest mip level instead of blending two
     bool useMips = true;      // false: glTF minFilter NEAREST or LINEAR, level 0 only
+    // Color data (base color, emissive) is sRGB-encoded: mips are filtered in
+    // linear light and the GPU samples it as _SRGB. false: linear data (normal,
+    // metallic-roughness, occlusion maps), filtered and sampled as stored (_UNORM).
+    bool srgb = true;
 };
 
 // Shading-fragment selectors (src/shaders/fragments), listed once in
@@ -145,6 +149,8 @@ glm::vec3 worldPosition(const Scene& scene, const Instance& inst, const Vertex& 
 uint32_t mipLevelCount(uint32_t width, uint32_t height);
 
 // Box-filtered mip chain for an RGBA8 level-0 image (fills tex.mips[1..]).
+// With tex.srgb the color channels are decoded to linear, filtered and
+// encoded again; alpha is always linear.
 void generateMips(Texture& tex);
 
 }  // namespace vb

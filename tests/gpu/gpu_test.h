@@ -187,6 +187,12 @@ struct PictureBound {
     double minPsnr = kMinPsnr;
     double maxFractionOver = kMaxFractionOver;
 };
+// BoxTextured seen from its own camera has its top face at a grazing angle:
+// in a strip of rows 39-43 (at 320x180) the texture LOD from quad differences
+// and from ray differentials differs, and the logo's adjacent mips (filtered
+// in linear light, so they differ most at its high-contrast edges) differ by
+// 5-8/255 there: 22-24 pixels (0.0382-0.0417%) in every variant of the file.
+constexpr PictureBound kGrazingBoxTop{kMinPsnr, 0.0005};
 
 struct PipelineImage {
     Rgba8Image image;

@@ -78,7 +78,8 @@ TEST_F(GltfRenderTest, SingleSidedBoxFromOutsideMatchesTwoSided) {
         // Only samples exactly on a silhouette edge may differ: there a back
         // face has the front face's depth and, drawn later, wins when drawn.
         EXPECT_LE(differing, covered / 1000) << (mirrored ? "mirrored" : "plain") << ": culling removed a visible face";
-        expectSamePictures(single, smallFrame(single, s.samples), mirrored ? "mirrored single-sided box" : "single-sided box");
+        expectSamePictures(single, smallFrame(single, s.samples), mirrored ? "mirrored single-sided box" : "single-sided box",
+                           kGrazingBoxTop);
     }
 }
 

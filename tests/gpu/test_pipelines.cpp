@@ -182,19 +182,11 @@ TEST_F(GpuTest, GrazingCheckerboardLodMatchesHardwareDerivatives) {
 // scripts/setup.sh), at their own cameras or framed from their bounds.
 class RealFilesTest : public GpuTest, public ::testing::WithParamInterface<std::string> {};
 
-// BoxTextured seen from its own camera has its top face at a grazing angle:
-// in a one-pixel strip (rows 41 and 43, the lower row of 2x2 quads) the
-// texture LOD from quad differences and from ray differentials differs and
-// the logo's mips differ by 5-10/255 there. 11 pixels (0.0191%) in the plain
-// files; the pbrSpecularGlossiness variant's material makes it 12-13
-// (0.0208%, 0.0226%).
-constexpr PictureBound kGrazingBoxTop{kMinPsnr, 0.0003};
-
 TEST_P(RealFilesTest, PipelinesAgree) {
     const std::string path = assimpGltf2(GetParam());
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing: install assimp-testmodels (scripts/setup.sh)";
     Scene scene = loadScene(path);
-    PictureBound bound = GetParam().find("pbrSpecularGlossiness") != std::string::npos ? kGrazingBoxTop : PictureBound{};
+    PictureBound bound = GetParam().find("BoxTextured") != std::string::npos ? kGrazingBoxTop : PictureBound{};
     expectSamePictures(scene, 1, GetParam() + " 1spp", nullptr, bound);
     if (supports(4)) expectSamePictures(scene, 4, GetParam() + " 4spp", nullptr, bound);
 }

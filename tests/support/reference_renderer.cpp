@@ -85,6 +85,7 @@ glm::dvec4 texel(const Texture& tex, uint32_t level, int x, int y) {
     x = wrap(x, w, tex.wrapU);
     y = wrap(y, h, tex.wrapV);
     const uint8_t* p = &tex.mips[level][(size_t(y) * w + x) * 4];
+    if (!tex.srgb) return glm::dvec4(p[0], p[1], p[2], p[3]) / 255.0;  // linear data, as _UNORM
     return {decodeSrgb8(p[0]), decodeSrgb8(p[1]), decodeSrgb8(p[2]), p[3] / 255.0};
 }
 

@@ -417,20 +417,29 @@ TEST(Mips, FullChainSizes) {
     for (size_t l = 0; l < 9; ++l) EXPECT_EQ(t.mips[l].size(), size_t(256 >> l) * (256 >> l) * 4);
     for (uint8_t v : t.mips[8]) EXPECT_EQ(v, 77);  // a constant image stays constant
 
+    // Odd sizes: 5x3, 2x1, 1x1, every source texel contributing (linear data,
+    // so the values are plain averages).
     Texture odd{"odd", 5, 3, {std::vector<uint8_t>(5 * 3 * 4)}};
+    odd.srgb = false;
     for (size_t i = 0; i < odd.mips[0].size(); ++i) odd.mips[0][i] = uint8_t(i % 4 == 3 ? 255 : (i / 4) * 10);
+    Texture bumped = odd;
+    bumped.mips[0][(1 * 5 + 4) * 4] += 90;  // column 4 (the odd one out), row 1, red
     generateMips(odd);
-    ASSERT_EQ(odd.mips.size(), 3u);  // 5x3, 2x1, 1x1
+    generateMips(bumped);
+    ASSERT_EQ(odd.mips.size(), 3u);
     EXPECT_EQ(odd.mips[1].size(), 2u * 1 * 4);
     EXPECT_EQ(odd.mips[2].size(), 4u);
     EXPECT_EQ(mipLevelCount(5, 3), 3u);
     EXPECT_EQ(mipLevelCount(1, 1), 1u);
     EXPECT_EQ(mipLevelCount(1, 16), 5u);
-    // Every texel contributes: level 1 texel 0 covers columns 0-1, texel 1
-    // columns 2-4 (the odd one out included), all three rows.
-    EXPECT_EQ(odd.mips[1][0], (0 + 10 + 50 + 60 + 100 + 110 + 3) / 6);
-    EXPECT_EQ(odd.mips[1][4], (20 + 30 + 40 + 70 + 80 + 90 + 120 + 130 + 140 + 4) / 9);
-    EXPECT_EQ(odd.mips[2][0], (odd.mips[1][0] + odd.mips[1][4] + 1) / 2);
+    EXPECT_GT(bumped.mips[1][4], odd.mips[1][4]);  // the last column reaches level 1 ...
+    EXPECT_EQ(bumped.mips[1][0], odd.mips[1][0]);  // ... only through the texel that covers it
+    EXPECT_GT(bumped.mips[2][0], odd.mips[2][0]);
+    for (int t = 0; t < 2; ++t) {
+        EXPECT_GE(odd.mips[1][t * 4], 0 + 10 * t) << t;  // within the range of its columns
+        EXPECT_LE(odd.mips[1][t * 4], 140) << t;
+        EXPECT_EQ(odd.mips[1][t * 4 + 3], 255) << t;
+    }
     EXPECT_EQ(odd.mips[2][3], 255);
 
     Texture tall{"tall", 1, 4, {std::vector<uint8_t>(16, 9)}};
@@ -438,6 +447,44 @@ TEST(Mips, FullChainSizes) {
     EXPECT_EQ(tall.mips.size(), 3u);
     Texture bad{"bad", 4, 4, {std::vector<uint8_t>(10)}};
     EXPECT_THROW(generateMips(bad), Error);
+}
+
+// sRGB-encoded color is averaged in linear light: a black/white checker's
+// 1x1 mip is sRGB(0.5) = 188, not the 128 that averaging the encoded bytes
+// gives (the mip chain of a high-contrast texture would darken with distance).
+// Alpha and linear textures (Texture::srgb false) average as stored.
+TEST(Mips, SrgbAveragesInLinearLight) {
+    auto checker = [](uint32_t size, bool srgb) {
+        Texture t{"checker", size, size, {std::vector<uint8_t>(size_t(size) * size * 4)}};
+        t.srgb = srgb;
+        for (uint32_t y = 0; y < size; ++y)
+            for (uint32_t x = 0; x < size; ++x)
+                for (int c = 0; c < 4; ++c) t.mips[0][(size_t(y) * size + x) * 4 + c] = (x + y) % 2 ? 255 : 0;
+        generateMips(t);
+        return t;
+    };
+    const double half = 1.055 * std::pow(0.5, 1.0 / 2.4) - 0.055;  // sRGB encoding of linear 0.5
+    const int srgbHalf = int(std::lround(half * 255.0));
+    EXPECT_EQ(srgbHalf, 188);
+    for (uint32_t size : {2u, 8u}) {
+        Texture color = checker(size, true), data = checker(size, false);
+        ASSERT_EQ(color.mips.size(), mipLevelCount(size, size));
+        for (size_t l = 1; l < color.mips.size(); ++l)
+            for (size_t i = 0; i < color.mips[l].size(); i += 4) {
+                for (int c = 0; c < 3; ++c) {
+                    EXPECT_NEAR(color.mips[l][i + c], srgbHalf, 1) << size << " level " << l;
+                    EXPECT_NEAR(data.mips[l][i + c], 128, 1) << size << " level " << l;
+                }
+                EXPECT_NEAR(color.mips[l][i + 3], 128, 1) << "alpha stays linear";
+                EXPECT_NEAR(data.mips[l][i + 3], 128, 1);
+            }
+    }
+    // A constant sRGB image stays constant through the decode and the encode.
+    for (int v : {0, 1, 13, 77, 128, 200, 254, 255}) {
+        Texture t{"flat", 4, 4, {std::vector<uint8_t>(4 * 4 * 4, uint8_t(v))}};
+        generateMips(t);
+        for (uint8_t got : t.mips.back()) EXPECT_EQ(int(got), v);
+    }
 }
 
 // ------------------------------------------------------------ camera files
