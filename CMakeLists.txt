@@ -27,6 +27,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
+find_package(draco REQUIRED)
 
 include(cmake/shaders.cmake)
 include(src/shaders/shaders.cmake)
@@ -39,7 +41,7 @@ file(GLOB VB_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/scene/*.cpp)
 add_library(visbuf_scene STATIC ${VB_CORE_SOURCES})
 target_include_directories(visbuf_scene PUBLIC src src/shaders)
 target_compile_definitions(visbuf_scene PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
-target_link_libraries(visbuf_scene PUBLIC fmt::fmt nlohmann_json::nlohmann_json PkgConfig::STB TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
+target_link_libraries(visbuf_scene PUBLIC fmt::fmt nlohmann_json::nlohmann_json PkgConfig::STB TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer PkgConfig::WEBP draco::draco)
 
 # GPU layer and pipelines.
 file(GLOB_RECURSE VB_GPU_SOURCES CONFIGURE_DEPENDS src/gpu/*.cpp src/render/*.cpp)

@@ -6,6 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libvulkan-dev glslc spirv-tools libspirv-cross-c-shared-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev libstb-dev libtinygltf-dev libmeshoptimizer-dev
+  libwebp-dev libdraco-dev
   libgtest-dev libembree-dev assimp-testmodels clang libclang-rt-14-dev
   libglfw3-dev libimgui-dev libx11-dev xvfb xauth
   python3 python3-matplotlib python3-jsonschema

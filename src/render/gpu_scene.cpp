@@ -18,7 +18,10 @@ std::vector<BindingDesc> sceneSetBindings() {
 
 std::vector<BindingDesc> materialSetBindings() {
     return {{vbgl::kBindMaterialTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-            {vbgl::kBindEmissiveTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
+            {vbgl::kBindEmissiveTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+            {vbgl::kBindMetalRoughTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+            {vbgl::kBindOcclusionTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+            {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
 }
 
 namespace {
@@ -161,12 +164,38 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.uvRow1 = m.uvRow1;
         g.emissive = m.emissive;
         g.emissiveTextured = m.emissiveTexture >= 0;
+        g.metallic = m.metallic;
+        g.roughness = m.roughness;
+        g.occlusionStrength = m.occlusionStrength;
+        g.normalScale = m.normalScale;
+        g.maps = (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
+                 (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u);
+        auto uv = [](const UvTransform& t) { return vbgl::GpuUvTransform{t.row0, t.row1}; };
+        g.emissiveUv = uv(m.emissiveUv);
+        g.metalRoughUv = uv(m.metalRoughUv);
+        g.occlusionUv = uv(m.occlusionUv);
+        g.normalUv = uv(m.normalUv);
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");
 
     std::vector<GpuLight> lights;
-    for (auto& l : scene.lights) lights.push_back({l.position, l.radius, l.color, 1.0f / (l.radius * l.radius)});
+    for (auto& l : scene.lights) {
+        GpuLight g{};
+        g.position = l.position;
+        g.radius = l.radius;
+        g.color = l.color;
+        g.invRadiusSquared = 1.0f / (l.radius * l.radius);
+        g.direction = glm::normalize(l.direction);
+        g.type = uint32_t(l.type);
+        // KHR_lights_punctual's cone: scale = 1 / max(0.001, cos inner - cos outer), offset = -cos outer * scale.
+        float cosInner = std::cos(l.innerCone), cosOuter = std::cos(l.outerCone);
+        g.spotScale = 1.0f / std::max(0.001f, cosInner - cosOuter);
+        g.spotOffset = -cosOuter * g.spotScale;
+        g.cosOuter = cosOuter;
+        g.sinOuter = std::sin(l.outerCone);
+        lights.push_back(g);
+    }
     lights_ = uploadVector(ctx, lights, storage, "lights");
     frame_ = Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Memory::Host, "frame constants");
 
@@ -193,6 +222,9 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         DescriptorWriter(set)
             .sampled(vbgl::kBindMaterialTexture, image(m.texture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.texture))
             .sampled(vbgl::kBindEmissiveTexture, image(m.emissiveTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.emissiveTexture))
+            .sampled(vbgl::kBindMetalRoughTexture, image(m.metalRoughTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.metalRoughTexture))
+            .sampled(vbgl::kBindOcclusionTexture, image(m.occlusionTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.occlusionTexture))
+            .sampled(vbgl::kBindNormalTexture, image(m.normalTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.normalTexture))
             .update(ctx.device());
         materialSets_.push_back(set);
     }

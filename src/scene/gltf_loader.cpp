@@ -25,7 +25,9 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -34,8 +36,11 @@
 #include <nlohmann/json.hpp>
 #include <stb_image.h>
 #include <tiny_gltf.h>
+#include <draco/compression/decode.h>
+#include <webp/decode.h>
 
 #include "core/error.h"
+#include "shared/pbr.h"
 
 namespace vb {
 
@@ -62,10 +67,15 @@ constexpr uint64_t kMaxDatalessElements = uint64_t(1) << 24;  // all-zero / spar
 
 // Extensions visbuf honours well enough that a file may require them.
 const std::set<std::string> kSupportedRequired = {"KHR_lights_punctual", "KHR_mesh_quantization",
-                                                  "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform"};
+                                                  "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
+                                                  "EXT_texture_webp", "KHR_draco_mesh_compression"};
 // Extensions that change what we read (the rest of extensionsUsed draw a warning).
 const std::set<std::string> kUnderstood = {"KHR_lights_punctual", "KHR_mesh_quantization",
-                                           "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform"};
+                                           "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
+                                           "EXT_texture_webp", "KHR_draco_mesh_compression"};
+// Decoded images larger than this are refused (a hostile header must not
+// allocate gigabytes): 16384^2 texels, as Vulkan's largest common 2D image.
+constexpr uint64_t kMaxImageTexels = uint64_t(16384) * 16384;
 
 std::string oneLine(const std::string& s) {
     std::string out;
@@ -200,6 +210,7 @@ public:
             jsonText.assign(bytes.begin(), bytes.end());
         }
         precheckJson(jsonText, glb, hasBinChunk, binChunkBytes);
+        dropDracoIndices(bytes, glb, glbLength, jsonText);
         parseWithTinyGltf(bytes, glb, glbLength, jsonText);
         return convert();
     }
@@ -214,13 +225,14 @@ private:
     std::vector<Bounds> meshBounds_;
     std::vector<int32_t> materialCache_;  // glTF material -> scene material, -1 = not yet
     int32_t defaultMaterial_ = -1;
-    std::map<std::pair<int, int>, int32_t> textureCache_;  // (glTF image, sampler) -> scene texture (-1: unusable)
+    std::map<std::tuple<int, int, bool>, int32_t> textureCache_;  // (glTF image, sampler, sRGB) -> scene texture (-1: unusable)
     uint64_t skippedPrimitives_ = 0;
     int cameraNode_ = -1;
     glm::mat4 cameraWorld_{1.0f};
     struct PendingLight {
         int light;
         glm::vec3 position;
+        glm::vec3 direction;  // the node's -Z in world space
     };
     std::vector<PendingLight> pendingLights_;
 
@@ -424,6 +436,42 @@ private:
         }
     }
 
+    // A Draco-compressed primitive's indices accessor has no buffer view (its
+    // indices are in the compressed data), which tinygltf built without Draco
+    // refuses: such primitives lose "indices" before tinygltf parses the file
+    // (in a GLB, by rewriting its JSON chunk).
+    static void dropDracoIndices(std::vector<uint8_t>& bytes, bool glb, uint32_t& glbLength, std::string& jsonText) {
+        json root = json::parse(jsonText, nullptr, false);
+        bool changed = false;
+        if (root.is_object() && root.contains("meshes") && root["meshes"].is_array())
+            for (json& mesh : root["meshes"])
+                if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+                    for (json& prim : mesh["primitives"])
+                        if (prim.is_object() && prim.contains("extensions") && prim["extensions"].is_object() &&
+                            prim["extensions"].contains("KHR_draco_mesh_compression") && prim.contains("indices"))
+                            prim.erase("indices"), changed = true;
+        if (!changed) return;
+        std::string text = root.dump();
+        if (!glb) {
+            jsonText = text;
+            return;
+        }
+        while (text.size() % 4) text += ' ';
+        uint32_t oldChunk = 0;
+        std::memcpy(&oldChunk, bytes.data() + 12, 4);
+        size_t restBegin = 20 + size_t(oldChunk);  // parseGlbContainer checked the chunk lies inside the file
+        std::vector<uint8_t> out(bytes.begin(), bytes.begin() + 12);
+        auto put32 = [&](uint32_t v) { for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (8 * i))); };
+        put32(uint32_t(text.size()));
+        put32(0x4E4F534Au);  // "JSON"
+        out.insert(out.end(), text.begin(), text.end());
+        out.insert(out.end(), bytes.begin() + std::ptrdiff_t(std::min<size_t>(restBegin, glbLength)), bytes.begin() + glbLength);
+        glbLength = uint32_t(out.size());
+        std::memcpy(out.data() + 8, &glbLength, 4);
+        bytes = std::move(out);
+        jsonText = text;
+    }
+
     // ---- tinygltf ---------------------------------------------------------------
 
     static bool fileExists(const std::string& absFilename, void* user) {
@@ -441,6 +489,24 @@ private:
     static bool loadImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
                           const unsigned char* bytes, int size, void* user) {
         auto* self = static_cast<GltfLoader*>(user);
+        // EXT_texture_webp: libwebp; PNG and JPEG: stb_image.
+        bool webp = bytes && size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 && std::memcmp(bytes + 8, "WEBP", 4) == 0;
+        if (webp) {
+            int w = 0, h = 0;
+            uint8_t* data = nullptr;
+            if (WebPGetInfo(bytes, size_t(size), &w, &h) && w > 0 && h > 0 && uint64_t(w) * uint64_t(h) <= kMaxImageTexels)
+                data = WebPDecodeRGBA(bytes, size_t(size), &w, &h);
+            if (!data) {
+                self->warn(fmt::format("image {} '{}' could not be decoded (invalid or oversized WebP); its textures are dropped",
+                                       index, image->name));
+                return true;
+            }
+            image->width = w, image->height = h, image->component = 4, image->bits = 8;
+            image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+            image->image.assign(data, data + size_t(w) * size_t(h) * 4);
+            WebPFree(data);
+            return true;
+        }
         int w = 0, h = 0, comp = 0;
         unsigned char* data = (bytes && size > 0) ? stbi_load_from_memory(bytes, size, &w, &h, &comp, 4) : nullptr;
         if (!data || w < 1 || h < 1) {
@@ -592,6 +658,66 @@ private:
         return d;
     }
 
+    // ---- KHR_draco_mesh_compression (Debian libdraco) ---------------------------------
+
+    // A Draco-compressed primitive decoded: its attributes by glTF name (the
+    // extension's unique ids) as dequantized floats, and its triangle indices.
+    struct DracoPrimitive {
+        std::map<std::string, Decoded> attributes;
+        std::vector<uint32_t> indices;
+    };
+
+    std::optional<DracoPrimitive> decodeDraco(const tinygltf::Primitive& prim, const std::string& who) const {
+        auto ext = prim.extensions.find("KHR_draco_mesh_compression");
+        if (ext == prim.extensions.end()) return std::nullopt;
+        const tinygltf::Value& e = ext->second;
+        std::string role = who + " KHR_draco_mesh_compression";
+        if (!e.IsObject() || !e.Has("bufferView") || !e.Get("bufferView").IsInt() || !e.Has("attributes") ||
+            !e.Get("attributes").IsObject())
+            fail(role + " needs a bufferView and an attributes object");
+        int view = e.Get("bufferView").GetNumberAsInt();
+        if (view < 0 || size_t(view) >= model_.bufferViews.size())
+            fail(fmt::format("{} refers to buffer view {}, which does not exist", role, view));
+        uint64_t length = model_.bufferViews[size_t(view)].byteLength;
+        const uint8_t* bytes = viewRange(view, 0, length, role);
+        draco::DecoderBuffer buffer;
+        buffer.Init(reinterpret_cast<const char*>(bytes), size_t(length));
+        draco::Decoder decoder;
+        auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+        if (!decoded.ok()) fail(fmt::format("{}: Draco could not decode it ({})", role, decoded.status().error_msg_string()));
+        std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+        if (!mesh) fail(role + ": Draco decoded no mesh");
+        DracoPrimitive out;
+        const uint32_t points = mesh->num_points();
+        const tinygltf::Value& attrs = e.Get("attributes");
+        for (const std::string& name : attrs.Keys()) {
+            if (!attrs.Get(name).IsInt()) fail(fmt::format("{}: attribute {} needs an integer id", role, name));
+            int id = attrs.Get(name).GetNumberAsInt();
+            const draco::PointAttribute* att = id >= 0 ? mesh->GetAttributeByUniqueId(uint32_t(id)) : nullptr;
+            if (!att) fail(fmt::format("{}: attribute {} (id {}) is not in the compressed data", role, name, id));
+            Decoded d;
+            d.comps = att->num_components();
+            if (d.comps < 1 || d.comps > 4) fail(fmt::format("{}: attribute {} has {} components", role, name, d.comps));
+            d.count = points;
+            d.values.resize(size_t(points) * size_t(d.comps));
+            float value[4];
+            for (uint32_t i = 0; i < points; ++i) {
+                if (!att->ConvertValue<float>(att->mapped_index(draco::PointIndex(i)), int8_t(d.comps), value))
+                    fail(fmt::format("{}: attribute {} could not be read as numbers", role, name));
+                for (int c = 0; c < d.comps; ++c) d.values[size_t(i) * size_t(d.comps) + size_t(c)] = value[c];
+            }
+            out.attributes[name] = std::move(d);
+        }
+        out.indices.reserve(size_t(mesh->num_faces()) * 3);
+        for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f)
+            for (int k = 0; k < 3; ++k) {
+                uint32_t index = mesh->face(f)[k].value();
+                if (index >= points) fail(fmt::format("{}: face {} has index {} past its {} points", role, f.value(), index, points));
+                out.indices.push_back(index);
+            }
+        return out;
+    }
+
     // ---- meshes -------------------------------------------------------------------
 
     int32_t meshFor(int meshIndex, int primIndex) {
@@ -617,11 +743,25 @@ private:
         if (!prim.targets.empty()) warnOnce("morph", "ignores morph targets (meshes are shown without them)");
 
         bool hasPos = false, hasNormal = false, hasUv = false;
-        Decoded pos = readAttribute(prim, "POSITION", TINYGLTF_TYPE_VEC3, who, UINT64_MAX, hasPos);
+        std::optional<DracoPrimitive> draco = decodeDraco(prim, who);
+        // A compressed primitive's attributes and indices come from its Draco data, not its accessors.
+        auto attribute = [&](const char* name, int comps, uint64_t expectCount, bool& present) -> Decoded {
+            if (!draco) return readAttribute(prim, name, comps == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2, who,
+                                             expectCount, present);
+            auto it = draco->attributes.find(name);
+            present = it != draco->attributes.end();
+            if (!present) return {};
+            if (it->second.comps != comps)
+                fail(fmt::format("{}: compressed {} has {} components; expected {}", who, name, it->second.comps, comps));
+            return it->second;
+        };
+        Decoded pos = attribute("POSITION", 3, UINT64_MAX, hasPos);
         if (!hasPos) fail(who + " has no POSITION attribute");
         uint64_t n = pos.count;
-        Decoded nrm = readAttribute(prim, "NORMAL", TINYGLTF_TYPE_VEC3, who, n, hasNormal);
-        Decoded uv = readAttribute(prim, "TEXCOORD_0", TINYGLTF_TYPE_VEC2, who, n, hasUv);
+        Decoded nrm = attribute("NORMAL", 3, n, hasNormal);
+        Decoded uv = attribute("TEXCOORD_0", 2, n, hasUv);
+        if (prim.attributes.count("TANGENT"))
+            warnOnce("tangent", "derives normal-map tangents from positions and texture coordinates; TANGENT is not read");
 
         Mesh mesh;
         mesh.name = (gm.name.empty() ? fmt::format("mesh{}", meshIndex) : gm.name) +
@@ -655,7 +795,9 @@ private:
 
         // Index stream (0..n-1 when not indexed), checked against the vertex count.
         std::vector<uint32_t> stream;
-        if (prim.indices >= 0) {
+        if (draco) {
+            stream = draco->indices;
+        } else if (prim.indices >= 0) {
             std::string role = who + " indices";
             const tinygltf::Accessor& a = accessor(prim.indices, role);
             if (a.type != TINYGLTF_TYPE_SCALAR)
@@ -737,21 +879,27 @@ private:
 
     // ---- materials and textures -----------------------------------------------
 
-    int32_t textureFor(int textureIndex, int texCoord, const std::string& who) {
+    // `srgb`: color data (base color, emissive); false for the linear maps.
+    int32_t textureFor(int textureIndex, int texCoord, const std::string& who, bool srgb) {
         if (textureIndex < 0 || size_t(textureIndex) >= model_.textures.size())
             fail(fmt::format("{} refers to texture {}, which does not exist", who, textureIndex));
-        const tinygltf::Texture& t = model_.textures[size_t(textureIndex)];
+        tinygltf::Texture t = model_.textures[size_t(textureIndex)];
+        // EXT_texture_webp names its WebP image in the extension (source may be a fallback or absent).
+        if (auto e = t.extensions.find("EXT_texture_webp"); e != t.extensions.end() && e->second.Has("source") &&
+                                                             e->second.Get("source").IsInt())
+            t.source = e->second.Get("source").GetNumberAsInt();
         if (texCoord != 0) warnOnce("texcoord", "uses TEXCOORD_1 or higher for a texture; visbuf reads TEXCOORD_0");
         if (t.sampler >= int(model_.samplers.size()))
             fail(fmt::format("texture {} refers to sampler {}, which does not exist", textureIndex, t.sampler));
         if (t.source < 0) {
-            warn(fmt::format("texture {} has no PNG/JPEG source (extension image formats are not supported); dropped",
+            warn(fmt::format("texture {} has no PNG, JPEG or WebP source (KHR_texture_basisu and other image "
+                             "extensions are not supported); dropped",
                              textureIndex));
             return -1;
         }
         if (size_t(t.source) >= model_.images.size())
             fail(fmt::format("texture {} refers to image {}, which does not exist", textureIndex, t.source));
-        auto cached = textureCache_.find({t.source, t.sampler});
+        auto cached = textureCache_.find({t.source, t.sampler, srgb});
         if (cached != textureCache_.end()) return cached->second;
         const tinygltf::Image& img = model_.images[size_t(t.source)];
         int32_t result = -1;
@@ -766,12 +914,13 @@ private:
             tex.width = uint32_t(img.width);
             tex.height = uint32_t(img.height);
             tex.mips.push_back(img.image);
+            tex.srgb = srgb;
             generateMips(tex);
             if (t.sampler >= 0) applySampler(model_.samplers[size_t(t.sampler)], tex);
             scene_.textures.push_back(std::move(tex));
             result = int32_t(scene_.textures.size() - 1);
         }
-        textureCache_[{t.source, t.sampler}] = result;
+        textureCache_[{t.source, t.sampler, srgb}] = result;
         return result;
     }
 
@@ -795,11 +944,31 @@ private:
         }
     }
 
-    static float exponentFromRoughness(float roughness) {
-        // Blinn-Phong exponent matching a GGX/Beckmann lobe of the same
-        // roughness: n = 2 / alpha^2 - 2 with alpha = roughness^2.
-        float r = std::max(roughness, 0.03f);
-        return std::clamp(2.0f / (r * r * r * r) - 2.0f, 1.0f, 1024.0f);
+    static float finiteOr(float v, float fallback) { return std::isfinite(v) ? v : fallback; }
+
+    // KHR_texture_transform of a texture reference: uv' = T * R * S * uv, and
+    // the texCoord it may override.
+    static UvTransform uvTransform(const tinygltf::ExtensionMap& extensions, int& texCoord) {
+        UvTransform out;
+        auto tt = extensions.find("KHR_texture_transform");
+        if (tt == extensions.end() || !tt->second.IsObject()) return out;
+        const tinygltf::Value& e = tt->second;
+        auto number = [&](const tinygltf::Value& v, float fallback) {
+            return v.IsNumber() ? finiteOr(float(v.GetNumberAsDouble()), fallback) : fallback;
+        };
+        glm::vec2 offset(0.0f), scale(1.0f);
+        float rotation = e.Has("rotation") ? number(e.Get("rotation"), 0.0f) : 0.0f;
+        if (e.Has("offset") && e.Get("offset").IsArray() && e.Get("offset").ArrayLen() == 2)
+            offset = {number(e.Get("offset").Get(0), 0.0f), number(e.Get("offset").Get(1), 0.0f)};
+        if (e.Has("scale") && e.Get("scale").IsArray() && e.Get("scale").ArrayLen() == 2)
+            scale = {number(e.Get("scale").Get(0), 1.0f), number(e.Get("scale").Get(1), 1.0f)};
+        if (e.Has("texCoord") && e.Get("texCoord").IsInt()) texCoord = e.Get("texCoord").GetNumberAsInt();
+        // Rows (cos, sin) and (-sin, cos): the orientation the Khronos sample
+        // TextureTransformTest checks (its arrows hit the green marks).
+        float c = std::cos(rotation), s = std::sin(rotation);
+        out.row0 = {c * scale.x, s * scale.y, offset.x};
+        out.row1 = {-s * scale.x, c * scale.y, offset.y};
+        return out;
     }
 
     static glm::vec4 vec4Or(const std::vector<double>& v, glm::vec4 fallback) {
@@ -814,7 +983,7 @@ private:
                 m.name = "glTF default";
                 m.diffuse = glm::vec3(0.8f);
                 m.specular = glm::vec3(0.04f);
-                m.exponent = exponentFromRoughness(0.5f);
+                m.exponent = vbgl::exponentFromRoughness(0.5f);
                 m.doubleSided = false;  // the glTF default material is single-sided
                 scene_.materials.push_back(m);
                 defaultMaterial_ = int32_t(scene_.materials.size() - 1);
@@ -830,11 +999,13 @@ private:
         // Mapping onto the paper's Blinn-Phong material (scene.h):
         //   diffuse  = baseColor.rgb * (1 - metallic)
         //   specular = mix(0.04, baseColor.rgb, metallic)   (F0 of dielectrics / metals)
-        //   exponent = clamp(2 / roughness^4 - 2, 1, 1024)  (see exponentFromRoughness)
-        // baseColorTexture -> SurfaceShader::Textured, which multiplies the
-        // diffuse term by the (sRGB) texture; a metal's specular tint takes
-        // the factor only. The metallic-roughness, normal and occlusion
-        // textures are not used. emissiveFactor (times KHR_materials_emissive_strength)
+        //   exponent = clamp(2 / roughness^4 - 2, 1, 1024)  (shared/pbr.h)
+        // A material with a base color or metallic-roughness map becomes
+        // SurfaceShader::Pbr, which evaluates the same per texel (base color
+        // sRGB, metallic B and roughness G linear, times the factors); the
+        // occlusion map (R, times strength) darkens the ambient term; the normal
+        // map perturbs the normal in every surface shader. Each map has its own
+        // KHR_texture_transform. emissiveFactor (times KHR_materials_emissive_strength)
         // times the emissive texture is added to every pipeline's ambient term
         // (the G-buffer then grows by an emissive texel target). alphaMode MASK is
         // alpha-tested in every pipeline (opacity = base color alpha,
@@ -855,7 +1026,7 @@ private:
         int baseTexture = pbr.baseColorTexture.index, baseTexCoord = pbr.baseColorTexture.texCoord;
         m.diffuse = glm::vec3(base) * (1.0f - metallic);
         m.specular = glm::mix(glm::vec3(0.04f), glm::vec3(base), metallic);
-        m.exponent = exponentFromRoughness(roughness);
+        m.exponent = vbgl::exponentFromRoughness(roughness);
         m.opacity = base.a;
 
         auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
@@ -871,7 +1042,7 @@ private:
             m.diffuse = glm::clamp(glm::vec3(diffuse), 0.0f, 1.0f);
             m.opacity = std::clamp(diffuse.a, 0.0f, 1.0f);
             m.specular = glm::clamp(specular, 0.0f, 1.0f);
-            m.exponent = exponentFromRoughness(std::clamp(1.0f - gloss, 0.0f, 1.0f));
+            m.exponent = vbgl::exponentFromRoughness(std::clamp(1.0f - gloss, 0.0f, 1.0f));
             if (e.Has("diffuseTexture") && e.Get("diffuseTexture").Has("index")) {
                 baseTexture = e.Get("diffuseTexture").Get("index").GetNumberAsInt();
                 baseTexCoord = e.Get("diffuseTexture").Has("texCoord")
@@ -880,36 +1051,48 @@ private:
             }
         }
         // KHR_texture_transform on the base color texture: uv' = T * R * S * uv.
-        auto tt = pbr.baseColorTexture.extensions.find("KHR_texture_transform");
-        if (baseTexture >= 0 && tt != pbr.baseColorTexture.extensions.end() && tt->second.IsObject()) {
-            const tinygltf::Value& e = tt->second;
-            auto number = [&](const tinygltf::Value& v, float fallback) {
-                double d = v.IsNumber() ? v.GetNumberAsDouble() : double(fallback);
-                return std::isfinite(d) ? float(d) : fallback;
-            };
-            glm::vec2 offset(0.0f), scale(1.0f);
-            float rotation = e.Has("rotation") ? number(e.Get("rotation"), 0.0f) : 0.0f;
-            if (e.Has("offset") && e.Get("offset").IsArray() && e.Get("offset").ArrayLen() == 2)
-                offset = {number(e.Get("offset").Get(0), 0.0f), number(e.Get("offset").Get(1), 0.0f)};
-            if (e.Has("scale") && e.Get("scale").IsArray() && e.Get("scale").ArrayLen() == 2)
-                scale = {number(e.Get("scale").Get(0), 1.0f), number(e.Get("scale").Get(1), 1.0f)};
-            if (e.Has("texCoord") && e.Get("texCoord").IsInt()) baseTexCoord = e.Get("texCoord").GetNumberAsInt();
-            // Rows (cos, sin) and (-sin, cos): the orientation the Khronos sample
-            // TextureTransformTest checks (its arrows hit the green marks).
-            float c = std::cos(rotation), s = std::sin(rotation);
-            m.uvRow0 = {c * scale.x, s * scale.y, offset.x};
-            m.uvRow1 = {-s * scale.x, c * scale.y, offset.y};
+        if (baseTexture >= 0) {
+            UvTransform t = uvTransform(pbr.baseColorTexture.extensions, baseTexCoord);
+            m.uvRow0 = t.row0;
+            m.uvRow1 = t.row1;
+        }
+        bool hasMetalRough = pbr.metallicRoughnessTexture.index >= 0 && sg == gm.extensions.end();
+        if (hasMetalRough) {
+            int texCoord = pbr.metallicRoughnessTexture.texCoord;
+            m.metalRoughUv = uvTransform(pbr.metallicRoughnessTexture.extensions, texCoord);
+            m.metalRoughTexture = textureFor(pbr.metallicRoughnessTexture.index, texCoord, who, false);
         }
         if (baseTexture >= 0) {
-            int32_t tex = textureFor(baseTexture, baseTexCoord, who);
+            int32_t tex = textureFor(baseTexture, baseTexCoord, who, true);
             if (tex >= 0) {
                 m.surface = SurfaceShader::Textured;
                 m.texture = tex;
                 m.params = glm::vec4(1.0f);  // uv scale 1
             }
         }
-        if (pbr.metallicRoughnessTexture.index >= 0 || gm.normalTexture.index >= 0 || gm.occlusionTexture.index >= 0)
-            warnOnce("maps", "ignores metallic-roughness, normal and occlusion textures");
+        // Metallic-roughness materials with a map: base color, metallic and
+        // roughness per texel (SurfaceShader::Pbr), the factors kept apart.
+        if (sg == gm.extensions.end() && (m.texture >= 0 || m.metalRoughTexture >= 0)) {
+            m.surface = SurfaceShader::Pbr;
+            m.diffuse = glm::vec3(base);
+            m.specular = glm::vec3(vbgl::kDielectricF0);  // unused by Pbr
+            m.metallic = metallic;
+            m.roughness = roughness;
+            m.params = glm::vec4(1.0f);
+        }
+        if (gm.occlusionTexture.index >= 0) {
+            int texCoord = gm.occlusionTexture.texCoord;
+            m.occlusionUv = uvTransform(gm.occlusionTexture.extensions, texCoord);
+            m.occlusionTexture = textureFor(gm.occlusionTexture.index, texCoord, who, false);
+            m.occlusionStrength = finiteOr(float(gm.occlusionTexture.strength), 1.0f);
+            m.occlusionStrength = std::clamp(m.occlusionStrength, 0.0f, 1.0f);
+        }
+        if (gm.normalTexture.index >= 0) {
+            int texCoord = gm.normalTexture.texCoord;
+            m.normalUv = uvTransform(gm.normalTexture.extensions, texCoord);
+            m.normalTexture = textureFor(gm.normalTexture.index, texCoord, who, false);
+            m.normalScale = finiteOr(float(gm.normalTexture.scale), 1.0f);
+        }
         if (gm.emissiveFactor.size() == 3) {
             float strength = 1.0f;
             auto es = gm.extensions.find("KHR_materials_emissive_strength");
@@ -923,9 +1106,9 @@ private:
         }
         // emissive = emissiveFactor x emissiveTexture (sRGB); a zero factor emits nothing.
         if (gm.emissiveTexture.index >= 0 && m.emissive != glm::vec3(0.0f)) {
-            m.emissiveTexture = textureFor(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, who);
-            if (gm.emissiveTexture.extensions.count("KHR_texture_transform"))
-                warnOnce("emissiveTransform", "ignores KHR_texture_transform on emissive textures");
+            int texCoord = gm.emissiveTexture.texCoord;
+            m.emissiveUv = uvTransform(gm.emissiveTexture.extensions, texCoord);
+            m.emissiveTexture = textureFor(gm.emissiveTexture.index, texCoord, who, true);
         }
         if (gm.alphaMode == "MASK") {
             m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
@@ -1051,7 +1234,7 @@ private:
             int l = light->second.Get("light").GetNumberAsInt();
             if (l < 0 || size_t(l) >= model_.lights.size())
                 fail(fmt::format("node {} refers to light {}, which does not exist", index, l));
-            pendingLights_.push_back({l, glm::vec3(world[3])});
+            pendingLights_.push_back({l, glm::vec3(world[3]), glm::vec3(world * glm::vec4(0, 0, -1, 0))});
         }
         for (int c : n.children) visit(c, world, depth + 1);
     }
@@ -1122,16 +1305,38 @@ private:
         float diagonal = std::max(glm::length(b.hi - b.lo), 1e-3f);
         for (const PendingLight& p : pendingLights_) {
             const tinygltf::Light& gl = model_.lights[size_t(p.light)];
-            if (gl.type == "directional") {
-                warnOnce("directional", "ignores directional lights (visbuf has point lights only)");
-                continue;
-            }
-            if (gl.type == "spot") warnOnce("spot", "treats spot lights as point lights");
             glm::vec3 color(1.0f);
             if (gl.color.size() == 3) color = glm::vec3(float(gl.color[0]), float(gl.color[1]), float(gl.color[2]));
+            // Intensity: candela for point and spot lights, lux for directional
+            // ones, times the color. Point and spot lights fall off as
+            // 1 / (1 + d^2) within their range (fragments/light.glsl), which is the
+            // spec's inverse square beyond a metre and stays finite at the light.
             Light l;
             l.position = p.position;
             l.color = color * float(gl.intensity);
+            if (gl.type == "directional" || gl.type == "spot") {
+                float len = glm::length(p.direction);
+                if (!(std::isfinite(len) && len > 0.0f))
+                    fail(fmt::format("light {}: its node's transform gives it no direction", p.light));
+                l.direction = p.direction / len;
+            }
+            if (gl.type == "directional") {
+                l.type = LightType::Directional;
+                l.radius = 1.0f;  // unused: a directional light reaches everything
+                if (!finite3(l.color)) fail(fmt::format("light {} has a non-finite color or intensity", p.light));
+                scene_.lights.push_back(l);
+                continue;
+            }
+            if (gl.type == "spot") {
+                l.type = LightType::Spot;
+                float inner = float(gl.spot.innerConeAngle), outer = float(gl.spot.outerConeAngle);
+                if (!(std::isfinite(inner) && std::isfinite(outer) && inner >= 0.0f && inner < outer && outer <= 1.5707964f))
+                    fail(fmt::format("light {}: spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2", p.light));
+                l.innerCone = inner;
+                l.outerCone = outer;
+            } else if (gl.type != "point") {
+                fail(fmt::format("light {} has type '{}'; KHR_lights_punctual knows point, spot and directional", p.light, gl.type));
+            }
             // No range means infinite: reach every point of the bounds.
             float reach = glm::length(p.position - centre) + diagonal * 0.5f;
             l.radius = gl.range > 0 ? float(gl.range) : std::max(reach * 1.1f, diagonal);

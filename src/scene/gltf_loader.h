@@ -20,7 +20,7 @@ bool isGltfPath(const std::string& path);
 // lists no scenes). One vb::Mesh per used (mesh, primitive) pair, shared by
 // every node that uses the mesh; one instance per (node, primitive) with the
 // node's world transform. Camera: the first camera node, else one framing the
-// bounds. Lights: KHR_lights_punctual point lights, else 8 around the bounds.
+// bounds. Lights: KHR_lights_punctual point, spot and directional lights, else 8 point lights around the bounds.
 // Ends with validateScene.
 Scene loadGltf(const std::string& path);
 

@@ -98,16 +98,18 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
     if (mat.texture < -1 || (mat.texture >= 0 && size_t(mat.texture) >= textureCount))
         throw Error(
             fmt::format("{}: texture index {} out of range (scene has {} textures)", who, mat.texture, textureCount));
-    if (mat.emissiveTexture < -1 || (mat.emissiveTexture >= 0 && size_t(mat.emissiveTexture) >= textureCount))
-        throw Error(fmt::format("{}: emissive texture index {} out of range (scene has {} textures)", who,
-                                mat.emissiveTexture, textureCount));
+    for (auto [what, t] : {std::pair{"emissive", mat.emissiveTexture}, std::pair{"metallic-roughness", mat.metalRoughTexture},
+                           std::pair{"occlusion", mat.occlusionTexture}, std::pair{"normal", mat.normalTexture}})
+        if (t < -1 || (t >= 0 && size_t(t) >= textureCount))
+            throw Error(fmt::format("{}: {} texture index {} out of range (scene has {} textures)", who, what, t, textureCount));
     // These shaders sample the texture unconditionally.
     bool needsTexture = mat.surface == SurfaceShader::Textured || mat.surface == SurfaceShader::Leaf;
     if (needsTexture && mat.texture < 0)
         throw Error(fmt::format("{}: surface shader samples a texture but has none", who));
     if (!finite(mat.diffuse) || !finite(mat.specular) || !std::isfinite(mat.exponent) || !std::isfinite(mat.params.x) ||
         !std::isfinite(mat.params.y) || !std::isfinite(mat.params.z) || !std::isfinite(mat.params.w) ||
-        !std::isfinite(mat.vertexParams.x) || !std::isfinite(mat.vertexParams.y) || !finite(mat.emissive))
+        !std::isfinite(mat.vertexParams.x) || !std::isfinite(mat.vertexParams.y) || !finite(mat.emissive) || !std::isfinite(mat.metallic) ||
+        !std::isfinite(mat.roughness) || !std::isfinite(mat.occlusionStrength) || !std::isfinite(mat.normalScale))
         throw Error(fmt::format("{}: has a non-finite parameter", who));
 }
 
@@ -152,6 +154,13 @@ void validateScene(const Scene& scene) {
             const Light& light = scene.lights[l];
             if (!finite(light.position) || !finite(light.color) || !std::isfinite(light.radius) || light.radius <= 0)
                 throw Error(fmt::format("light {}: needs a finite position and color and a radius > 0", l));
+            if (uint32_t(light.type) > uint32_t(LightType::Directional))
+                throw Error(fmt::format("light {}: unknown type {}", l, uint32_t(light.type)));
+            if (light.type != LightType::Point && !(finite(light.direction) && glm::length(light.direction) > 0.0f))
+                throw Error(fmt::format("light {}: needs a finite, non-zero direction", l));
+            if (light.type == LightType::Spot &&
+                !(light.innerCone >= 0.0f && light.innerCone < light.outerCone && light.outerCone <= 1.5707964f))
+                throw Error(fmt::format("light {}: spot cone angles need 0 <= inner < outer <= pi/2", l));
         }
         validateCamera(scene.camera);
     } catch (const Error& e) {

@@ -50,6 +50,12 @@ enum class SurfaceShader : uint32_t { VB_SURFACE_SHADERS(VB_ENUM_ENTRY) Count };
 #undef VB_ENUM_ENTRY
 enum class Brdf : uint32_t { BlinnPhong = 0 };
 
+// Affine texture-coordinate transform (glTF KHR_texture_transform): rows of a
+// 2x3 matrix applied to (u, v, 1).
+struct UvTransform {
+    glm::vec3 row0{1, 0, 0}, row1{0, 1, 0};
+};
+
 struct Material {
     std::string name;
     VertexShader vertex = VertexShader::Static;
@@ -72,6 +78,21 @@ struct Material {
     // times the emissive texture's sRGB color where there is one (untransformed uv).
     glm::vec3 emissive{0.0f};
     int32_t emissiveTexture = -1;  // index into Scene::textures, or -1
+    UvTransform emissiveUv;
+    // glTF metallic-roughness (SurfaceShader::Pbr, shared/pbr.h): `diffuse` is
+    // the base color factor; metallic and roughness are factors on the
+    // metallic-roughness map's B and G.
+    float metallic = 0.0f, roughness = 1.0f;
+    int32_t metalRoughTexture = -1;  // linear texture, or -1
+    UvTransform metalRoughUv;
+    // Ambient occlusion (R, 1 + strength * (R - 1)) on the ambient term, any surface shader.
+    int32_t occlusionTexture = -1;   // linear texture, or -1
+    float occlusionStrength = 1.0f;
+    UvTransform occlusionUv;
+    // Tangent-space normal map (linear), x and y times normalScale, any surface shader.
+    int32_t normalTexture = -1;
+    float normalScale = 1.0f;
+    UvTransform normalUv;
     // Single-sided surfaces (glTF doubleSided false) are back-face culled in
     // every raster pass; the procedural scenes' surfaces are two-sided.
     bool doubleSided = true;
@@ -84,10 +105,17 @@ struct Instance {
     uint32_t material = 0;
 };
 
+// glTF KHR_lights_punctual: point, spot and directional lights.
+enum class LightType : uint32_t { Point = vbgl::kLightPoint, Spot = vbgl::kLightSpot, Directional = vbgl::kLightDirectional };
+
 struct Light {
     glm::vec3 position{0};
-    float radius = 10.0f;  // influence ends here; light lists cull with it
+    float radius = 10.0f;  // point and spot: influence ends here; light lists cull with it
     glm::vec3 color{1.0f};
+    LightType type = LightType::Point;
+    glm::vec3 direction{0, 0, -1};  // spot and directional: the way the light shines
+    // Spot cone half-angles in radians, 0 <= inner < outer <= pi/2 (glTF defaults).
+    float innerCone = 0.0f, outerCone = 0.7853982f;
 };
 
 // Pinhole camera; image row 0 is the top. Same fields as the camera JSON file.

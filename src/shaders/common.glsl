@@ -8,6 +8,7 @@
 #include "shared/id_encoding.h"
 #include "shared/bindings.h"
 #include "shared/scene_types.h"
+#include "shared/pbr.h"
 
 layout(set = kSetScene, binding = kBindFrame, scalar) uniform FrameBlock { FrameConstants frame; };
 layout(set = kSetScene, binding = kBindInstances, scalar) readonly buffer Instances { GpuInstance instances[]; };

@@ -2,7 +2,7 @@
 // G-buffer pass that writes it and the lighting pass that reads it:
 //   positionXYZ_w    RGBA16F       8 B  camera-relative world position; w refines its length
 //   normalXY         RG16F         4 B  sphere-map encoded view-space normal
-//   diffuseRGB_      RGBA8 (sRGB)  4 B  (w unused)
+//   diffuseRGB_ao    RGBA8 (sRGB)  4 B  ambient occlusion in w (linear alpha)
 //   specularRGB_exp  RGBA8 (sRGB)  4 B  exponent in w, encoded below
 //   triangleID       R32_UINT      4 B  the visibility ID, for anti-aliasing (§3.3);
 //                                       the lighting pass also reads the material's

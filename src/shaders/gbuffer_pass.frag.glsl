@@ -20,10 +20,10 @@ void main() {
     Surface s = fragmentSurface(viewDir);
     outPosition = encodePosition(inWorld - frame.cameraPos);
     outNormal = encodeNormal(s.normal);
-    outDiffuse = vec4(s.diffuse, 0.0);
+    outDiffuse = vec4(s.diffuse, s.occlusion);
     outSpecular = vec4(s.specular, encodeExponent(s.exponent));
     outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), frame.triBits, frame.wideIds), 0u, 0u);
 #if EMISSIVE
-    outEmissive = vec4(emissiveTexel(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv)), 0.0);
+    outEmissive = vec4(emissiveTexel(materials[draw.material], inUv, fragmentFootprint()), 0.0);
 #endif
 }

@@ -2,7 +2,9 @@
 // Per-tile light lists (Forward+ style culling, paper §3): each 16x8 tile
 // finds its depth bounds and a 32-cell mask of the depths its samples occupy (Harada 2012, "2.5D culling"), tests every light's sphere
 // against the tile frustum and the occupied cells, and writes the surviving
-// indices in ascending order.
+// indices in ascending order. A spot light is tested by its cone's bounding
+// sphere and then its cone against the tile box's bounding sphere (B. Wronski,
+// "Cull that cone!", 2017); a directional light reaches every covered tile.
 #include "common.glsl"
 #include "vis_sampling.glsl"
 
@@ -72,10 +74,21 @@ void main() {
     vec3 boxMin = vec3(min(min(a, b), min(c, d)), zMin);
     vec3 boxMax = vec3(max(max(a, b), max(c, d)), zMax);
     // Lights in ascending order, so lists (and images) are deterministic.
+    vec3 tileCentre = 0.5 * (boxMin + boxMax);
+    float tileRadius = 0.5 * length(boxMax - boxMin);
     uint count = 0u, dropped = 0u;
     for (uint l = 0u; l < frame.lightCount; ++l) {
-        vec3 cw = lights[l].position - frame.cameraPos;
-        float r = lights[l].radius;
+        GpuLight light = lights[l];
+        bool spot = light.type == kLightSpot;
+        vec3 apex = light.position - frame.cameraPos;
+        float r = light.radius;
+        vec3 cw = apex;
+        if (spot) {  // the sector's bounding sphere: through the apex and the rim, or around the rim's disc
+            bool wide = light.cosOuter < 0.70710678;
+            float along = wide ? light.cosOuter * r : r / (2.0 * light.cosOuter);
+            cw = apex + light.direction * along;
+            r = wide ? light.sinOuter * light.radius : along;
+        }
         vec3 cv = vec3(dot(cw, axisX), dot(cw, axisY), dot(cw, forward));
         vec3 nearest = clamp(cv, boxMin, boxMax);
         bool hit = dot(cv - nearest, cv - nearest) <= r * r;
@@ -88,6 +101,14 @@ void main() {
             uint span = (c1 - c0 == 31u) ? 0xFFFFFFFFu : ((1u << (c1 - c0 + 1u)) - 1u) << c0;
             hit = (span & tileMask) != 0u;
         }
+        if (hit && spot) {  // the cone against the tile box's bounding sphere, in view space
+            vec3 v = tileCentre - vec3(dot(apex, axisX), dot(apex, axisY), dot(apex, forward));
+            vec3 dir = vec3(dot(light.direction, axisX), dot(light.direction, axisY), dot(light.direction, forward));
+            float along = dot(v, dir);
+            float closest = light.cosOuter * sqrt(max(dot(v, v) - along * along, 0.0)) - along * light.sinOuter;
+            hit = closest <= tileRadius && along <= tileRadius + light.radius && along >= -tileRadius;
+        }
+        hit = hit || light.type == kLightDirectional;
         if (!hit) continue;
         if (count < kMaxTileLights) tileLights[base + 1u + count++] = l;
         else dropped++;

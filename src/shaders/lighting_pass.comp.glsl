@@ -44,7 +44,9 @@ vec3 shadeSample(ivec2 pixel, uint s) {
     surf.position = decodePosition(VB_FETCH(gbufferPosition, pixel, s), frame.cameraPos,
                                    normalize(primaryRay(vec2(pixel) + 0.5)));
     surf.normal = normalize(decodeNormal(VB_FETCH(gbufferNormal, pixel, s).xy));
-    surf.diffuse = VB_FETCH(gbufferDiffuse, pixel, s).rgb;
+    vec4 diffuse = VB_FETCH(gbufferDiffuse, pixel, s);
+    surf.diffuse = diffuse.rgb;
+    surf.occlusion = diffuse.w;
     vec4 spec = VB_FETCH(gbufferSpecular, pixel, s);
     surf.specular = spec.rgb;
     surf.exponent = decodeExponent(spec.w);

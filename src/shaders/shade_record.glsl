@@ -42,12 +42,15 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     v.position = v.local + instanceOrigin;
     v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
     v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
-    vec2 dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
-    vec2 dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
+    Footprint f;
+    f.dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
+    f.dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
+    f.dPdx = (bx.x * v0.local + bx.y * v1.local + bx.z * v2.local) - v.local;
+    f.dPdy = (by.x * v0.local + by.y * v1.local + by.z * v2.local) - v.local;
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
 
     vec3 viewDir = normalize(origin - v.local);
-    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, dUVdx, dUVdy);
+    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, f);
     vec3 color = ShadeAmbient(s);
     for (uint i = 0; i < TILE_LIGHT_COUNT; ++i) color += ShadeBRDF(s, ShadeLightSource(s, TILE_LIGHT(i)), viewDir);
     return color;

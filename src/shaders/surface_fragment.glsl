@@ -16,6 +16,8 @@ layout(location = 2) in vec2 inUv;
 layout(location = 3) flat in uint inInstance;
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
+Footprint fragmentFootprint() { return Footprint(dFdx(inUv), dFdy(inUv), dFdx(inWorld), dFdy(inWorld)); }
+
 Surface fragmentSurface(out vec3 viewDir) {
     ShadedVertex v;
     v.position = inWorld;
@@ -24,6 +26,6 @@ Surface fragmentSurface(out vec3 viewDir) {
     v.uv = inUv;
     viewDir = normalize(frame.cameraPos - inWorld);
     if (ALPHA_TEST && alphaDiscarded(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
-    return ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, dFdx(inUv), dFdy(inUv));
+    return ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, fragmentFootprint());
 }
 #endif

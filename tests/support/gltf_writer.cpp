@@ -64,6 +64,25 @@ json triangleDoc(Bin& bin) {
     return d;
 }
 
+json quadDoc(Bin& bin, float half, bool mirrored) {
+    json d = doc();
+    float u0 = mirrored ? 1.0f : 0.0f, u1 = 1.0f - u0;
+    size_t pos = bin.add(std::vector<float>{-half, -half, 0, half, -half, 0, half, half, 0, -half, half, 0});
+    size_t nrm = bin.add(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    size_t uv = bin.add(std::vector<float>{u0, 1, u1, 1, u1, 0, u0, 0});
+    size_t idx = bin.add(std::vector<uint32_t>{0, 1, 2, 0, 2, 3});
+    json prim = {{"attributes",
+                  {{"POSITION", addAccessor(d, addView(d, pos, 48), kFloat, 4, "VEC3")},
+                   {"NORMAL", addAccessor(d, addView(d, nrm, 48), kFloat, 4, "VEC3")},
+                   {"TEXCOORD_0", addAccessor(d, addView(d, uv, 32), kFloat, 4, "VEC2")}}},
+                 {"indices", addAccessor(d, addView(d, idx, 24), kUInt, 6, "SCALAR")},
+                 {"material", 0}};
+    d["accessors"][0]["min"] = {-half, -half, 0};
+    d["accessors"][0]["max"] = {half, half, 0};
+    addSingleMesh(d, prim);
+    return d;
+}
+
 std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin) {
     std::string text = d.dump();
     while (text.size() % 4) text += ' ';

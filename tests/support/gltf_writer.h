@@ -38,6 +38,9 @@ int addAccessor(json& d, int view, int componentType, uint64_t count, const char
 void addSingleMesh(json& d, json primitive);
 // A triangle in the z = 0 plane, counter-clockwise seen from +z.
 json triangleDoc(Bin& bin);
+// The square [-half, half]^2 in the z = 0 plane facing +z with normals and
+// TEXCOORD_0, uv (0, 0) at its top left (top right when mirrored), material 0.
+json quadDoc(Bin& bin, float half = 1.0f, bool mirrored = false);
 std::vector<uint8_t> glbBytes(const json& d, const std::vector<uint8_t>& bin);
 std::vector<uint8_t> pngBytes(int w, int h, const std::vector<uint8_t>& rgba);
 std::vector<uint8_t> jpegBytes(int w, int h, const std::vector<uint8_t>& rgba);  // quality 95

@@ -307,6 +307,7 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
     const std::array<const Vertex*, 3> v = corners(instance, tri);
     auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
     auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
+    auto posAt = [&](glm::dvec3 b) { return b.x * t[0] + b.y * t[1] + b.z * t[2]; };
     const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
     TexCoords tc;
     tc.uv0 = uvAt(bary(centre));
@@ -314,12 +315,19 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
     // plane, or the differences across the pixel's 2x2 quad (helper pixels
     // outside the triangle extrapolate its plane, as attribute interpolation does).
     if (s.derivatives == Settings::Derivatives::NeighbourRays) {
-        tc.dx0 = uvAt(bary(centre + glm::dvec2(1, 0))) - tc.uv0;
-        tc.dy0 = uvAt(bary(centre + glm::dvec2(0, 1))) - tc.uv0;
+        glm::dvec3 b = bary(centre), bx = bary(centre + glm::dvec2(1, 0)), by = bary(centre + glm::dvec2(0, 1));
+        tc.dx0 = uvAt(bx) - tc.uv0;
+        tc.dy0 = uvAt(by) - tc.uv0;
+        tc.dpx = posAt(bx) - posAt(b);
+        tc.dpy = posAt(by) - posAt(b);
     } else {
         const glm::dvec2 q = glm::dvec2(pixel.x & ~1u, pixel.y & ~1u) + 0.5;
-        tc.dx0 = uvAt(bary({q.x + 1, centre.y})) - uvAt(bary({q.x, centre.y}));
-        tc.dy0 = uvAt(bary({centre.x, q.y + 1})) - uvAt(bary({centre.x, q.y}));
+        glm::dvec3 x0 = bary({q.x, centre.y}), x1 = bary({q.x + 1, centre.y});
+        glm::dvec3 y0 = bary({centre.x, q.y}), y1 = bary({centre.x, q.y + 1});
+        tc.dx0 = uvAt(x1) - uvAt(x0);
+        tc.dy0 = uvAt(y1) - uvAt(y0);
+        tc.dpx = posAt(x1) - posAt(x0);
+        tc.dpy = posAt(y1) - posAt(y0);
     }
     // The material's affine uv transform, then params.xy.
     const glm::dvec2 scale(m.params.x, m.params.y);
@@ -346,19 +354,69 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
     const TexCoords tc = texCoords(s, rays, pixel, instance, tri);
     glm::dvec3 viewDir = glm::normalize(rays.origin - pos);
 
+    // A map through its own affine uv transform (KHR_texture_transform).
+    auto mapSample = [&](int32_t texture, const UvTransform& x) {
+        auto apply = [&](glm::dvec2 p, double w) {
+            return glm::dvec2(x.row0.x * p.x + x.row0.y * p.y + x.row0.z * w, x.row1.x * p.x + x.row1.y * p.y + x.row1.z * w);
+        };
+        return sampleTextureGrad(scene_.textures[size_t(texture)], apply(tc.uv0, 1.0), apply(tc.dx0, 0.0), apply(tc.dy0, 0.0),
+                                 s.lodShift);
+    };
+    // Normal map: the tangent-space normal in the frame (grad u, -grad v, n)
+    // of the triangle's uv parametrisation on the plane normal to n: grad u
+    // and grad v solve g . dp_x = du_x, g . dp_y = du_y, g . n = 0 (and the
+    // same for v), scaled together so the longer is a unit vector.
+    glm::dvec3 shading = n;
+    if (m.normalTexture >= 0) {
+        glm::dvec3 tn = glm::dvec3(mapSample(m.normalTexture, m.normalUv)) * 2.0 - 1.0;
+        tn.x *= m.normalScale, tn.y *= m.normalScale;
+        const UvTransform& x = m.normalUv;
+        auto delta = [&](glm::dvec2 d) {
+            return glm::dvec2(x.row0.x * d.x + x.row0.y * d.y, x.row1.x * d.x + x.row1.y * d.y);
+        };
+        glm::dvec2 dux = delta(tc.dx0), duy = delta(tc.dy0);
+        glm::dmat3 rows = glm::transpose(glm::dmat3(tc.dpx, tc.dpy, n));  // rows dp_x, dp_y, n
+        if (std::abs(glm::determinant(rows)) > 0.0) {
+            glm::dmat3 inv = glm::inverse(rows);
+            glm::dvec3 gu = inv * glm::dvec3(dux.x, duy.x, 0.0), gv = inv * glm::dvec3(dux.y, duy.y, 0.0);
+            double len = std::max(glm::length(gu), glm::length(gv));
+            if (len > 0.0) {
+                glm::dvec3 p = (gu * tn.x - gv * tn.y) / len + n * tn.z;
+                if (glm::length(p) > 0.0) shading = glm::normalize(p);
+            }
+        }
+    }
+
     // Surface: material constants, the affine uv transform then params.xy.
-    glm::dvec3 normal = glm::dot(n, viewDir) < 0.0 ? -n : n;  // two-sided
+    glm::dvec3 normal = glm::dot(n, viewDir) < 0.0 ? -shading : shading;  // two-sided: a back face's normals reversed
     glm::dvec3 diffuse = dvec(m.diffuse), specular = dvec(m.specular);
     double exponent = m.exponent;
+    double occlusion = 1.0;
+    if (m.occlusionTexture >= 0) occlusion = 1.0 + m.occlusionStrength * (mapSample(m.occlusionTexture, m.occlusionUv).r - 1.0);
     glm::dvec3 emissive = dvec(m.emissive);
-    if (m.emissiveTexture >= 0)
-        emissive *= glm::dvec3(sampleTextureGrad(scene_.textures[size_t(m.emissiveTexture)], tc.uv0, tc.dx0, tc.dy0, s.lodShift));
+    if (m.emissiveTexture >= 0) emissive *= glm::dvec3(mapSample(m.emissiveTexture, m.emissiveUv));
     const glm::dvec2 uv = tc.uv, dx = tc.dx, dy = tc.dy;
     auto tex = [&]() {
         if (m.texture < 0) return glm::dvec4(1.0);  // a white texture where the material has none
         return sampleTextureGrad(scene_.textures[size_t(m.texture)], uv, dx, dy, s.lodShift);
     };
     switch (m.surface) {
+        case SurfaceShader::Pbr: {
+            // glTF 2.0 metallic-roughness onto Blinn-Phong: diffuse = base (1 - metallic),
+            // specular = 0.04 + (base - 0.04) metallic, exponent 2 / roughness^4 - 2 in [1, 1024]
+            // (roughness at least 0.03).
+            glm::dvec3 base = dvec(m.diffuse) * glm::dvec3(tex());
+            double metallic = m.metallic, roughness = m.roughness;
+            if (m.metalRoughTexture >= 0) {
+                glm::dvec4 mr = mapSample(m.metalRoughTexture, m.metalRoughUv);
+                metallic *= mr.b, roughness *= mr.g;
+            }
+            diffuse = base * (1.0 - metallic);
+            specular = 0.04 + (base - 0.04) * metallic;
+            double r = std::max(roughness, 0.03);
+            exponent = std::clamp(2.0 / (r * r * r * r) - 2.0, 1.0, 1024.0);
+            break;
+        }
         case SurfaceShader::Textured: diffuse *= glm::dvec3(tex()); break;
         case SurfaceShader::Checker: diffuse *= glm::mix(0.25, 1.0, filteredChecker(uv, dx, dy)); break;
         case SurfaceShader::Brick: {
@@ -395,20 +453,35 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
         default: break;
     }
 
-    // Ambient: emission plus 3% of the diffuse colour.
-    glm::dvec3 color = emissive + 0.03 * diffuse;
+    // Ambient: emission plus 3% of the diffuse colour, times the occlusion.
+    glm::dvec3 color = emissive + 0.03 * occlusion * diffuse;
     // Every light: a window (1 - d^2/r^2)^2 that closes at the radius over
     // (1 + d^2), into normalized Blinn-Phong: diffuse/pi + specular
     // (e+8)/(8 pi) (n.h)^e, times n.l.
+    // A spot light's cone: glTF KHR_lights_punctual's smooth step between the
+    // cosines of its outer and inner angle, squared; a directional light
+    // arrives with its color from the opposite of its direction.
     for (const Light& l : scene_.lights) {
-        glm::dvec3 d = dvec(l.position) - pos;
-        double dist2 = std::max(glm::dot(d, d), 1e-6);
-        double r2 = double(l.radius) * l.radius;
-        double window = std::clamp(1.0 - dist2 / r2, 0.0, 1.0);
-        if (window <= 0.0) continue;
+        glm::dvec3 L, intensity;
+        if (l.type == LightType::Directional) {
+            L = -glm::normalize(dvec(l.direction));
+            intensity = dvec(l.color);
+        } else {
+            glm::dvec3 d = dvec(l.position) - pos;
+            double dist2 = std::max(glm::dot(d, d), 1e-6);
+            double r2 = double(l.radius) * l.radius;
+            double window = std::clamp(1.0 - dist2 / r2, 0.0, 1.0);
+            if (window <= 0.0) continue;
+            L = d / std::sqrt(dist2);
+            intensity = dvec(l.color) * (window * window / (1.0 + dist2));
+            if (l.type == LightType::Spot) {
+                double cosInner = std::cos(double(l.innerCone)), cosOuter = std::cos(double(l.outerCone));
+                double c = glm::dot(glm::normalize(dvec(l.direction)), -L);
+                double t = std::clamp((c - cosOuter) / std::max(0.001, cosInner - cosOuter), 0.0, 1.0);
+                intensity *= t * t;
+            }
+        }
         lit = true;
-        glm::dvec3 L = d / std::sqrt(dist2);
-        glm::dvec3 intensity = dvec(l.color) * (window * window / (1.0 + dist2));
         double ndl = std::max(glm::dot(normal, L), 0.0);
         glm::dvec3 h = glm::normalize(L + viewDir);
         double spec = std::pow(std::max(glm::dot(normal, h), 0.0), exponent) * (exponent + 8.0) / (8.0 * kPi);
@@ -503,10 +576,26 @@ std::vector<std::vector<uint32_t>> cullTileLights(const Scene& scene, const Came
             glm::dvec2 a = ndc0 * tan2 * zMin, b = ndc0 * tan2 * zMax, c = ndc1 * tan2 * zMin, d = ndc1 * tan2 * zMax;
             glm::dvec3 boxMin(glm::min(glm::min(a, b), glm::min(c, d)), zMin), boxMax(glm::max(glm::max(a, b), glm::max(c, d)), zMax);
             auto& list = lists[size_t(ty) * tilesX + tx];
+            auto toView = [&](glm::dvec3 w) { return glm::dvec3(glm::dot(w, axisX), glm::dot(w, axisY), glm::dot(w, rays.forward)); };
+            const glm::dvec3 tileCentre = 0.5 * (boxMin + boxMax);
+            const double tileRadius = 0.5 * glm::length(boxMax - boxMin) * radiusScale;
             for (uint32_t l = 0; l < scene.lights.size(); ++l) {
-                glm::dvec3 cw = dvec(scene.lights[l].position) - rays.origin;
-                double r = scene.lights[l].radius * radiusScale;
-                glm::dvec3 cv(glm::dot(cw, axisX), glm::dot(cw, axisY), glm::dot(cw, rays.forward));
+                const Light& light = scene.lights[l];
+                if (light.type == LightType::Directional) {  // reaches every covered tile
+                    list.push_back(l);
+                    continue;
+                }
+                glm::dvec3 apex = dvec(light.position) - rays.origin, axis = glm::normalize(dvec(light.direction));
+                double range = light.radius, cosO = std::cos(double(light.outerCone)), sinO = std::sin(double(light.outerCone));
+                // A spot's sphere: the smallest around its sector (apex, rim and cap).
+                glm::dvec3 cw = apex;
+                double r = range;
+                if (light.type == LightType::Spot) {
+                    if (cosO < std::sqrt(0.5)) cw = apex + axis * (range * cosO), r = range * sinO;
+                    else cw = apex + axis * (range / (2.0 * cosO)), r = range / (2.0 * cosO);
+                }
+                r *= radiusScale;
+                glm::dvec3 cv = toView(cw);
                 glm::dvec3 nearest = glm::clamp(cv, boxMin, boxMax);
                 bool hit = glm::dot(cv - nearest, cv - nearest) <= r * r;
                 for (auto& pl : planes) hit = hit && glm::dot(pl, cw) >= -r;
@@ -514,7 +603,16 @@ std::vector<std::vector<uint32_t>> cullTileLights(const Scene& scene, const Came
                 // Some occupied cell within the sphere's depth range.
                 uint32_t c0 = cell((cv.z - r - zMin) * cellsPerUnit), c1 = cell((cv.z + r - zMin) * cellsPerUnit);
                 uint32_t span = c1 - c0 == 31 ? 0xFFFFFFFFu : ((1u << (c1 - c0 + 1)) - 1) << c0;
-                if (span & mask) list.push_back(l);
+                if (!(span & mask)) continue;
+                if (light.type == LightType::Spot) {
+                    // The tile box's bounding sphere against the cone: its centre's
+                    // distance outside the cone's side, ahead of the cap, behind the apex.
+                    glm::dvec3 v = tileCentre - toView(apex), dir = toView(axis);
+                    double along = glm::dot(v, dir);
+                    double outside = cosO * std::sqrt(std::max(glm::dot(v, v) - along * along, 0.0)) - along * sinO;
+                    if (outside > tileRadius || along > tileRadius + range * radiusScale || along < -tileRadius) continue;
+                }
+                list.push_back(l);
             }
         }
     return lists;

@@ -101,6 +101,7 @@ private:
     struct TexCoords {
         glm::dvec2 uv0, dx0, dy0;  // the mesh's coordinates and their pixel differentials
         glm::dvec2 uv, dx, dy;     // after the material's transform (the base color texture's)
+        glm::dvec3 dpx, dpy;       // the surface point's differentials, by the same rule as uv's
     };
     std::array<const Vertex*, 3> corners(uint32_t instance, uint32_t tri) const;  // the mesh's vertices
     TexCoords texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri) const;

@@ -377,11 +377,15 @@ TEST_F(GltfLoader, TexturedMaterialWithEmbeddedPng) {
         EXPECT_EQ(t.mips.back().size(), 4u);
         ASSERT_EQ(s.materials.size(), 1u);
         const Material& m = s.materials[0];
-        EXPECT_EQ(m.surface, SurfaceShader::Textured);
+        // A textured metallic-roughness material is evaluated per texel: the
+        // factors are kept apart for the Pbr surface shader.
+        EXPECT_EQ(m.surface, SurfaceShader::Pbr);
         EXPECT_EQ(m.texture, 0);
-        expectVec(m.diffuse, {0.5f, 0.25f, 0.125f});
-        expectVec(m.specular, {0.52f, 0.27f, 0.145f});
-        EXPECT_NEAR(m.exponent, 30.0f, 1e-3f);  // 2 / 0.5^4 - 2
+        EXPECT_TRUE(t.srgb);
+        expectVec(m.diffuse, {1.0f, 0.5f, 0.25f});
+        EXPECT_FLOAT_EQ(m.metallic, 0.5f);
+        EXPECT_FLOAT_EQ(m.roughness, 0.5f);
+        EXPECT_EQ(m.metalRoughTexture, -1);
         EXPECT_EQ(s.instances.at(0).material, 0u);
     }
 }
@@ -417,7 +421,7 @@ TEST_F(GltfLoader, JpegTexture) {
         ASSERT_EQ(t.mips.size(), mipLevelCount(16, 16));
         for (size_t p = 0; p < 16 * 16; ++p)
             for (int c = 0; c < 4; ++c) ASSERT_NEAR(int(t.mips[0][4 * p + c]), int(rgba[4 * p + c]), 6) << p << " " << c;
-        EXPECT_EQ(s.materials.at(0).surface, SurfaceShader::Textured);
+        EXPECT_EQ(s.materials.at(0).surface, SurfaceShader::Pbr);
     }
 }
 
@@ -627,6 +631,24 @@ TEST_F(GltfLoader, RefusesEmptyDirectoryAndMissingFiles) {
     expectError(dir / "nobin.gltf", "gone.bin");
 }
 
+// KHR_draco_mesh_compression: the assimp sample decodes (its degenerate
+// triangles dropped by the encoder); corrupt compressed data is one error line.
+TEST_F(GltfLoader, DracoPrimitivesDecodeAndCorruptDataIsRefused) {
+    const fs::path src = "/usr/share/assimp/models/glTF2/draco";
+    if (!fs::exists(src / "2CylinderEngine.gltf")) GTEST_SKIP() << "assimp-testmodels missing";
+    Scene s = loadGltf((src / "2CylinderEngine.gltf").string());
+    uint64_t tris = 0;
+    for (const Mesh& m : s.meshes) tris += m.triangleCount();
+    EXPECT_EQ(tris, 65311u);
+    fs::copy_file(src / "2CylinderEngine.gltf", dir / "engine.gltf");
+    std::ifstream in(src / "2CylinderEngine.bin", std::ios::binary);
+    std::vector<uint8_t> bin((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bin.size(), 7048u);
+    for (size_t i = 16; i < 7048; ++i) bin[i] = uint8_t(i * 131u + 7u);  // mesh 0's compressed bytes, past the header
+    writeBytes("2CylinderEngine.bin", bin);
+    expectError(dir / "engine.gltf", "Draco could not decode it");
+}
+
 TEST_F(GltfLoader, RefusesGltf1AndUnsupportedRequiredExtensions) {
     expectError(writeText("old.gltf", R"({"asset":{"version":"1.0"},"meshes":{}})"), "glTF 1.0 is not supported");
     expectError(writeText("old2.gltf", R"({"asset":{"version":"1.0"}})"), "glTF 1.0 is not supported");
@@ -634,11 +656,11 @@ TEST_F(GltfLoader, RefusesGltf1AndUnsupportedRequiredExtensions) {
     expectError(writeBytes("old.glb", glb1), "glTF 1.0 is not supported");
     Bin bin;
     json d = triangleDoc(bin);
-    d["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-    d["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-    expectError(write("draco", d, bin), "requires extension KHR_draco_mesh_compression, which visbuf does not support");
-    expectError(write("dracoglb", d, bin, Storage::Glb),
-                "requires extension KHR_draco_mesh_compression, which visbuf does not support");
+    d["extensionsUsed"] = {"KHR_texture_basisu"};
+    d["extensionsRequired"] = {"KHR_texture_basisu"};
+    expectError(write("basisu", d, bin), "requires extension KHR_texture_basisu, which visbuf does not support");
+    expectError(write("basisuglb", d, bin, Storage::Glb),
+                "requires extension KHR_texture_basisu, which visbuf does not support");
     expectError(writeText("notjson.gltf", "{\"asset\": "), "invalid JSON");
 }
 
@@ -650,7 +672,8 @@ TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
     for (const char* good : {"BoxTextured-glTF/BoxTextured.gltf", "BoxTextured-glTF-Binary/BoxTextured.glb",
                              "BoxTextured-glTF-Embedded/BoxTextured.gltf",
                              "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf",
-                             "2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTexcoords-glTF/boxTexcoords.gltf"}) {
+                             "2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTexcoords-glTF/boxTexcoords.gltf",
+                             "draco/2CylinderEngine.gltf"}) {
         fs::path p = root / good;
         if (!fs::exists(p)) continue;
         SCOPED_TRACE(p.string());
@@ -659,7 +682,9 @@ TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
         EXPECT_FALSE(s.instances.empty());
         if (p.string().find("BoxTextured") != std::string::npos) {
             ASSERT_EQ(s.textures.size(), 1u);
-            EXPECT_EQ(s.materials.at(s.instances.at(0).material).surface, SurfaceShader::Textured);
+            bool specGloss = p.string().find("pbrSpecularGlossiness") != std::string::npos;
+            EXPECT_EQ(s.materials.at(s.instances.at(0).material).surface,
+                      specGloss ? SurfaceShader::Textured : SurfaceShader::Pbr);
         }
     }
     // The techniqueWebGL variant requires KHR_technique_webgl, which visbuf
@@ -695,7 +720,6 @@ TEST(GltfAssimpModels, LoadOrRefuseCleanly) {
         {"RecursiveNodes/RecursiveNodes.gltf", "node graph has a cycle"},
         {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "non-finite position"},
         {"IncorrectVertexArrays/Cube.gltf", "reads past its buffer"},
-        {"draco/2CylinderEngine.gltf", "requires extension KHR_draco_mesh_compression"},
     };
     for (auto [file, phrase] : malformed) {
         fs::path p = root / file;

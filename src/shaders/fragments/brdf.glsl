@@ -11,6 +11,6 @@ vec3 ShadeBRDF(Surface s, Radiance r, vec3 viewDir) {
 }
 
 // Shared by every pipeline: what the surface emits plus a small ambient term
-// so unlit surfaces stay readable.
-vec3 ShadeAmbient(Surface s) { return s.emissive + s.diffuse * 0.03; }
+// so unlit surfaces stay readable, which ambient occlusion darkens.
+vec3 ShadeAmbient(Surface s) { return s.emissive + s.diffuse * (0.03 * s.occlusion); }
 #endif

@@ -10,11 +10,22 @@
 
 struct Surface {
     vec3 position;
-    vec3 normal;     // normalized, facing the viewer
+    vec3 normal;     // normalized, normal-mapped, on the side facing the viewer
     vec3 diffuse;
     vec3 specular;
     float exponent;
     vec3 emissive;
+    float occlusion;  // ambient occlusion, on the ambient term only
+};
+
+// A pixel's footprint on the surface: the uv and world-position differences
+// to the neighbouring pixel centres (hardware dFdx/dFdy in raster pipelines,
+// ray differentials in the visibility pipeline).
+struct Footprint {
+    vec2 dUVdx;
+    vec2 dUVdy;
+    vec3 dPdx;
+    vec3 dPdy;
 };
 
 // Passes that only light a stored surface (G-buffer lighting) stop here.
@@ -23,6 +34,9 @@ struct Surface {
 // Per-material textures (set 2), a 1x1 white texture where a material has none.
 layout(set = kSetMaterial, binding = kBindMaterialTexture) uniform sampler2D materialTexture;
 layout(set = kSetMaterial, binding = kBindEmissiveTexture) uniform sampler2D emissiveTexture;
+layout(set = kSetMaterial, binding = kBindMetalRoughTexture) uniform sampler2D metalRoughTexture;
+layout(set = kSetMaterial, binding = kBindOcclusionTexture) uniform sampler2D occlusionTexture;
+layout(set = kSetMaterial, binding = kBindNormalTexture) uniform sampler2D normalTexture;
 
 float hash12(vec2 p) {
     vec3 p3 = fract(vec3(p.xyx) * 0.1031);
@@ -60,25 +74,76 @@ bool alphaDiscarded(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     return a < m.alphaCutoff;
 }
 
-// The emissive texture's color at uv (untransformed: KHR_texture_transform
-// applies to the base color only), white where the material has none.
-vec3 emissiveTexel(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
-    if (m.emissiveTextured == 0u) return vec3(1.0);
-    return textureGrad(emissiveTexture, uv, dUVdx, dUVdy).rgb;
+// A map's texel at uv through its own KHR_texture_transform.
+vec2 transformUv(GpuUvTransform t, vec2 uv) { return vec2(dot(t.row0, vec3(uv, 1.0)), dot(t.row1, vec3(uv, 1.0))); }
+vec2 transformUvDelta(GpuUvTransform t, vec2 d) { return vec2(dot(t.row0.xy, d), dot(t.row1.xy, d)); }
+vec4 sampleMap(sampler2D map, GpuUvTransform t, vec2 uv, Footprint f) {
+    return textureGrad(map, transformUv(t, uv), transformUvDelta(t, f.dUVdx), transformUvDelta(t, f.dUVdy));
 }
 
-Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, vec2 dUVdx, vec2 dUVdy) {
+// The emissive texture's color at uv, white where the material has none.
+vec3 emissiveTexel(GpuMaterial m, vec2 uv, Footprint f) {
+    if (m.emissiveTextured == 0u) return vec3(1.0);
+    return sampleMap(emissiveTexture, m.emissiveUv, uv, f).rgb;
+}
+
+// Normal mapping without precomputed tangents (C. Schuler, "Normal Mapping
+// without Precomputed Tangents", ShaderX5, 2006): the tangent frame is the
+// gradient of u and of v along the surface, solved from the footprint's
+// position and uv differences; on a triangle that is the triangle's own uv
+// parametrisation, so every pipeline derives the same frame, and mirrored uvs
+// flip it by themselves. glTF's tangent-space +Y points along decreasing v
+// (its bitangent cross(N, T) * w for MikkTSpace tangents). `n` is the
+// interpolated normal as the mesh orients it.
+vec3 perturbNormal(vec3 n, vec3 tangentNormal, vec2 dUVdx, vec2 dUVdy, vec3 dPdx, vec3 dPdy) {
+    vec3 dp2perp = cross(dPdy, n), dp1perp = cross(n, dPdx);
+    // Cramer's rule for grad u, grad v on the plane normal to n, up to the
+    // determinant's magnitude (the frame is normalized below); its sign
+    // depends on the screen's handedness and is divided out.
+    float det = dot(dPdx, dp2perp);
+    float orient = det < 0.0 ? -1.0 : 1.0;
+    vec3 t = orient * (dp2perp * dUVdx.x + dp1perp * dUVdy.x);   // along +u
+    vec3 b = -orient * (dp2perp * dUVdx.y + dp1perp * dUVdy.y);  // along -v
+    float len2 = max(dot(t, t), dot(b, b));
+    if (!(len2 > 0.0)) return n;  // no uv variation: nothing to orient the map by
+    vec3 p = (t * tangentNormal.x + b * tangentNormal.y) * inversesqrt(len2) + n * tangentNormal.z;
+    return dot(p, p) > 0.0 ? normalize(p) : n;
+}
+
+Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, Footprint f) {
     Surface s;
     s.position = v.position;
     vec3 n = normalize(v.normal);
-    s.normal = dot(n, viewDir) < 0.0 ? -n : n;  // two-sided lighting
+    vec3 shading = n;
+    if ((m.maps & kMapNormal) != 0u) {
+        vec3 tn = sampleMap(normalTexture, m.normalUv, v.uv, f).rgb * 2.0 - 1.0;
+        tn.xy *= m.normalScale;
+        shading = perturbNormal(n, tn, transformUvDelta(m.normalUv, f.dUVdx), transformUvDelta(m.normalUv, f.dUVdy), f.dPdx, f.dPdy);
+    }
+    s.normal = dot(n, viewDir) < 0.0 ? -shading : shading;  // two-sided lighting: a back face's normals reversed
     s.diffuse = m.diffuse;
     s.specular = m.specular;
     s.exponent = m.exponent;
-    s.emissive = m.emissive * emissiveTexel(m, v.uv, dUVdx, dUVdy);
+    s.emissive = m.emissive * emissiveTexel(m, v.uv, f);
+    s.occlusion = 1.0;
+    if ((m.maps & kMapOcclusion) != 0u)
+        s.occlusion = 1.0 + m.occlusionStrength * (sampleMap(occlusionTexture, m.occlusionUv, v.uv, f).r - 1.0);
     vec2 uv = materialUv(m, v.uv);
-    vec2 dx = materialUvDelta(m, dUVdx), dy = materialUvDelta(m, dUVdy);
-    if (shader == kSurfaceTextured) {
+    vec2 dx = materialUvDelta(m, f.dUVdx), dy = materialUvDelta(m, f.dUVdy);
+    if (shader == kSurfacePbr) {
+        // glTF metallic-roughness (shared/pbr.h): the maps times the factors, per texel.
+        vec3 base = m.diffuse;
+        if (m.textured != 0u) base *= textureGrad(materialTexture, uv, dx, dy).rgb;
+        float metallic = m.metallic, roughness = m.roughness;
+        if ((m.maps & kMapMetalRough) != 0u) {
+            vec4 mr = sampleMap(metalRoughTexture, m.metalRoughUv, v.uv, f);
+            metallic *= mr.b;
+            roughness *= mr.g;
+        }
+        s.diffuse = base * (1.0 - metallic);
+        s.specular = mix(vec3(kDielectricF0), base, metallic);
+        s.exponent = exponentFromRoughness(roughness);
+    } else if (shader == kSurfaceTextured) {
         s.diffuse *= textureGrad(materialTexture, uv, dx, dy).rgb;
     } else if (shader == kSurfaceChecker) {
         s.diffuse *= mix(0.25, 1.0, filteredChecker(uv, dx, dy));

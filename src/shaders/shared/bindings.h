@@ -24,6 +24,9 @@ VB_CONST uint kBindLights = 5u;     // GpuLight[]
 // Set 2 (fragments/surface.glsl): a 1x1 white texture where a material has none.
 VB_CONST uint kBindMaterialTexture = 0u;
 VB_CONST uint kBindEmissiveTexture = 1u;
+VB_CONST uint kBindMetalRoughTexture = 2u;
+VB_CONST uint kBindOcclusionTexture = 3u;
+VB_CONST uint kBindNormalTexture = 4u;
 
 // Set 1 of light_cull_pass.comp.glsl.
 VB_CONST uint kBindCullDepth = 0u;

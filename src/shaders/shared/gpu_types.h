@@ -43,6 +43,18 @@ struct GpuInstance {
     uint material;
 };
 
+// An affine texture-coordinate transform (glTF KHR_texture_transform): rows
+// of a 2x3 matrix applied to (u, v, 1).
+struct GpuUvTransform {
+    vec3 row0;
+    vec3 row1;
+};
+
+// GpuMaterial.maps: the glTF PBR maps a material samples (set 2).
+VB_CONST uint kMapMetalRough = 1u;  // metallic (B) and roughness (G), linear
+VB_CONST uint kMapOcclusion = 2u;   // ambient occlusion (R), linear
+VB_CONST uint kMapNormal = 4u;      // tangent-space normal, linear
+
 struct GpuMaterial {
     vec3 diffuse;
     float exponent;
@@ -58,13 +70,34 @@ struct GpuMaterial {
     vec3 uvRow1;
     vec3 emissive;      // emitted radiance, added to the ambient term
     uint emissiveTextured;  // 1: emissive times the set-2 emissive texture
+    // glTF metallic-roughness (the Pbr surface shader; diffuse is the base color factor).
+    float metallic;
+    float roughness;
+    float occlusionStrength;
+    float normalScale;
+    uint maps;              // kMap* bits
+    GpuUvTransform emissiveUv;
+    GpuUvTransform metalRoughUv;
+    GpuUvTransform occlusionUv;
+    GpuUvTransform normalUv;
 };
+
+// GpuLight.type (glTF KHR_lights_punctual).
+VB_CONST uint kLightPoint = 0u;
+VB_CONST uint kLightSpot = 1u;
+VB_CONST uint kLightDirectional = 2u;
 
 struct GpuLight {
     vec3 position;
-    float radius;
-    vec3 color;
+    float radius;            // point and spot: the windowed falloff reaches zero here
+    vec3 color;              // times the intensity
     float invRadiusSquared;  // 1 / radius^2, so the light loop divides once
+    vec3 direction;          // spot and directional: the way the light shines (unit)
+    uint type;               // kLight*
+    float spotScale;         // spot: clamp(cos * scale + offset, 0, 1)^2 between the cones
+    float spotOffset;
+    float cosOuter;          // spot: the outer cone, for culling
+    float sinOuter;
 };
 
 struct FrameConstants {
@@ -159,8 +192,8 @@ VB_NAMESPACE_END
 #ifdef __cplusplus
 static_assert(sizeof(vbgl::Vertex) == 32);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 112);
-static_assert(sizeof(vbgl::GpuLight) == 32);
+static_assert(sizeof(vbgl::GpuMaterial) == 228);
+static_assert(sizeof(vbgl::GpuLight) == 64);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 84);

@@ -15,7 +15,8 @@
     X(Rings, 5, "wood rings around the object-space y axis, params.x = frequency") \
     X(Noise, 6, "value noise mottling, params.x = scale")                          \
     X(NormalTint, 7, "tint by the world normal (metal sheets)")                    \
-    X(Leaf, 8, "textured leaf with vein darkening")
+    X(Leaf, 8, "textured leaf with vein darkening")                                 \
+    X(Pbr, 9, "glTF metallic-roughness: base color, metallic and roughness maps")
 
 #define VB_VERTEX_SHADERS(X)                 \
     X(Static, 0, "the mesh as it is")        \
