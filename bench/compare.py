@@ -6,7 +6,7 @@ scene, sample count and pipeline, the median frame time of each build over
 all rounds and their ratio (new / old).
 
     bench/compare.py OLD_BUILD NEW_BUILD [--rounds 3] [--frames 5] [--samples 1,4]
-                     [--new-args "--shading paper"]
+                     [--new-args "--shading paper"] [--old-args "--shading paper"]
 
 A build is a folder with the `visbuf` program and its `shaders/` (a copy of
 build/ from another revision does). Run it from scripts/env.sh's environment
@@ -52,6 +52,7 @@ def main():
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--json", help="also write every measurement here")
     ap.add_argument("--new-args", default="", help="extra arguments for the new build only (e.g. its --shading)")
+    ap.add_argument("--old-args", default="", help="extra arguments for the old build only")
     args = ap.parse_args()
 
     samples = {"old": {}, "new": {}}
@@ -62,7 +63,7 @@ def main():
             for i, (scene, n) in enumerate(configs):
                 order = ["old", "new"] if (r + i) % 2 == 0 else ["new", "old"]
                 for which in order:
-                    extra = args.new_args.split() if which == "new" else []
+                    extra = (args.new_args if which == "new" else args.old_args).split()
                     device, times = bench(getattr(args, which), scene, n, args, os.path.join(tmp, which), extra)
                     for k, v in times.items():
                         samples[which].setdefault(k, []).append(v)

@@ -24,6 +24,20 @@ std::vector<BindingDesc> materialSetBindings() {
             {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
 }
 
+uint32_t materialMaps(const Material& m) {
+    return (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
+           (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u);
+}
+
+MaterialKernel materialKernel(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex), materialMaps(m)}; }
+
+SpecConstants kernelSpecConstants(const Material& m) {
+    return SpecConstants()
+        .set(vbgl::kSpecSurfaceShader, uint32_t(m.surface))
+        .set(vbgl::kSpecVertexShader, uint32_t(m.vertex))
+        .set(vbgl::kSpecMaterialMaps, materialMaps(m));
+}
+
 namespace {
 
 VkSamplerAddressMode addressMode(Texture::Wrap w) {
@@ -168,8 +182,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.roughness = m.roughness;
         g.occlusionStrength = m.occlusionStrength;
         g.normalScale = m.normalScale;
-        g.maps = (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
-                 (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u);
+        g.maps = materialMaps(m);
         auto uv = [](const UvTransform& t) { return vbgl::GpuUvTransform{t.row0, t.row1}; };
         g.emissiveUv = uv(m.emissiveUv);
         g.metalRoughUv = uv(m.metalRoughUv);

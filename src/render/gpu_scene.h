@@ -42,6 +42,16 @@ struct FrameSettings {
 std::vector<BindingDesc> sceneSetBindings();
 std::vector<BindingDesc> materialSetBindings();
 
+// The textures a material samples beside its base color (vbgl::kMap* bits).
+uint32_t materialMaps(const Material& m);
+// What selects a material's specialized shaders: surface shader, vertex
+// shader and maps. The maps are specialization constants, so a material
+// without a map has no code for it (on a CPU device both sides of a branch
+// run, so a runtime test would cost every material the map's sampling).
+using MaterialKernel = std::tuple<uint32_t, uint32_t, uint32_t>;
+MaterialKernel materialKernel(const Material& m);
+SpecConstants kernelSpecConstants(const Material& m);
+
 // Sets each draw's culling (GpuScene::Draw) where it changes; every graphics
 // pipeline has cull mode and front face dynamic.
 class CullState {

@@ -1344,6 +1344,9 @@ private:
                 fail(fmt::format("light {} has a non-finite color, intensity or range", p.light));
             scene_.lights.push_back(l);
         }
+        // Point, spot, then directional lights (scene.h), each type in file order.
+        std::stable_sort(scene_.lights.begin(), scene_.lights.end(),
+                         [](const Light& a, const Light& b) { return uint32_t(a.type) < uint32_t(b.type); });
         if (!scene_.lights.empty()) return;
         // None in the file: 8 lights on a sphere around the bounds, bright
         // enough through the 1/(1+d^2) falloff (fragments/light.glsl) that a

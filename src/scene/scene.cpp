@@ -156,6 +156,9 @@ void validateScene(const Scene& scene) {
                 throw Error(fmt::format("light {}: needs a finite position and color and a radius > 0", l));
             if (uint32_t(light.type) > uint32_t(LightType::Directional))
                 throw Error(fmt::format("light {}: unknown type {}", l, uint32_t(light.type)));
+            if (l > 0 && uint32_t(light.type) < uint32_t(scene.lights[l - 1].type))
+                throw Error(fmt::format("light {}: lights must be ordered point, spot, directional (tile light lists "
+                                        "group them by type)", l));
             if (light.type != LightType::Point && !(finite(light.direction) && glm::length(light.direction) > 0.0f))
                 throw Error(fmt::format("light {}: needs a finite, non-zero direction", l));
             if (light.type == LightType::Spot &&

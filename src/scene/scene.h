@@ -108,6 +108,9 @@ struct Instance {
 // glTF KHR_lights_punctual: point, spot and directional lights.
 enum class LightType : uint32_t { Point = vbgl::kLightPoint, Spot = vbgl::kLightSpot, Directional = vbgl::kLightDirectional };
 
+// A scene lists its lights ordered by type, point first, then spot, then
+// directional (validateScene checks): the tile light lists keep that order
+// and the shading loops take each type in its own loop.
 struct Light {
     glm::vec3 position{0};
     float radius = 10.0f;  // point and spot: influence ends here; light lists cull with it

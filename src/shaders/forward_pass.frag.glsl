@@ -17,6 +17,7 @@ void main() {
     uint base = (tile.y * frame.tilesX + tile.x) * kTileLightStride;
     uint count = min(tileLights[base], kMaxTileLights);
     vec3 color = ShadeAmbient(s);
-    for (uint i = 0; i < count; ++i) color += ShadeBRDF(s, ShadeLightSource(s, lights[tileLights[base + 1u + i]]), viewDir);
+#define TILE_LIGHT(i) lights[tileLights[base + kTileLightHeader + (i)]]
+    VB_ADD_TILE_LIGHTS(color, s, viewDir, count, tileLights[base + 1u], tileLights[base + 2u], TILE_LIGHT)
     outColor = vec4(color, 1.0);
 }

@@ -39,6 +39,8 @@ void main() {
             }
     if (dMin >= 1.0) {  // background only: no lights
         tileLights[base] = 0u;
+        tileLights[base + 1u] = 0u;
+        tileLights[base + 2u] = 0u;
         return;
     }
     float zMin = linearDepth(dMin);
@@ -76,7 +78,7 @@ void main() {
     // Lights in ascending order, so lists (and images) are deterministic.
     vec3 tileCentre = 0.5 * (boxMin + boxMax);
     float tileRadius = 0.5 * length(boxMax - boxMin);
-    uint count = 0u, dropped = 0u;
+    uint count = 0u, dropped = 0u, points = 0u, spots = 0u;
     for (uint l = 0u; l < frame.lightCount; ++l) {
         GpuLight light = lights[l];
         bool spot = light.type == kLightSpot;
@@ -110,9 +112,16 @@ void main() {
         }
         hit = hit || light.type == kLightDirectional;
         if (!hit) continue;
-        if (count < kMaxTileLights) tileLights[base + 1u + count++] = l;
-        else dropped++;
+        if (count < kMaxTileLights) {
+            tileLights[base + kTileLightHeader + count++] = l;
+            points += light.type == kLightPoint ? 1u : 0u;
+            spots += spot ? 1u : 0u;
+        } else {
+            dropped++;
+        }
     }
     tileLights[base] = count;
+    tileLights[base + 1u] = points;
+    tileLights[base + 2u] = spots;
     if (dropped > 0u) atomicAdd(droppedLights, dropped);
 }

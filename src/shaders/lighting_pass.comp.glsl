@@ -29,7 +29,7 @@ layout(set = kSetPass, binding = kBindLightingCounts, scalar) writeonly buffer S
 layout(set = kSetPass, binding = kBindLightingEmissive) uniform VB_SAMPLER gbufferEmissive;  // a stand-in without EMISSIVE_TARGET
 
 shared uint sRecordCount;
-shared uint sLightCount;
+shared uint sLightCount, sPointLights, sSpotLights;
 shared GpuLight sLights[kMaxTileLights];
 shared uvec2 sRecordColor[kTilePixels * SAMPLES];  // shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];   // local pixel | sample << 8 | weight << 16
@@ -52,7 +52,8 @@ vec3 shadeSample(ivec2 pixel, uint s) {
     surf.exponent = decodeExponent(spec.w);
     vec3 viewDir = normalize(frame.cameraPos - surf.position);
     vec3 color = ShadeAmbient(surf);
-    for (uint i = 0; i < sLightCount; ++i) color += ShadeBRDF(surf, ShadeLightSource(surf, sLights[i]), viewDir);
+#define SHARED_LIGHT(i) sLights[i]
+    VB_ADD_TILE_LIGHTS(color, surf, viewDir, sLightCount, sPointLights, sSpotLights, SHARED_LIGHT)
     return color;
 }
 
@@ -61,8 +62,13 @@ void main() {
     uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
     uint lightBase = tile * kTileLightStride;
     uint lightCount = min(tileLights[lightBase], kMaxTileLights);
-    if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }
-    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + 1u + i]];
+    if (local == 0) {
+        sRecordCount = 0u;
+        sLightCount = lightCount;
+        sPointLights = tileLights[lightBase + 1u];
+        sSpotLights = tileLights[lightBase + 2u];
+    }
+    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + kTileLightHeader + i]];
     barrier();
 
     uvec2 tileOrigin = gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight);

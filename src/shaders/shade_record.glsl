@@ -3,7 +3,8 @@
 // through the vertex shader, the pixel centre's ray intersects it for the
 // barycentrics and uv differentials, and the material's surface shader and
 // the tile's lights give the color. The includer defines SURFACE_SHADER,
-// VERTEX_SHADER, TILE_LIGHT_COUNT and TILE_LIGHT(i) (the i-th light of the
+// VERTEX_SHADER, TILE_LIGHT_COUNT, TILE_POINT_LIGHTS, TILE_SPOT_LIGHTS (the
+// list's counts, gpu_types.h) and TILE_LIGHT(i) (the i-th light of the
 // tile's list: group-shared or straight from the list) and binds the
 // barycentrics buffer.
 #ifndef VB_SHADE_RECORD_GLSL
@@ -52,7 +53,7 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     vec3 viewDir = normalize(origin - v.local);
     Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, f);
     vec3 color = ShadeAmbient(s);
-    for (uint i = 0; i < TILE_LIGHT_COUNT; ++i) color += ShadeBRDF(s, ShadeLightSource(s, TILE_LIGHT(i)), viewDir);
+    VB_ADD_TILE_LIGHTS(color, s, viewDir, TILE_LIGHT_COUNT, TILE_POINT_LIGHTS, TILE_SPOT_LIGHTS, TILE_LIGHT)
     return color;
 }
 #endif

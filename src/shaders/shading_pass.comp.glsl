@@ -8,12 +8,14 @@
 #include "shading_bindings.glsl"
 
 shared uint sRecordCount;
-shared uint sLightCount;
+shared uint sLightCount, sPointLights, sSpotLights;
 shared GpuLight sLights[kMaxTileLights];  // the tile's light list, loaded once per workgroup
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
 #define TILE_LIGHT_COUNT sLightCount
+#define TILE_POINT_LIGHTS sPointLights
+#define TILE_SPOT_LIGHTS sSpotLights
 #define TILE_LIGHT(i) sLights[i]
 #include "shade_record.glsl"
 
@@ -24,8 +26,13 @@ void main() {
     uint tile = tileList[work[pc.material].tileOffset + group];
     uint lightBase = tile * kTileLightStride;
     uint lightCount = min(tileLights[lightBase], kMaxTileLights);
-    if (local == 0) { sRecordCount = 0u; sLightCount = lightCount; }
-    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + 1u + i]];
+    if (local == 0) {
+        sRecordCount = 0u;
+        sLightCount = lightCount;
+        sPointLights = tileLights[lightBase + 1u];
+        sSpotLights = tileLights[lightBase + 2u];
+    }
+    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + kTileLightHeader + i]];
     barrier();
 
     uvec2 tileOrigin = uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight);

@@ -9,7 +9,9 @@
 
 uint gLightBase, gLightCount;
 #define TILE_LIGHT_COUNT gLightCount
-#define TILE_LIGHT(i) lights[tileLights[gLightBase + 1u + (i)]]
+#define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]
+#define TILE_POINT_LIGHTS tileLights[gLightBase + 1u]
+#define TILE_SPOT_LIGHTS tileLights[gLightBase + 2u]
 #include "shade_record.glsl"
 
 void main() {

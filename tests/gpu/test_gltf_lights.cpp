@@ -183,11 +183,14 @@ TEST_F(GpuTest, LightListsCullSpotLightsByTheirCone) {
     for (Light& l : asPoints.lights)
         if (l.type == LightType::Spot) l.type = LightType::Point;
     auto sphereOnly = ref::cullTileLights(asPoints, rays, 1, depth, 1.0, 0.0);
+    // The loader orders them point, spot, spot, directional.
+    ASSERT_EQ(scene.lights[0].type, LightType::Point);
+    ASSERT_EQ(scene.lights[3].type, LightType::Directional);
     std::vector<uint32_t> tilesWith(4, 0), sphereTiles(4, 0);
     uint64_t covered = 0, missing = 0, extra = 0, unreached = 0;
     for (uint32_t t = 0; t < rb.tilesX * rb.tilesY; ++t) {
         const uint32_t* g = &rb.tileLights[size_t(t) * vbgl::kTileLightStride];
-        std::set<uint32_t> gpu(g + 1, g + 1 + g[0]);
+        std::set<uint32_t> gpu(g + vbgl::kTileLightHeader, g + vbgl::kTileLightHeader + g[0]);
         for (uint32_t l : must[t]) missing += !gpu.count(l);
         std::set<uint32_t> maySet(may[t].begin(), may[t].end());
         for (uint32_t l : gpu) extra += !maySet.count(l), tilesWith[l]++;
@@ -200,7 +203,7 @@ TEST_F(GpuTest, LightListsCullSpotLightsByTheirCone) {
                 size_t i = size_t(y) * s.width + x;
                 if (depth[i] <= 0) continue;
                 any = true;
-                for (uint32_t l = 0; l < 3; ++l) {
+                for (uint32_t l = 0; l < 3; ++l) {  // all but the directional light
                     const Light& light = scene.lights[l];
                     glm::dvec3 d = glm::dvec3(light.position) - point[i];
                     bool reaches = glm::length(d) < light.radius * (1.0 - 1e-4);
@@ -217,10 +220,21 @@ TEST_F(GpuTest, LightListsCullSpotLightsByTheirCone) {
     EXPECT_EQ(unreached, 0u) << "lights reaching a covered sample are missing from its tile";
     EXPECT_EQ(tilesWith[3], covered);
     std::printf("[lights] tiles listing: narrow spot %u (as a sphere %u), wide spot %u (%u), point %u, directional %u of %llu\n",
-                tilesWith[0], sphereTiles[0], tilesWith[1], sphereTiles[1], tilesWith[2], tilesWith[3],
+                tilesWith[1], sphereTiles[1], tilesWith[2], sphereTiles[2], tilesWith[0], tilesWith[3],
                 (unsigned long long)covered);
-    EXPECT_LT(tilesWith[0] * 2, sphereTiles[0]) << "the narrow cone does not cull";
-    EXPECT_LE(tilesWith[1], sphereTiles[1]);
+    EXPECT_LT(tilesWith[1] * 2, sphereTiles[1]) << "the narrow cone does not cull";
+    EXPECT_LE(tilesWith[2], sphereTiles[2]);
+    // Each list's header counts its point and spot lights, listed in that order.
+    for (uint32_t t = 0; t < rb.tilesX * rb.tilesY; ++t) {
+        const uint32_t* g = &rb.tileLights[size_t(t) * vbgl::kTileLightStride];
+        uint32_t points = 0, spots = 0;
+        for (uint32_t k = 0; k < g[0]; ++k) {
+            LightType type = scene.lights[g[vbgl::kTileLightHeader + k]].type;
+            points += type == LightType::Point, spots += type == LightType::Spot;
+        }
+        EXPECT_EQ(g[1], points) << "tile " << t;
+        EXPECT_EQ(g[2], spots) << "tile " << t;
+    }
 }
 
 }  // namespace

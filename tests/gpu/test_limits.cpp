@@ -123,7 +123,7 @@ TEST_F(GpuTest, FullTileLightListsKeepTheFirstAndCountTheRest) {
             const uint32_t* list = &r.tileLights[size_t(t) * vbgl::kTileLightStride];
             full += list[0] == vbgl::kMaxTileLights;
             bool firstOnes = true;
-            for (uint32_t k = 0; k < std::min(list[0], vbgl::kMaxTileLights); ++k) firstOnes = firstOnes && list[1 + k] == k;
+            for (uint32_t k = 0; k < std::min(list[0], vbgl::kMaxTileLights); ++k) firstOnes = firstOnes && list[vbgl::kTileLightHeader + k] == k;
             ascending += firstOnes;
         }
         EXPECT_EQ(full, tiles) << lights << " lights";

@@ -197,9 +197,23 @@ INSTANTIATE_TEST_SUITE_P(
                       "BoxTextured-glTF-Binary/BoxTextured.glb", "BoxTextured-glTF-Embedded/BoxTextured.gltf",
                       "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf", "BoxTexcoords-glTF/boxTexcoords.gltf",
                       "ClearCoat-glTF/ClearCoatTest.gltf", "cameras/Cameras.gltf",
-                      "textureTransform/TextureTransformTest.gltf"),
+                      "textureTransform/TextureTransformTest.gltf", "draco/2CylinderEngine.gltf",
+                      "BoxBadNormals-glTF-Binary/BoxBadNormals.glb",
+                      "glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf",
+                      "issue_3269/texcoord_crash.gltf", "simple_skin/simple_skin.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_04.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_05.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_06.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_11.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_12.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_13.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_14.gltf",
+                      "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_15.gltf"),
     [](const auto& info) {
+        // The folder, or the file where folders hold several (Mesh_PrimitiveMode_04, ...) or repeat (draco).
         std::string n = info.param.substr(0, info.param.find('/'));
+        if (n == "glTF-Asset-Generator" || n == "draco" || n == "glTF-Sample-Models")
+            n = info.param.substr(0, 5) + "_" + info.param.substr(info.param.rfind('/') + 1);
         for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
         return n;
     });

@@ -294,7 +294,7 @@ TEST_P(ReferenceLightListTest, TileListsFollowTheCullRule) {
     uint64_t equal = 0, missing = 0, extra = 0, unreached = 0, listed = 0, needed = 0;
     for (uint32_t t = 0; t < rb.tilesX * rb.tilesY; ++t) {
         const uint32_t* g = &rb.tileLights[size_t(t) * stride];
-        std::vector<uint32_t> gpuList(g + 1, g + 1 + std::min(g[0], vbgl::kMaxTileLights));
+        std::vector<uint32_t> gpuList(g + vbgl::kTileLightHeader, g + vbgl::kTileLightHeader + std::min(g[0], vbgl::kMaxTileLights));
         std::set<uint32_t> gpuSet(gpuList.begin(), gpuList.end());
         listed += gpuList.size();
         equal += gpuList == exact[t];

@@ -2,8 +2,8 @@
 
 namespace vb {
 
-std::tuple<uint32_t, uint32_t, bool> SurfaceDraws::kernelKey(const Material& m) const {
-    return {uint32_t(m.surface), uint32_t(m.vertex), alphaTest_ && m.alphaMasked()};
+std::tuple<MaterialKernel, bool> SurfaceDraws::kernelKey(const Material& m) const {
+    return {materialKernel(m), alphaTest_ && m.alphaMasked()};
 }
 
 SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const SurfaceDrawsDesc& desc)
@@ -25,9 +25,7 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const Surf
         d.vertexAttributes = {{vbgl::kAttribPosition, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                               {vbgl::kAttribNormal, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                               {vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
-        d.spec.set(vbgl::kSpecSurfaceShader, std::get<0>(key))
-            .set(vbgl::kSpecVertexShader, std::get<1>(key))
-            .set(vbgl::kSpecAlphaTest, std::get<2>(key) ? 1u : 0u);
+        d.spec = kernelSpecConstants(s.materials[m]).set(vbgl::kSpecAlphaTest, std::get<1>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));
     }

@@ -31,11 +31,11 @@ public:
     VkDescriptorSetLayout passSetLayout() const { return kernels_.begin()->second.setLayout(vbgl::kSetPass); }
 
 private:
-    std::tuple<uint32_t, uint32_t, bool> kernelKey(const Material& m) const;
+    std::tuple<MaterialKernel, bool> kernelKey(const Material& m) const;
 
     const GpuScene& scene_;
     bool alphaTest_;
-    std::map<std::tuple<uint32_t, uint32_t, bool>, Pipeline> kernels_;
+    std::map<std::tuple<MaterialKernel, bool>, Pipeline> kernels_;
 };
 
 }  // namespace vb

@@ -10,7 +10,7 @@ namespace vb {
 
 LightingPass::LightingPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
     : ScenePass(ctx, scene, s) {
-    const uint32_t shared = vbgl::kTilePixels * s.samples * 12 + vbgl::kMaxTileLights * sizeof(vbgl::GpuLight) + 16;
+    const uint32_t shared = vbgl::kTilePixels * s.samples * 12 + vbgl::kMaxTileLights * sizeof(vbgl::GpuLight) + 24;
     if (shared > ctx.info().maxComputeSharedMemory)
         throw Error(fmt::format("{} samples need {} bytes of compute shared memory; device '{}' has {}", s.samples,
                                 shared, ctx.info().name, ctx.info().maxComputeSharedMemory));

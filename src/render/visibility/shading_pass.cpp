@@ -12,7 +12,7 @@ namespace {
 // Shared memory of shading_pass.comp.glsl: per record an 8-byte ID/color and a
 // 4-byte pixel/weight, and the tile's light list.
 uint32_t sharedBytes(uint32_t samples) {
-    return vbgl::kTilePixels * samples * 12 + vbgl::kMaxTileLights * sizeof(vbgl::GpuLight) + 16;
+    return vbgl::kTilePixels * samples * 12 + vbgl::kMaxTileLights * sizeof(vbgl::GpuLight) + 24;
 }
 }  // namespace
 
@@ -26,7 +26,7 @@ ShadingPass::ShadingPass(const Context& ctx, const GpuScene& scene, const FrameS
 }
 
 const Pipeline& ShadingPass::kernel(const Material& m) const {
-    return kernels_.at(std::make_tuple(uint32_t(m.surface), uint32_t(m.vertex)));
+    return kernels_.at(materialKernel(m));
 }
 
 void ShadingPass::declare(FrameGraph& g) {
@@ -84,13 +84,10 @@ void ShadingPass::build(const FrameGraph& g) {
                                : (ms ? spv::shading_pass_comp_ms1 : spv::shading_pass_comp_ms0);
     for (uint32_t m : scene_.usedMaterials()) {
         const Material& mat = scene_.scene().materials[m];
-        auto key = std::make_tuple(uint32_t(mat.surface), uint32_t(mat.vertex));
+        MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
         Pipeline p(ctx_.device(), sets, sizeof(ShadingPush));
-        p.createCompute(spv, SpecConstants()
-                                 .set(kSpecSurfaceShader, uint32_t(mat.surface))
-                                 .set(kSpecVertexShader, uint32_t(mat.vertex))
-                                 .set(kSpecSamples, settings_.samples));
+        p.createCompute(spv, kernelSpecConstants(mat).set(kSpecSamples, settings_.samples));
         kernels_.emplace(key, std::move(p));
     }
     pool_ = DescriptorPool(ctx_.device(), 1);

@@ -21,7 +21,7 @@ private:
     const Pipeline& kernel(const Material& m) const;
 
     // One pipeline per (surface shader, vertex shader): the kernel of a material.
-    std::map<std::tuple<uint32_t, uint32_t>, Pipeline> kernels_;
+    std::map<MaterialKernel, Pipeline> kernels_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

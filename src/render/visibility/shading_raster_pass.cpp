@@ -61,12 +61,9 @@ void ShadingRasterPass::build(const FrameGraph& g) {
     d.depthWrite = false;
     for (uint32_t m : scene_.usedMaterials()) {
         const Material& mat = scene_.scene().materials[m];
-        auto key = std::make_tuple(uint32_t(mat.surface), uint32_t(mat.vertex));
+        MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
-        d.spec = SpecConstants()
-                     .set(kSpecSurfaceShader, uint32_t(mat.surface))
-                     .set(kSpecVertexShader, uint32_t(mat.vertex))
-                     .set(kSpecSamples, settings_.samples);
+        d.spec = kernelSpecConstants(mat).set(kSpecSamples, settings_.samples);
         Pipeline p(ctx_.device(), sets, sizeof(ShadingPush));
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));
@@ -97,7 +94,7 @@ void ShadingRasterPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
     for (uint32_t m : scene_.usedMaterials()) {
         const Material& mat = scene_.scene().materials[m];
-        const Pipeline& p = kernels_.at(std::make_tuple(uint32_t(mat.surface), uint32_t(mat.vertex)));
+        const Pipeline& p = kernels_.at(materialKernel(mat));
         bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});
         pushConstants(cmd, p, vbgl::ShadingPush{m});
         vkCmdDrawIndirect(cmd, g.buffer(res::kDrawArgs).handle(), VkDeviceSize(m) * sizeof(vbgl::DrawArgs), 1,

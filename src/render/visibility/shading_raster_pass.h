@@ -24,7 +24,7 @@ public:
 private:
     void record(VkCommandBuffer cmd, const FrameGraph& g) const;
 
-    std::map<std::tuple<uint32_t, uint32_t>, Pipeline> kernels_;  // per (surface shader, vertex shader)
+    std::map<MaterialKernel, Pipeline> kernels_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

@@ -1,7 +1,7 @@
-// ShadeLightSource (paper Figure 3): radiance arriving at a surface from one
-// light. Point and spot lights fall off with a window that reaches zero at
-// the light's radius, so culled light lists change nothing; a spot light's
-// cone fades between its inner and outer angle as the glTF
+// ShadeLightSource (paper Figure 3), one function per light type: radiance
+// arriving at a surface. Point and spot lights fall off with a window that
+// reaches zero at the light's radius, so culled light lists change nothing; a
+// spot light's cone fades between its inner and outer angle as the glTF
 // KHR_lights_punctual spec recommends; a directional light arrives unchanged.
 #ifndef VB_FRAGMENT_LIGHT
 #define VB_FRAGMENT_LIGHT
@@ -11,22 +11,36 @@ struct Radiance {
     vec3 intensity;
 };
 
-Radiance ShadeLightSource(Surface s, GpuLight l) {
-    Radiance r;
-    if (l.type == kLightDirectional) {
-        r.direction = -l.direction;
-        r.intensity = l.color;
-        return r;
-    }
+Radiance ShadePointLight(Surface s, GpuLight l) {
     vec3 d = l.position - s.position;
     float dist2 = max(dot(d, d), 1e-6);
     float window = clamp(1.0 - dist2 * l.invRadiusSquared, 0.0, 1.0);
+    Radiance r;
     r.direction = d * inversesqrt(dist2);
     r.intensity = l.color * ((window * window) / (1.0 + dist2));
-    if (l.type == kLightSpot) {
-        float cone = clamp(dot(l.direction, -r.direction) * l.spotScale + l.spotOffset, 0.0, 1.0);
-        r.intensity *= cone * cone;
-    }
     return r;
 }
+
+Radiance ShadeSpotLight(Surface s, GpuLight l) {
+    Radiance r = ShadePointLight(s, l);
+    float cone = clamp(dot(l.direction, -r.direction) * l.spotScale + l.spotOffset, 0.0, 1.0);
+    r.intensity *= cone * cone;
+    return r;
+}
+
+Radiance ShadeDirectionalLight(GpuLight l) {
+    Radiance r;
+    r.direction = -l.direction;
+    r.intensity = l.color;
+    return r;
+}
+
+// A tile's lights added to `color`, one loop per type over the list's ranges
+// (gpu_types.h, kTileLightHeader): a branch per light would run every type's
+// code for every light where lanes execute both sides of a branch.
+// LIGHT(i) is the i-th light of the list.
+#define VB_ADD_TILE_LIGHTS(color, s, viewDir, count, points, spots, LIGHT)                                       \
+    for (uint li = 0u; li < (points); ++li) color += ShadeBRDF(s, ShadePointLight(s, LIGHT(li)), viewDir);       \
+    for (uint li = (points); li < (points) + (spots); ++li) color += ShadeBRDF(s, ShadeSpotLight(s, LIGHT(li)), viewDir); \
+    for (uint li = (points) + (spots); li < (count); ++li) color += ShadeBRDF(s, ShadeDirectionalLight(LIGHT(li)), viewDir);
 #endif

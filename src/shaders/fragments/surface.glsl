@@ -31,6 +31,10 @@ struct Footprint {
 // Passes that only light a stored surface (G-buffer lighting) stop here.
 #ifndef VB_SURFACE_STRUCT_ONLY
 
+// Which maps the material samples (kMap* bits): a specialization constant, so
+// a material without a map has no code for it.
+layout(constant_id = kSpecMaterialMaps) const uint MATERIAL_MAPS = 0u;
+
 // Per-material textures (set 2), a 1x1 white texture where a material has none.
 layout(set = kSetMaterial, binding = kBindMaterialTexture) uniform sampler2D materialTexture;
 layout(set = kSetMaterial, binding = kBindEmissiveTexture) uniform sampler2D emissiveTexture;
@@ -83,7 +87,7 @@ vec4 sampleMap(sampler2D map, GpuUvTransform t, vec2 uv, Footprint f) {
 
 // The emissive texture's color at uv, white where the material has none.
 vec3 emissiveTexel(GpuMaterial m, vec2 uv, Footprint f) {
-    if (m.emissiveTextured == 0u) return vec3(1.0);
+    if ((MATERIAL_MAPS & kMapEmissive) == 0u) return vec3(1.0);
     return sampleMap(emissiveTexture, m.emissiveUv, uv, f).rgb;
 }
 
@@ -115,7 +119,7 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, F
     s.position = v.position;
     vec3 n = normalize(v.normal);
     vec3 shading = n;
-    if ((m.maps & kMapNormal) != 0u) {
+    if ((MATERIAL_MAPS & kMapNormal) != 0u) {
         vec3 tn = sampleMap(normalTexture, m.normalUv, v.uv, f).rgb * 2.0 - 1.0;
         tn.xy *= m.normalScale;
         shading = perturbNormal(n, tn, transformUvDelta(m.normalUv, f.dUVdx), transformUvDelta(m.normalUv, f.dUVdy), f.dPdx, f.dPdy);
@@ -126,7 +130,7 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, F
     s.exponent = m.exponent;
     s.emissive = m.emissive * emissiveTexel(m, v.uv, f);
     s.occlusion = 1.0;
-    if ((m.maps & kMapOcclusion) != 0u)
+    if ((MATERIAL_MAPS & kMapOcclusion) != 0u)
         s.occlusion = 1.0 + m.occlusionStrength * (sampleMap(occlusionTexture, m.occlusionUv, v.uv, f).r - 1.0);
     vec2 uv = materialUv(m, v.uv);
     vec2 dx = materialUvDelta(m, f.dUVdx), dy = materialUvDelta(m, f.dUVdy);
@@ -135,7 +139,7 @@ Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, F
         vec3 base = m.diffuse;
         if (m.textured != 0u) base *= textureGrad(materialTexture, uv, dx, dy).rgb;
         float metallic = m.metallic, roughness = m.roughness;
-        if ((m.maps & kMapMetalRough) != 0u) {
+        if ((MATERIAL_MAPS & kMapMetalRough) != 0u) {
             vec4 mr = sampleMap(metalRoughTexture, m.metalRoughUv, v.uv, f);
             metallic *= mr.b;
             roughness *= mr.g;

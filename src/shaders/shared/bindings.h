@@ -81,6 +81,7 @@ VB_CONST uint kBindReadbackOut = 1u;
 // Specialization-constant IDs.
 VB_CONST uint kSpecSurfaceShader = 0u;  // shading pass, surface passes: SurfaceShader
 VB_CONST uint kSpecVertexShader = 1u;   // shading pass, surface passes: VertexShader
+VB_CONST uint kSpecMaterialMaps = 4u;   // shading pass, surface passes: the kMap* bits of the material's textures
 VB_CONST uint kSpecSamples = 2u;        // shading and lighting passes: samples per pixel
 VB_CONST uint kSpecAlphaTest = 3u;      // surface passes: alpha-masked materials discard
 VB_CONST uint kSpecEmissiveTarget = 3u; // lighting pass: the G-buffer has the emissive texel target

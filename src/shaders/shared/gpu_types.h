@@ -13,7 +13,12 @@ VB_CONST uint kTilePixels = kTileWidth * kTileHeight;
 VB_CONST uint kMaxSamples = 8u;
 VB_CONST uint kMaxLights = 1024u;       // per scene: light lists use a bitmask of this many bits
 VB_CONST uint kMaxTileLights = 256u;    // per tile list; more are dropped and counted
-VB_CONST uint kTileLightStride = kMaxTileLights + 1u;  // uints per tile list: the count, then the indices
+// A tile's list: its light count, how many of them are point and spot lights,
+// then the indices, ascending; scene lights are ordered point, spot,
+// directional, so the list holds them in that order and each type gets its
+// own loop (no per-light branch in the shading loops).
+VB_CONST uint kTileLightHeader = 3u;
+VB_CONST uint kTileLightStride = kMaxTileLights + kTileLightHeader;
 VB_CONST uint kMaxMaterials = 1024u;    // per scene: worklist build uses a bitmask of this many bits
 // The material-depth shading strategy: material m's depth, exact in D32_SFLOAT
 // and below the background's 1.0 for every m < kMaxMaterials.
@@ -54,6 +59,7 @@ struct GpuUvTransform {
 VB_CONST uint kMapMetalRough = 1u;  // metallic (B) and roughness (G), linear
 VB_CONST uint kMapOcclusion = 2u;   // ambient occlusion (R), linear
 VB_CONST uint kMapNormal = 4u;      // tangent-space normal, linear
+VB_CONST uint kMapEmissive = 8u;    // emissive color, sRGB
 
 struct GpuMaterial {
     vec3 diffuse;
