@@ -18,7 +18,7 @@ inline constexpr const char* kGbufferIds = "gbuffer IDs";
 inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
 
 // Buffers.
-inline constexpr const char* kTileLights = "tile light lists";   // per tile: count, then indices (kTileLightStride)
+inline constexpr const char* kTileLights = "tile light lists";   // per tile: count, point and spot counts, then indices (kTileLightStride)
 inline constexpr const char* kLightStats = "light list stats";   // uint: lights dropped by full lists
 inline constexpr const char* kWorklistCounters = "worklist counters";  // WorklistHeader + MaterialWork[materials]
 inline constexpr const char* kWorklistRecords = "worklist records";    // (tile, material) pairs

@@ -28,7 +28,7 @@ struct FrameReadback {
     std::vector<uint32_t> shadingCounts;  // per pixel, when FrameSettings::shadingStats
     std::vector<glm::vec2> barycentrics;  // per pixel, when FrameSettings::barycentrics
     std::vector<uint32_t> tileLightCount; // per tile
-    std::vector<uint32_t> tileLights;     // per tile: count, then indices (vbgl::kTileLightStride uints)
+    std::vector<uint32_t> tileLights;     // per tile: count, point and spot counts, indices (vbgl::kTileLightStride uints)
     uint32_t droppedLights = 0;
 
     glm::uvec2 id(uint32_t x, uint32_t y, uint32_t s) const { return ids[(size_t(y) * width + x) * samples + s]; }
