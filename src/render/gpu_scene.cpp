@@ -177,12 +177,10 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.uvRow0 = m.uvRow0;
         g.uvRow1 = m.uvRow1;
         g.emissive = m.emissive;
-        g.emissiveTextured = m.emissiveTexture >= 0;
         g.metallic = m.metallic;
         g.roughness = m.roughness;
         g.occlusionStrength = m.occlusionStrength;
         g.normalScale = m.normalScale;
-        g.maps = materialMaps(m);
         auto uv = [](const UvTransform& t) { return vbgl::GpuUvTransform{t.row0, t.row1}; };
         g.emissiveUv = uv(m.emissiveUv);
         g.metalRoughUv = uv(m.metalRoughUv);

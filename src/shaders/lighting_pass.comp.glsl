@@ -29,8 +29,7 @@ layout(set = kSetPass, binding = kBindLightingCounts, scalar) writeonly buffer S
 layout(set = kSetPass, binding = kBindLightingEmissive) uniform VB_SAMPLER gbufferEmissive;  // a stand-in without EMISSIVE_TARGET
 
 shared uint sRecordCount;
-shared uint sLightCount, sPointLights, sSpotLights;
-shared GpuLight sLights[kMaxTileLights];
+#include "tile_lights.glsl"
 shared uvec2 sRecordColor[kTilePixels * SAMPLES];  // shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];   // local pixel | sample << 8 | weight << 16
 
@@ -60,15 +59,8 @@ vec3 shadeSample(ivec2 pixel, uint s) {
 void main() {
     uint local = gl_LocalInvocationIndex;
     uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
-    uint lightBase = tile * kTileLightStride;
-    uint lightCount = min(tileLights[lightBase], kMaxTileLights);
-    if (local == 0) {
-        sRecordCount = 0u;
-        sLightCount = lightCount;
-        sPointLights = tileLights[lightBase + 1u];
-        sSpotLights = tileLights[lightBase + 2u];
-    }
-    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + kTileLightHeader + i]];
+    if (local == 0) sRecordCount = 0u;
+    loadTileLights(tile);
     barrier();
 
     uvec2 tileOrigin = gl_WorkGroupID.xy * uvec2(kTileWidth, kTileHeight);

@@ -8,8 +8,7 @@
 #include "shading_bindings.glsl"
 
 shared uint sRecordCount;
-shared uint sLightCount, sPointLights, sSpotLights;
-shared GpuLight sLights[kMaxTileLights];  // the tile's light list, loaded once per workgroup
+#include "tile_lights.glsl"
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
@@ -24,15 +23,8 @@ void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
     if (group >= work[pc.material].tileCount) return;  // the last row of a 2D dispatch: the whole group leaves
     uint tile = tileList[work[pc.material].tileOffset + group];
-    uint lightBase = tile * kTileLightStride;
-    uint lightCount = min(tileLights[lightBase], kMaxTileLights);
-    if (local == 0) {
-        sRecordCount = 0u;
-        sLightCount = lightCount;
-        sPointLights = tileLights[lightBase + 1u];
-        sSpotLights = tileLights[lightBase + 2u];
-    }
-    for (uint i = local; i < lightCount; i += kTilePixels) sLights[i] = lights[tileLights[lightBase + kTileLightHeader + i]];
+    if (local == 0) sRecordCount = 0u;
+    loadTileLights(tile);
     barrier();
 
     uvec2 tileOrigin = uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight);

@@ -55,7 +55,8 @@ struct GpuUvTransform {
     vec3 row1;
 };
 
-// GpuMaterial.maps: the glTF PBR maps a material samples (set 2).
+// The maps a material samples beside its base color (set 2), the
+// kSpecMaterialMaps specialization constant of its shaders.
 VB_CONST uint kMapMetalRough = 1u;  // metallic (B) and roughness (G), linear
 VB_CONST uint kMapOcclusion = 2u;   // ambient occlusion (R), linear
 VB_CONST uint kMapNormal = 4u;      // tangent-space normal, linear
@@ -75,13 +76,11 @@ struct GpuMaterial {
     vec3 uvRow0;        // affine uv transform, rows of a 2x3 matrix
     vec3 uvRow1;
     vec3 emissive;      // emitted radiance, added to the ambient term
-    uint emissiveTextured;  // 1: emissive times the set-2 emissive texture
     // glTF metallic-roughness (the Pbr surface shader; diffuse is the base color factor).
     float metallic;
     float roughness;
     float occlusionStrength;
     float normalScale;
-    uint maps;              // kMap* bits
     GpuUvTransform emissiveUv;
     GpuUvTransform metalRoughUv;
     GpuUvTransform occlusionUv;
@@ -198,7 +197,7 @@ VB_NAMESPACE_END
 #ifdef __cplusplus
 static_assert(sizeof(vbgl::Vertex) == 32);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 228);
+static_assert(sizeof(vbgl::GpuMaterial) == 220);
 static_assert(sizeof(vbgl::GpuLight) == 64);
 static_assert(sizeof(vbgl::FrameConstants) == 320);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
