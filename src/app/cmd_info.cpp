@@ -36,6 +36,7 @@ int runInfo(const CommonOptions&) {
                    samples.empty() ? "none" : samples);
         fmt::print("  timestamps: {} (period {} ns)\n", d.timestamps ? "yes" : "no", d.timestampPeriodNs);
         fmt::print("  maxStorageBufferRange: {} bytes ({} MiB)\n", d.maxStorageBufferRange, d.maxStorageBufferRange >> 20);
+        fmt::print("  maxBufferSize: {} bytes ({} MiB)\n", d.maxBufferSize, d.maxBufferSize >> 20);
         fmt::print("  subgroup size: {}\n", d.subgroupSize);
         fmt::print("  compute shared memory: {} bytes, max workgroup invocations: {}\n", d.maxComputeSharedMemory,
                    d.maxComputeWorkGroupInvocations);

@@ -96,6 +96,9 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     DeviceInfo d;
     d.index = index;
     VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceMaintenance4Properties m4{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
+    VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, &m4};
+    subgroup.pNext = &m3;
     VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES, &subgroup};
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &driver};
     vkGetPhysicalDeviceProperties2(pd, &props);
@@ -108,6 +111,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.driverInfo = driver.driverInfo;
     d.timestampPeriodNs = lim.timestampPeriod;
     d.maxStorageBufferRange = lim.maxStorageBufferRange;
+    d.maxBufferSize = std::min<uint64_t>(m4.maxBufferSize, m3.maxMemoryAllocationSize);
     d.maxComputeSharedMemory = lim.maxComputeSharedMemorySize;
     d.maxComputeWorkGroupInvocations = lim.maxComputeWorkGroupInvocations;
     d.maxComputeWorkGroupCountX = lim.maxComputeWorkGroupCount[0];
@@ -139,6 +143,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     if (!f13.synchronization2) d.missing.push_back("synchronization2");
     if (!f13.maintenance4) d.missing.push_back("maintenance4");
     if (!f12.scalarBlockLayout) d.missing.push_back("scalarBlockLayout");
+    if (!f12.bufferDeviceAddress) d.missing.push_back("bufferDeviceAddress");
     // gl_PrimitiveID in a fragment shader needs the Geometry capability.
     if (!f.features.geometryShader) d.missing.push_back("geometryShader (gl_PrimitiveID in fragment shaders)");
     if (!d.timestamps) d.missing.push_back("timestamps on the graphics queue");
@@ -308,6 +313,7 @@ void Context::init(const ContextOptions& options) {
     f13.maintenance4 = VK_TRUE;
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
     f12.scalarBlockLayout = VK_TRUE;
+    f12.bufferDeviceAddress = VK_TRUE;  // the scene's vertices and indices, past maxStorageBufferRange
     VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;

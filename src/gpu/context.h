@@ -36,6 +36,7 @@ struct DeviceInfo {
     float timestampPeriodNs = 0;
     uint32_t maxComputeWorkGroupCountX = 0;
     uint64_t maxStorageBufferRange = 0;
+    uint64_t maxBufferSize = 0;  // maintenance4's maxBufferSize and maxMemoryAllocationSize, the smaller
     uint32_t maxComputeSharedMemory = 0;
     uint32_t maxComputeWorkGroupInvocations = 0;
     uint32_t maxPerStageSampledImages = 0;

@@ -9,8 +9,10 @@ namespace vb {
 namespace {
 // One dedicated allocation; running out of memory is a user-facing error.
 VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags flags,
-                        const std::string& what) {
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+                        const std::string& what, bool deviceAddress = false) {
+    VkMemoryAllocateFlagsInfo fi{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
+    fi.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, deviceAddress ? &fi : nullptr};
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, flags);
     VkDeviceMemory memory = VK_NULL_HANDLE;
@@ -27,6 +29,10 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     if (size > ctx.info().maxStorageBufferRange && (usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT))
         throw Error(fmt::format("buffer '{}' needs {} bytes, more than the device's maxStorageBufferRange ({} bytes)",
                                 name_, size, ctx.info().maxStorageBufferRange));
+    if (size > ctx.info().maxBufferSize)
+        throw Error(fmt::format("buffer '{}' needs {} bytes, more than the device's maxBufferSize ({} bytes)", name_,
+                                size, ctx.info().maxBufferSize));
+    const bool deviceAddress = usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
     VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     ci.size = size;
     ci.usage = usage;
@@ -36,8 +42,12 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     vkGetBufferMemoryRequirements(device_, buffer_, &req);
     memory_ = allocate(ctx, req, memory == Memory::Host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
                                              : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
-                       "buffer '" + name_ + "'");
+                       "buffer '" + name_ + "'", deviceAddress);
     VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
+    if (deviceAddress) {
+        VkBufferDeviceAddressInfo ai{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO, nullptr, buffer_};
+        address_ = vkGetBufferDeviceAddress(device_, &ai);
+    }
     if (memory == Memory::Host) VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
 }
 
@@ -52,6 +62,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     std::swap(memory_, o.memory_);
     std::swap(size_, o.size_);
     std::swap(mapped_, o.mapped_);
+    std::swap(address_, o.address_);
     std::swap(name_, o.name_);
     return *this;
 }

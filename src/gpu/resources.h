@@ -25,6 +25,8 @@ public:
     VkBuffer handle() const { return buffer_; }
     VkDeviceSize size() const { return size_; }
     void* mapped() const { return mapped_; }
+    // Shaders' pointer to it (buffers made with VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT).
+    VkDeviceAddress address() const { return address_; }
     const std::string& name() const { return name_; }
     explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
 
@@ -34,6 +36,7 @@ private:
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
     VkDeviceSize size_ = 0;
     void* mapped_ = nullptr;
+    VkDeviceAddress address_ = 0;
     std::string name_;
 };
 

@@ -12,8 +12,7 @@ namespace vb {
 std::vector<BindingDesc> sceneSetBindings() {
     using namespace vbgl;
     return {{kBindFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {kBindInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {kBindIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+            {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
 }
 
 std::vector<BindingDesc> materialSetBindings() {
@@ -26,7 +25,13 @@ std::vector<BindingDesc> materialSetBindings() {
 
 uint32_t materialMaps(const Material& m) {
     return (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
-           (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u);
+           (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u) |
+           (m.normalTexture >= 0 && m.vertexTangents ? vbgl::kMapTangents : 0u) |
+           (m.texture >= 0 && m.baseTexCoord == 1 || m.emissiveTexture >= 0 && m.emissiveUv.texCoord == 1 ||
+                    m.metalRoughTexture >= 0 && m.metalRoughUv.texCoord == 1 ||
+                    m.occlusionTexture >= 0 && m.occlusionUv.texCoord == 1 || m.normalTexture >= 0 && m.normalUv.texCoord == 1
+                ? vbgl::kMapUv1
+                : 0u);
 }
 
 MaterialKernel materialKernel(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex), materialMaps(m)}; }
@@ -119,15 +124,26 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         throw Error(fmt::format("scene '{}' has more than 2^32 vertices or indices", scene.name));
     vertices.reserve(vcount);
     indices.reserve(icount);
+    // The extra stream, parallel to the vertices, only where some mesh has one.
+    bool anyExtras = std::any_of(scene.meshes.begin(), scene.meshes.end(), [](const Mesh& m) { return !m.extras.empty(); });
+    std::vector<VertexExtra> extras;
+    if (anyExtras) extras.reserve(vcount);
     for (auto& m : scene.meshes) {
         vertexBase.push_back(uint32_t(vertices.size()));
         indexBase.push_back(uint32_t(indices.size()));
         vertices.insert(vertices.end(), m.vertices.begin(), m.vertices.end());
         indices.insert(indices.end(), m.indices.begin(), m.indices.end());
+        if (anyExtras) {
+            if (m.extras.empty()) extras.resize(extras.size() + m.vertices.size(), VertexExtra{});
+            else extras.insert(extras.end(), m.extras.begin(), m.extras.end());
+        }
     }
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    vertices_ = uploadVector(ctx, vertices, storage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "vertices");
-    indices_ = uploadVector(ctx, indices, storage | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "indices");
+    // Shaders reach them by device address (FrameConstants), so they may exceed maxStorageBufferRange.
+    const VkBufferUsageFlags address = VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+    vertices_ = uploadVector(ctx, vertices, address | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "vertices");
+    indices_ = uploadVector(ctx, indices, address | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "indices");
+    if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, address, "vertex extras");
 
     std::vector<GpuInstance> instances;
     std::set<uint32_t> used;
@@ -176,12 +192,13 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.alphaCutoff = m.alphaCutoff;
         g.uvRow0 = m.uvRow0;
         g.uvRow1 = m.uvRow1;
+        g.baseTexCoord = m.baseTexCoord;
         g.emissive = m.emissive;
         g.metallic = m.metallic;
         g.roughness = m.roughness;
         g.occlusionStrength = m.occlusionStrength;
         g.normalScale = m.normalScale;
-        auto uv = [](const UvTransform& t) { return vbgl::GpuUvTransform{t.row0, t.row1}; };
+        auto uv = [](const UvTransform& t) { return vbgl::GpuUvTransform{t.row0, t.row1, t.texCoord}; };
         g.emissiveUv = uv(m.emissiveUv);
         g.metalRoughUv = uv(m.metalRoughUv);
         g.occlusionUv = uv(m.occlusionUv);
@@ -224,7 +241,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     sceneSet_ = pool_.allocate(sceneLayout_);
     DescriptorWriter(sceneSet_)
         .uniform(vbgl::kBindFrame, frame_).storage(vbgl::kBindInstances, instances_).storage(vbgl::kBindMaterials, materials_)
-        .storage(vbgl::kBindVertices, vertices_).storage(vbgl::kBindIndices, indices_).storage(vbgl::kBindLights, lights_)
+        .storage(vbgl::kBindLights, lights_)
         .update(ctx.device());
     for (auto& m : scene.materials) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);
@@ -284,6 +301,10 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.wideIds = ids_.wide;
     f.materialCount = uint32_t(scene_.materials.size());
     f.instanceCount = uint32_t(scene_.instances.size());
+    auto words = [](VkDeviceAddress a) { return glm::uvec2(uint32_t(a), uint32_t(a >> 32)); };
+    f.vertexAddress = words(vertices_.address());
+    f.indexAddress = words(indices_.address());
+    f.vertexExtraAddress = words(vertexExtras_ ? vertexExtras_.address() : 0);
     f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u);
     return f;
 }
@@ -300,6 +321,7 @@ void GpuScene::setFrame(const FrameConstants& constants) { std::memcpy(frame_.ma
 std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
     std::vector<std::pair<std::string, uint64_t>> out;
     for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_}) out.push_back({b->name(), b->size()});
+    if (vertexExtras_) out.push_back({vertexExtras_.name(), vertexExtras_.size()});
     uint64_t tex = 0;
     for (auto& t : textures_) tex += t.bytes();
     out.push_back({"textures", tex});

@@ -109,6 +109,7 @@ private:
     std::vector<uint32_t> usedMaterials_;
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
+    Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
     std::vector<Image> textures_;
     Image white_;
     VkSampler nearest_ = VK_NULL_HANDLE;

@@ -210,7 +210,7 @@ public:
             jsonText.assign(bytes.begin(), bytes.end());
         }
         precheckJson(jsonText, glb, hasBinChunk, binChunkBytes);
-        dropDracoIndices(bytes, glb, glbLength, jsonText);
+        rewriteForTinygltf(bytes, glb, glbLength, jsonText);
         parseWithTinyGltf(bytes, glb, glbLength, jsonText);
         return convert();
     }
@@ -223,7 +223,10 @@ private:
     std::set<std::string> warnedOnce_;
     std::map<std::pair<int, int>, int32_t> meshCache_;  // (mesh, primitive) -> scene mesh, -1 = skipped
     std::vector<Bounds> meshBounds_;
-    std::vector<int32_t> materialCache_;  // glTF material -> scene material, -1 = not yet
+    // (glTF material, the primitive has TANGENT) -> scene material: a
+    // normal-mapped material gets one variant that reads the mesh's tangents.
+    std::map<std::pair<int, bool>, int32_t> materialCache_;
+    std::vector<bool> meshTangents_;  // per scene mesh: its extras hold the file's TANGENT
     int32_t defaultMaterial_ = -1;
     std::map<std::tuple<int, int, bool>, int32_t> textureCache_;  // (glTF image, sampler, sRGB) -> scene texture (-1: unusable)
     uint64_t skippedPrimitives_ = 0;
@@ -436,13 +439,23 @@ private:
         }
     }
 
-    // A Draco-compressed primitive's indices accessor has no buffer view (its
-    // indices are in the compressed data), which tinygltf built without Draco
-    // refuses: such primitives lose "indices" before tinygltf parses the file
-    // (in a GLB, by rewriting its JSON chunk).
-    static void dropDracoIndices(std::vector<uint8_t>& bytes, bool glb, uint32_t& glbLength, std::string& jsonText) {
+    // What tinygltf would refuse or lose, rewritten before it parses the file
+    // (in a GLB, by rewriting its JSON chunk): a Draco-compressed primitive's
+    // indices accessor has no buffer view (its indices are in the compressed
+    // data), which tinygltf built without Draco refuses, so such primitives
+    // lose "indices"; tinygltf decodes data URIs of PNG, JPEG, BMP and GIF
+    // only, so a WebP image's data URI becomes an octet-stream one, whose bytes
+    // reach loadImage (which recognises WebP by its header).
+    static void rewriteForTinygltf(std::vector<uint8_t>& bytes, bool glb, uint32_t& glbLength, std::string& jsonText) {
         json root = json::parse(jsonText, nullptr, false);
         bool changed = false;
+        static const std::string kWebpUri = "data:image/webp;base64,", kOctetUri = "data:application/octet-stream;base64,";
+        if (root.is_object() && root.contains("images") && root["images"].is_array())
+            for (json& image : root["images"])
+                if (image.is_object() && image.contains("uri") && image["uri"].is_string()) {
+                    std::string uri = image["uri"].get<std::string>();
+                    if (uri.rfind(kWebpUri, 0) == 0) image["uri"] = kOctetUri + uri.substr(kWebpUri.size()), changed = true;
+                }
         if (root.is_object() && root.contains("meshes") && root["meshes"].is_array())
             for (json& mesh : root["meshes"])
                 if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
@@ -746,8 +759,8 @@ private:
         std::optional<DracoPrimitive> draco = decodeDraco(prim, who);
         // A compressed primitive's attributes and indices come from its Draco data, not its accessors.
         auto attribute = [&](const char* name, int comps, uint64_t expectCount, bool& present) -> Decoded {
-            if (!draco) return readAttribute(prim, name, comps == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2, who,
-                                             expectCount, present);
+            int type = comps == 4 ? TINYGLTF_TYPE_VEC4 : comps == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2;
+            if (!draco) return readAttribute(prim, name, type, who, expectCount, present);
             auto it = draco->attributes.find(name);
             present = it != draco->attributes.end();
             if (!present) return {};
@@ -760,8 +773,9 @@ private:
         uint64_t n = pos.count;
         Decoded nrm = attribute("NORMAL", 3, n, hasNormal);
         Decoded uv = attribute("TEXCOORD_0", 2, n, hasUv);
-        if (prim.attributes.count("TANGENT"))
-            warnOnce("tangent", "derives normal-map tangents from positions and texture coordinates; TANGENT is not read");
+        bool hasTangent = false, hasUv1 = false;
+        Decoded tangent = attribute("TANGENT", 4, n, hasTangent);
+        Decoded uv1 = attribute("TEXCOORD_1", 2, n, hasUv1);
 
         Mesh mesh;
         mesh.name = (gm.name.empty() ? fmt::format("mesh{}", meshIndex) : gm.name) +
@@ -792,6 +806,24 @@ private:
         }
         if (hasNormal && !normalsOk)
             warn(fmt::format("{} has zero-length or non-finite normals; flat normals are computed instead", who));
+        // TANGENT (xyz, w = bitangent sign) and TEXCOORD_1: the extra stream,
+        // kept after loading only where a material reads it (load()).
+        if (hasTangent || hasUv1) {
+            mesh.extras.resize(n);
+            for (uint64_t i = 0; i < n; ++i) {
+                VertexExtra& e = mesh.extras[i];
+                if (hasTangent) {
+                    e.tangent = glm::vec4(float(tangent.at(i, 0)), float(tangent.at(i, 1)), float(tangent.at(i, 2)),
+                                          float(tangent.at(i, 3)) < 0.0f ? -1.0f : 1.0f);
+                    if (!finite3(glm::vec3(e.tangent))) fail(fmt::format("{}: vertex {} has a non-finite TANGENT", who, i));
+                }
+                if (hasUv1) {
+                    e.uv1 = glm::vec2(float(uv1.at(i, 0)), float(uv1.at(i, 1)));
+                    if (!std::isfinite(e.uv1.x) || !std::isfinite(e.uv1.y))
+                        fail(fmt::format("{}: vertex {} has a non-finite TEXCOORD_1", who, i));
+                }
+            }
+        }
 
         // Index stream (0..n-1 when not indexed), checked against the vertex count.
         std::vector<uint32_t> stream;
@@ -854,8 +886,11 @@ private:
             // glTF: missing normals mean flat shading, so every corner gets its own vertex.
             if (tris.size() > kMaxVertices) fail(fmt::format("{}: flat shading needs more than 2^32 vertices", who));
             std::vector<Vertex> flat;
+            std::vector<VertexExtra> flatExtras;
             flat.reserve(tris.size());
             for (size_t t = 0; t < tris.size(); t += 3) {
+                if (!mesh.extras.empty())
+                    for (int k = 0; k < 3; ++k) flatExtras.push_back(mesh.extras[tris[t + size_t(k)]]);
                 Vertex v0 = mesh.vertices[tris[t]], v1 = mesh.vertices[tris[t + 1]], v2 = mesh.vertices[tris[t + 2]];
                 glm::vec3 fn = glm::cross(v1.position - v0.position, v2.position - v0.position);
                 float len = glm::length(fn);
@@ -866,6 +901,7 @@ private:
                 flat.push_back(v2);
             }
             mesh.vertices = std::move(flat);
+            mesh.extras = std::move(flatExtras);
             for (size_t i = 0; i < tris.size(); ++i) tris[i] = uint32_t(i);
         }
         mesh.indices = std::move(tris);
@@ -873,6 +909,7 @@ private:
         Bounds b;
         for (const Vertex& v : mesh.vertices) b.add(v.position);
         meshBounds_.push_back(b);
+        meshTangents_.push_back(hasTangent);
         scene_.meshes.push_back(std::move(mesh));
         return int32_t(scene_.meshes.size() - 1);
     }
@@ -880,7 +917,7 @@ private:
     // ---- materials and textures -----------------------------------------------
 
     // `srgb`: color data (base color, emissive); false for the linear maps.
-    int32_t textureFor(int textureIndex, int texCoord, const std::string& who, bool srgb) {
+    int32_t textureFor(int textureIndex, const std::string& who, bool srgb) {
         if (textureIndex < 0 || size_t(textureIndex) >= model_.textures.size())
             fail(fmt::format("{} refers to texture {}, which does not exist", who, textureIndex));
         tinygltf::Texture t = model_.textures[size_t(textureIndex)];
@@ -888,7 +925,6 @@ private:
         if (auto e = t.extensions.find("EXT_texture_webp"); e != t.extensions.end() && e->second.Has("source") &&
                                                              e->second.Get("source").IsInt())
             t.source = e->second.Get("source").GetNumberAsInt();
-        if (texCoord != 0) warnOnce("texcoord", "uses TEXCOORD_1 or higher for a texture; visbuf reads TEXCOORD_0");
         if (t.sampler >= int(model_.samplers.size()))
             fail(fmt::format("texture {} refers to sampler {}, which does not exist", textureIndex, t.sampler));
         if (t.source < 0) {
@@ -971,12 +1007,21 @@ private:
         return out;
     }
 
+    // A texture reference's coordinates: TEXCOORD_0 or TEXCOORD_1.
+    uint32_t texCoordSet(int texCoord) {
+        if (texCoord == 0 || texCoord == 1) return uint32_t(texCoord);
+        warnOnce("texcoord", "uses TEXCOORD_2 or higher for a texture; visbuf reads TEXCOORD_0 and TEXCOORD_1 (those "
+                             "textures read TEXCOORD_0)");
+        return 0;
+    }
+
     static glm::vec4 vec4Or(const std::vector<double>& v, glm::vec4 fallback) {
         if (v.size() != 4) return fallback;
         return glm::vec4(float(v[0]), float(v[1]), float(v[2]), float(v[3]));
     }
 
-    int32_t materialFor(int index) {
+    // `tangents`: the primitive has TANGENT, which a normal-mapped material then uses.
+    int32_t materialFor(int index, bool tangents) {
         if (index < 0) {
             if (defaultMaterial_ < 0) {
                 Material m;
@@ -993,8 +1038,8 @@ private:
         if (size_t(index) >= model_.materials.size())
             fail(fmt::format("a primitive refers to material {}, which does not exist (the file has {})", index,
                              model_.materials.size()));
-        if (materialCache_.empty()) materialCache_.assign(model_.materials.size(), -1);
-        if (materialCache_[size_t(index)] >= 0) return materialCache_[size_t(index)];
+        tangents = tangents && model_.materials[size_t(index)].normalTexture.index >= 0;
+        if (auto it = materialCache_.find({index, tangents}); it != materialCache_.end()) return it->second;
 
         // Mapping onto the paper's Blinn-Phong material (scene.h):
         //   diffuse  = baseColor.rgb * (1 - metallic)
@@ -1055,15 +1100,17 @@ private:
             UvTransform t = uvTransform(pbr.baseColorTexture.extensions, baseTexCoord);
             m.uvRow0 = t.row0;
             m.uvRow1 = t.row1;
+            m.baseTexCoord = texCoordSet(baseTexCoord);
         }
         bool hasMetalRough = pbr.metallicRoughnessTexture.index >= 0 && sg == gm.extensions.end();
         if (hasMetalRough) {
             int texCoord = pbr.metallicRoughnessTexture.texCoord;
             m.metalRoughUv = uvTransform(pbr.metallicRoughnessTexture.extensions, texCoord);
-            m.metalRoughTexture = textureFor(pbr.metallicRoughnessTexture.index, texCoord, who, false);
+            m.metalRoughUv.texCoord = texCoordSet(texCoord);
+            m.metalRoughTexture = textureFor(pbr.metallicRoughnessTexture.index, who, false);
         }
         if (baseTexture >= 0) {
-            int32_t tex = textureFor(baseTexture, baseTexCoord, who, true);
+            int32_t tex = textureFor(baseTexture, who, true);
             if (tex >= 0) {
                 m.surface = SurfaceShader::Textured;
                 m.texture = tex;
@@ -1083,14 +1130,16 @@ private:
         if (gm.occlusionTexture.index >= 0) {
             int texCoord = gm.occlusionTexture.texCoord;
             m.occlusionUv = uvTransform(gm.occlusionTexture.extensions, texCoord);
-            m.occlusionTexture = textureFor(gm.occlusionTexture.index, texCoord, who, false);
+            m.occlusionUv.texCoord = texCoordSet(texCoord);
+            m.occlusionTexture = textureFor(gm.occlusionTexture.index, who, false);
             m.occlusionStrength = finiteOr(float(gm.occlusionTexture.strength), 1.0f);
             m.occlusionStrength = std::clamp(m.occlusionStrength, 0.0f, 1.0f);
         }
         if (gm.normalTexture.index >= 0) {
             int texCoord = gm.normalTexture.texCoord;
             m.normalUv = uvTransform(gm.normalTexture.extensions, texCoord);
-            m.normalTexture = textureFor(gm.normalTexture.index, texCoord, who, false);
+            m.normalUv.texCoord = texCoordSet(texCoord);
+            m.normalTexture = textureFor(gm.normalTexture.index, who, false);
             m.normalScale = finiteOr(float(gm.normalTexture.scale), 1.0f);
         }
         if (gm.emissiveFactor.size() == 3) {
@@ -1108,7 +1157,8 @@ private:
         if (gm.emissiveTexture.index >= 0 && m.emissive != glm::vec3(0.0f)) {
             int texCoord = gm.emissiveTexture.texCoord;
             m.emissiveUv = uvTransform(gm.emissiveTexture.extensions, texCoord);
-            m.emissiveTexture = textureFor(gm.emissiveTexture.index, texCoord, who, true);
+            m.emissiveUv.texCoord = texCoordSet(texCoord);
+            m.emissiveTexture = textureFor(gm.emissiveTexture.index, who, true);
         }
         if (gm.alphaMode == "MASK") {
             m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
@@ -1116,9 +1166,29 @@ private:
             warnOnce("alpha", "draws alphaMode BLEND materials opaque");
         }
         m.doubleSided = gm.doubleSided;
+        m.vertexTangents = tangents && m.normalTexture >= 0;
         scene_.materials.push_back(m);
-        materialCache_[size_t(index)] = int32_t(scene_.materials.size() - 1);
-        return materialCache_[size_t(index)];
+        return materialCache_[{index, tangents}] = int32_t(scene_.materials.size() - 1);
+    }
+
+    // A mesh keeps its extra stream (TANGENT, TEXCOORD_1) only where one of
+    // its instances' materials reads it; a material reading TEXCOORD_1 on a
+    // mesh without it reads TEXCOORD_0's values.
+    void keepUsedExtras() {
+        std::vector<bool> needed(scene_.meshes.size());
+        for (const Instance& inst : scene_.instances)
+            if (scene_.materials[inst.material].usesVertexExtras()) needed[inst.mesh] = true;
+        for (size_t i = 0; i < scene_.meshes.size(); ++i) {
+            Mesh& mesh = scene_.meshes[i];
+            if (!needed[i]) {
+                mesh.extras.clear();
+                mesh.extras.shrink_to_fit();
+            } else if (mesh.extras.empty()) {
+                warn(fmt::format("mesh '{}' has no TEXCOORD_1 for a material's texture; it reads TEXCOORD_0", mesh.name));
+                mesh.extras.resize(mesh.vertices.size());
+                for (size_t v = 0; v < mesh.vertices.size(); ++v) mesh.extras[v].uv1 = mesh.vertices[v].uv;
+            }
+        }
     }
 
     // ---- nodes ------------------------------------------------------------------
@@ -1217,7 +1287,7 @@ private:
                 Instance inst;
                 inst.transform = world;
                 inst.mesh = uint32_t(mesh);
-                inst.material = uint32_t(materialFor(gm.primitives[p].material));
+                inst.material = uint32_t(materialFor(gm.primitives[p].material, meshTangents_[size_t(mesh)]));
                 scene_.instances.push_back(inst);
             }
         }
@@ -1396,6 +1466,7 @@ private:
                                                   "primitives, which visbuf does not draw)",
                                                   skippedPrimitives_)
                                     : std::string("has no triangle meshes in its scene"));
+        keepUsedExtras();
         Bounds b = worldBounds();
         setCamera(b);
         setLights(b);

@@ -6,32 +6,44 @@
 
 namespace vb {
 
-// Vertex has no padding, so equal bytes mean equal attributes (meshoptimizer
+// Vertex and VertexExtra have no padding, so equal bytes mean equal attributes (meshoptimizer
 // compares vertices with memcmp).
 static_assert(sizeof(Vertex) == 8 * sizeof(float));
+static_assert(sizeof(VertexExtra) == 6 * sizeof(float));
 
 MeshProcessingStats processMesh(Mesh& mesh) {
     MeshProcessingStats stats;
     stats.verticesBefore = mesh.vertices.size();
     if (mesh.indices.empty() || mesh.vertices.empty()) return stats;
     const size_t indexCount = mesh.indices.size(), vertexCount = mesh.vertices.size();
+    const bool extras = !mesh.extras.empty();
 
-    // Weld: one vertex per distinct value; unreferenced vertices get ~0 and are dropped.
+    // Weld: one vertex per distinct value of every stream (the extra stream
+    // too, where there is one); unreferenced vertices get ~0 and are dropped.
     std::vector<unsigned int> remap(vertexCount);
-    size_t unique = meshopt_generateVertexRemap(remap.data(), mesh.indices.data(), indexCount, mesh.vertices.data(),
-                                                vertexCount, sizeof(Vertex));
+    meshopt_Stream streams[] = {{mesh.vertices.data(), sizeof(Vertex), sizeof(Vertex)},
+                                {mesh.extras.data(), sizeof(VertexExtra), sizeof(VertexExtra)}};
+    size_t unique = meshopt_generateVertexRemapMulti(remap.data(), mesh.indices.data(), indexCount, vertexCount, streams,
+                                                     extras ? 2 : 1);
     std::vector<uint32_t> indices(indexCount);
     meshopt_remapIndexBuffer(indices.data(), mesh.indices.data(), indexCount, remap.data());
     std::vector<Vertex> vertices(unique);
     meshopt_remapVertexBuffer(vertices.data(), mesh.vertices.data(), vertexCount, sizeof(Vertex), remap.data());
+    std::vector<VertexExtra> extra(extras ? unique : 0);
+    if (extras) meshopt_remapVertexBuffer(extra.data(), mesh.extras.data(), vertexCount, sizeof(VertexExtra), remap.data());
 
     // Triangle order for the post-transform cache (Forsyth-style, meshoptimizer's
     // optimizeVertexCache), then vertices in the order the triangles first use them.
     meshopt_optimizeVertexCache(mesh.indices.data(), indices.data(), indexCount, unique);
-    mesh.vertices.resize(unique);
-    size_t used = meshopt_optimizeVertexFetch(mesh.vertices.data(), mesh.indices.data(), indexCount, vertices.data(),
-                                              unique, sizeof(Vertex));
+    std::vector<unsigned int> order(unique);
+    size_t used = meshopt_optimizeVertexFetchRemap(order.data(), mesh.indices.data(), indexCount, unique);
+    meshopt_remapIndexBuffer(mesh.indices.data(), mesh.indices.data(), indexCount, order.data());
     mesh.vertices.resize(used);
+    meshopt_remapVertexBuffer(mesh.vertices.data(), vertices.data(), unique, sizeof(Vertex), order.data());
+    if (extras) {
+        mesh.extras.resize(used);
+        meshopt_remapVertexBuffer(mesh.extras.data(), extra.data(), unique, sizeof(VertexExtra), order.data());
+    }
     stats.verticesAfter = used;
     return stats;
 }

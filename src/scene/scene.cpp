@@ -66,6 +66,13 @@ void validateMesh(const Mesh& mesh, size_t index) {
         if (!std::isfinite(v.uv.x) || !std::isfinite(v.uv.y))
             throw Error(fmt::format("{}: vertex {} has a non-finite uv ({}, {})", who, i, v.uv.x, v.uv.y));
     }
+    if (!mesh.extras.empty() && mesh.extras.size() != mesh.vertices.size())
+        throw Error(fmt::format("{}: has {} vertex extras for {} vertices", who, mesh.extras.size(), mesh.vertices.size()));
+    for (size_t i = 0; i < mesh.extras.size(); ++i) {
+        const VertexExtra& e = mesh.extras[i];
+        if (!finite(glm::vec3(e.tangent)) || !std::isfinite(e.tangent.w) || !std::isfinite(e.uv1.x) || !std::isfinite(e.uv1.y))
+            throw Error(fmt::format("{}: vertex {} has a non-finite tangent or TEXCOORD_1", who, i));
+    }
     for (size_t i = 0; i < mesh.indices.size(); ++i)
         if (mesh.indices[i] >= mesh.vertices.size())
             throw Error(fmt::format("{}: triangle {} uses vertex index {} but the mesh has {} vertices", who, i / 3,
@@ -111,6 +118,9 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
         !std::isfinite(mat.vertexParams.x) || !std::isfinite(mat.vertexParams.y) || !finite(mat.emissive) || !std::isfinite(mat.metallic) ||
         !std::isfinite(mat.roughness) || !std::isfinite(mat.occlusionStrength) || !std::isfinite(mat.normalScale))
         throw Error(fmt::format("{}: has a non-finite parameter", who));
+    for (uint32_t set : {mat.baseTexCoord, mat.emissiveUv.texCoord, mat.metalRoughUv.texCoord, mat.occlusionUv.texCoord,
+                         mat.normalUv.texCoord})
+        if (set > 1) throw Error(fmt::format("{}: texture coordinates {} (TEXCOORD_0 and TEXCOORD_1 only)", who, set));
 }
 
 }  // namespace
@@ -149,6 +159,10 @@ void validateScene(const Scene& scene) {
                 throw Error(fmt::format("instance {}: material index {} out of range (scene has {} materials)", i,
                                         inst.material, scene.materials.size()));
             if (!finite(inst.transform)) throw Error(fmt::format("instance {}: transform is not finite", i));
+            // The shaders read the extra stream of such a material's meshes unchecked.
+            if (scene.materials[inst.material].usesVertexExtras() && scene.meshes[inst.mesh].extras.empty())
+                throw Error(fmt::format("instance {}: material {} reads tangents or TEXCOORD_1, which mesh {} lacks", i,
+                                        inst.material, inst.mesh));
         }
         for (size_t l = 0; l < scene.lights.size(); ++l) {
             const Light& light = scene.lights[l];

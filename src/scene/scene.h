@@ -17,11 +17,14 @@ namespace vb {
 
 // 32 bytes, the paper's "32-byte vertex" (§2).
 using Vertex = vbgl::Vertex;  // one definition for the host and the shaders
+using VertexExtra = vbgl::VertexExtra;
 
 struct Mesh {
     std::string name;
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;  // triangle list; triangle i = indices[3i..3i+2]
+    // Empty, or one per vertex: glTF TANGENT and TEXCOORD_1, for the materials that use them.
+    std::vector<VertexExtra> extras;
     uint32_t triangleCount() const { return uint32_t(indices.size() / 3); }
 };
 
@@ -54,6 +57,7 @@ enum class Brdf : uint32_t { BlinnPhong = 0 };
 // 2x3 matrix applied to (u, v, 1).
 struct UvTransform {
     glm::vec3 row0{1, 0, 0}, row1{0, 1, 0};
+    uint32_t texCoord = 0;  // which texture coordinates: 0 Vertex::uv, 1 VertexExtra::uv1
 };
 
 struct Material {
@@ -74,6 +78,7 @@ struct Material {
     // Affine texture-coordinate transform (glTF KHR_texture_transform), rows of
     // a 2x3 matrix applied to (u, v, 1) before the surface shader's params.xy.
     glm::vec3 uvRow0{1, 0, 0}, uvRow1{0, 1, 0};
+    uint32_t baseTexCoord = 0;  // the texture's coordinates: 0 Vertex::uv, 1 VertexExtra::uv1
     // Light the surface emits (glTF emissiveFactor x KHR_materials_emissive_strength),
     // times the emissive texture's sRGB color where there is one (untransformed uv).
     glm::vec3 emissive{0.0f};
@@ -93,6 +98,14 @@ struct Material {
     int32_t normalTexture = -1;
     float normalScale = 1.0f;
     UvTransform normalUv;
+    // The normal map's frame from the mesh's tangents (glTF TANGENT, in
+    // Mesh::extras) instead of the one derived per pixel from uv differences.
+    bool vertexTangents = false;
+    // Whether the material reads Mesh::extras: its meshes must have them.
+    bool usesVertexExtras() const {
+        return vertexTangents || baseTexCoord == 1 || emissiveUv.texCoord == 1 || metalRoughUv.texCoord == 1 ||
+               occlusionUv.texCoord == 1 || normalUv.texCoord == 1;
+    }
     // Single-sided surfaces (glTF doubleSided false) are back-face culled in
     // every raster pass; the procedural scenes' surfaces are two-sided.
     bool doubleSided = true;

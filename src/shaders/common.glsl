@@ -3,6 +3,8 @@
 #define VB_COMMON_GLSL
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_buffer_reference : require
+#extension GL_EXT_buffer_reference_uvec2 : require
 
 #include "shared/gpu_types.h"
 #include "shared/id_encoding.h"
@@ -13,8 +15,15 @@
 layout(set = kSetScene, binding = kBindFrame, scalar) uniform FrameBlock { FrameConstants frame; };
 layout(set = kSetScene, binding = kBindInstances, scalar) readonly buffer Instances { GpuInstance instances[]; };
 layout(set = kSetScene, binding = kBindMaterials, scalar) readonly buffer Materials { GpuMaterial materials[]; };
-layout(set = kSetScene, binding = kBindVertices, scalar) readonly buffer Vertices { Vertex vertices[]; };
-layout(set = kSetScene, binding = kBindIndices, scalar) readonly buffer Indices { uint indices[]; };
+// The scene's vertices and indices, through frame.vertexAddress and
+// frame.indexAddress (any size, unlike a storage-buffer binding). Every
+// index was checked against its mesh's vertex count on the CPU.
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexArray { Vertex v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer IndexArray { uint i[]; };
+// The extra stream (frame.vertexExtraAddress), parallel to the vertices: read
+// only under a material's kMapUv1 or kMapTangents, whose meshes have it.
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexExtraArray { VertexExtra v[]; };
+VertexExtra loadVertexExtra(uint vertex) { return VertexExtraArray(frame.vertexExtraAddress).v[vertex]; }
 layout(set = kSetScene, binding = kBindLights, scalar) readonly buffer Lights { GpuLight lights[]; };
 
 // Decodes a raw visibility sample; out-of-range IDs (a corrupted buffer) are

@@ -12,7 +12,8 @@ layout(location = 0) out vec4 outColor;
 
 void main() {
     vec3 viewDir;
-    Surface s = fragmentSurface(viewDir);
+    ShadedVertex v;
+    Surface s = fragmentSurface(viewDir, v);
     uvec2 tile = uvec2(gl_FragCoord.xy) / uvec2(kTileWidth, kTileHeight);
     uint base = (tile.y * frame.tilesX + tile.x) * kTileLightStride;
     uint count = min(tileLights[base], kMaxTileLights);

@@ -17,13 +17,14 @@ layout(location = 5) out vec4 outEmissive;  // the emissive texture's color; the
 
 void main() {
     vec3 viewDir;
-    Surface s = fragmentSurface(viewDir);
+    ShadedVertex v;
+    Surface s = fragmentSurface(viewDir, v);
     outPosition = encodePosition(inWorld - frame.cameraPos);
     outNormal = encodeNormal(s.normal);
     outDiffuse = vec4(s.diffuse, s.occlusion);
     outSpecular = vec4(s.specular, encodeExponent(s.exponent));
     outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), frame.triBits, frame.wideIds), 0u, 0u);
 #if EMISSIVE
-    outEmissive = vec4(emissiveTexel(materials[draw.material], inUv, fragmentFootprint()), 0.0);
+    outEmissive = vec4(emissiveTexel(materials[draw.material], v, fragmentFootprint()), 0.0);
 #endif
 }

@@ -15,8 +15,8 @@
 #include "fragments/light.glsl"
 #include "fragments/brdf.glsl"
 
-Vertex loadVertex(GpuInstance inst, uint corner, uint triangle) {
-    return vertices[inst.vertexBase + indices[inst.indexBase + 3u * triangle + corner]];
+uint vertexIndex(GpuInstance inst, uint corner, uint triangle) {
+    return inst.vertexBase + IndexArray(frame.indexAddress).i[inst.indexBase + 3u * triangle + corner];
 }
 
 // `material` is the instance's material, passed by the caller as the
@@ -27,9 +27,17 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     GpuMaterial mat = materials[material];
     // Reload the triangle and rerun the vertex shader on its corners, so the
     // intersection sees the triangle the rasterizer saw (animated foliage too).
-    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 0u, id.y));
-    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 1u, id.y));
-    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, loadVertex(inst, 2u, id.y));
+    uint i0 = vertexIndex(inst, 0u, id.y), i1 = vertexIndex(inst, 1u, id.y), i2 = vertexIndex(inst, 2u, id.y);
+    VertexArray vertices = VertexArray(frame.vertexAddress);
+    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, vertices.v[i0]);
+    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, vertices.v[i1]);
+    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, vertices.v[i2]);
+    if ((MATERIAL_MAPS & (kMapUv1 | kMapTangents)) != 0u) {
+        mat3 linear = mat3(inst.objectToWorld);
+        ShadeVertexExtra(v0, linear, loadVertexExtra(i0));
+        ShadeVertexExtra(v1, linear, loadVertexExtra(i1));
+        ShadeVertexExtra(v2, linear, loadVertexExtra(i2));
+    }
     vec3 instanceOrigin = inst.objectToWorld[3];
     vec3 origin = frame.cameraPos - instanceOrigin;  // the ray in the vertices' instance-relative frame
     vec2 centre = vec2(pixel) + 0.5;
@@ -43,9 +51,13 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     v.position = v.local + instanceOrigin;
     v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
     v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
+    v.uv1 = b.x * v0.uv1 + b.y * v1.uv1 + b.z * v2.uv1;
+    v.tangent = b.x * v0.tangent + b.y * v1.tangent + b.z * v2.tangent;
     Footprint f;
     f.dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
     f.dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
+    f.dUV1dx = (bx.x * v0.uv1 + bx.y * v1.uv1 + bx.z * v2.uv1) - v.uv1;
+    f.dUV1dy = (by.x * v0.uv1 + by.y * v1.uv1 + by.z * v2.uv1) - v.uv1;
     f.dPdx = (bx.x * v0.local + bx.y * v1.local + bx.z * v2.local) - v.local;
     f.dPdy = (by.x * v0.local + by.y * v1.local + by.z * v2.local) - v.local;
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;

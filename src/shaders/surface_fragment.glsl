@@ -14,18 +14,24 @@ layout(location = 0) in vec3 inWorld;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec2 inUv;
 layout(location = 3) flat in uint inInstance;
+layout(location = 4) in vec2 inUv1;
+layout(location = 5) in vec4 inTangent;
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
-Footprint fragmentFootprint() { return Footprint(dFdx(inUv), dFdy(inUv), dFdx(inWorld), dFdy(inWorld)); }
+Footprint fragmentFootprint() {
+    return Footprint(dFdx(inUv), dFdy(inUv), dFdx(inUv1), dFdy(inUv1), dFdx(inWorld), dFdy(inWorld));
+}
 
-Surface fragmentSurface(out vec3 viewDir) {
-    ShadedVertex v;
+Surface fragmentSurface(out vec3 viewDir, out ShadedVertex v) {
     v.position = inWorld;
     v.local = vec3(0.0);
     v.normal = inNormal;
     v.uv = inUv;
+    v.uv1 = inUv1;
+    v.tangent = inTangent;
     viewDir = normalize(frame.cameraPos - inWorld);
-    if (ALPHA_TEST && alphaDiscarded(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
-    return ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, fragmentFootprint());
+    Footprint f = fragmentFootprint();
+    if (ALPHA_TEST && alphaDiscarded(materials[draw.material], v, f)) discard;
+    return ShadeSurface(SURFACE_SHADER, materials[draw.material], v, viewDir, f);
 }
 #endif

@@ -5,6 +5,7 @@
 #include "fragments/vertex.glsl"
 
 layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
+layout(constant_id = kSpecMaterialMaps) const uint MATERIAL_MAPS = 0u;
 layout(location = kAttribPosition) in vec3 inPosition;
 layout(location = kAttribNormal) in vec3 inNormal;
 layout(location = kAttribUv) in vec2 inUv;
@@ -12,6 +13,8 @@ layout(location = 0) out vec3 outWorld;
 layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec2 outUv;
 layout(location = 3) flat out uint outInstance;
+layout(location = 4) out vec2 outUv1;
+layout(location = 5) out vec4 outTangent;
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
 
@@ -28,4 +31,12 @@ void main() {
     outNormal = mat3(draw.normalToWorld) * inNormal;
     outUv = inUv;
     outInstance = draw.instance;
+    outUv1 = vec2(0.0);
+    outTangent = vec4(0.0);
+    if ((MATERIAL_MAPS & (kMapUv1 | kMapTangents)) != 0u) {
+        // gl_VertexIndex counts from the vertex buffer's start (the draw's vertexOffset included).
+        VertexExtra e = loadVertexExtra(uint(gl_VertexIndex));
+        outUv1 = e.uv1;
+        outTangent = worldTangent(mat3(draw.objectToWorld), e.tangent);
+    }
 }

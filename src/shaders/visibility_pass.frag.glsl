@@ -38,7 +38,7 @@ uvec2 corrupted(uvec2 id) {
 
 void main() {
 #if MASKED
-    if (alphaDiscarded(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
+    if (alphaDiscardedAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
 #endif
 #if !DEPTH_ONLY
     uvec2 id = encodeVisId(inInstance, uint(gl_PrimitiveID), TRI_BITS, WIDE_IDS);

@@ -1,6 +1,6 @@
 #version 460
 // Visibility pass (paper §2, §3.2), vertex stage: position only (and, for
-// alpha-tested materials, the texture coordinate the test needs). The
+// alpha-tested materials, the texture coordinates the test needs). The
 // material's vertex shader runs here just far enough to place the vertex.
 // Per-draw instance data comes in push constants, so no vertex loads an
 // instance or material record.
@@ -26,6 +26,9 @@ void main() {
     gl_Position = clip;
     outInstance = draw.instance;
 #if MASKED
-    outUv = inUv;
+    // The base texture's coordinates: TEXCOORD_1 from the extra stream where
+    // the material says so (its meshes have one; gl_VertexIndex includes the
+    // draw's vertexOffset).
+    outUv = materials[draw.material].baseTexCoord == 1u ? loadVertexExtra(uint(gl_VertexIndex)).uv1 : inUv;
 #endif
 }

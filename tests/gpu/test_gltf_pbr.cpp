@@ -33,6 +33,7 @@ struct Map {
     Texel left, right;        // texel 0 (u < 0.5) and texel 1 of a 2x1 texture, NEAREST
     json extra = json::object();  // merged into the texture reference (scale, strength, extensions)
     bool webp = false;            // stored as a lossless WebP image (EXT_texture_webp) instead of a PNG
+    bool dataUri = false;         // the WebP image in a data URI instead of a buffer view
 };
 
 struct Case {
@@ -41,6 +42,10 @@ struct Case {
     std::optional<double> metallicFactor, roughnessFactor;  // unset: the glTF defaults (1, 1)
     std::optional<Map> base, metalRough, occlusion, normal;
     bool mirrored = false;  // u runs right to left across the quad
+    // A TANGENT attribute (the same at every corner), which the normal map then uses.
+    std::optional<glm::dvec4> tangent;
+    // A TEXCOORD_1 attribute, (1 - u, v): a map whose reference has texCoord 1 reads it.
+    bool uv1 = false;
     std::vector<Light> lights;
 };
 
@@ -65,15 +70,28 @@ std::vector<uint8_t> imageBytes(const Map& m) {
 std::string caseFile(const Case& c) {
     Bin bin;
     json d = quadDoc(bin, 1.0f, c.mirrored);
+    json& attributes = d["meshes"][0]["primitives"][0]["attributes"];
+    if (c.tangent) {
+        std::vector<float> t;
+        for (int i = 0; i < 4; ++i) t.insert(t.end(), {float(c.tangent->x), float(c.tangent->y), float(c.tangent->z), float(c.tangent->w)});
+        attributes["TANGENT"] = addAccessor(d, addView(d, bin.add(t), 64), kFloat, 4, "VEC4");
+    }
+    if (c.uv1) {
+        float u0 = c.mirrored ? 0.0f : 1.0f, u1 = 1.0f - u0;  // TEXCOORD_0's u reversed
+        size_t off = bin.add(std::vector<float>{u0, 1, u1, 1, u1, 0, u0, 0});
+        attributes["TEXCOORD_1"] = addAccessor(d, addView(d, off, 32), kFloat, 4, "VEC2");
+    }
     d["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9728}}});
     json material = {{"name", c.name}, {"doubleSided", true}};
     json pbr = {{"baseColorFactor", {c.baseFactor.r, c.baseFactor.g, c.baseFactor.b, 1.0}}};
     if (c.metallicFactor) pbr["metallicFactor"] = *c.metallicFactor;
     if (c.roughnessFactor) pbr["roughnessFactor"] = *c.roughnessFactor;
     auto texture = [&](const Map& m) {
-        // A WebP image in a buffer view, as GLB files store it (tinygltf reads data URIs of PNG and JPEG only).
+        // A WebP image in a buffer view, as GLB files store it, or in a data URI.
         std::vector<uint8_t> bytes = imageBytes(m);
-        if (m.webp) {
+        if (m.webp && m.dataUri) {
+            d["images"].push_back({{"uri", "data:image/webp;base64," + base64(bytes)}});
+        } else if (m.webp) {
             size_t off = bin.add(bytes);
             d["images"].push_back({{"bufferView", addView(d, off, bytes.size())}, {"mimeType", "image/webp"}});
         } else {
@@ -123,7 +141,7 @@ glm::dvec3 expected(const Case& c, uint32_t px, uint32_t py, const std::string& 
     double u = c.mirrored ? (1.0 - p.x) / 2.0 : (p.x + 1.0) / 2.0;
     auto lookup = [&](const std::optional<Map>& m, double uu) -> std::optional<Texel> {
         if (!m) return std::nullopt;
-        double shifted = uu;
+        double shifted = m->extra.value("texCoord", 0) == 1 ? 1.0 - uu : uu;
         if (m->extra.contains("extensions")) shifted += m->extra["extensions"]["KHR_texture_transform"]["offset"][0].get<double>();
         return (shifted - std::floor(shifted)) < 0.5 ? m->left : m->right;
     };
@@ -140,8 +158,13 @@ glm::dvec3 expected(const Case& c, uint32_t px, uint32_t py, const std::string& 
     if (auto t = lookup(c.normal, u); t && drop != "normal") {
         double scale = c.normal->extra.value("scale", 1.0);
         glm::dvec3 tn = glm::dvec3((*t)[0], (*t)[1], (*t)[2]) / 255.0 * 2.0 - 1.0;
-        // Tangent along +u (world +x, or -x when mirrored), bitangent along -v (world +y).
+        // Tangent along +u (world +x, or -x when mirrored), bitangent along -v
+        // (world +y); or the file's tangent t and bitangent cross(n, t) * w.
         glm::dvec3 tangent(c.mirrored ? -1 : 1, 0, 0), bitangent(0, 1, 0);
+        if (c.tangent) {
+            tangent = glm::normalize(glm::dvec3(c.tangent->x, c.tangent->y, 0.0));
+            bitangent = glm::cross(glm::dvec3(0, 0, 1), tangent) * (c.tangent->w < 0.0 ? -1.0 : 1.0);
+        }
         n = glm::normalize(tangent * (tn.x * scale) + bitangent * (tn.y * scale) + glm::dvec3(0, 0, 1) * tn.z);
     }
     glm::dvec3 diffuse = base * (1.0 - metallic), specular = 0.04 + (base - 0.04) * metallic;
@@ -215,12 +238,13 @@ TEST_F(GpuTest, MetallicRoughnessMapWithoutFactorShowsTheBaseColorTexture) {
 }
 
 // EXT_texture_webp (a required extension): the WebP base color texture's
-// texels reach the image, and the metallic-roughness map is WebP too.
+// texels reach the image (from a buffer view), and the metallic-roughness
+// map is WebP too (from a data URI).
 TEST_F(GpuTest, WebpTexturesReachTheImage) {
     Case c;
     c.name = "webp";
     c.base = Map{{230, 40, 30}, {40, 200, 60}, json::object(), true};
-    c.metalRough = Map{{0, 128, 0}, {0, 200, 255}, json::object(), true};
+    c.metalRough = Map{{0, 128, 0}, {0, 200, 255}, json::object(), true, true};  // in a data URI
     c.lights = {frontLight({0, 0.3f, 1.5f})};
     checkCase(c, {"metalRough", "base"});
 }
@@ -292,6 +316,59 @@ TEST_F(GpuTest, NormalMapTiltsTheShadingNormalTheWayTheSpecSays) {
     y.lights = {frontLight({0, 3, 0.4f}, 8.0f)};
     checkCase(y, {"normal"});
     EXPECT_GT(expected(y, 16, kRow).r, 1.5 * expected(y, 48, kRow).r) << "+Y does not face the light above";
+}
+
+// The file's TANGENT orients the normal map instead of the uv-derived frame:
+// a tangent along world +y (the uvs' frame has +u along +x) turns a texel
+// tilted to tangent-space +Y towards world -x, or +x with w = -1 (a
+// mirrored bitangent); a light on the +x side shows which.
+TEST_F(GpuTest, NormalMapUsesTheFilesTangents) {
+    for (double w : {1.0, -1.0}) {
+        Case c;
+        c.name = w > 0 ? "tangent" : "tangent-w-negative";
+        c.baseFactor = {0.8, 0.8, 0.8};
+        c.metallicFactor = 0.0;
+        c.roughnessFactor = 1.0;
+        c.tangent = glm::dvec4(0, 1, 0, w);
+        c.normal = Map{{128, 230, 204}, {128, 128, 255}};  // left texel tilted to +Y of tangent space, right flat
+        c.lights = {frontLight({3, 0, 0.4f}, 8.0f)};
+        checkCase(c, {"normal"});
+        double gain = expected(c, 16, kRow).r / expected(c, 16, kRow, "normal").r;
+        if (w > 0) EXPECT_LT(gain, 0.8) << c.name << ": +Y should face away from the light (world -x)";
+        else EXPECT_GT(gain, 1.25) << c.name << ": +Y should face the light (world +x)";
+        Case derived = c;
+        derived.tangent.reset();  // the uv frame's +Y is world +y: no change towards the light at +x
+        double derivedGain = expected(derived, 16, kRow).r / expected(derived, 16, kRow, "normal").r;
+        EXPECT_GT(std::abs(gain - derivedGain), 0.2) << c.name << ": the file's tangent does not differ from the derived one";
+    }
+}
+
+// TEXCOORD_1: the occlusion and metallic-roughness maps read the second
+// coordinates (u reversed) while the base color reads the first, as real
+// assets bake occlusion into a second uv set. Unlit, so the ambient term
+// shows all three maps (the metal half has no diffuse, so it is black).
+TEST_F(GpuTest, TexturesNamingTexCoord1ReadTheSecondCoordinates) {
+    Case c;
+    c.name = "texcoord1";
+    c.uv1 = true;
+    c.baseFactor = {0.8, 0.7, 0.6};
+    c.base = Map{{230, 40, 30}, {40, 200, 60}};
+    c.metalRough = Map{{0, 255, 0}, {0, 80, 255}};  // read through TEXCOORD_1: the metal shows on the left
+    c.metalRough->extra = {{"texCoord", 1}};
+    c.metallicFactor = 1.0;
+    c.occlusion = Map{{128, 0, 0}, {255, 0, 0}};  // through TEXCOORD_1: the right (dielectric) half half occluded
+    c.occlusion->extra = {{"texCoord", 1}, {"strength", 1.0}};
+    c.lights = {{{100, 100, 100}, 1.0f, glm::vec3(1.0f)}};  // reaches nothing: the ambient term shows every map
+    checkCase(c, {"occlusion", "metalRough", "base"});
+    Case first = c;  // the same maps on TEXCOORD_0 would put the metal on the right
+    first.metalRough->extra = json::object();
+    first.occlusion->extra = {{"strength", 1.0}};
+    int moved = 0;
+    for (uint32_t x : kColumns) {
+        glm::ivec3 d = glm::abs(srgb(expected(c, x, kRow)) - srgb(expected(first, x, kRow)));
+        moved = std::max({moved, d.r, d.g, d.b});
+    }
+    EXPECT_GE(moved, 8) << "TEXCOORD_1 and TEXCOORD_0 would give the same picture";
 }
 
 }  // namespace

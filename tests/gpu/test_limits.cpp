@@ -1,4 +1,4 @@
-// Scene limits: buffers past the device's maxStorageBufferRange, more
+// Scene limits: buffers past the device's maxBufferSize, more
 // materials than a worklist holds and more lights than a light list's
 // bitmask holds are refused with one clear line; a tile that more lights
 // reach than its list holds keeps the first kMaxTileLights and counts the
@@ -35,19 +35,19 @@ Scene quadScene() {
     return scene;
 }
 
-TEST_F(GpuTest, VertexBufferPastMaxStorageBufferRangeIsRefused) {
-    const uint64_t limit = gpu().info().maxStorageBufferRange;
-    if (limit > (uint64_t(1) << 30)) GTEST_SKIP() << "maxStorageBufferRange " << limit << " B: too large to exceed in a test";
-    Scene scene = quadScene();
-    Mesh& big = scene.meshes[0];
-    const size_t count = size_t(limit / sizeof(Vertex)) + 3;
-    big.vertices.resize(count, big.vertices[0]);
-    for (size_t i = 0; i < count; ++i) big.vertices[i].position = {float(i % 1024) * 1e-3f, float(i / 1024) * 1e-3f, 0};
-    big.indices = {0, 1, 2};
-    scene.materials.resize(1);
-    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
-    std::string m = errorOf(scene);
-    EXPECT_NE(m.find("maxStorageBufferRange"), std::string::npos) << m;
+// Past maxStorageBufferRange the scene's geometry renders (test_oracle.cpp);
+// past the device's largest buffer it is refused before any allocation.
+TEST_F(GpuTest, BufferPastMaxBufferSizeIsRefused) {
+    const uint64_t limit = gpu().info().maxBufferSize;
+    ASSERT_GE(limit, uint64_t(1) << 30);  // Vulkan's minimum for maintenance4's maxBufferSize
+    std::string m;
+    try {
+        Buffer b(gpu(), limit + 1, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, Memory::Device, "vertices");
+    } catch (const Error& e) {
+        EXPECT_EQ(e.exitCode, 2);
+        m = e.what();
+    }
+    EXPECT_NE(m.find("maxBufferSize"), std::string::npos) << m;
     EXPECT_NE(m.find(std::to_string(limit)), std::string::npos) << m;
     EXPECT_NE(m.find("vertices"), std::string::npos) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;

@@ -194,6 +194,60 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
     EXPECT_LE(r.maxBaryError, 1e-3);  // large triangles near the camera: no fp32 floor to speak of
 }
 
+// Geometry past maxStorageBufferRange (128 MiB on lavapipe): the shaders
+// reach vertices and indices by device address, so a grid whose vertices lie
+// beyond the first 128 MiB still shades from the right corners. A first mesh
+// of unreferenced vertices (but for one triangle at its end) pushes the grid
+// there; the barycentrics the shading pass derives from the loaded corners
+// and the IDs match Embree, and every pipeline draws the same picture.
+TEST_F(GpuTest, GeometryPastMaxStorageBufferRangeMatchesEmbree) {
+    const uint64_t limit = gpu().info().maxStorageBufferRange;
+    if (limit > (uint64_t(1) << 30)) GTEST_SKIP() << "maxStorageBufferRange " << limit << " B: too large to exceed in a test";
+    Scene scene;
+    scene.name = "past-storage-range";
+    Mesh pad;
+    const uint32_t padCount = uint32_t(limit / sizeof(Vertex)) + 1024;
+    pad.vertices.resize(padCount, Vertex{{0, 0, 0}, {0, 0, 1}, {0, 0}});
+    pad.vertices[padCount - 3].position = {-1.6f, 0.9f, 0.2f};
+    pad.vertices[padCount - 2].position = {-0.6f, 0.9f, 0.2f};
+    pad.vertices[padCount - 1].position = {-1.6f, 1.6f, 0.2f};
+    pad.indices = {padCount - 3, padCount - 2, padCount - 1};
+    Mesh grid;
+    const uint32_t n = 64;
+    for (uint32_t y = 0; y <= n; ++y)
+        for (uint32_t x = 0; x <= n; ++x) {
+            float u = float(x) / n, v = float(y) / n;
+            glm::vec3 p(u * 7.0f - 3.5f, v * 4.0f - 2.0f, 0.3f * std::sin(6.0f * u) * v);  // fills most of the view
+            grid.vertices.push_back({p, glm::normalize(glm::vec3(u - 0.5f, v - 0.5f, 1.0f)), {u, v}});
+        }
+    for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+            uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
+            grid.indices.insert(grid.indices.end(), {a, b, d, a, d, c});
+        }
+    scene.meshes = {pad, grid};
+    scene.materials.resize(2);
+    scene.materials[1].surface = SurfaceShader::Checker;
+    scene.materials[1].params = {8, 8, 0, 0};
+    scene.materials[0].diffuse = {0.9f, 0.3f, 0.2f};
+    scene.instances.push_back({glm::mat4(1.0f), 0, 0});
+    scene.instances.push_back({glm::mat4(1.0f), 1, 1});
+    scene.lights.push_back({{0.5f, 0.5f, 2.5f}, 20.0f, {6, 6, 6}});
+    scene.camera.position = {0, 0, 3};
+    scene.camera.target = {0, 0, 0};
+    scene.camera.fovYDegrees = 70;
+    ASSERT_GT(uint64_t(padCount) * sizeof(Vertex), limit);
+
+    OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
+    std::printf("[oracle] %u vertices (%llu MiB): %.4f%% of pixels agree, max barycentric error %.2e over %llu hits\n",
+                padCount + uint32_t(grid.vertices.size()), (unsigned long long)(uint64_t(padCount) * sizeof(Vertex) >> 20),
+                100.0 * r.agreement, r.maxBaryError, (unsigned long long)r.hits);
+    EXPECT_GE(r.agreement, 0.995);
+    EXPECT_GT(r.hits, 320u * 180u * 3 / 4);
+    EXPECT_LE(r.maxBaryError, 1e-3);
+    expectSamePictures(scene, 1, "geometry past maxStorageBufferRange");
+}
+
 // The same switch from a scene file: a generated glTF whose 40,001 nodes and
 // 2^17-triangle mesh need more than 32 ID bits.
 TEST_F(GpuTest, WideIdsFromAGeneratedGltfFileMatchEmbree) {

@@ -307,10 +307,18 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
     const std::array<const Vertex*, 3> v = corners(instance, tri);
     auto bary = [&](glm::dvec2 p) { return planeBarycentrics(t, rays.origin, rays.through(p)); };
     auto uvAt = [&](glm::dvec3 b) { return b.x * glm::dvec2(v[0]->uv) + b.y * glm::dvec2(v[1]->uv) + b.z * glm::dvec2(v[2]->uv); };
+    const Mesh& mesh = scene_.meshes[scene_.instances[instance].mesh];
+    auto uv1At = [&](glm::dvec3 b) {
+        if (mesh.extras.empty()) return glm::dvec2(0.0);
+        const uint32_t* idx = &mesh.indices[3 * size_t(tri)];
+        return b.x * glm::dvec2(mesh.extras[idx[0]].uv1) + b.y * glm::dvec2(mesh.extras[idx[1]].uv1) +
+               b.z * glm::dvec2(mesh.extras[idx[2]].uv1);
+    };
     auto posAt = [&](glm::dvec3 b) { return b.x * t[0] + b.y * t[1] + b.z * t[2]; };
     const glm::dvec2 centre = glm::dvec2(pixel) + 0.5;
     TexCoords tc;
     tc.uv0 = uvAt(bary(centre));
+    tc.uv1 = uv1At(bary(centre));
     // uv differentials: the neighbouring pixel centres' rays on the same
     // plane, or the differences across the pixel's 2x2 quad (helper pixels
     // outside the triangle extrapolate its plane, as attribute interpolation does).
@@ -318,6 +326,8 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
         glm::dvec3 b = bary(centre), bx = bary(centre + glm::dvec2(1, 0)), by = bary(centre + glm::dvec2(0, 1));
         tc.dx0 = uvAt(bx) - tc.uv0;
         tc.dy0 = uvAt(by) - tc.uv0;
+        tc.dx1 = uv1At(bx) - tc.uv1;
+        tc.dy1 = uv1At(by) - tc.uv1;
         tc.dpx = posAt(bx) - posAt(b);
         tc.dpy = posAt(by) - posAt(b);
     } else {
@@ -326,6 +336,8 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
         glm::dvec3 y0 = bary({centre.x, q.y}), y1 = bary({centre.x, q.y + 1});
         tc.dx0 = uvAt(x1) - uvAt(x0);
         tc.dy0 = uvAt(y1) - uvAt(y0);
+        tc.dx1 = uv1At(x1) - uv1At(x0);
+        tc.dy1 = uv1At(y1) - uv1At(y0);
         tc.dpx = posAt(x1) - posAt(x0);
         tc.dpy = posAt(y1) - posAt(y0);
     }
@@ -335,7 +347,9 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
         return glm::dvec2(m.uvRow0.x * p.x + m.uvRow0.y * p.y + m.uvRow0.z * w,
                           m.uvRow1.x * p.x + m.uvRow1.y * p.y + m.uvRow1.z * w) * scale;
     };
-    tc.uv = xform(tc.uv0, 1.0), tc.dx = xform(tc.dx0, 0.0), tc.dy = xform(tc.dy0, 0.0);
+    const bool base1 = m.baseTexCoord == 1;
+    tc.uv = xform(base1 ? tc.uv1 : tc.uv0, 1.0), tc.dx = xform(base1 ? tc.dx1 : tc.dx0, 0.0),
+    tc.dy = xform(base1 ? tc.dy1 : tc.dy0, 0.0);
     return tc;
 }
 
@@ -359,8 +373,9 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
         auto apply = [&](glm::dvec2 p, double w) {
             return glm::dvec2(x.row0.x * p.x + x.row0.y * p.y + x.row0.z * w, x.row1.x * p.x + x.row1.y * p.y + x.row1.z * w);
         };
-        return sampleTextureGrad(scene_.textures[size_t(texture)], apply(tc.uv0, 1.0), apply(tc.dx0, 0.0), apply(tc.dy0, 0.0),
-                                 s.lodShift);
+        const bool set1 = x.texCoord == 1;
+        return sampleTextureGrad(scene_.textures[size_t(texture)], apply(set1 ? tc.uv1 : tc.uv0, 1.0),
+                                 apply(set1 ? tc.dx1 : tc.dx0, 0.0), apply(set1 ? tc.dy1 : tc.dy0, 0.0), s.lodShift);
     };
     // Normal map: the tangent-space normal in the frame (grad u, -grad v, n)
     // of the triangle's uv parametrisation on the plane normal to n: grad u
@@ -374,9 +389,28 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
         auto delta = [&](glm::dvec2 d) {
             return glm::dvec2(x.row0.x * d.x + x.row0.y * d.y, x.row1.x * d.x + x.row1.y * d.y);
         };
-        glm::dvec2 dux = delta(tc.dx0), duy = delta(tc.dy0);
+        const bool set1 = x.texCoord == 1;
+        glm::dvec2 dux = delta(set1 ? tc.dx1 : tc.dx0), duy = delta(set1 ? tc.dy1 : tc.dy0);
         glm::dmat3 rows = glm::transpose(glm::dmat3(tc.dpx, tc.dpy, n));  // rows dp_x, dp_y, n
-        if (std::abs(glm::determinant(rows)) > 0.0) {
+        if (m.vertexTangents) {
+            // glTF TANGENT: interpolated, to world space with the instance's
+            // linear part (its sign flipped by a mirroring one), made
+            // orthogonal to n; bitangent cross(n, t) * w.
+            const Mesh& mesh = scene_.meshes[scene_.instances[instance].mesh];
+            const uint32_t* idx = &mesh.indices[3 * size_t(tri)];
+            glm::dvec4 ot = b.x * glm::dvec4(mesh.extras[idx[0]].tangent) + b.y * glm::dvec4(mesh.extras[idx[1]].tangent) +
+                            b.z * glm::dvec4(mesh.extras[idx[2]].tangent);
+            glm::dmat3 linear(glm::mat3(scene_.instances[instance].transform));
+            glm::dvec3 wt = linear * glm::dvec3(ot);
+            double w = glm::determinant(linear) < 0.0 ? -ot.w : ot.w;
+            glm::dvec3 tt = wt - n * glm::dot(n, wt);
+            if (glm::length(tt) > 0.0) {
+                tt = glm::normalize(tt);
+                glm::dvec3 bt = glm::cross(n, tt) * (w < 0.0 ? -1.0 : 1.0);
+                glm::dvec3 p = tt * tn.x + bt * tn.y + n * tn.z;
+                if (glm::length(p) > 0.0) shading = glm::normalize(p);
+            }
+        } else if (std::abs(glm::determinant(rows)) > 0.0) {
             glm::dmat3 inv = glm::inverse(rows);
             glm::dvec3 gu = inv * glm::dvec3(dux.x, duy.x, 0.0), gv = inv * glm::dvec3(dux.y, duy.y, 0.0);
             double len = std::max(glm::length(gu), glm::length(gv));

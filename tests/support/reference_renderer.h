@@ -100,6 +100,7 @@ public:
 private:
     struct TexCoords {
         glm::dvec2 uv0, dx0, dy0;  // the mesh's coordinates and their pixel differentials
+        glm::dvec2 uv1, dx1, dy1;  // TEXCOORD_1 (Mesh::extras) and its differentials, zero without extras
         glm::dvec2 uv, dx, dy;     // after the material's transform (the base color texture's)
         glm::dvec3 dpx, dpy;       // the surface point's differentials, by the same rule as uv's
     };

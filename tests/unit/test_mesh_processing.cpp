@@ -133,6 +133,36 @@ TEST(MeshProcessing, DropsUnusedVerticesAndTakesEmptyMeshes) {
     EXPECT_TRUE(empty.vertices.empty());
 }
 
+// The extra stream (TANGENT, TEXCOORD_1) welds with the vertices: equal
+// vertices with different extras stay apart, and every vertex keeps its own.
+TEST(MeshProcessing, ExtrasWeldWithTheirVerticesAndStayParallel) {
+    Mesh m;
+    m.vertices = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{0, 1, 0}, {0, 0, 1}, {0, 1}},
+                  {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}}};
+    // Vertices 1, 3 and 4 are equal; 1 and 3 share their extras, 4 has a mirrored tangent.
+    m.extras = {{{1, 0, 0, 1}, {0.1f, 0.2f}}, {{1, 0, 0, 1}, {0.3f, 0.4f}}, {{1, 0, 0, 1}, {0.5f, 0.6f}},
+                {{1, 0, 0, 1}, {0.3f, 0.4f}}, {{1, 0, 0, -1}, {0.3f, 0.4f}}, {{1, 0, 0, -1}, {0.7f, 0.8f}}};
+    m.indices = {0, 1, 2, 3, 5, 2, 4, 5, 2};
+    const Mesh before = m;
+    processMesh(m);
+    EXPECT_EQ(m.vertices.size(), 5u);
+    ASSERT_EQ(m.extras.size(), m.vertices.size());
+    ASSERT_EQ(m.indices.size(), before.indices.size());
+    // The same triangles, each corner with its own extras (the order may change).
+    auto corners = [](const Mesh& x) {
+        std::vector<std::array<float, 14>> out;
+        for (uint32_t i : x.indices) {
+            std::array<float, 14> c;
+            std::memcpy(c.data(), &x.vertices[i], sizeof(Vertex));
+            std::memcpy(c.data() + 8, &x.extras[i], sizeof(VertexExtra));
+            out.push_back(c);
+        }
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    EXPECT_EQ(corners(m), corners(before));
+}
+
 // The procedural paper scenes are never processed (their Table 1 counts and
 // benchmark numbers stay), whatever the option says.
 TEST(MeshProcessing, ProceduralScenesUntouched) {

@@ -24,6 +24,8 @@ struct Surface {
 struct Footprint {
     vec2 dUVdx;
     vec2 dUVdy;
+    vec2 dUV1dx;  // TEXCOORD_1's (kMapUv1 materials)
+    vec2 dUV1dy;
     vec3 dPdx;
     vec3 dPdy;
 };
@@ -61,6 +63,13 @@ float filteredChecker(vec2 p, vec2 dpdx, vec2 dpdy) {
     return 0.5 - 0.5 * i.x * i.y;
 }
 
+// A texture's coordinates, TEXCOORD_0 or TEXCOORD_1, and their differences
+// across the footprint; without kMapUv1 the choice folds away.
+bool readsUv1(uint texCoord) { return (MATERIAL_MAPS & kMapUv1) != 0u && texCoord == 1u; }
+vec2 texCoordOf(uint texCoord, ShadedVertex v) { return readsUv1(texCoord) ? v.uv1 : v.uv; }
+vec2 texCoordDx(uint texCoord, Footprint f) { return readsUv1(texCoord) ? f.dUV1dx : f.dUVdx; }
+vec2 texCoordDy(uint texCoord, Footprint f) { return readsUv1(texCoord) ? f.dUV1dy : f.dUVdy; }
+
 // The material's texture coordinates: its affine transform, then the
 // surface shader's scale; the same linear part for uv differentials.
 vec2 materialUv(GpuMaterial m, vec2 uv) {
@@ -70,25 +79,30 @@ vec2 materialUvDelta(GpuMaterial m, vec2 d) { return vec2(dot(m.uvRow0.xy, d), d
 
 // Alpha testing (glTF alphaMode MASK), the same test in every raster pass
 // that decides visibility: the visibility and depth passes and the G-buffer.
-bool alphaDiscarded(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
+// `uv` is the base texture's own coordinates (baseTexCoord's set).
+bool alphaDiscardedAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     if (m.alphaCutoff < 0.0) return false;
     float a = m.opacity;
     if (m.textured != 0u)
         a *= textureGrad(materialTexture, materialUv(m, uv), materialUvDelta(m, dUVdx), materialUvDelta(m, dUVdy)).a;
     return a < m.alphaCutoff;
 }
+bool alphaDiscarded(GpuMaterial m, ShadedVertex v, Footprint f) {
+    return alphaDiscardedAt(m, texCoordOf(m.baseTexCoord, v), texCoordDx(m.baseTexCoord, f), texCoordDy(m.baseTexCoord, f));
+}
 
 // A map's texel at uv through its own KHR_texture_transform.
 vec2 transformUv(GpuUvTransform t, vec2 uv) { return vec2(dot(t.row0, vec3(uv, 1.0)), dot(t.row1, vec3(uv, 1.0))); }
 vec2 transformUvDelta(GpuUvTransform t, vec2 d) { return vec2(dot(t.row0.xy, d), dot(t.row1.xy, d)); }
-vec4 sampleMap(sampler2D map, GpuUvTransform t, vec2 uv, Footprint f) {
-    return textureGrad(map, transformUv(t, uv), transformUvDelta(t, f.dUVdx), transformUvDelta(t, f.dUVdy));
+vec4 sampleMap(sampler2D map, GpuUvTransform t, ShadedVertex v, Footprint f) {
+    return textureGrad(map, transformUv(t, texCoordOf(t.texCoord, v)), transformUvDelta(t, texCoordDx(t.texCoord, f)),
+                       transformUvDelta(t, texCoordDy(t.texCoord, f)));
 }
 
 // The emissive texture's color at uv, white where the material has none.
-vec3 emissiveTexel(GpuMaterial m, vec2 uv, Footprint f) {
+vec3 emissiveTexel(GpuMaterial m, ShadedVertex v, Footprint f) {
     if ((MATERIAL_MAPS & kMapEmissive) == 0u) return vec3(1.0);
-    return sampleMap(emissiveTexture, m.emissiveUv, uv, f).rgb;
+    return sampleMap(emissiveTexture, m.emissiveUv, v, f).rgb;
 }
 
 // Normal mapping without precomputed tangents (C. Schuler, "Normal Mapping
@@ -114,33 +128,50 @@ vec3 perturbNormal(vec3 n, vec3 tangentNormal, vec2 dUVdx, vec2 dUVdy, vec3 dPdx
     return dot(p, p) > 0.0 ? normalize(p) : n;
 }
 
+// Normal mapping with the mesh's tangents (glTF TANGENT, MikkTSpace): the
+// tangent made orthogonal to the interpolated normal, bitangent
+// cross(normal, tangent) times its sign, as glTF defines them.
+vec3 tangentFrameNormal(vec3 n, vec4 tangent, vec3 tangentNormal) {
+    vec3 t = tangent.xyz - n * dot(n, tangent.xyz);
+    float len2 = dot(t, t);
+    if (!(len2 > 0.0)) return n;  // no tangent (or one along the normal): nothing to orient the map by
+    t *= inversesqrt(len2);
+    vec3 b = cross(n, t) * (tangent.w < 0.0 ? -1.0 : 1.0);
+    vec3 p = t * tangentNormal.x + b * tangentNormal.y + n * tangentNormal.z;
+    return dot(p, p) > 0.0 ? normalize(p) : n;
+}
+
 Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, Footprint f) {
     Surface s;
     s.position = v.position;
     vec3 n = normalize(v.normal);
     vec3 shading = n;
     if ((MATERIAL_MAPS & kMapNormal) != 0u) {
-        vec3 tn = sampleMap(normalTexture, m.normalUv, v.uv, f).rgb * 2.0 - 1.0;
+        vec3 tn = sampleMap(normalTexture, m.normalUv, v, f).rgb * 2.0 - 1.0;
         tn.xy *= m.normalScale;
-        shading = perturbNormal(n, tn, transformUvDelta(m.normalUv, f.dUVdx), transformUvDelta(m.normalUv, f.dUVdy), f.dPdx, f.dPdy);
+        if ((MATERIAL_MAPS & kMapTangents) != 0u)
+            shading = tangentFrameNormal(n, v.tangent, tn);
+        else
+            shading = perturbNormal(n, tn, transformUvDelta(m.normalUv, texCoordDx(m.normalUv.texCoord, f)),
+                                    transformUvDelta(m.normalUv, texCoordDy(m.normalUv.texCoord, f)), f.dPdx, f.dPdy);
     }
     s.normal = dot(n, viewDir) < 0.0 ? -shading : shading;  // two-sided lighting: a back face's normals reversed
     s.diffuse = m.diffuse;
     s.specular = m.specular;
     s.exponent = m.exponent;
-    s.emissive = m.emissive * emissiveTexel(m, v.uv, f);
+    s.emissive = m.emissive * emissiveTexel(m, v, f);
     s.occlusion = 1.0;
     if ((MATERIAL_MAPS & kMapOcclusion) != 0u)
-        s.occlusion = 1.0 + m.occlusionStrength * (sampleMap(occlusionTexture, m.occlusionUv, v.uv, f).r - 1.0);
-    vec2 uv = materialUv(m, v.uv);
-    vec2 dx = materialUvDelta(m, f.dUVdx), dy = materialUvDelta(m, f.dUVdy);
+        s.occlusion = 1.0 + m.occlusionStrength * (sampleMap(occlusionTexture, m.occlusionUv, v, f).r - 1.0);
+    vec2 uv = materialUv(m, texCoordOf(m.baseTexCoord, v));
+    vec2 dx = materialUvDelta(m, texCoordDx(m.baseTexCoord, f)), dy = materialUvDelta(m, texCoordDy(m.baseTexCoord, f));
     if (shader == kSurfacePbr) {
         // glTF metallic-roughness (shared/pbr.h): the maps times the factors, per texel.
         vec3 base = m.diffuse;
         if (m.textured != 0u) base *= textureGrad(materialTexture, uv, dx, dy).rgb;
         float metallic = m.metallic, roughness = m.roughness;
         if ((MATERIAL_MAPS & kMapMetalRough) != 0u) {
-            vec4 mr = sampleMap(metalRoughTexture, m.metalRoughUv, v.uv, f);
+            vec4 mr = sampleMap(metalRoughTexture, m.metalRoughUv, v, f);
             metallic *= mr.b;
             roughness *= mr.g;
         }

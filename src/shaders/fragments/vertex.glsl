@@ -9,6 +9,8 @@ struct ShadedVertex {
     vec3 local;     // world-space offset from the instance's origin
     vec3 normal;    // world space, unnormalized
     vec2 uv;
+    vec2 uv1;       // TEXCOORD_1 (kMapUv1 materials)
+    vec4 tangent;   // world space, w = bitangent sign (kMapTangents materials)
 };
 
 // World-space position relative to the instance's origin (objectToWorld[3]):
@@ -27,6 +29,21 @@ ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, Vertex 
     o.position = o.local + inst.objectToWorld[3];
     o.normal = inst.normalToWorld * v.normal;
     o.uv = v.uv;
+    o.uv1 = vec2(0.0);
+    o.tangent = vec4(0.0);
     return o;
+}
+
+// A glTF tangent in world space: it follows the surface like a position
+// difference; a mirroring transform flips the bitangent's sign, which
+// cross(normal, tangent) alone would not.
+vec4 worldTangent(mat3 linear, vec4 t) {
+    return vec4(linear * t.xyz, determinant(linear) < 0.0 ? -t.w : t.w);
+}
+
+// The extra stream's attributes, for materials whose maps read them.
+void ShadeVertexExtra(inout ShadedVertex o, mat3 linear, VertexExtra e) {
+    o.uv1 = e.uv1;
+    o.tangent = worldTangent(linear, e.tangent);
 }
 #endif

@@ -17,8 +17,6 @@ VB_CONST uint kSetMaterial = 2u;
 VB_CONST uint kBindFrame = 0u;      // uniform FrameConstants
 VB_CONST uint kBindInstances = 1u;  // GpuInstance[]
 VB_CONST uint kBindMaterials = 2u;  // GpuMaterial[]
-VB_CONST uint kBindVertices = 3u;   // Vertex[]
-VB_CONST uint kBindIndices = 4u;    // uint[]
 VB_CONST uint kBindLights = 5u;     // GpuLight[]
 
 // Set 2 (fragments/surface.glsl): a 1x1 white texture where a material has none.

@@ -37,6 +37,14 @@ struct Vertex {
     vec2 uv;
 };
 
+// A vertex's second stream, parallel to the vertex buffer, in scenes whose
+// meshes carry glTF TANGENT or TEXCOORD_1 (scene/scene.h Mesh::extras):
+// read only by materials whose maps need it (kMapUv1, kMapTangents).
+struct VertexExtra {
+    vec4 tangent;  // object space, w = bitangent sign (glTF TANGENT); 0 where the mesh has none
+    vec2 uv1;      // TEXCOORD_1
+};
+
 // Read per shading record: kept compact (100 bytes) since the shading pass
 // loads one for every record.
 struct GpuInstance {
@@ -53,6 +61,7 @@ struct GpuInstance {
 struct GpuUvTransform {
     vec3 row0;
     vec3 row1;
+    uint texCoord;  // 0: TEXCOORD_0, 1: TEXCOORD_1
 };
 
 // The maps a material samples beside its base color (set 2), the
@@ -61,6 +70,8 @@ VB_CONST uint kMapMetalRough = 1u;  // metallic (B) and roughness (G), linear
 VB_CONST uint kMapOcclusion = 2u;   // ambient occlusion (R), linear
 VB_CONST uint kMapNormal = 4u;      // tangent-space normal, linear
 VB_CONST uint kMapEmissive = 8u;    // emissive color, sRGB
+VB_CONST uint kMapUv1 = 16u;        // some texture reads TEXCOORD_1 (the VertexExtra stream)
+VB_CONST uint kMapTangents = 32u;   // the normal map uses the mesh's TANGENT (the VertexExtra stream)
 
 struct GpuMaterial {
     vec3 diffuse;
@@ -75,6 +86,7 @@ struct GpuMaterial {
     float alphaCutoff;  // < 0: opaque (alpha testing off)
     vec3 uvRow0;        // affine uv transform, rows of a 2x3 matrix
     vec3 uvRow1;
+    uint baseTexCoord;  // the base color texture's texture coordinates (0 or 1)
     vec3 emissive;      // emitted radiance, added to the ambient term
     // glTF metallic-roughness (the Pbr surface shader; diffuse is the base color factor).
     float metallic;
@@ -130,6 +142,13 @@ struct FrameConstants {
     uint instanceCount;
     uint flags;
     uint pad1;
+    // Device addresses (low, high word) of the scene's Vertex[] and uint[]
+    // index arrays: pointers, not storage-buffer bindings, so a scene's
+    // geometry may exceed maxStorageBufferRange.
+    uvec2 vertexAddress;
+    uvec2 indexAddress;
+    uvec2 vertexExtraAddress;  // VertexExtra[], 0 when no mesh has one
+    uvec2 pad2;
 };
 
 // Push constants of one visibility-pass draw (one instance).
@@ -196,10 +215,11 @@ VB_NAMESPACE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(vbgl::Vertex) == 32);
+static_assert(sizeof(vbgl::VertexExtra) == 24);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 220);
+static_assert(sizeof(vbgl::GpuMaterial) == 240);
 static_assert(sizeof(vbgl::GpuLight) == 64);
-static_assert(sizeof(vbgl::FrameConstants) == 320);
+static_assert(sizeof(vbgl::FrameConstants) == 352);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
