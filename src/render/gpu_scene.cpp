@@ -12,7 +12,8 @@ namespace vb {
 std::vector<BindingDesc> sceneSetBindings() {
     using namespace vbgl;
     return {{kBindFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {kBindInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+            {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+            {kBindIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
 }
 
 std::vector<BindingDesc> materialSetBindings() {
@@ -23,13 +24,15 @@ std::vector<BindingDesc> materialSetBindings() {
             {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
 }
 
+static bool readsUv1(int32_t texture, uint32_t texCoord) { return texture >= 0 && texCoord == 1; }
+
 uint32_t materialMaps(const Material& m) {
     return (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
            (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u) |
            (m.normalTexture >= 0 && m.vertexTangents ? vbgl::kMapTangents : 0u) |
-           (m.texture >= 0 && m.baseTexCoord == 1 || m.emissiveTexture >= 0 && m.emissiveUv.texCoord == 1 ||
-                    m.metalRoughTexture >= 0 && m.metalRoughUv.texCoord == 1 ||
-                    m.occlusionTexture >= 0 && m.occlusionUv.texCoord == 1 || m.normalTexture >= 0 && m.normalUv.texCoord == 1
+           (readsUv1(m.texture, m.baseTexCoord) || readsUv1(m.emissiveTexture, m.emissiveUv.texCoord) ||
+                    readsUv1(m.metalRoughTexture, m.metalRoughUv.texCoord) ||
+                    readsUv1(m.occlusionTexture, m.occlusionUv.texCoord) || readsUv1(m.normalTexture, m.normalUv.texCoord)
                 ? vbgl::kMapUv1
                 : 0u);
 }
@@ -139,11 +142,17 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         }
     }
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    // Shaders reach them by device address (FrameConstants), so they may exceed maxStorageBufferRange.
-    const VkBufferUsageFlags address = VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
-    vertices_ = uploadVector(ctx, vertices, address | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "vertices");
-    indices_ = uploadVector(ctx, indices, address | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "indices");
-    if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, address, "vertex extras");
+    // Shaders read them as storage buffers where both fit maxStorageBufferRange,
+    // else by device address (FrameConstants), which lifts the limit but loads
+    // slower on some devices (llvmpipe's visibility frame took 1.2-1.3x).
+    const uint64_t range = ctx.info().maxStorageBufferRange;
+    geometryByAddress_ = vertices.size() * sizeof(Vertex) > range || indices.size() * sizeof(uint32_t) > range;
+    const VkBufferUsageFlags geometry = VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | (geometryByAddress_ ? 0u : storage);
+    vertices_ = uploadVector(ctx, vertices, geometry | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "vertices");
+    indices_ = uploadVector(ctx, indices, geometry | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "indices");
+    // The bindings need a buffer either way; read only where the geometry fits.
+    if (geometryByAddress_) geometryPlaceholder_ = uploadVector(ctx, std::vector<Vertex>{}, storage, "geometry placeholder");
+    if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT, "vertex extras");
 
     std::vector<GpuInstance> instances;
     std::set<uint32_t> used;
@@ -241,7 +250,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     sceneSet_ = pool_.allocate(sceneLayout_);
     DescriptorWriter(sceneSet_)
         .uniform(vbgl::kBindFrame, frame_).storage(vbgl::kBindInstances, instances_).storage(vbgl::kBindMaterials, materials_)
-        .storage(vbgl::kBindLights, lights_)
+        .storage(vbgl::kBindVertices, geometryByAddress_ ? geometryPlaceholder_ : vertices_)
+        .storage(vbgl::kBindIndices, geometryByAddress_ ? geometryPlaceholder_ : indices_).storage(vbgl::kBindLights, lights_)
         .update(ctx.device());
     for (auto& m : scene.materials) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);

@@ -86,6 +86,9 @@ public:
 
     const Buffer& vertexBuffer() const { return vertices_; }
     const Buffer& indexBuffer() const { return indices_; }
+    // The vertices or indices exceed maxStorageBufferRange: the shading passes
+    // read both by device address (kSpecGeometryByAddress).
+    bool geometryByAddress() const { return geometryByAddress_; }
     struct Draw {
         uint32_t indexCount, firstIndex;
         int32_t vertexOffset;
@@ -110,6 +113,8 @@ private:
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
+    bool geometryByAddress_ = false;
+    Buffer geometryPlaceholder_;  // bound in place of vertices and indices read by address
     std::vector<Image> textures_;
     Image white_;
     VkSampler nearest_ = VK_NULL_HANDLE;

@@ -15,9 +15,13 @@
 layout(set = kSetScene, binding = kBindFrame, scalar) uniform FrameBlock { FrameConstants frame; };
 layout(set = kSetScene, binding = kBindInstances, scalar) readonly buffer Instances { GpuInstance instances[]; };
 layout(set = kSetScene, binding = kBindMaterials, scalar) readonly buffer Materials { GpuMaterial materials[]; };
-// The scene's vertices and indices, through frame.vertexAddress and
-// frame.indexAddress (any size, unlike a storage-buffer binding). Every
-// index was checked against its mesh's vertex count on the CPU.
+// The scene's vertices and indices: storage buffers where they fit
+// maxStorageBufferRange, else through frame.vertexAddress and
+// frame.indexAddress (any size); shade_record.glsl picks by a
+// specialization constant. Every index was checked against its mesh's
+// vertex count on the CPU.
+layout(set = kSetScene, binding = kBindVertices, scalar) readonly buffer Vertices { Vertex vertices[]; };
+layout(set = kSetScene, binding = kBindIndices, scalar) readonly buffer Indices { uint indices[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexArray { Vertex v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer IndexArray { uint i[]; };
 // The extra stream (frame.vertexExtraAddress), parallel to the vertices: read

@@ -15,8 +15,21 @@
 #include "fragments/light.glsl"
 #include "fragments/brdf.glsl"
 
+// Storage buffers, or device addresses for geometry past
+// maxStorageBufferRange (slower loads on some devices, llvmpipe among them,
+// so only where needed).
+layout(constant_id = kSpecGeometryByAddress) const bool GEOMETRY_BY_ADDRESS = false;
+uint sceneIndex(uint i) {
+    if (GEOMETRY_BY_ADDRESS) return IndexArray(frame.indexAddress).i[i];
+    return indices[i];
+}
+Vertex sceneVertex(uint i) {
+    if (GEOMETRY_BY_ADDRESS) return VertexArray(frame.vertexAddress).v[i];
+    return vertices[i];
+}
+
 uint vertexIndex(GpuInstance inst, uint corner, uint triangle) {
-    return inst.vertexBase + IndexArray(frame.indexAddress).i[inst.indexBase + 3u * triangle + corner];
+    return inst.vertexBase + sceneIndex(inst.indexBase + 3u * triangle + corner);
 }
 
 // `material` is the instance's material, passed by the caller as the
@@ -28,10 +41,9 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     // Reload the triangle and rerun the vertex shader on its corners, so the
     // intersection sees the triangle the rasterizer saw (animated foliage too).
     uint i0 = vertexIndex(inst, 0u, id.y), i1 = vertexIndex(inst, 1u, id.y), i2 = vertexIndex(inst, 2u, id.y);
-    VertexArray vertices = VertexArray(frame.vertexAddress);
-    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, vertices.v[i0]);
-    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, vertices.v[i1]);
-    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, vertices.v[i2]);
+    ShadedVertex v0 = ShadeVertex(VERTEX_SHADER, inst, mat, sceneVertex(i0));
+    ShadedVertex v1 = ShadeVertex(VERTEX_SHADER, inst, mat, sceneVertex(i1));
+    ShadedVertex v2 = ShadeVertex(VERTEX_SHADER, inst, mat, sceneVertex(i2));
     if ((MATERIAL_MAPS & (kMapUv1 | kMapTangents)) != 0u) {
         mat3 linear = mat3(inst.objectToWorld);
         ShadeVertexExtra(v0, linear, loadVertexExtra(i0));

@@ -334,8 +334,11 @@ TEST_F(GpuTest, NormalMapUsesTheFilesTangents) {
         c.lights = {frontLight({3, 0, 0.4f}, 8.0f)};
         checkCase(c, {"normal"});
         double gain = expected(c, 16, kRow).r / expected(c, 16, kRow, "normal").r;
-        if (w > 0) EXPECT_LT(gain, 0.8) << c.name << ": +Y should face away from the light (world -x)";
-        else EXPECT_GT(gain, 1.25) << c.name << ": +Y should face the light (world +x)";
+        if (w > 0) {
+            EXPECT_LT(gain, 0.8) << c.name << ": +Y should face away from the light (world -x)";
+        } else {
+            EXPECT_GT(gain, 1.25) << c.name << ": +Y should face the light (world +x)";
+        }
         Case derived = c;
         derived.tangent.reset();  // the uv frame's +Y is world +y: no change towards the light at +x
         double derivedGain = expected(derived, 16, kRow).r / expected(derived, 16, kRow, "normal").r;

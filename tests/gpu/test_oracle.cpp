@@ -186,6 +186,7 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
 
     GpuScene probe(gpu(), scene);
     ASSERT_TRUE(probe.ids().wide) << probe.ids().describe();
+    EXPECT_FALSE(probe.geometryByAddress());
     OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
     std::printf("[oracle] wide ids: %.4f%% of pixels agree, %u wrong on instance %u (%.2f%% of it), max error %.2e\n",
                 100.0 * r.agreement, r.worstInstanceWrong, r.worstInstance, 100.0 * r.worstWrongShare, r.maxBaryError);
@@ -195,7 +196,8 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
 }
 
 // Geometry past maxStorageBufferRange (128 MiB on lavapipe): the shaders
-// reach vertices and indices by device address, so a grid whose vertices lie
+// reach vertices and indices by device address (elsewhere by storage
+// buffer: the wide-ID scene above), so a grid whose vertices lie
 // beyond the first 128 MiB still shades from the right corners. A first mesh
 // of unreferenced vertices (but for one triangle at its end) pushes the grid
 // there; the barycentrics the shading pass derives from the loaded corners
@@ -237,6 +239,7 @@ TEST_F(GpuTest, GeometryPastMaxStorageBufferRangeMatchesEmbree) {
     scene.camera.target = {0, 0, 0};
     scene.camera.fovYDegrees = 70;
     ASSERT_GT(uint64_t(padCount) * sizeof(Vertex), limit);
+    ASSERT_TRUE(GpuScene(gpu(), scene).geometryByAddress());
 
     OracleResult r = compareWithEmbree(scene, scene.camera, 0.0f);
     std::printf("[oracle] %u vertices (%llu MiB): %.4f%% of pixels agree, max barycentric error %.2e over %llu hits\n",

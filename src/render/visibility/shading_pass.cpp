@@ -87,7 +87,8 @@ void ShadingPass::build(const FrameGraph& g) {
         MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
         Pipeline p(ctx_.device(), sets, sizeof(ShadingPush));
-        p.createCompute(spv, kernelSpecConstants(mat).set(kSpecSamples, settings_.samples));
+        p.createCompute(spv, kernelSpecConstants(mat).set(kSpecSamples, settings_.samples)
+                                 .set(kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u));
         kernels_.emplace(key, std::move(p));
     }
     pool_ = DescriptorPool(ctx_.device(), 1);

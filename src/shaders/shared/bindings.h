@@ -17,6 +17,8 @@ VB_CONST uint kSetMaterial = 2u;
 VB_CONST uint kBindFrame = 0u;      // uniform FrameConstants
 VB_CONST uint kBindInstances = 1u;  // GpuInstance[]
 VB_CONST uint kBindMaterials = 2u;  // GpuMaterial[]
+VB_CONST uint kBindVertices = 3u;   // Vertex[], where it fits maxStorageBufferRange (else FrameConstants' address)
+VB_CONST uint kBindIndices = 4u;    // uint[], likewise
 VB_CONST uint kBindLights = 5u;     // GpuLight[]
 
 // Set 2 (fragments/surface.glsl): a 1x1 white texture where a material has none.
@@ -80,6 +82,7 @@ VB_CONST uint kBindReadbackOut = 1u;
 VB_CONST uint kSpecSurfaceShader = 0u;  // shading pass, surface passes: SurfaceShader
 VB_CONST uint kSpecVertexShader = 1u;   // shading pass, surface passes: VertexShader
 VB_CONST uint kSpecMaterialMaps = 4u;   // shading pass, surface passes: the kMap* bits of the material's textures
+VB_CONST uint kSpecGeometryByAddress = 5u;  // shading passes: vertices and indices by device address (GpuScene::geometryByAddress)
 VB_CONST uint kSpecSamples = 2u;        // shading and lighting passes: samples per pixel
 VB_CONST uint kSpecAlphaTest = 3u;      // surface passes: alpha-masked materials discard
 VB_CONST uint kSpecEmissiveTarget = 3u; // lighting pass: the G-buffer has the emissive texel target
