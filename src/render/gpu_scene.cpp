@@ -24,17 +24,11 @@ std::vector<BindingDesc> materialSetBindings() {
             {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
 }
 
-static bool readsUv1(int32_t texture, uint32_t texCoord) { return texture >= 0 && texCoord == 1; }
-
 uint32_t materialMaps(const Material& m) {
     return (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
            (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u) |
            (m.normalTexture >= 0 && m.vertexTangents ? vbgl::kMapTangents : 0u) |
-           (readsUv1(m.texture, m.baseTexCoord) || readsUv1(m.emissiveTexture, m.emissiveUv.texCoord) ||
-                    readsUv1(m.metalRoughTexture, m.metalRoughUv.texCoord) ||
-                    readsUv1(m.occlusionTexture, m.occlusionUv.texCoord) || readsUv1(m.normalTexture, m.normalUv.texCoord)
-                ? vbgl::kMapUv1
-                : 0u);
+           (m.readsTexCoord1() ? vbgl::kMapUv1 : 0u);
 }
 
 MaterialKernel materialKernel(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex), materialMaps(m)}; }

@@ -807,7 +807,7 @@ private:
         if (hasNormal && !normalsOk)
             warn(fmt::format("{} has zero-length or non-finite normals; flat normals are computed instead", who));
         // TANGENT (xyz, w = bitangent sign) and TEXCOORD_1: the extra stream,
-        // kept after loading only where a material reads it (load()).
+        // kept after loading only where a material reads it (keepUsedExtras).
         if (hasTangent || hasUv1) {
             mesh.extras.resize(n);
             for (uint64_t i = 0; i < n; ++i) {

@@ -101,11 +101,15 @@ struct Material {
     // The normal map's frame from the mesh's tangents (glTF TANGENT, in
     // Mesh::extras) instead of the one derived per pixel from uv differences.
     bool vertexTangents = false;
-    // Whether the material reads Mesh::extras: its meshes must have them.
-    bool usesVertexExtras() const {
-        return vertexTangents || baseTexCoord == 1 || emissiveUv.texCoord == 1 || metalRoughUv.texCoord == 1 ||
-               occlusionUv.texCoord == 1 || normalUv.texCoord == 1;
+    // Whether a texture the material samples reads TEXCOORD_1 (VertexExtra::uv1).
+    bool readsTexCoord1() const {
+        auto reads = [](int32_t t, uint32_t texCoord) { return t >= 0 && texCoord == 1; };
+        return reads(texture, baseTexCoord) || reads(emissiveTexture, emissiveUv.texCoord) ||
+               reads(metalRoughTexture, metalRoughUv.texCoord) || reads(occlusionTexture, occlusionUv.texCoord) ||
+               reads(normalTexture, normalUv.texCoord);
     }
+    // Whether the material reads Mesh::extras: its meshes must have them.
+    bool usesVertexExtras() const { return (vertexTangents && normalTexture >= 0) || readsTexCoord1(); }
     // Single-sided surfaces (glTF doubleSided false) are back-face culled in
     // every raster pass; the procedural scenes' surfaces are two-sided.
     bool doubleSided = true;
