@@ -169,6 +169,8 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
             j["lights_per_covered_pixel"] = readback.lightsPerCoveredPixel();
             j["covered_pixels"] = readback.coveredPixels();
             j["dropped_light_entries"] = readback.droppedLights;
+            // (tile, material) pairs: the shading work that grows with the materials per tile.
+            j["worklist_records"] = readback.worklist.recordCount;
         }
         j["pipelines"] = pipelines;
         if (all) j["comparisons"] = comparisons;

@@ -33,6 +33,7 @@ int runScenes(const CommonOptions& common, const std::vector<std::string>& names
         fmt::print("  {:<22} {}\n", "unique triangles", versus(s.uniqueTriangles, opt(&PaperStats::uniqueTriangles)));
         fmt::print("  {:<22} {}\n", "rasterized triangles", versus(s.rasterizedTriangles, opt(&PaperStats::rasterizedTriangles)));
         fmt::print("  {:<22} {:>12}\n", "instances", s.instances);
+        if (s.transparentInstances) fmt::print("  {:<22} {:>12}\n", "  transparent", s.transparentInstances);
         fmt::print("  {:<22} {:>12}\n", "materials", s.materials);
         fmt::print("  {:<22} {:>12}\n", "textures", s.textures);
         if (paper)

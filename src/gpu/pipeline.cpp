@@ -130,7 +130,10 @@ void Pipeline::createGraphics(const GraphicsDesc& d) {
     ds.depthWriteEnable = d.depthWrite;
     ds.depthCompareOp = d.depthCompare;
     std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
-    for (auto& b : blends) b.colorWriteMask = 0xF;
+    for (auto& b : blends) {
+        if (d.blend) b = *d.blend;
+        b.colorWriteMask = 0xF;
+    }
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = uint32_t(blends.size());
     cb.pAttachments = blends.data();

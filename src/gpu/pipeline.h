@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "gpu/resources.h"
@@ -55,6 +56,8 @@ public:
         // what a forward pass's "equal" test after a prepass also keeps.
         VkCompareOp depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
         bool depthWrite = true;
+        // Blending of every color target; none: fragments replace what is there.
+        std::optional<VkPipelineColorBlendAttachmentState> blend;
         // Cull mode and front face are dynamic: every draw sets them
         // (vkCmdSetCullMode/FrontFace, core 1.3; see CullState in gpu_scene.h).
         std::vector<VkVertexInputBindingDescription> vertexBindings;

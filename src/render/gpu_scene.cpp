@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -33,8 +34,14 @@ uint32_t materialMaps(const Material& m) {
 
 MaterialKernel materialKernel(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex), materialMaps(m)}; }
 
-SpecConstants kernelSpecConstants(const Material& m) {
+SpecConstants GpuScene::specConstants() const {
     return SpecConstants()
+        .set(vbgl::kSpecLightTypes, lightTypes_)
+        .set(vbgl::kSpecGeometryByAddress, geometryByAddress_ ? 1u : 0u);
+}
+
+SpecConstants GpuScene::specConstants(const Material& m) const {
+    return specConstants()
         .set(vbgl::kSpecSurfaceShader, uint32_t(m.surface))
         .set(vbgl::kSpecVertexShader, uint32_t(m.vertex))
         .set(vbgl::kSpecMaterialMaps, materialMaps(m));
@@ -149,7 +156,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT, "vertex extras");
 
     std::vector<GpuInstance> instances;
-    std::set<uint32_t> used;
+    std::set<uint32_t> used, transparentUsed;
     for (uint32_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& in = scene.instances[i];
         GpuInstance g{};
@@ -160,7 +167,23 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.triangleCount = scene.meshes[in.mesh].triangleCount();
         g.material = in.material;
         instances.push_back(g);
-        used.insert(in.material);
+        const Mesh& mesh = scene.meshes[in.mesh];
+        glm::vec3 lo(0.0f), hi(0.0f);
+        if (!mesh.vertices.empty()) lo = hi = mesh.vertices[0].position;
+        for (auto& v : mesh.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
+        glm::vec3 wlo(std::numeric_limits<float>::max()), whi(-std::numeric_limits<float>::max());
+        for (int c = 0; c < 8; ++c) {
+            glm::vec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+            glm::vec3 w = glm::vec3(in.transform * glm::vec4(corner, 1.0f));
+            wlo = glm::min(wlo, w), whi = glm::max(whi, w);
+        }
+        boundsCentre_.push_back(0.5f * (wlo + whi));
+        if (scene.materials[in.material].blend) {
+            transparent_.push_back(i);
+            transparentUsed.insert(in.material);
+        } else {
+            used.insert(in.material);
+        }
         // glTF (and every scene here) winds front faces counter-clockwise; the
         // y-flipped projection keeps that orientation in framebuffer space.
         bool mirrored = glm::determinant(glm::mat3(in.transform)) < 0.0f;
@@ -169,14 +192,15 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
                                                                    : VkCullModeFlags(VK_CULL_MODE_BACK_BIT),
                           mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE});
     }
-    drawOrder_.resize(scene.instances.size());
-    std::iota(drawOrder_.begin(), drawOrder_.end(), 0u);
+    for (uint32_t i = 0; i < scene.instances.size(); ++i)
+        if (!scene.materials[scene.instances[i].material].blend) drawOrder_.push_back(i);
     std::stable_sort(drawOrder_.begin(), drawOrder_.end(), [&](uint32_t a, uint32_t b) {
         const Material &ma = scene.materials[scene.instances[a].material], &mb = scene.materials[scene.instances[b].material];
         if (ma.alphaMasked() != mb.alphaMasked()) return mb.alphaMasked();
         return scene.instances[a].material < scene.instances[b].material;
     });
     usedMaterials_.assign(used.begin(), used.end());
+    transparentMaterials_.assign(transparentUsed.begin(), transparentUsed.end());
     for (uint32_t m : usedMaterials_) hasEmissiveTextures_ = hasEmissiveTextures_ || scene.materials[m].emissiveTexture >= 0;
     instances_ = uploadVector(ctx, instances, storage, "instances");
 
@@ -219,6 +243,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.invRadiusSquared = 1.0f / (l.radius * l.radius);
         g.direction = glm::normalize(l.direction);
         g.type = uint32_t(l.type);
+        lightTypes_ |= 1u << g.type;
         // KHR_lights_punctual's cone: scale = 1 / max(0.001, cos inner - cos outer), offset = -cos outer * scale.
         float cosInner = std::cos(l.innerCone), cosOuter = std::cos(l.outerCone);
         g.spotScale = 1.0f / std::max(0.001f, cosInner - cosOuter);
@@ -320,7 +345,22 @@ VkSampler GpuScene::samplerFor(const Texture& t) {
     return it->second;
 }
 
-void GpuScene::setFrame(const FrameConstants& constants) { std::memcpy(frame_.mapped(), &constants, sizeof constants); }
+void GpuScene::setFrame(const FrameConstants& constants) {
+    std::memcpy(frame_.mapped(), &constants, sizeof constants);
+    lastFrame_ = constants;
+}
+
+std::vector<uint32_t> GpuScene::backToFront(glm::vec3 eye) const {
+    std::vector<std::pair<float, uint32_t>> keyed;
+    for (uint32_t i : transparent_) {
+        glm::vec3 d = boundsCentre_[i] - eye;
+        keyed.push_back({-glm::dot(d, d), i});
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<uint32_t> order;
+    for (auto& k : keyed) order.push_back(k.second);
+    return order;
+}
 
 std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
     std::vector<std::pair<std::string, uint64_t>> out;

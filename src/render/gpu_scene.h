@@ -50,7 +50,6 @@ uint32_t materialMaps(const Material& m);
 // run, so a runtime test would cost every material the map's sampling).
 using MaterialKernel = std::tuple<uint32_t, uint32_t, uint32_t>;
 MaterialKernel materialKernel(const Material& m);
-SpecConstants kernelSpecConstants(const Material& m);
 
 // Sets each draw's culling (GpuScene::Draw) where it changes; every graphics
 // pipeline has cull mode and front face dynamic.
@@ -73,12 +72,24 @@ public:
     const Scene& scene() const { return scene_; }
     const SceneStats& stats() const { return stats_; }
     const IdLayout& ids() const { return ids_; }
+    // The materials of opaque instances, ascending (the deferred passes' kernels).
     const std::vector<uint32_t>& usedMaterials() const { return usedMaterials_; }
+    // Transparent (Material::blend) instances and their materials, ascending.
+    const std::vector<uint32_t>& transparentInstances() const { return transparent_; }
+    const std::vector<uint32_t>& transparentMaterials() const { return transparentMaterials_; }
+    bool hasTransparency() const { return !transparent_.empty(); }
+    // The transparent instances back to front from `eye`: by the distance to
+    // the centre of each one's world-space bounds, farthest first (ties by
+    // index). Per instance, not per triangle: where instances interpenetrate
+    // or one wraps another the order is wrong for part of them.
+    std::vector<uint32_t> backToFront(glm::vec3 eye) const;
     bool hasEmissiveTextures() const { return hasEmissiveTextures_; }  // the G-buffer then adds a target
 
     // Fills and uploads the frame constants for `settings`.
     FrameConstants frameConstants(const FrameSettings& settings) const;
     void setFrame(const FrameConstants& constants);
+    // What the last setFrame uploaded: the frame being recorded.
+    const FrameConstants& frame() const { return lastFrame_; }
 
     VkDescriptorSet sceneSet() const { return sceneSet_; }
     VkDescriptorSet materialSet(uint32_t material) const { return materialSets_[material]; }
@@ -89,6 +100,13 @@ public:
     // The vertices or indices exceed maxStorageBufferRange: the shading passes
     // read both by device address (kSpecGeometryByAddress).
     bool geometryByAddress() const { return geometryByAddress_; }
+    // Bit 1 << kLight* for each light type the scene has (kSpecLightTypes).
+    uint32_t lightTypes() const { return lightTypes_; }
+    // The specialization constants every pass that shades this scene sets:
+    // the light types and how geometry is read; with a material, also its
+    // surface shader, vertex shader and maps.
+    SpecConstants specConstants() const;
+    SpecConstants specConstants(const Material& m) const;
     struct Draw {
         uint32_t indexCount, firstIndex;
         int32_t vertexOffset;
@@ -97,8 +115,8 @@ public:
         VkFrontFace frontFace; // clockwise where the instance transform mirrors
     };
     const std::vector<Draw>& draws() const { return draws_; }
-    // The one order every raster pass draws instances in: opaque ones, then
-    // alpha-tested ones, each sorted by material. With LESS_OR_EQUAL depth
+    // The one order every opaque raster pass draws instances in: opaque ones,
+    // then alpha-tested ones, each sorted by material; no transparent ones. With LESS_OR_EQUAL depth
     // tests, coplanar triangles then resolve to the same one in every pipeline.
     const std::vector<uint32_t>& drawOrder() const { return drawOrder_; }
     // Bytes of every scene buffer and texture, by name.
@@ -109,11 +127,14 @@ private:
     const Scene& scene_;
     SceneStats stats_;
     IdLayout ids_;
-    std::vector<uint32_t> usedMaterials_;
+    std::vector<uint32_t> usedMaterials_, transparent_, transparentMaterials_;
+    std::vector<glm::vec3> boundsCentre_;  // per instance, world space
+    FrameConstants lastFrame_{};
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
     bool geometryByAddress_ = false;
+    uint32_t lightTypes_ = 0;
     Buffer geometryPlaceholder_;  // bound in place of vertices and indices read by address
     std::vector<Image> textures_;
     Image white_;

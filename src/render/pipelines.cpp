@@ -3,6 +3,7 @@
 // own file plus one entry here; the frame graph orders the steps and
 // derives every barrier from what the passes declare.
 #include "render/common/light_cull_pass.h"
+#include "render/common/transparent_pass.h"
 #include "render/forward/forward_pass.h"
 #include "render/gbuffer/gbuffer_pass.h"
 #include "render/gbuffer/lighting_pass.h"
@@ -60,6 +61,9 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
             d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::DepthOnly));
             break;
     }
+    // Transparent surfaces over the opaque frame, the same pass in every pipeline with a color.
+    if (kind != PipelineKind::Depth && scene.hasTransparency())
+        d.passes.push_back(std::make_unique<TransparentPass>(ctx, scene, s));
     return d;
 }
 

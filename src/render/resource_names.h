@@ -18,7 +18,9 @@ inline constexpr const char* kGbufferIds = "gbuffer IDs";
 inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
 
 // Buffers.
-inline constexpr const char* kTileLights = "tile light lists";   // per tile: count, point and spot counts, then indices (kTileLightStride)
+// Per tile: count, point and spot counts, then indices (kTileLightStride);
+// where the scene has transparent surfaces, every tile's list for them follows.
+inline constexpr const char* kTileLights = "tile light lists";
 inline constexpr const char* kLightStats = "light list stats";   // uint: lights dropped by full lists
 inline constexpr const char* kWorklistCounters = "worklist counters";  // WorklistHeader + MaterialWork[materials]
 inline constexpr const char* kWorklistRecords = "worklist records";    // (tile, material) pairs
@@ -28,6 +30,9 @@ inline constexpr const char* kDrawArgs = "draw arguments";             // DrawAr
 // The material-depth shading strategy's targets (visibility/material_depth_pass, shading_raster_pass).
 inline constexpr const char* kMaterialDepth = "material depth";                // D32 per sample: the sample's material
 inline constexpr const char* kShadingColorMultisampled = "shading color (multisampled)";
+// Transparent surfaces over the opaque frame (common/transparent_pass).
+inline constexpr const char* kTransparentLayers = "transparent layers";  // RGBA16F: what they add, transmittance
+inline constexpr const char* kTransparentLayersMultisampled = "transparent layers (multisampled)";
 inline constexpr const char* kShadingCounts = "shading-sample counts"; // uint per pixel (FrameSettings::shadingStats)
 inline constexpr const char* kBarycentrics = "barycentrics";           // vec2 per pixel (FrameSettings::barycentrics)
 

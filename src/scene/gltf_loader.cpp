@@ -1054,7 +1054,8 @@ private:
         // times the emissive texture is added to every pipeline's ambient term
         // (the G-buffer then grows by an emissive texel target). alphaMode MASK is
         // alpha-tested in every pipeline (opacity = base color alpha,
-        // alphaCutoff); BLEND is drawn opaque. doubleSided false is back-face
+        // alphaCutoff); BLEND is composited over the opaque frame with that
+        // opacity as its coverage. doubleSided false is back-face
         // culled in every raster pass.
         // KHR_materials_pbrSpecularGlossiness: diffuseFactor/diffuseTexture,
         // specularFactor and roughness = 1 - glossiness.
@@ -1163,7 +1164,7 @@ private:
         if (gm.alphaMode == "MASK") {
             m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
         } else if (gm.alphaMode == "BLEND") {
-            warnOnce("alpha", "draws alphaMode BLEND materials opaque");
+            m.blend = true;
         }
         m.doubleSided = gm.doubleSided;
         m.vertexTangents = tangents && m.normalTexture >= 0;

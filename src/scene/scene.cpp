@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -21,6 +22,7 @@ SceneStats computeStats(const Scene& scene) {
     for (const Instance& inst : scene.instances) {
         if (inst.mesh >= scene.meshes.size()) continue;
         used[inst.mesh] = true;
+        if (inst.material < scene.materials.size() && scene.materials[inst.material].blend) s.transparentInstances++;
         s.rasterizedTriangles += scene.meshes[inst.mesh].triangleCount();
     }
     for (size_t m = 0; m < scene.meshes.size(); ++m) {
@@ -179,6 +181,10 @@ void validateScene(const Scene& scene) {
                 !(light.innerCone >= 0.0f && light.innerCone < light.outerCone && light.outerCone <= 1.5707964f))
                 throw Error(fmt::format("light {}: spot cone angles need 0 <= inner < outer <= pi/2", l));
         }
+        // Transparent surfaces are composited over an opaque frame.
+        if (std::all_of(scene.instances.begin(), scene.instances.end(),
+                        [&](const Instance& i) { return scene.materials[i.material].blend; }))
+            throw Error("has only transparent (alphaMode BLEND) instances; an opaque one is needed under them");
         validateCamera(scene.camera);
     } catch (const Error& e) {
         throw Error(prefix + e.what(), e.exitCode);

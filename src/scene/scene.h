@@ -75,6 +75,10 @@ struct Material {
     // below alphaCutoff the surface is absent, in every pipeline's raster pass.
     float opacity = 1.0f;
     float alphaCutoff = -1.0f;  // < 0: opaque
+    // glTF alphaMode BLEND: transparent, with opacity * texture alpha as its
+    // coverage. Not in the opaque passes; every pipeline composites its
+    // instances over the opaque frame, back to front (TransparentPass).
+    bool blend = false;
     // Affine texture-coordinate transform (glTF KHR_texture_transform), rows of
     // a 2x3 matrix applied to (u, v, 1) before the surface shader's params.xy.
     glm::vec3 uvRow0{1, 0, 0}, uvRow1{0, 1, 0};
@@ -167,6 +171,7 @@ struct SceneStats {
     uint64_t uniqueTriangles = 0;
     uint64_t rasterizedTriangles = 0;
     uint64_t instances = 0;
+    uint64_t transparentInstances = 0;  // of Material::blend materials
     uint64_t materials = 0;
     uint64_t textures = 0;
     uint64_t lights = 0;

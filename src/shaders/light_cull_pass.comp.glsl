@@ -16,44 +16,19 @@ layout(local_size_x = kCullTilesPerGroup) in;
 layout(set = kSetPass, binding = kBindCullDepth) uniform VB_SAMPLER depthTex;
 layout(set = kSetPass, binding = kBindCullStats, scalar) buffer LightStats { uint droppedLights; };
 layout(set = kSetPass, binding = kBindCullTileLights, scalar) writeonly buffer TileLights { uint tileLights[]; };
+// The scene has transparent surfaces: each tile has a second list for them.
+layout(constant_id = kSpecTransparentLists) const bool TRANSPARENT_LISTS = false;
 
 float linearDepth(float d) {
     return frame.nearPlane * frame.farPlane / (frame.farPlane - d * (frame.farPlane - frame.nearPlane));
 }
 
-void main() {
-    uint tile = gl_GlobalInvocationID.x;
-    if (tile >= frame.tilesX * frame.tilesY) return;
-    uint base = tile * kTileLightStride;
-    uvec2 tileXY = uvec2(tile % frame.tilesX, tile / frame.tilesX);
-    ivec2 q0 = ivec2(tileXY * uvec2(kTileWidth, kTileHeight));
-    ivec2 q1 = min(q0 + ivec2(kTileWidth, kTileHeight), ivec2(frame.width, frame.height));
-
-    // The tile's depth bounds over every covered sample.
-    float dMin = 1.0, dMax = 0.0;
-    for (int y = q0.y; y < q1.y; ++y)
-        for (int x = q0.x; x < q1.x; ++x)
-            for (uint s = 0; s < frame.samples; ++s) {
-                float d = VB_FETCH(depthTex, ivec2(x, y), s).r;
-                if (d < 1.0) { dMin = min(dMin, d); dMax = max(dMax, d); }
-            }
-    if (dMin >= 1.0) {  // background only: no lights
-        tileLights[base] = 0u;
-        tileLights[base + 1u] = 0u;
-        tileLights[base + 2u] = 0u;
-        return;
-    }
-    float zMin = linearDepth(dMin);
-    float zMax = linearDepth(dMax);
+// Writes the list at `base`: every light that reaches the tile's view-space
+// box between zMin and zMax, inside its side planes, and whose depth range
+// spans a cell of `occupied` (the 32 depth cells between zMin and zMax that
+// hold a sample; all ones: any depth).
+void cullLights(uint base, ivec2 q0, ivec2 q1, float zMin, float zMax, uint occupied) {
     float cellsPerUnit = 32.0 / max(zMax - zMin, 1e-6);
-    uint tileMask = 0u;  // the depth cells the tile's samples occupy (second read hits the cache)
-    for (int y = q0.y; y < q1.y; ++y)
-        for (int x = q0.x; x < q1.x; ++x)
-            for (uint s = 0; s < frame.samples; ++s) {
-                float d = VB_FETCH(depthTex, ivec2(x, y), s).r;
-                if (d < 1.0) tileMask |= 1u << uint(clamp((linearDepth(d) - zMin) * cellsPerUnit, 0.0, 31.0));
-            }
-
     // Side planes through the eye and the tile's edges, normals pointing inwards.
     vec2 p0 = vec2(q0), p1 = vec2(q1);
     vec3 c00 = primaryRay(p0), c10 = primaryRay(vec2(p1.x, p0.y));
@@ -101,7 +76,7 @@ void main() {
             uint c0 = uint(clamp((z - r - zMin) * cellsPerUnit, 0.0, 31.0));
             uint c1 = uint(clamp((z + r - zMin) * cellsPerUnit, 0.0, 31.0));
             uint span = (c1 - c0 == 31u) ? 0xFFFFFFFFu : ((1u << (c1 - c0 + 1u)) - 1u) << c0;
-            hit = (span & tileMask) != 0u;
+            hit = (span & occupied) != 0u;
         }
         if (hit && spot) {  // the cone against the tile box's bounding sphere, in view space
             vec3 v = tileCentre - vec3(dot(apex, axisX), dot(apex, axisY), dot(apex, forward));
@@ -124,4 +99,48 @@ void main() {
     tileLights[base + 1u] = points;
     tileLights[base + 2u] = spots;
     if (dropped > 0u) atomicAdd(droppedLights, dropped);
+}
+
+void main() {
+    uint tile = gl_GlobalInvocationID.x;
+    uint tiles = frame.tilesX * frame.tilesY;
+    if (tile >= tiles) return;
+    uint base = tile * kTileLightStride;
+    uvec2 tileXY = uvec2(tile % frame.tilesX, tile / frame.tilesX);
+    ivec2 q0 = ivec2(tileXY * uvec2(kTileWidth, kTileHeight));
+    ivec2 q1 = min(q0 + ivec2(kTileWidth, kTileHeight), ivec2(frame.width, frame.height));
+
+    // The tile's depth bounds over every covered sample.
+    float dMin = 1.0, dMax = 0.0;
+    bool background = false;
+    for (int y = q0.y; y < q1.y; ++y)
+        for (int x = q0.x; x < q1.x; ++x)
+            for (uint s = 0; s < frame.samples; ++s) {
+                float d = VB_FETCH(depthTex, ivec2(x, y), s).r;
+                if (d < 1.0) { dMin = min(dMin, d); dMax = max(dMax, d); }
+                else background = true;
+            }
+    // Transparent surfaces lie anywhere between the near plane and the
+    // opaque depth behind them (the far plane over background): their lists
+    // follow the opaque ones in the same buffer.
+    if (TRANSPARENT_LISTS)
+        cullLights(tiles * kTileLightStride + base, q0, q1, frame.nearPlane,
+                   background ? frame.farPlane : linearDepth(dMax), 0xFFFFFFFFu);
+    if (dMin >= 1.0) {  // background only: no lights
+        tileLights[base] = 0u;
+        tileLights[base + 1u] = 0u;
+        tileLights[base + 2u] = 0u;
+        return;
+    }
+    float zMin = linearDepth(dMin);
+    float zMax = linearDepth(dMax);
+    float cellsPerUnit = 32.0 / max(zMax - zMin, 1e-6);
+    uint tileMask = 0u;  // the depth cells the tile's samples occupy (second read hits the cache)
+    for (int y = q0.y; y < q1.y; ++y)
+        for (int x = q0.x; x < q1.x; ++x)
+            for (uint s = 0; s < frame.samples; ++s) {
+                float d = VB_FETCH(depthTex, ivec2(x, y), s).r;
+                if (d < 1.0) tileMask |= 1u << uint(clamp((linearDepth(d) - zMin) * cellsPerUnit, 0.0, 31.0));
+            }
+    cullLights(base, q0, q1, zMin, zMax, tileMask);
 }

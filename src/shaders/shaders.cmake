@@ -17,4 +17,7 @@ vb_shader(surface_pass.vert.glsl)
 # G-buffer pass: Listing 1's targets, and plus an emissive texel target for scenes with emissive textures.
 vb_shader(gbuffer_pass.frag.glsl VARIANT listing1 EMISSIVE=0 VARIANT emissive EMISSIVE=1)
 vb_shader(forward_pass.frag.glsl)
+# Transparent surfaces over the opaque frame, in every pipeline.
+vb_shader(transparent_pass.frag.glsl)
+vb_shader(transparent_composite.comp.glsl)
 vb_shader(lighting_pass.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)

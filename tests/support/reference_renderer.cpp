@@ -212,6 +212,31 @@ Renderer::Renderer(const Scene& scene, float time) : scene_(scene), time_(time) 
     }
     rtcCommitScene(rtc_);
     if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw std::runtime_error("reference renderer: Embree error");
+
+    // The transparent instances' drawing order: farthest first from the
+    // camera, by the centre of the world box around the object box's corners.
+    std::vector<std::pair<double, uint32_t>> keyed;
+    const glm::dvec3 eye = dvec(scene.camera.position);
+    for (uint32_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        if (!scene.materials[inst.material].blend) continue;
+        const Mesh& mesh = scene.meshes[inst.mesh];
+        glm::dvec3 lo(0.0), hi(0.0);
+        if (!mesh.vertices.empty()) lo = hi = dvec(mesh.vertices[0].position);
+        for (const Vertex& v : mesh.vertices) lo = glm::min(lo, dvec(v.position)), hi = glm::max(hi, dvec(v.position));
+        glm::dvec3 wlo(INFINITY), whi(-INFINITY);
+        for (int c = 0; c < 8; ++c) {
+            glm::dvec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+            glm::dvec3 w = glm::dvec3(glm::dmat4(inst.transform) * glm::dvec4(corner, 1.0));
+            wlo = glm::min(wlo, w), whi = glm::max(whi, w);
+        }
+        glm::dvec3 d = 0.5 * (wlo + whi) - eye;
+        keyed.push_back({-glm::dot(d, d), i});
+    }
+    std::sort(keyed.begin(), keyed.end());
+    drawRank_.assign(scene.instances.size(), 0);
+    for (uint32_t r = 0; r < keyed.size(); ++r) drawRank_[keyed[r].second] = r;
+    transparency_ = !keyed.empty();
 }
 
 Renderer::~Renderer() {
@@ -253,13 +278,13 @@ double Renderer::viewDepth(const CameraRays& rays, glm::dvec2 pixel, uint32_t in
 // (front = counter-clockwise in object space, so a mirroring transform flips
 // it) and alpha-masked fragments whose alpha at the pixel centre, with the
 // 2x2 quad's uv differences, is under the cutoff.
-glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 sample) const {
+glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 sample, std::vector<glm::uvec2>* layers) const {
     glm::dvec3 d = rays.through(sample);
     double len = glm::length(d);
     glm::dvec3 u = d / len;
     const glm::uvec2 pixel(uint32_t(std::floor(sample.x)), uint32_t(std::floor(sample.y)));
     float tnear = float(rays.nearPlane * len);  // the near and far planes are view depths
-    for (int layer = 0; layer < 64; ++layer) {
+    for (int layer = 0; layer < 256; ++layer) {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         RTCRayHit rh{};
@@ -279,6 +304,10 @@ glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 sample) const {
             auto t = triangle(instance, tri);
             bool facesAway = glm::dot(glm::cross(t[1] - t[0], t[2] - t[0]), d) > 0.0;
             kept = facesAway == mirrored_[instance];
+        }
+        if (kept && m.blend) {  // not in the opaque passes; a layer in front of what they keep
+            if (layers) layers->push_back({instance, tri});
+            kept = false;
         }
         if (kept && m.alphaMasked()) {
             Settings quad;
@@ -524,6 +553,44 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
     return color;
 }
 
+glm::dvec3 Renderer::compositeLayers(const Settings& s, const CameraRays& rays, glm::uvec2 pixel,
+                                     const std::vector<std::vector<glm::uvec2>>& sampleLayers, glm::dvec3 opaque) const {
+    // A raster pass: quad uv differences, one shading per triangle per pixel.
+    Settings quad = s;
+    quad.derivatives = Settings::Derivatives::QuadFine;
+    std::vector<std::pair<glm::uvec2, glm::dvec4>> shaded;  // (instance, triangle) -> color, alpha
+    auto shade = [&](glm::uvec2 id) {
+        for (auto& [k, v] : shaded)
+            if (k == id) return v;
+        const Material& m = scene_.materials[scene_.instances[id.x].material];
+        bool lit = false;
+        glm::dvec3 c = shadeRecord(quad, rays, pixel, id.x, id.y, lit);
+        TexCoords tc = texCoords(quad, rays, pixel, id.x, id.y);
+        double a = m.opacity;
+        if (m.texture >= 0) a *= sampleTextureGrad(scene_.textures[size_t(m.texture)], tc.uv, tc.dx, tc.dy, s.lodShift).a;
+        shaded.push_back({id, glm::dvec4(c, std::clamp(a, 0.0, 1.0))});
+        return shaded.back().second;
+    };
+    // Per sample, "over" in drawing order: what the layers add, and transmit.
+    glm::dvec3 added(0.0);
+    double transmitted = 0.0;
+    for (std::vector<glm::uvec2> layers : sampleLayers) {
+        std::sort(layers.begin(), layers.end(), [&](glm::uvec2 a, glm::uvec2 b) {
+            return drawRank_[a.x] != drawRank_[b.x] ? drawRank_[a.x] < drawRank_[b.x] : a.y < b.y;
+        });
+        glm::dvec3 c(0.0);
+        double t = 1.0;
+        for (glm::uvec2 id : layers) {
+            glm::dvec4 v = shade(id);
+            c = v.a * glm::dvec3(v) + (1.0 - v.a) * c;
+            t *= 1.0 - v.a;
+        }
+        added += c, transmitted += t;
+    }
+    const double n = double(sampleLayers.size());
+    return added / n + (transmitted / n) * opaque;
+}
+
 Frame Renderer::render(const Settings& s) const {
     Frame f;
     f.width = s.width, f.height = s.height, f.samples = s.samples;
@@ -540,7 +607,9 @@ Frame Renderer::render(const Settings& s) const {
             for (uint32_t x = 0; x < s.width; ++x) {
                 const size_t px = size_t(y) * s.width + x;
                 glm::uvec2* ids = &f.ids[px * s.samples];
-                for (uint32_t k = 0; k < s.samples; ++k) ids[k] = cast(rays, glm::dvec2(x, y) + locations[k]);
+                std::vector<std::vector<glm::uvec2>> layers(transparency_ ? s.samples : 0);
+                for (uint32_t k = 0; k < s.samples; ++k)
+                    ids[k] = cast(rays, glm::dvec2(x, y) + locations[k], transparency_ ? &layers[k] : nullptr);
                 glm::dvec3 sum(0);
                 bool lit = false;
                 for (uint32_t k = 0; k < s.samples; ++k) {
@@ -551,6 +620,7 @@ Frame Renderer::render(const Settings& s) const {
                     sum += weight * shadeRecord(s, rays, glm::uvec2(x, y), ids[k].x, ids[k].y, lit);
                 }
                 f.linear[px] = sum / double(s.samples);
+                if (transparency_) f.linear[px] = compositeLayers(s, rays, glm::uvec2(x, y), layers, f.linear[px]);
                 f.lightReached[px] = lit;
                 for (int c = 0; c < 3; ++c) f.srgb.pixels[px * 4 + c] = encodeSrgb8(f.linear[px][c]);
             }

@@ -8,6 +8,11 @@
 // pixel's samples, weighted by sample count and shaded at the pixel centre
 // (paper §3.3); background samples take the clear colour; every scene light
 // is evaluated (no culling: the windowed falloff is what makes culling exact).
+// Transparent (alphaMode BLEND) triangles in front of a sample's opaque
+// surface are each shaded once per pixel at its centre, composited per sample
+// in the order they are drawn (instances back to front by the distance to
+// their bounds' centre, triangles in index order) and resolved; what they
+// transmit multiplies the opaque pixel.
 #pragma once
 
 #include <array>
@@ -107,13 +112,20 @@ private:
     std::array<const Vertex*, 3> corners(uint32_t instance, uint32_t tri) const;  // the mesh's vertices
     TexCoords texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri) const;
     glm::dvec3 shadeRecord(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri, bool& lit) const;
-    glm::uvec2 cast(const CameraRays& rays, glm::dvec2 sample) const;
+    // With `layers`, also the transparent (Material::blend) triangles in front
+    // of the opaque surface it returns, as (instance, triangle).
+    glm::uvec2 cast(const CameraRays& rays, glm::dvec2 sample, std::vector<glm::uvec2>* layers = nullptr) const;
+    // What a pixel's transparent layers add and transmit (transparent_pass).
+    glm::dvec3 compositeLayers(const Settings& s, const CameraRays& rays, glm::uvec2 pixel,
+                               const std::vector<std::vector<glm::uvec2>>& sampleLayers, glm::dvec3 opaque) const;
 
     const Scene& scene_;
     float time_;
     std::vector<std::vector<glm::dvec3>> positions_;  // per instance, per mesh vertex
     std::vector<glm::dmat3> normalToWorld_;           // per instance
     std::vector<bool> mirrored_;                      // per instance: the transform flips winding
+    std::vector<uint32_t> drawRank_;                  // per transparent instance: its place back to front
+    bool transparency_ = false;
     RTCDevice device_ = nullptr;
     RTCScene rtc_ = nullptr;
 };

@@ -11,7 +11,9 @@ LightCullPass::LightCullPass(const Context& ctx, const GpuScene& scene, const Fr
 }
 
 void LightCullPass::declare(FrameGraph& g) {
-    g.createBuffer(res::kTileLights, uint64_t(tilesX_) * tilesY_ * vbgl::kTileLightStride * 4);
+    // Transparent surfaces have a second list per tile, after the opaque ones.
+    const uint64_t lists = uint64_t(tilesX_) * tilesY_ * (scene_.hasTransparency() ? 2 : 1);
+    g.createBuffer(res::kTileLights, lists * vbgl::kTileLightStride * 4);
     g.createBuffer(res::kLightStats, 16);
     g.addStep({"light list stats clear", StepKind::Transfer, {{res::kLightStats, Use::TransferDst}}, {"light lists"},
                [this, &g](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, g.buffer(res::kLightStats).handle(), 0, VK_WHOLE_SIZE, 0); }});
@@ -31,7 +33,8 @@ void LightCullPass::build(const FrameGraph& g) {
                            {vbgl::kBindCullStats, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
                            {vbgl::kBindCullTileLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}},
                          0);
-    pipeline_.createCompute(settings_.samples > 1 ? spv::light_cull_pass_comp_ms1 : spv::light_cull_pass_comp_ms0);
+    pipeline_.createCompute(settings_.samples > 1 ? spv::light_cull_pass_comp_ms1 : spv::light_cull_pass_comp_ms0,
+                            SpecConstants().set(vbgl::kSpecTransparentLists, scene_.hasTransparency() ? 1u : 0u));
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(vbgl::kSetPass));
     DescriptorWriter(set_)

@@ -1,7 +1,10 @@
 // Per-tile light lists from the tile's depth bounds and the lights' ranges,
 // shared by every pipeline (paper §3: both renderers shade from per-tile
 // light lists). Reads "depth"; writes "tile light lists" (per tile: count,
-// then up to kMaxTileLights indices) and "light list stats".
+// then up to kMaxTileLights indices) and "light list stats". Where the scene
+// has transparent surfaces, each tile also gets a list for them: every light
+// between the near plane and the tile's farthest opaque depth (the far plane
+// over background), without the occupied-cell test.
 #pragma once
 
 #include "render/scene_pass.h"

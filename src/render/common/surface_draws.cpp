@@ -9,7 +9,7 @@ std::tuple<MaterialKernel, bool> SurfaceDraws::kernelKey(const Material& m) cons
 SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const SurfaceDrawsDesc& desc)
     : scene_(scene), alphaTest_(desc.alphaTest) {
     const Scene& s = scene.scene();
-    for (uint32_t m : scene.usedMaterials()) {
+    for (uint32_t m : desc.transparent ? scene.transparentMaterials() : scene.usedMaterials()) {
         auto key = kernelKey(s.materials[m]);
         if (kernels_.count(key)) continue;
         Pipeline p(ctx.device(), {sceneSetBindings(), desc.passSet, materialSetBindings()}, sizeof(vbgl::SurfaceDraw));
@@ -21,17 +21,22 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const Surf
         d.samples = VkSampleCountFlagBits(desc.samples);
         d.depthCompare = desc.depthCompare;
         d.depthWrite = desc.depthWrite;
+        d.blend = desc.blend;
         d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
         d.vertexAttributes = {{vbgl::kAttribPosition, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                               {vbgl::kAttribNormal, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                               {vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
-        d.spec = kernelSpecConstants(s.materials[m]).set(vbgl::kSpecAlphaTest, std::get<1>(key) ? 1u : 0u);
+        d.spec = scene_.specConstants(s.materials[m]).set(vbgl::kSpecAlphaTest, std::get<1>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));
     }
 }
 
 void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet) const {
+    record(cmd, passSet, scene_.drawOrder());
+}
+
+void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order) const {
     const Scene& s = scene_.scene();
     VkDeviceSize zero = 0;
     VkBuffer vb = scene_.vertexBuffer().handle();
@@ -40,7 +45,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet) const {
     uint32_t boundMaterial = UINT32_MAX;
     const Pipeline* bound = nullptr;
     CullState cull;
-    for (uint32_t i : scene_.drawOrder()) {  // grouped by material; the order of every raster pass
+    for (uint32_t i : order) {
         const Instance& inst = s.instances[i];
         const Material& mat = s.materials[inst.material];
         if (inst.material != boundMaterial) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <tuple>
 
 #include "render/gpu_scene.h"
@@ -20,14 +21,20 @@ struct SurfaceDrawsDesc {
     bool depthWrite = true;
     std::vector<BindingDesc> passSet;  // the pass's own descriptor set (set 1), may be empty
     bool alphaTest = false;            // alpha-masked materials discard their cut-out fragments here
+    // The scene's transparent instances (GpuScene::transparentInstances), in
+    // the order record() is given, instead of its opaque ones.
+    bool transparent = false;
+    std::optional<VkPipelineColorBlendAttachmentState> blend;
 };
 
 class SurfaceDraws {
 public:
     SurfaceDraws(const Context& ctx, const GpuScene& scene, const SurfaceDrawsDesc& desc);
 
-    // Inside vkCmdBeginRendering; binds and draws everything.
+    // Inside vkCmdBeginRendering; binds and draws every opaque instance in
+    // GpuScene::drawOrder, or the transparent ones in `order`.
     void record(VkCommandBuffer cmd, VkDescriptorSet passSet) const;
+    void record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order) const;
     VkDescriptorSetLayout passSetLayout() const { return kernels_.begin()->second.setLayout(vbgl::kSetPass); }
 
 private:

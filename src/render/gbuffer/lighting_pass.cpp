@@ -44,7 +44,7 @@ void LightingPass::build(const FrameGraph& g) {
                            {kBindLightingCounts, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLightingEmissive, sampled}}},
                          0);
     pipeline_.createCompute(settings_.samples > 1 ? spv::lighting_pass_comp_ms1 : spv::lighting_pass_comp_ms0,
-                            SpecConstants().set(kSpecSamples, settings_.samples).set(kSpecEmissiveTarget, emissive ? 1u : 0u));
+                            scene_.specConstants().set(kSpecSamples, settings_.samples).set(kSpecEmissiveTarget, emissive ? 1u : 0u));
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(kSetPass));
     const VkImageLayout ro = FrameGraph::layout(Use::Sampled);

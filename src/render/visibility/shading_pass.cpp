@@ -87,8 +87,7 @@ void ShadingPass::build(const FrameGraph& g) {
         MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
         Pipeline p(ctx_.device(), sets, sizeof(ShadingPush));
-        p.createCompute(spv, kernelSpecConstants(mat).set(kSpecSamples, settings_.samples)
-                                 .set(kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u));
+        p.createCompute(spv, scene_.specConstants(mat).set(kSpecSamples, settings_.samples));
         kernels_.emplace(key, std::move(p));
     }
     pool_ = DescriptorPool(ctx_.device(), 1);

@@ -63,8 +63,7 @@ void ShadingRasterPass::build(const FrameGraph& g) {
         const Material& mat = scene_.scene().materials[m];
         MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
-        d.spec = kernelSpecConstants(mat).set(kSpecSamples, settings_.samples)
-                     .set(kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u);
+        d.spec = scene_.specConstants(mat).set(kSpecSamples, settings_.samples);
         Pipeline p(ctx_.device(), sets, sizeof(ShadingPush));
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));

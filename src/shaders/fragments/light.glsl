@@ -35,12 +35,22 @@ Radiance ShadeDirectionalLight(GpuLight l) {
     return r;
 }
 
+// The light types the scene has (bit 1 << kLight*): a type it lacks has no
+// loop, as a loop whose count is zero at run time still costs its tests, and
+// its code pressures registers, every pixel (GpuScene::lightTypes).
+layout(constant_id = kSpecLightTypes) const uint LIGHT_TYPES = 7u;
+
 // A tile's lights added to `color`, one loop per type over the list's ranges
 // (gpu_types.h, kTileLightHeader): a branch per light would run every type's
 // code for every light where lanes execute both sides of a branch.
 // LIGHT(i) is the i-th light of the list.
 #define VB_ADD_TILE_LIGHTS(color, s, viewDir, count, points, spots, LIGHT)                                       \
-    for (uint li = 0u; li < (points); ++li) color += ShadeBRDF(s, ShadePointLight(s, LIGHT(li)), viewDir);       \
-    for (uint li = (points); li < (points) + (spots); ++li) color += ShadeBRDF(s, ShadeSpotLight(s, LIGHT(li)), viewDir); \
-    for (uint li = (points) + (spots); li < (count); ++li) color += ShadeBRDF(s, ShadeDirectionalLight(LIGHT(li)), viewDir);
+    if ((LIGHT_TYPES & (1u << kLightPoint)) != 0u)                                                               \
+        for (uint li = 0u; li < (points); ++li) color += ShadeBRDF(s, ShadePointLight(s, LIGHT(li)), viewDir);   \
+    if ((LIGHT_TYPES & (1u << kLightSpot)) != 0u)                                                                \
+        for (uint li = (points); li < (points) + (spots); ++li)                                                  \
+            color += ShadeBRDF(s, ShadeSpotLight(s, LIGHT(li)), viewDir);                                        \
+    if ((LIGHT_TYPES & (1u << kLightDirectional)) != 0u)                                                         \
+        for (uint li = (points) + (spots); li < (count); ++li)                                                   \
+            color += ShadeBRDF(s, ShadeDirectionalLight(LIGHT(li)), viewDir);
 #endif

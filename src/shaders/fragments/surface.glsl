@@ -80,15 +80,22 @@ vec2 materialUvDelta(GpuMaterial m, vec2 d) { return vec2(dot(m.uvRow0.xy, d), d
 // Alpha testing (glTF alphaMode MASK), the same test in every raster pass
 // that decides visibility: the visibility and depth passes and the G-buffer.
 // `uv` is the base texture's own coordinates (baseTexCoord's set).
-bool alphaDiscardedAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
-    if (m.alphaCutoff < 0.0) return false;
+// The material's alpha: opacity times the base texture's alpha (also the
+// coverage of a transparent, alphaMode BLEND, material).
+float surfaceAlphaAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     float a = m.opacity;
     if (m.textured != 0u)
         a *= textureGrad(materialTexture, materialUv(m, uv), materialUvDelta(m, dUVdx), materialUvDelta(m, dUVdy)).a;
-    return a < m.alphaCutoff;
+    return a;
+}
+float surfaceAlpha(GpuMaterial m, ShadedVertex v, Footprint f) {
+    return surfaceAlphaAt(m, texCoordOf(m.baseTexCoord, v), texCoordDx(m.baseTexCoord, f), texCoordDy(m.baseTexCoord, f));
+}
+bool alphaDiscardedAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
+    return m.alphaCutoff >= 0.0 && surfaceAlphaAt(m, uv, dUVdx, dUVdy) < m.alphaCutoff;
 }
 bool alphaDiscarded(GpuMaterial m, ShadedVertex v, Footprint f) {
-    return alphaDiscardedAt(m, texCoordOf(m.baseTexCoord, v), texCoordDx(m.baseTexCoord, f), texCoordDy(m.baseTexCoord, f));
+    return m.alphaCutoff >= 0.0 && surfaceAlpha(m, v, f) < m.alphaCutoff;
 }
 
 // A map's texel at uv through its own KHR_texture_transform.

@@ -74,6 +74,11 @@ VB_CONST uint kBindLightingEmissive = 8u;
 // Set 1 of forward_pass.frag.glsl.
 VB_CONST uint kBindForwardTileLights = 0u;
 
+// Set 1 of transparent_pass.frag.glsl and transparent_composite.comp.glsl.
+VB_CONST uint kBindTransparentTileLights = 0u;  // the lists for transparent surfaces follow the opaque ones
+VB_CONST uint kBindCompositeLayers = 0u;        // resolved transparent accumulation: rgb, transmittance
+VB_CONST uint kBindCompositeColor = 1u;         // the opaque frame, composited in place
+
 // Set 1 of vis_readback.comp.glsl.
 VB_CONST uint kBindReadbackIds = 0u;
 VB_CONST uint kBindReadbackOut = 1u;
@@ -83,12 +88,14 @@ VB_CONST uint kSpecSurfaceShader = 0u;  // shading pass, surface passes: Surface
 VB_CONST uint kSpecVertexShader = 1u;   // shading pass, surface passes: VertexShader
 VB_CONST uint kSpecMaterialMaps = 4u;   // shading pass, surface passes: the kMap* bits of the material's textures
 VB_CONST uint kSpecGeometryByAddress = 5u;  // shading passes: vertices and indices by device address (GpuScene::geometryByAddress)
+VB_CONST uint kSpecLightTypes = 6u;      // passes that shade lights: bit 1 << kLight* per light type the scene has
 VB_CONST uint kSpecSamples = 2u;        // shading and lighting passes: samples per pixel
 VB_CONST uint kSpecAlphaTest = 3u;      // surface passes: alpha-masked materials discard
 VB_CONST uint kSpecEmissiveTarget = 3u; // lighting pass: the G-buffer has the emissive texel target
 VB_CONST uint kSpecTriBits = 0u;        // visibility pass: the ID split (id_encoding.h)
 VB_CONST uint kSpecWideIds = 1u;        // visibility pass: 64-bit IDs
 VB_CONST uint kSpecCorruptIds = 2u;     // visibility pass: the corrupted-ID test hook
+VB_CONST uint kSpecTransparentLists = 0u;  // light cull pass: also the tiles' lists for transparent surfaces
 
 // Vertex attribute locations (the Vertex struct, gpu_types.h).
 VB_CONST uint kAttribPosition = 0u;
