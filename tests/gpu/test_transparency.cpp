@@ -158,13 +158,14 @@ TEST_F(GpuTest, TransparentLayersCompositeLikeTheOracleAtFourSamples) {
     expectMatchesOracle(paneStack(), 4);
 }
 
-// The pane stack lit, with one light in front of the panes whose range ends
-// well before the wall: the opaque surfaces' light lists cull it, so only the
-// transparent surfaces' lists bring it to the pane.
-Scene litPane(bool blend, bool withPane) {
+// A lit pane with one light in front of it whose range ends well before the
+// wall: the opaque surfaces' light lists cull it, so only the transparent
+// surfaces' lists bring it to the pane. Without `wallBehind` the wall is a
+// small square in a corner and the pane stands over the background.
+Scene litPane(bool blend, bool withPane, bool wallBehind) {
     Scene s;
     s.name = "lit pane";
-    s.meshes = {unitQuad(14.0f), unitQuad(1.6f)};
+    s.meshes = {unitQuad(wallBehind ? 14.0f : 1.0f), unitQuad(1.6f)};
     Material wall;
     wall.name = "wall";
     wall.diffuse = {0.5f, 0.5f, 0.5f};
@@ -175,7 +176,7 @@ Scene litPane(bool blend, bool withPane) {
     pane.opacity = 0.4f;
     pane.blend = blend;
     s.materials.push_back(pane);
-    addInstance(s, 0, 0, {0, 0, -4});
+    addInstance(s, 0, 0, wallBehind ? glm::vec3(0, 0, -4) : glm::vec3(-8, 4, -4));
     if (withPane) addInstance(s, 1, 1, {0, 0, 0});
     Light near;
     near.position = {0.3f, 0.2f, 1.0f};
@@ -198,34 +199,38 @@ double linearAt(const Rgba8Image& img, uint32_t x, uint32_t y, int c) {
 }
 
 TEST_F(GpuTest, TransparentSurfacesGetTheLightsInFrontOfTheOpaqueDepth) {
-    const Scene blended = litPane(true, true), opaque = litPane(false, true), bare = litPane(false, false);
-    const Scene unlitPane = [] {
-        Scene s = litPane(false, true);
-        s.lights.erase(s.lights.begin());  // without the near light
-        return s;
-    }();
-    validateScene(blended);
-    for (uint32_t samples : {1u, 4u}) {
-        if (!supports(samples)) continue;
-        FrameSettings f = smallFrame(blended, samples);
-        GpuScene gb(gpu(), blended), go(gpu(), opaque), gn(gpu(), bare), gu(gpu(), unlitPane);
-        for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
-            const std::string label = fmt::format("{} {} spp", pipelineName(kind), samples);
-            Rgba8Image b = renderWith(kind, gb, f).image, o = renderWith(kind, go, f).image;
-            Rgba8Image n = renderWith(kind, gn, f).image, u = renderWith(kind, gu, f).image;
-            // Pixels on the pane near the light and far from it; each is the
-            // pane's lit color over what the bare wall shows there.
-            for (glm::uvec2 p : {glm::uvec2(164, 86), glm::uvec2(150, 100), glm::uvec2(176, 96)}) {
-                double gain = linearAt(o, p.x, p.y, 0) - linearAt(u, p.x, p.y, 0);
-                EXPECT_GT(gain, 0.05) << label << ": the near light should light the pane at " << p.x << "," << p.y;
-                for (int c = 0; c < 3; ++c) {
-                    double want = 0.4 * linearAt(o, p.x, p.y, c) + 0.6 * linearAt(n, p.x, p.y, c);
-                    EXPECT_NEAR(int(b.pixels[(size_t(p.y) * f.width + p.x) * 4 + c]), int(linearToSrgb8(float(want))), 3)
-                        << label << " pixel " << p.x << "," << p.y << " channel " << c;
+    for (bool wallBehind : {true, false}) {
+        const Scene blended = litPane(true, true, wallBehind), opaque = litPane(false, true, wallBehind);
+        const Scene bare = litPane(false, false, wallBehind);
+        const Scene unlitPane = [&] {
+            Scene s = litPane(false, true, wallBehind);
+            s.lights.erase(s.lights.begin());  // without the near light
+            return s;
+        }();
+        validateScene(blended);
+        for (uint32_t samples : {1u, 4u}) {
+            if (!supports(samples)) continue;
+            FrameSettings f = smallFrame(blended, samples);
+            GpuScene gb(gpu(), blended), go(gpu(), opaque), gn(gpu(), bare), gu(gpu(), unlitPane);
+            for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
+                const std::string label =
+                    fmt::format("{} {} spp, {}", pipelineName(kind), samples, wallBehind ? "wall behind" : "over background");
+                Rgba8Image b = renderWith(kind, gb, f).image, o = renderWith(kind, go, f).image;
+                Rgba8Image n = renderWith(kind, gn, f).image, u = renderWith(kind, gu, f).image;
+                // Pixels on the pane near the light and far from it; each is the
+                // pane's lit color over what is behind it without the pane.
+                for (glm::uvec2 p : {glm::uvec2(164, 86), glm::uvec2(150, 100), glm::uvec2(176, 96)}) {
+                    double gain = linearAt(o, p.x, p.y, 0) - linearAt(u, p.x, p.y, 0);
+                    EXPECT_GT(gain, 0.05) << label << ": the near light should light the pane at " << p.x << "," << p.y;
+                    for (int c = 0; c < 3; ++c) {
+                        double want = 0.4 * linearAt(o, p.x, p.y, c) + 0.6 * linearAt(n, p.x, p.y, c);
+                        EXPECT_NEAR(int(b.pixels[(size_t(p.y) * f.width + p.x) * 4 + c]), int(linearToSrgb8(float(want))), 3)
+                            << label << " pixel " << p.x << "," << p.y << " channel " << c;
+                    }
                 }
             }
+            expectSamePictures(gb, f, fmt::format("lit pane {} spp{}", samples, wallBehind ? "" : " over background"));
         }
-        expectSamePictures(gb, f, fmt::format("lit pane {} spp", samples));
     }
 }
 
