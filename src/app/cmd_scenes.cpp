@@ -2,6 +2,7 @@
 
 #include "app/commands.h"
 #include "scene/id_layout.h"
+#include "scene/layer_stats.h"
 #include "scene/load.h"
 #include "scene/procedural.h"
 
@@ -33,7 +34,22 @@ int runScenes(const CommonOptions& common, const std::vector<std::string>& names
         fmt::print("  {:<22} {}\n", "unique triangles", versus(s.uniqueTriangles, opt(&PaperStats::uniqueTriangles)));
         fmt::print("  {:<22} {}\n", "rasterized triangles", versus(s.rasterizedTriangles, opt(&PaperStats::rasterizedTriangles)));
         fmt::print("  {:<22} {:>12}\n", "instances", s.instances);
-        if (s.transparentInstances) fmt::print("  {:<22} {:>12}\n", "  transparent", s.transparentInstances);
+        if (s.transparentInstances) {
+            fmt::print("  {:<22} {:>12}\n", "  transparent", s.transparentInstances);
+            // At a quarter of 1080p: the distribution, not the exact pixels.
+            LayerStats layers = transparentLayerStats(scene, 480, 270);
+            fmt::print("  {:<22} mean {:.2f} per covered pixel, max {} (CPU raster, {}x{}, the scene's camera)\n",
+                       "transparent layers", layers.meanLayersPerCoveredPixel(), layers.maxLayers(), layers.width,
+                       layers.height);
+            std::string dist;
+            uint64_t over = 0;
+            for (size_t k = 0; k < layers.histogram.size(); ++k) {
+                if (k < 8) dist += fmt::format(" {}: {:.1f}%", k, 100.0 * layers.histogram[k] / layers.coveredPixels);
+                else over += layers.histogram[k];
+            }
+            if (layers.histogram.size() > 8) dist += fmt::format(" 8+: {:.1f}%", 100.0 * over / layers.coveredPixels);
+            fmt::print("  {:<22}{}\n", "  covered pixels with", dist);
+        }
         fmt::print("  {:<22} {:>12}\n", "materials", s.materials);
         fmt::print("  {:<22} {:>12}\n", "textures", s.textures);
         if (paper)

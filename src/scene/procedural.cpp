@@ -37,6 +37,7 @@ uint32_t sweepMaterials(const std::string& name) {
 bool isProceduralScene(const std::string& name) {
     for (const std::string& n : proceduralSceneNames())
         if (n == name) return true;
+    if (name == "glass") return true;
     try {
         return sweepMaterials(name) != 0;
     } catch (const Error&) {
@@ -48,12 +49,13 @@ Scene makeProceduralScene(const std::string& name) {
     if (name == "warehouse") return procgen::makeWarehouse();
     if (name == "ecosystem") return procgen::makeEcosystem();
     if (name == "spheres") return procgen::makeSpheres();
+    if (name == "glass") return procgen::makeGlass();
     if (uint32_t n = sweepMaterials(name)) {
         Scene s = procgen::makeSpheres(n);
         s.name = name;
         return s;
     }
-    throw Error(fmt::format("unknown scene '{}' (known: {}, spheres-<N>m with N materials)", name,
+    throw Error(fmt::format("unknown scene '{}' (known: {}, glass, spheres-<N>m with N materials)", name,
                             fmt::join(proceduralSceneNames(), ", ")));
 }
 

@@ -13,6 +13,7 @@ const std::vector<std::string>& proceduralSceneNames();  // warehouse, ecosystem
 // picture with 1, 4, ..., 1024 materials ("spheres-<N>m" for any N that is 1
 // or a multiple of 4 up to kMaxMaterials).
 const std::vector<std::string>& materialSweepSceneNames();
+// Also "glass" (transparency: an opaque room, tinted panes, soft particles).
 bool isProceduralScene(const std::string& name);
 // Throws vb::Error naming the known scenes if `name` is not one of them.
 Scene makeProceduralScene(const std::string& name);

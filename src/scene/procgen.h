@@ -102,5 +102,7 @@ Scene makeEcosystem();
 // a multiple of 4 splits the four into copies of identical parameters
 // ("spheres-<N>m", the material-count sweep).
 Scene makeSpheres(uint32_t materialCount = 4);
+// The transparency benchmark: an opaque room, tinted panes and soft particles.
+Scene makeGlass();
 
 }  // namespace vb::procgen

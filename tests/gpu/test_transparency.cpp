@@ -14,6 +14,7 @@
 #include "gltf_writer.h"
 #include "gpu_test.h"
 #include "raycast.h"
+#include "reference_check.h"
 #include "reference_renderer.h"
 #include "scene/gltf_loader.h"
 
@@ -279,6 +280,22 @@ TEST_F(GpuTest, GltfBlendMaterialsAreTransparentInEveryPipeline) {
         EXPECT_GT(c[0], 60) << "the back shows through";
         EXPECT_GT(c[1], 60) << "the glass adds its color";
         expectSamePictures(gs, f, fmt::format("glTF BLEND {} spp", samples));
+    }
+}
+
+// The benchmark's glass scene (up to 17 layers, textured soft particles, 24
+// lights): the pipelines against each other and against the CPU reference.
+TEST_F(GpuTest, GlassSceneIsTheSameTransparentPictureInEveryPipelineAndTheReference) {
+    const Scene& scene = paperScene("glass");
+    ref::Renderer reference(scene, 0.0f);
+    for (uint32_t samples : {1u, 4u}) {
+        if (!supports(samples)) continue;
+        FrameSettings f = smallFrame(scene, samples);
+        GpuScene gs(gpu(), scene);
+        expectSamePictures(gs, f, fmt::format("glass {} spp", samples), PictureBound{40.0, 0.001});
+        for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::Forward})
+            expectNearReference(reference, renderWith(kind, gs, f).image, f, kind,
+                                fmt::format("glass {} spp {}", samples, pipelineName(kind)), 40.0);
     }
 }
 

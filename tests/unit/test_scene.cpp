@@ -171,7 +171,7 @@ TEST(Procedural, NamesAndUnknownScene) {
     EXPECT_TRUE(isProceduralScene("spheres"));
     EXPECT_FALSE(isProceduralScene("Spheres"));
     EXPECT_EQ(errorOf([] { makeProceduralScene("x"); }),
-              "unknown scene 'x' (known: warehouse, ecosystem, spheres, spheres-<N>m with N materials)");
+              "unknown scene 'x' (known: warehouse, ecosystem, spheres, glass, spheres-<N>m with N materials)");
     EXPECT_FALSE(paperStats("x").has_value());
 }
 
