@@ -284,7 +284,7 @@ def targets(data):
             ratio = shade["spheres-1024m"] / shade["spheres-4m"]
             rows.append(("shading of spheres-1024m <= 1.1x spheres-4m (default strategy)", ratio <= 1.1,
                          f"{ratio:.2f}x ({shade['spheres-1024m']:.1f} vs {shade['spheres-4m']:.1f} ms)",
-                         "" if ratio <= 1.1 else "shading: per-material dispatches"))
+                         "" if ratio <= 1.1 else "shading: a fixed cost per (tile, material) pair of the worklist"))
     # Memory at 1080p, 8 samples, from each pipeline's bytes per sample.
     sc = data["scenes"][0]
     run = sc["runs"][-1]
@@ -302,6 +302,26 @@ def targets(data):
             gb = gb / per * 1920 * 1080 * 8
             rows.append(("G-buffer at 1080p, 8 spp = 398 MB", abs(gb - 398_131_200) < 1, f"{gb / MB:.1f} MB", ""))
     return rows
+
+
+def transparency(data):
+    """Scenes with transparent surfaces: the transparent pass and its layer
+    target beside each pipeline's frame (the sorted, forward-shaded baseline)."""
+    lines = []
+    for sc in data["scenes"]:
+        for run in sc["runs"]:
+            for pipe in run["pipelines"]:
+                ms = passes(pipe).get("transparency")
+                if ms is None:
+                    continue
+                res = {r["name"]: r["bytes"] for r in pipe["resources"]}
+                layers = sum(v for k, v in res.items() if k.startswith("transparent layers"))
+                lines.append(f"| {sc['name']} | {run['samples']} | {pipe['pipeline']} | {pipe['frame_median_ms']:.1f} | "
+                             f"{ms:.1f} | {100 * ms / pipe['frame_median_ms']:.0f}% | {layers / MIB:.1f} |")
+    if not lines:
+        return []
+    return ["| scene | spp | pipeline | frame ms | transparency ms | share | layer targets MiB |",
+            "|---|---|---|---|---|---|---|"] + lines
 
 
 def table(data):
@@ -348,6 +368,11 @@ def main(folder):
            "## Targets", "", "| target | met | measured | responsible |", "|---|---|---|---|"]
     for name, ok, value, why in targets(data):
         md.append(f"| {name} | {'yes' if ok else '**no**'} | {value} | {why} |")
+    trans = transparency(data)
+    if trans:
+        md += ["", "## Transparency", "",
+               "Transparent surfaces sorted back to front per instance and forward-shaded over the opaque frame, "
+               "the same pass in every pipeline (`render/common/transparent_pass`).", ""] + trans
     md += ["", "## All numbers", ""] + table(data)
     md += ["", "## Images", "", "![contact sheet](contact_sheet.png)", ""]
     (folder / "report.md").write_text("\n".join(md) + "\n")

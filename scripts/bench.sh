@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: builds visbuf and runs the paper's evaluation on the default
-# device (lavapipe without a GPU): the three scenes x visibility, G-buffer,
+# device (lavapipe without a GPU): the three scenes and glass x visibility, G-buffer,
 # forward and depth pipelines x every supported sample count at 1920x1080,
 # pipelines interleaved frame by frame. Then plots (paper Figures 5 and 6,
 # memory, a contact sheet) and out/bench/report.{md,html}.

@@ -31,7 +31,7 @@ struct RenderOptions {
 };
 
 struct BenchOptions {
-    std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres"};
+    std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres", "glass"};  // the paper's three, transparency
     std::vector<std::string> pipelines = pipelineNames();
     std::vector<uint32_t> samples = {1, 2, 4, 8};
     std::vector<std::string> shading = shadingNames();  // the visibility pipeline runs once per strategy
