@@ -1,7 +1,6 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
-#include <limits>
 #include <numeric>
 #include <set>
 
@@ -167,20 +166,12 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.triangleCount = scene.meshes[in.mesh].triangleCount();
         g.material = in.material;
         instances.push_back(g);
-        const Mesh& mesh = scene.meshes[in.mesh];
-        glm::vec3 lo(0.0f), hi(0.0f);
-        if (!mesh.vertices.empty()) lo = hi = mesh.vertices[0].position;
-        for (auto& v : mesh.vertices) lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
-        glm::vec3 wlo(std::numeric_limits<float>::max()), whi(-std::numeric_limits<float>::max());
-        for (int c = 0; c < 8; ++c) {
-            glm::vec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-            glm::vec3 w = glm::vec3(in.transform * glm::vec4(corner, 1.0f));
-            wlo = glm::min(wlo, w), whi = glm::max(whi, w);
-        }
-        boundsCentre_.push_back(0.5f * (wlo + whi));
         if (scene.materials[in.material].blend) {
             transparent_.push_back(i);
             transparentUsed.insert(in.material);
+            // The sort key of backToFront: where the mesh has no vertices, the instance's origin.
+            Bounds b = meshBounds(scene.meshes[in.mesh]);
+            transparentCentre_.push_back(b.empty() ? glm::vec3(in.transform[3]) : b.transformed(in.transform).centre());
         } else {
             used.insert(in.material);
         }
@@ -352,9 +343,9 @@ void GpuScene::setFrame(const FrameConstants& constants) {
 
 std::vector<uint32_t> GpuScene::backToFront(glm::vec3 eye) const {
     std::vector<std::pair<float, uint32_t>> keyed;
-    for (uint32_t i : transparent_) {
-        glm::vec3 d = boundsCentre_[i] - eye;
-        keyed.push_back({-glm::dot(d, d), i});
+    for (size_t k = 0; k < transparent_.size(); ++k) {
+        glm::vec3 d = transparentCentre_[k] - eye;
+        keyed.push_back({-glm::dot(d, d), transparent_[k]});
     }
     std::sort(keyed.begin(), keyed.end());
     std::vector<uint32_t> order;

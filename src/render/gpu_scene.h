@@ -100,8 +100,6 @@ public:
     // The vertices or indices exceed maxStorageBufferRange: the shading passes
     // read both by device address (kSpecGeometryByAddress).
     bool geometryByAddress() const { return geometryByAddress_; }
-    // Bit 1 << kLight* for each light type the scene has (kSpecLightTypes).
-    uint32_t lightTypes() const { return lightTypes_; }
     // The specialization constants every pass that shades this scene sets:
     // the light types and how geometry is read; with a material, also its
     // surface shader, vertex shader and maps.
@@ -128,13 +126,13 @@ private:
     SceneStats stats_;
     IdLayout ids_;
     std::vector<uint32_t> usedMaterials_, transparent_, transparentMaterials_;
-    std::vector<glm::vec3> boundsCentre_;  // per instance, world space
+    std::vector<glm::vec3> transparentCentre_;  // per transparent instance: its world bounds' centre
     FrameConstants lastFrame_{};
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
     bool geometryByAddress_ = false;
-    uint32_t lightTypes_ = 0;
+    uint32_t lightTypes_ = 0;  // bit 1 << kLight* for each light type the scene has (kSpecLightTypes)
     Buffer geometryPlaceholder_;  // bound in place of vertices and indices read by address
     std::vector<Image> textures_;
     Image white_;

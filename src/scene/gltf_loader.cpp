@@ -181,16 +181,6 @@ struct Decoded {
     double at(uint64_t i, int c) const { return values[i * uint64_t(comps) + uint64_t(c)]; }
 };
 
-struct Bounds {
-    glm::vec3 lo{std::numeric_limits<float>::max()};
-    glm::vec3 hi{-std::numeric_limits<float>::max()};
-    bool empty() const { return lo.x > hi.x; }
-    void add(const glm::vec3& p) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-};
-
 class GltfLoader {
 public:
     explicit GltfLoader(std::string path) : path_(std::move(path)) {}
@@ -906,9 +896,7 @@ private:
         }
         mesh.indices = std::move(tris);
 
-        Bounds b;
-        for (const Vertex& v : mesh.vertices) b.add(v.position);
-        meshBounds_.push_back(b);
+        meshBounds_.push_back(meshBounds(mesh));
         meshTangents_.push_back(hasTangent);
         scene_.meshes.push_back(std::move(mesh));
         return int32_t(scene_.meshes.size() - 1);
@@ -1315,12 +1303,8 @@ private:
     Bounds worldBounds() const {
         Bounds b;
         for (const Instance& inst : scene_.instances) {
-            const Bounds& mb = meshBounds_[inst.mesh];
-            for (int corner = 0; corner < 8; ++corner) {
-                glm::vec3 p((corner & 1) ? mb.hi.x : mb.lo.x, (corner & 2) ? mb.hi.y : mb.lo.y,
-                            (corner & 4) ? mb.hi.z : mb.lo.z);
-                b.add(glm::vec3(inst.transform * glm::vec4(p, 1.0f)));
-            }
+            Bounds w = meshBounds_[inst.mesh].transformed(inst.transform);
+            b.add(w.lo), b.add(w.hi);
         }
         if (b.empty()) b.add(glm::vec3(0.0f));
         return b;

@@ -191,6 +191,21 @@ void validateScene(const Scene& scene) {
     }
 }
 
+Bounds Bounds::transformed(const glm::mat4& m) const {
+    Bounds b;
+    for (int corner = 0; corner < 8; ++corner) {
+        glm::vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+        b.add(glm::vec3(m * glm::vec4(p, 1.0f)));
+    }
+    return b;
+}
+
+Bounds meshBounds(const Mesh& mesh) {
+    Bounds b;
+    for (const Vertex& v : mesh.vertices) b.add(v.position);
+    return b;
+}
+
 glm::vec3 worldPosition(const Scene& scene, const Instance& inst, const Vertex& v, float time) {
     glm::vec3 world = glm::vec3(inst.transform * glm::vec4(v.position, 1.0f));
     const Material& mat = scene.materials[inst.material];

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -193,6 +194,21 @@ void validateScene(const Scene& scene);
 // Finite values, 0 < fov < 180, 0 < near < far, position != target, up not
 // parallel to the view direction. Throws vb::Error naming the problem.
 void validateCamera(const Camera& camera);
+
+// Axis-aligned box, empty until a point is added.
+struct Bounds {
+    glm::vec3 lo{std::numeric_limits<float>::max()};
+    glm::vec3 hi{-std::numeric_limits<float>::max()};
+    bool empty() const { return lo.x > hi.x; }
+    void add(const glm::vec3& p) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    glm::vec3 centre() const { return 0.5f * (lo + hi); }
+    // The box around this (non-empty) box's eight corners under `m`.
+    Bounds transformed(const glm::mat4& m) const;
+};
+Bounds meshBounds(const Mesh& mesh);  // of its vertex positions
 
 // World-space position of a vertex of an instance at `time`, running the
 // material's vertex shader on the CPU (same code as the GPU, foliage.h).

@@ -37,7 +37,7 @@ Radiance ShadeDirectionalLight(GpuLight l) {
 
 // The light types the scene has (bit 1 << kLight*): a type it lacks has no
 // loop, as a loop whose count is zero at run time still costs its tests, and
-// its code pressures registers, every pixel (GpuScene::lightTypes).
+// its code pressures registers, every pixel (GpuScene::specConstants).
 layout(constant_id = kSpecLightTypes) const uint LIGHT_TYPES = 7u;
 
 // A tile's lights added to `color`, one loop per type over the list's ranges

@@ -77,11 +77,9 @@ vec2 materialUv(GpuMaterial m, vec2 uv) {
 }
 vec2 materialUvDelta(GpuMaterial m, vec2 d) { return vec2(dot(m.uvRow0.xy, d), dot(m.uvRow1.xy, d)) * m.params.xy; }
 
-// Alpha testing (glTF alphaMode MASK), the same test in every raster pass
-// that decides visibility: the visibility and depth passes and the G-buffer.
-// `uv` is the base texture's own coordinates (baseTexCoord's set).
 // The material's alpha: opacity times the base texture's alpha (also the
-// coverage of a transparent, alphaMode BLEND, material).
+// coverage of a transparent, alphaMode BLEND, material). `uv` is the base
+// texture's own coordinates (baseTexCoord's set).
 float surfaceAlphaAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     float a = m.opacity;
     if (m.textured != 0u)
@@ -91,6 +89,8 @@ float surfaceAlphaAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
 float surfaceAlpha(GpuMaterial m, ShadedVertex v, Footprint f) {
     return surfaceAlphaAt(m, texCoordOf(m.baseTexCoord, v), texCoordDx(m.baseTexCoord, f), texCoordDy(m.baseTexCoord, f));
 }
+// Alpha testing (glTF alphaMode MASK), the same test in every raster pass
+// that decides visibility: the visibility and depth passes and the G-buffer.
 bool alphaDiscardedAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     return m.alphaCutoff >= 0.0 && surfaceAlphaAt(m, uv, dUVdx, dUVdy) < m.alphaCutoff;
 }
