@@ -59,6 +59,8 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
         throw Error("--view and --dump-ids read the visibility buffer: use them with --pipeline visibility");
     if (o.out.empty() && !(kinds.size() == 1 && kinds[0] == PipelineKind::Depth))
         throw Error("--out FILE.png is required (only --pipeline depth renders no image)");
+    for (PipelineKind k : kinds)
+        if (k != PipelineKind::Depth) requireTransparency(k, parseTransparency(o.transparency));
     checkWritable(o.out, "image");
     checkWritable(o.dumpIds, "ID dump");
     checkWritable(o.stats, "statistics");
@@ -78,6 +80,8 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.camera = camera;
     fs.shadingStats = !o.stats.empty() || o.view == "samples";
     fs.shading = o.shading.empty() ? defaultShading(ctx.info(), o.samples) : parseShading(o.shading);
+    fs.transparency = parseTransparency(o.transparency);
+    fs.oitNodesPerPixel = o.oitNodesPerPixel;
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 
@@ -114,6 +118,11 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
                    o.width, o.height, o.samples, ctx.info().name, t.frame(), o.frames);
         for (auto& name : t.order)
             if (name != "frame") fmt::print("  {:<32} {:9.3f} ms\n", name, median(t.ms.at(name)));
+        if (auto oit = readOit(ctx, *renderers[k], false))
+            fmt::print("  transparent lists: {} layers, at most {} in a pixel; {} pixels past {} (nearer {} kept); "
+                       "{} fragments dropped (pool of {} nodes full)\n",
+                       oit->layers, oit->maxLayers, oit->overflowPixels, vbgl::kOitMaxLayers, vbgl::kOitMaxLayers,
+                       oit->dropped(), oit->capacity);
     }
     nlohmann::json comparisons = nlohmann::json::array();
     if (all) {
@@ -171,6 +180,17 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
             j["dropped_light_entries"] = readback.droppedLights;
             // (tile, material) pairs: the shading work that grows with the materials per tile.
             j["worklist_records"] = readback.worklist.recordCount;
+            if (auto oit = readOit(ctx, *visibility, true)) {
+                // The overflow policy at work: dropped fragments and pixels past kOitMaxLayers.
+                j["transparent_lists"] = {{"node_capacity", oit->capacity},
+                                          {"nodes_requested", oit->requested},
+                                          {"nodes_dropped_pool_full", oit->dropped()},
+                                          {"layers", oit->layers},
+                                          {"listed_pixels", oit->listedPixels},
+                                          {"max_layers_per_pixel", oit->maxLayers},
+                                          {"layers_composited_per_pixel", vbgl::kOitMaxLayers},
+                                          {"overflow_pixels", oit->overflowPixels}};
+            }
         }
         j["pipelines"] = pipelines;
         if (all) j["comparisons"] = comparisons;

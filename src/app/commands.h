@@ -6,6 +6,7 @@
 
 #include "gpu/context.h"
 #include "render/shading_strategy.h"
+#include "render/transparency.h"
 #include "render/targets.h"
 #include "scene/scene.h"
 #include "view/viewer.h"
@@ -27,6 +28,8 @@ struct RenderOptions {
     uint32_t samples = 1, width = 1920, height = 1080;
     std::string out, camera, view, dumpIds, stats;
     std::string shading;  // empty: defaultShading()
+    std::string transparency = "sorted";
+    float oitNodesPerPixel = 4.0f;
     uint32_t warmup = 0, frames = 1;
 };
 
@@ -35,6 +38,8 @@ struct BenchOptions {
     std::vector<std::string> pipelines = pipelineNames();
     std::vector<uint32_t> samples = {1, 2, 4, 8};
     std::vector<std::string> shading = shadingNames();  // the visibility pipeline runs once per strategy
+    // Every pipeline draws sorted; the visibility pipeline (default strategy) runs once more per other method.
+    std::vector<std::string> transparency = transparencyNames();
     uint32_t width = 1920, height = 1080;
     uint32_t warmup = 1, frames = 5;
     bool quick = false;

@@ -56,6 +56,16 @@ int main(int argc, char** argv) {
                                    "sample where the device supports it, paper above)",
                                    fmt::join(vb::shadingNames(), "|")))
         ->check(CLI::IsMember(vb::shadingNames()));
+    render->add_option("--transparency", ro.transparency,
+                       fmt::format("how transparent (glTF BLEND) surfaces are drawn: {} (sorted: every pipeline; "
+                                   "oit: per-pixel lists, the visibility pipeline)",
+                                   fmt::join(vb::transparencyNames(), "|")))
+        ->check(CLI::IsMember(vb::transparencyNames()))
+        ->capture_default_str();
+    render->add_option("--oit-nodes", ro.oitNodesPerPixel,
+                       "the oit method's node pool, in layers per pixel (fragments past it are dropped and counted)")
+        ->check(CLI::Range(0.0f, 64.0f))
+        ->capture_default_str();
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -78,6 +88,12 @@ int main(int argc, char** argv) {
     bench->add_option("--shading", bo.shading, "shading strategies of the visibility pipeline (each runs as a pipeline)")
         ->delimiter(',')
         ->check(CLI::IsMember(vb::shadingNames()))
+        ->capture_default_str();
+    bench->add_option("--transparency", bo.transparency,
+                      "transparency methods: the visibility pipeline runs once more per method other than sorted "
+                      "on scenes with transparent surfaces")
+        ->delimiter(',')
+        ->check(CLI::IsMember(vb::transparencyNames()))
         ->capture_default_str();
     bench->add_option("--samples", bo.samples, "sample counts (unsupported ones are skipped and reported)")
         ->delimiter(',')->capture_default_str();
@@ -111,6 +127,10 @@ int main(int argc, char** argv) {
                      fmt::format("initial shading strategy of the visibility pipeline: {} (default: as render's)",
                                  fmt::join(vb::shadingNames(), "|")))
         ->check(CLI::IsMember(vb::shadingNames()));
+    view->add_option("--transparency", vo.transparency,
+                     fmt::format("initial transparency method: {}", fmt::join(vb::transparencyNames(), "|")))
+        ->check(CLI::IsMember(vb::transparencyNames()))
+        ->capture_default_str();
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();

@@ -9,6 +9,7 @@
 
 #include "gpu/pipeline.h"
 #include "render/shading_strategy.h"
+#include "render/transparency.h"
 #include "scene/id_layout.h"
 #include "scene/scene.h"
 #include "shared/bindings.h"
@@ -36,6 +37,8 @@ struct FrameSettings {
     bool corruptIds = false;     // test hook: the visibility pass writes corrupted IDs (visibility_pass.frag.glsl)
     // The visibility pipeline's shading; the CLI, bench and viewer pass defaultShading().
     ShadingStrategy shading = ShadingStrategy::Paper;
+    TransparencyMethod transparency = TransparencyMethod::Sorted;
+    float oitNodesPerPixel = 4.0f;  // the OIT node pool, per pixel of the frame (capped by maxStorageBufferRange)
 };
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).

@@ -9,6 +9,8 @@
 #include "render/gbuffer/lighting_pass.h"
 #include "render/renderer.h"
 #include "render/visibility/material_depth_pass.h"
+#include "render/visibility/oit_shading_pass.h"
+#include "render/visibility/oit_visibility_pass.h"
 #include "render/visibility/shading_pass.h"
 #include "render/visibility/shading_raster_pass.h"
 #include "render/visibility/visibility_pass.h"
@@ -41,6 +43,9 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     // A strategy other than the default is a pipeline of its own in the bench and the images.
     if (kind == PipelineKind::Visibility && s.shading != defaultShading(ctx.info(), s.samples))
         d.name += ":" + shadingName(s.shading);
+    const bool transparency = kind != PipelineKind::Depth && scene.hasTransparency();
+    if (transparency) requireTransparency(kind, s.transparency);
+    if (transparency && s.transparency != TransparencyMethod::Sorted) d.name += "+" + transparencyName(s.transparency);
     d.targets = pipelineTargets(kind, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
     switch (kind) {
         case PipelineKind::Visibility:  // the paper (Figure 2, bottom)
@@ -61,9 +66,19 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
             d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::DepthOnly));
             break;
     }
+    if (!transparency) return d;
+    if (s.transparency == TransparencyMethod::Oit) {
+        // The transparent layers' IDs listed per pixel after the opaque ones,
+        // resolved and shaded through their own worklist after the opaque shading.
+        auto at = d.passes.begin() + 1;  // after the visibility pass
+        d.passes.insert(at, std::make_unique<OitVisibilityPass>(ctx, scene, s));
+        d.passes.push_back(std::make_unique<OitResolvePass>(ctx, scene, s));
+        d.passes.push_back(std::make_unique<WorklistPass>(ctx, scene, s, WorklistSource::OitLists));
+        d.passes.push_back(std::make_unique<OitShadingPass>(ctx, scene, s));
+        return d;
+    }
     // Transparent surfaces over the opaque frame, the same pass in every pipeline with a color.
-    if (kind != PipelineKind::Depth && scene.hasTransparency())
-        d.passes.push_back(std::make_unique<TransparentPass>(ctx, scene, s));
+    d.passes.push_back(std::make_unique<TransparentPass>(ctx, scene, s));
     return d;
 }
 

@@ -33,6 +33,16 @@ inline constexpr const char* kShadingColorMultisampled = "shading color (multisa
 // Transparent surfaces over the opaque frame (common/transparent_pass).
 inline constexpr const char* kTransparentLayers = "transparent layers";  // RGBA16F: what they add, transmittance
 inline constexpr const char* kTransparentLayersMultisampled = "transparent layers (multisampled)";
+// Order-independent transparency (visibility/oit_*): per-pixel lists of the
+// transparent layers, and the worklist of their materials.
+inline constexpr const char* kOitHeads = "transparent list heads";   // uint per pixel
+inline constexpr const char* kOitNodes = "transparent list nodes";   // OitNode pool
+inline constexpr const char* kOitCounters = "transparent list counters";  // OitCounters
+inline constexpr const char* kOitWorklistCounters = "transparent worklist counters";
+inline constexpr const char* kOitWorklistRecords = "transparent worklist records";
+inline constexpr const char* kOitTileList = "transparent tile list";
+inline constexpr const char* kOitDispatchArgs = "transparent dispatch arguments";
+inline constexpr const char* kOitDrawArgs = "transparent draw arguments";
 inline constexpr const char* kShadingCounts = "shading-sample counts"; // uint per pixel (FrameSettings::shadingStats)
 inline constexpr const char* kBarycentrics = "barycentrics";           // vec2 per pixel (FrameSettings::barycentrics)
 

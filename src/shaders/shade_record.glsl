@@ -6,7 +6,8 @@
 // VERTEX_SHADER, TILE_LIGHT_COUNT, TILE_POINT_LIGHTS, TILE_SPOT_LIGHTS (the
 // list's counts, gpu_types.h) and TILE_LIGHT(i) (the i-th light of the
 // tile's list: group-shared or straight from the list) and binds the
-// barycentrics buffer.
+// barycentrics buffer, unless it defines NO_BARYCENTRICS (the record is not
+// the pixel's opaque surface).
 #ifndef VB_SHADE_RECORD_GLSL
 #define VB_SHADE_RECORD_GLSL
 #include "intersect.glsl"
@@ -72,7 +73,9 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     f.dUV1dy = (by.x * v0.uv1 + by.y * v1.uv1 + by.z * v2.uv1) - v.uv1;
     f.dPdx = (bx.x * v0.local + bx.y * v1.local + bx.z * v2.local) - v.local;
     f.dPdy = (by.x * v0.local + by.y * v1.local + by.z * v2.local) - v.local;
+#ifndef NO_BARYCENTRICS
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
+#endif
 
     vec3 viewDir = normalize(origin - v.local);
     Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, f);

@@ -4,9 +4,10 @@
 vb_shader(visibility_pass.vert.glsl VARIANT opaque MASKED=0 VARIANT masked MASKED=1)
 vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 VARIANT ids_masked MASKED=1 DEPTH_ONLY=0
           VARIANT depth_masked MASKED=1 DEPTH_ONLY=1)
-foreach(s light_cull_pass worklist_build shading_pass shading_pixel vis_readback)
+foreach(s light_cull_pass shading_pass shading_pixel vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()
+vb_shader(worklist_build.comp.glsl VARIANT ms0 MS=0 OIT=0 VARIANT ms1 MS=1 OIT=0 VARIANT oit MS=0 OIT=1)
 vb_shader(worklist_sort.comp.glsl)
 # Material-depth shading strategy.
 vb_shader(fullscreen.vert.glsl)
@@ -20,4 +21,8 @@ vb_shader(forward_pass.frag.glsl)
 # Transparent surfaces over the opaque frame, in every pipeline.
 vb_shader(transparent_pass.frag.glsl)
 vb_shader(transparent_composite.comp.glsl)
+# Order-independent transparency in the visibility pipeline.
+vb_shader(oit_visibility.frag.glsl)
+vb_shader(oit_resolve.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
+vb_shader(oit_shading.comp.glsl)
 vb_shader(lighting_pass.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)

@@ -6,11 +6,19 @@
 // its own material bitmask in group-shared memory: no barriers, and one
 // global atomic per tile, so the fixed cost of a workgroup is paid once for
 // many tiles and a tile costs what its samples cost.
+// OIT builds read the transparent layers' per-pixel lists instead
+// (oit_visibility.frag.glsl): a tile's records are the materials of its
+// layers that the resolve gave a weight.
 #include "common.glsl"
 #include "vis_sampling.glsl"
 
 layout(local_size_x = kCullTilesPerGroup) in;
+#if OIT
+layout(set = kSetPass, binding = kBindWorklistOitHeads, scalar) readonly buffer Heads { uint heads[]; };
+layout(set = kSetPass, binding = kBindWorklistOitNodes, scalar) readonly buffer Nodes { OitNode nodes[]; };
+#else
 layout(set = kSetPass, binding = kBindWorklistIds) uniform VB_USAMPLER visIds;
+#endif
 layout(set = kSetPass, binding = kBindWorklistWork, scalar) buffer Work { WorklistHeader header; MaterialWork work[]; };
 layout(set = kSetPass, binding = kBindWorklistRecords, scalar) writeonly buffer Records { uvec2 records[]; };
 layout(push_constant, scalar) uniform Push { WorklistPush pc; };
@@ -32,9 +40,16 @@ void main() {
     uvec2 last = uvec2(kBackgroundId);
     uint lastMaterial = kBackgroundId, count = 0u;
     for (int y = q0.y; y < q1.y; ++y)
-        for (int x = q0.x; x < q1.x; ++x)
+        for (int x = q0.x; x < q1.x; ++x) {
+#if OIT
+            uint n = heads[y * frame.width + x];
+            for (uint prev = n + 1u; n != kOitEnd && n < prev; prev = n, n = nodes[n].next) {
+                if ((nodes[n].cover >> 16) == 0u) continue;  // weighs nothing: not shaded
+                uvec2 raw = uvec2(nodes[n].id, kBackgroundId);
+#else
             for (uint s = 0; s < frame.samples; ++s) {
                 uvec2 raw = VB_FETCH(visIds, ivec2(x, y), s).xy;
+#endif
                 if (raw == last) continue;
                 last = raw;
                 uvec2 id = decodeSample(raw);
@@ -46,6 +61,7 @@ void main() {
                 if ((sMask[mask0 + (m >> 5)] & bit) == 0u) count++;
                 sMask[mask0 + (m >> 5)] |= bit;
             }
+        }
     if (count == 0u) return;  // background tile: no records
 
     // The sort counts records per material, so no two tiles contend on a material's counter.

@@ -169,6 +169,7 @@ bool Overlay::build(ViewSettings& s, const ViewStatus& st, const ScriptedMouse& 
         combo("pipeline (F2)", s.pipeline, pipes);
         if (combo("samples (F3)", sampleIndex, samples)) s.samples = st.supportedSamples[sampleIndex];
         combo("shading strategy", s.shading, shadingNames());
+        combo("transparency", s.transparency, transparencyNames());
         combo("resolution scale (F5)", s.scale, scales);
         combo("debug view (F4)", s.debugView, debugViewNames());
         size_t mode = s.cameraMode == CameraMode::Fly ? 0 : 1;

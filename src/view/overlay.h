@@ -25,6 +25,7 @@ struct ViewSettings {
     size_t pipeline = 0;  // into viewPipelines()
     uint32_t samples = 1;
     size_t shading = 0;   // into allShadingStrategies() (the visibility pipeline's)
+    size_t transparency = 0;  // into transparencyNames(); pipelines without the method draw sorted
     size_t scale = 3;     // into resolutionScales() (1.0)
     size_t debugView = 0; // into debugViewNames()
     CameraMode cameraMode = CameraMode::Fly;

@@ -13,6 +13,7 @@ struct RendererKey {
     PipelineKind pipeline = PipelineKind::Visibility;
     uint32_t samples = 1, width = 0, height = 0;
     ShadingStrategy shading = ShadingStrategy::Paper;
+    TransparencyMethod transparency = TransparencyMethod::Sorted;
     bool shadingStats = false;
     bool operator==(const RendererKey&) const = default;
 };

@@ -128,6 +128,7 @@ Viewer::Viewer(ContextOptions base, const ViewerOptions& o, std::vector<ScriptEv
     settings_.shading = indexOf(shadingNames(),
                                 o.shading.empty() ? shadingName(defaultShading(ctx_.info(), o.samples)) : o.shading,
                                 "shading strategy");
+    settings_.transparency = indexOf(transparencyNames(), o.transparency, "transparency method");
     auto sc = std::find(resolutionScales().begin(), resolutionScales().end(), o.scale);
     settings_.scale = size_t(sc - resolutionScales().begin());
     settings_.debugView = indexOf(debugViewNames(), o.debugView, "debug view");
@@ -161,6 +162,9 @@ RendererKey Viewer::wantedKey() const {
     k.pipeline = viewPipelines()[settings_.pipeline];
     k.samples = settings_.samples;
     k.shading = allShadingStrategies()[settings_.shading];
+    // A method the pipeline lacks (oit outside the visibility pipeline) draws sorted.
+    k.transparency = parseTransparency(transparencyNames()[settings_.transparency]);
+    if (!pipelineHasTransparency(k.pipeline, k.transparency)) k.transparency = TransparencyMethod::Sorted;
     k.width = std::max(1u, uint32_t(std::lround(double(e.width) * s)));
     k.height = std::max(1u, uint32_t(std::lround(double(e.height) * s)));
     k.shadingStats = debugViewNames()[settings_.debugView] == "samples";
@@ -173,6 +177,7 @@ FrameSettings Viewer::frameSettings(const RendererKey& k) const {
     fs.height = k.height;
     fs.samples = k.samples;
     fs.shading = k.shading;
+    fs.transparency = k.transparency;
     fs.time = o_.time;
     fs.camera = camera_.camera();
     fs.shadingStats = k.shadingStats;
@@ -256,9 +261,10 @@ void Viewer::reconcileSettings() {
 bool Viewer::ensureRenderer() {
     const RendererKey want = wantedKey();
     if (renderer_ && want == rendererKey_) return true;
-    auto describe = [](const RendererKey& k) {
-        return fmt::format("{}, {} spp, {}x{}{}{}", pipelineName(k.pipeline), k.samples, k.width, k.height,
+    auto describe = [this](const RendererKey& k) {
+        return fmt::format("{}, {} spp, {}x{}{}{}{}", pipelineName(k.pipeline), k.samples, k.width, k.height,
                            k.pipeline == PipelineKind::Visibility ? ", " + shadingName(k.shading) + " shading" : "",
+                           gpuScene_.hasTransparency() ? ", " + transparencyName(k.transparency) + " transparency" : "",
                            k.shadingStats ? ", shading statistics" : "");
     };
     if (Renderer* cached = cache_.find(want)) {

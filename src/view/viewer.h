@@ -15,6 +15,7 @@ struct ViewerOptions {
     std::string pipeline = "visibility";
     uint32_t samples = 1, width = 1280, height = 720;
     std::string shading;              // the visibility pipeline's strategy; empty: the default
+    std::string transparency = "sorted";  // the transparency method (render/transparency.h)
     float scale = 1.0f;               // one of resolutionScales()
     std::string debugView = "shaded";
     std::string camera;               // camera JSON (scene_io.h); empty: the scene's

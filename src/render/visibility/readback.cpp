@@ -67,6 +67,35 @@ std::vector<uint32_t> readRawIds(const Context& ctx, const Renderer& r) {
     return single;
 }
 
+std::vector<vbgl::OitNode> OitReadback::list(uint32_t x, uint32_t y, uint32_t width) const {
+    std::vector<vbgl::OitNode> out;
+    uint32_t n = heads.at(size_t(y) * width + x);
+    for (uint32_t prev = n + 1; n != vbgl::kOitEnd && n < prev && n < nodes.size(); prev = n, n = nodes[n].next)
+        out.push_back(nodes[n]);
+    return out;
+}
+
+std::unique_ptr<OitReadback> readOit(const Context& ctx, const Renderer& p, bool lists) {
+    const FrameGraph& g = p.graph();
+    const Buffer* counters = g.findBuffer(res::kOitCounters);
+    if (!counters) return nullptr;
+    auto out = std::make_unique<OitReadback>();
+    const Buffer& nodes = g.buffer(res::kOitNodes);
+    out->capacity = uint32_t(nodes.size() / sizeof(vbgl::OitNode));
+    const auto c = readBufferAs<vbgl::OitCounters>(ctx, *counters).at(0);
+    out->requested = c.nodes;
+    out->overflowPixels = c.overflowPixels;
+    out->maxLayers = c.maxLayers;
+    out->layers = c.layers;
+    if (lists) {
+        out->heads = readBufferAs<uint32_t>(ctx, g.buffer(res::kOitHeads));
+        out->nodes = readBufferAs<vbgl::OitNode>(ctx, nodes);
+        out->listedPixels = uint64_t(std::count_if(out->heads.begin(), out->heads.end(),
+                                                   [](uint32_t h) { return h != vbgl::kOitEnd; }));
+    }
+    return out;
+}
+
 FrameReadback readFrame(const Context& ctx, const Renderer& p) {
     const FrameSettings& s = p.settings();
     const GpuScene& gs = p.scene();

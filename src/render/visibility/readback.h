@@ -3,6 +3,7 @@
 // false-color debug views.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,24 @@ struct FrameReadback {
     double shadingSamplesPerCoveredPixel() const;
     uint64_t coveredPixels() const;
 };
+
+// The transparent layers' per-pixel lists of --transparency oit
+// (visibility/oit_visibility_pass.h) and their counters.
+struct OitReadback {
+    uint32_t capacity = 0;        // nodes the pool holds
+    uint32_t requested = 0;       // fragments that asked for a node
+    uint32_t overflowPixels = 0;  // pixels with more than kOitMaxLayers layers (those behind are dropped)
+    uint32_t maxLayers = 0;       // the most layers of one pixel
+    uint64_t layers = 0;          // layers in the lists, all pixels
+    uint64_t listedPixels = 0;    // pixels with at least one layer (with `lists`)
+    std::vector<uint32_t> heads;         // per pixel (with `lists`)
+    std::vector<vbgl::OitNode> nodes;    // the pool (with `lists`)
+    uint32_t dropped() const { return requested > capacity ? requested - capacity : 0; }  // the pool was full
+    // Pixel (x, y)'s nodes, newest first, as the list links them.
+    std::vector<vbgl::OitNode> list(uint32_t x, uint32_t y, uint32_t width) const;
+};
+// Null for a pipeline without the lists.
+std::unique_ptr<OitReadback> readOit(const Context& ctx, const Renderer& pipeline, bool lists);
 
 // After Renderer::render() of a pipeline with a visibility buffer and a
 // worklist (the visibility pipeline, or one assembled from its passes).

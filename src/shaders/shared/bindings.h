@@ -40,6 +40,8 @@ VB_CONST uint kBindWorklistRecords = 2u;
 VB_CONST uint kBindWorklistTileList = 3u;
 VB_CONST uint kBindWorklistDispatch = 4u;
 VB_CONST uint kBindWorklistDraws = 5u;
+VB_CONST uint kBindWorklistOitHeads = 6u;  // the OIT variant reads the transparent layers' lists instead of the IDs
+VB_CONST uint kBindWorklistOitNodes = 7u;
 
 // Set 1 of shading_pass.comp.glsl.
 VB_CONST uint kBindShadingIds = 0u;
@@ -79,6 +81,17 @@ VB_CONST uint kBindTransparentTileLights = 0u;  // the lists for transparent sur
 VB_CONST uint kBindCompositeLayers = 0u;        // resolved transparent accumulation: rgb, transmittance
 VB_CONST uint kBindCompositeColor = 1u;         // the opaque frame, composited in place
 
+// Set 1 of the order-independent transparency passes (oit_visibility.frag,
+// oit_resolve.comp, oit_shading.comp; worklist_build.comp's OIT variant).
+VB_CONST uint kBindOitHeads = 0u;     // uint per pixel: its newest node or kOitEnd
+VB_CONST uint kBindOitNodes = 1u;     // OitNode[] pool
+VB_CONST uint kBindOitCounters = 2u;  // OitCounters
+VB_CONST uint kBindOitDepth = 3u;     // resolve: the opaque depth per sample
+VB_CONST uint kBindOitColor = 4u;     // resolve, shading: the opaque frame, composited in place
+VB_CONST uint kBindOitWork = 5u;      // shading: the transparent layers' worklist (WorklistHeader + MaterialWork[])
+VB_CONST uint kBindOitTileList = 6u;  // shading: its tiles packed by material
+VB_CONST uint kBindOitTileLights = 7u;  // shading: the tiles' lists for transparent surfaces follow the opaque ones
+
 // Set 1 of vis_readback.comp.glsl.
 VB_CONST uint kBindReadbackIds = 0u;
 VB_CONST uint kBindReadbackOut = 1u;
@@ -96,6 +109,7 @@ VB_CONST uint kSpecTriBits = 0u;        // visibility pass: the ID split (id_enc
 VB_CONST uint kSpecWideIds = 1u;        // visibility pass: 64-bit IDs
 VB_CONST uint kSpecCorruptIds = 2u;     // visibility pass: the corrupted-ID test hook
 VB_CONST uint kSpecTransparentLists = 0u;  // light cull pass: also the tiles' lists for transparent surfaces
+VB_CONST uint kSpecOitCapacity = 3u;       // OIT visibility pass: the node pool's size
 
 // Vertex attribute locations (the Vertex struct, gpu_types.h).
 VB_CONST uint kAttribPosition = 0u;

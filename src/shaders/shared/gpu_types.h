@@ -211,6 +211,25 @@ struct ShadingPush {
     uint material;
 };
 
+// Order-independent transparency (render/visibility/oit_*): per pixel, a
+// linked list of the transparent fragments in front of the opaque depth,
+// 8 bytes of depth and ID per layer plus 8 of link, coverage and alpha.
+VB_CONST uint kOitEnd = 0xFFFFFFFFu;  // a list's end, and an empty pixel's head
+VB_CONST uint kOitMaxLayers = 16u;    // the nearest layers composited per pixel; those behind are dropped, counted
+struct OitNode {
+    float depth;  // window depth of the fragment
+    uint id;      // the packed 32-bit visibility ID (id_encoding.h)
+    uint next;    // the pixel's next node, always an older (smaller) index, or kOitEnd
+    uint cover;   // bits 0-7: samples covered; bits 16-31: unorm16 alpha, after the resolve its weight in the pixel
+};
+
+struct OitCounters {
+    uint nodes;           // fragments that asked for a node; those past the pool's capacity were dropped
+    uint overflowPixels;  // pixels with more than kOitMaxLayers nodes
+    uint maxLayers;       // the most nodes of one pixel
+    uint layers;          // nodes in the lists, summed over the pixels
+};
+
 VB_NAMESPACE_END
 
 #ifdef __cplusplus
@@ -227,5 +246,7 @@ static_assert(sizeof(vbgl::DispatchArgs) == 12);
 static_assert(sizeof(vbgl::DrawArgs) == 16);
 static_assert(sizeof(vbgl::WorklistPush) == 8);
 static_assert(sizeof(vbgl::ShadingPush) == 4);
+static_assert(sizeof(vbgl::OitNode) == 16);
+static_assert(sizeof(vbgl::OitCounters) == 16);
 #endif
 #endif
