@@ -304,24 +304,43 @@ def targets(data):
     return rows
 
 
+# The scopes of each method's transparent passes (common/transparent_pass,
+# visibility/oit_*), and the resources that hold the layers.
+TRANSPARENT_SCOPES = ("transparency", "transparent visibility", "transparent resolve", "transparent worklist",
+                      "transparent shading")
+TRANSPARENT_RESOURCES = ("transparent layers", "transparent list", "transparent worklist", "transparent tile list",
+                         "transparent dispatch", "transparent draw")
+
+
 def transparency(data):
-    """Scenes with transparent surfaces: the transparent pass and its layer
-    target beside each pipeline's frame (the sorted, forward-shaded baseline)."""
+    """Scenes with transparent surfaces, per pipeline and method: the
+    transparent passes beside the frame, and the memory that holds the layers
+    (sorted: RGBA16F layer targets; oit: the per-pixel lists, 8 bytes of depth
+    and ID per layer plus 8 of link, coverage and alpha, where a G-buffer layer
+    would need 24)."""
     lines = []
     for sc in data["scenes"]:
         for run in sc["runs"]:
             for pipe in run["pipelines"]:
-                ms = passes(pipe).get("transparency")
-                if ms is None:
+                ps = passes(pipe)
+                ms = sum(ps.get(k, 0.0) for k in TRANSPARENT_SCOPES)
+                if "transparency" not in pipe or pipe["pipeline"] == "depth":
                     continue
                 res = {r["name"]: r["bytes"] for r in pipe["resources"]}
-                layers = sum(v for k, v in res.items() if k.startswith("transparent layers"))
-                lines.append(f"| {sc['name']} | {run['samples']} | {pipe['pipeline']} | {pipe['frame_median_ms']:.1f} | "
-                             f"{ms:.1f} | {100 * ms / pipe['frame_median_ms']:.0f}% | {layers / MIB:.1f} |")
+                mem = sum(v for k, v in res.items() if k.startswith(TRANSPARENT_RESOURCES))
+                lists = pipe.get("transparent_lists")
+                note = ""
+                if lists:
+                    note = (f"{lists['layers']:,} layers, at most {lists['max_layers_per_pixel']} a pixel, "
+                            f"{lists['overflow_pixels']} pixels past 16, {lists['nodes_dropped_pool_full']} dropped; "
+                            f"as 24-byte G-buffer layers {24 * lists['layers'] / MIB:.1f} MiB")
+                lines.append(f"| {sc['name']} | {run['samples']} | {pipe['pipeline']} | {pipe['transparency']} | "
+                             f"{pipe['frame_median_ms']:.1f} | {ms:.1f} | {100 * ms / pipe['frame_median_ms']:.0f}% | "
+                             f"{mem / MIB:.1f} | {note} |")
     if not lines:
         return []
-    return ["| scene | spp | pipeline | frame ms | transparency ms | share | layer targets MiB |",
-            "|---|---|---|---|---|---|---|"] + lines
+    return ["| scene | spp | pipeline | method | frame ms | transparency ms | share | transparency memory MiB | lists |",
+            "|---|---|---|---|---|---|---|---|---|"] + lines
 
 
 def table(data):
@@ -371,8 +390,12 @@ def main(folder):
     trans = transparency(data)
     if trans:
         md += ["", "## Transparency", "",
-               "Transparent surfaces sorted back to front per instance and forward-shaded over the opaque frame, "
-               "the same pass in every pipeline (`render/common/transparent_pass`).", ""] + trans
+               "`sorted`: transparent surfaces sorted back to front per instance and forward-shaded over the "
+               "opaque frame, the same pass in every pipeline (`render/common/transparent_pass`). `oit` (visibility "
+               "pipeline, default shading strategy): per-pixel lists of the layers' depth and visibility ID, the "
+               "nearest 16 weighed in depth order and shaded through their own worklist "
+               "(`render/visibility/oit_*`). Transparency ms sums the transparent passes; memory is the buffers "
+               "and targets that hold the layers.", ""] + trans
     md += ["", "## All numbers", ""] + table(data)
     md += ["", "## Images", "", "![contact sheet](contact_sheet.png)", ""]
     (folder / "report.md").write_text("\n".join(md) + "\n")

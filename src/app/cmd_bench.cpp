@@ -104,6 +104,11 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s));
     }
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
+    // Every pipeline draws its scenes' transparent surfaces sorted; each other
+    // method runs once more, where the pipeline has it, on scenes that have them.
+    std::vector<TransparencyMethod> extraMethods;
+    for (auto& m : o.transparency)
+        if (parseTransparency(m) != TransparencyMethod::Sorted) extraMethods.push_back(parseTransparency(m));
     const size_t firstVisibility = size_t(std::find(kinds.begin(), kinds.end(), PipelineKind::Visibility) - kinds.begin());
     for (uint32_t s : o.samples)
         if (s != 1 && s != 2 && s != 4 && s != 8) throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", s));
@@ -139,6 +144,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["skipped_samples"] = skipped;
     j["pipelines"] = o.pipelines;
     j["shading"] = o.shading;
+    j["transparency"] = o.transparency;
     j["material_sweep"] = o.materialSweep;
     j["mesh_processing"] = common.meshProcessing;
     j["command_line"] = common.commandLine;
@@ -150,7 +156,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::ofstream csv(csvPath);
     if (!csv) throw Error(fmt::format("{}: cannot open for writing", csvPath));
     csv << "scene,samples,pipeline,frame,pass,ms\n";
-    Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
+    Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) *
+                      (kinds.size() + extraMethods.size()));
     nlohmann::json scenes = nlohmann::json::array();
     for (const std::string& name : o.scenes) {
         Scene scene = loadScene(common, name);
@@ -178,10 +185,22 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
             fs.camera = camera;
             fs.shadingStats = true;  // one extra store per pixel, in both record-based pipelines alike
             std::vector<std::unique_ptr<Renderer>> renderers;
+            std::vector<TransparencyMethod> methods;
             for (size_t k = 0; k < kinds.size(); ++k) {
                 fs.shading = strategies[k];
                 renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
+                methods.push_back(TransparencyMethod::Sorted);
             }
+            // The other methods with the default shading strategy.
+            for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
+                for (PipelineKind k : allPipelines())
+                    if (pipelineHasTransparency(k, m) && std::find(kinds.begin(), kinds.end(), k) != kinds.end()) {
+                        fs.shading = defaultShading(dev, spp);
+                        fs.transparency = m;
+                        renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
+                        methods.push_back(m);
+                        fs.transparency = TransparencyMethod::Sorted;
+                    }
             std::string label = fmt::format("{} {} spp", scene.name, spp);
             for (uint32_t i = 0; i < o.warmup; ++i)
                 for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
@@ -202,7 +221,11 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 Renderer& r = *renderers[k];
                 nlohmann::json p;
                 p["pipeline"] = r.name();
-                if (kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
+                if (k < kinds.size() && kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
+                if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp));
+                if (gpuScene.hasTransparency() && r.name() != "depth") p["transparency"] = transparencyName(methods[k]);
+                if (auto oit = readOit(ctx, r, false))
+                    p["transparent_lists"] = transparentListsJson(*oit);
                 p["frame_median_ms"] = timings[k].frame();
                 p["passes"] = passStats(timings[k]);
                 nlohmann::json res = nlohmann::json::array();
@@ -215,7 +238,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, records += c;
                     p["shading_samples_per_covered_pixel"] = covered ? double(records) / double(covered) : 0.0;
                 }
-                if (kinds[k] != PipelineKind::Depth) {
+                if (r.name() != "depth") {
                     std::string img = fmt::format("images/{}_{}_{}spp.png", scene.name, r.name(), spp);
                     writePng((std::filesystem::path(o.out) / img).string(),
                              {o.width, o.height, readColorRGBA8(ctx, r.color())});

@@ -49,6 +49,17 @@ nlohmann::json passesJson(const Timings& t) {
 
 }  // namespace
 
+nlohmann::json transparentListsJson(const OitReadback& oit) {
+    return {{"node_capacity", oit.capacity},
+            {"nodes_requested", oit.requested},
+            {"nodes_dropped_pool_full", oit.dropped()},
+            {"layers", oit.layers},
+            {"listed_pixels", oit.listedPixels},
+            {"max_layers_per_pixel", oit.maxLayers},
+            {"layers_composited_per_pixel", vbgl::kOitMaxLayers},
+            {"overflow_pixels", oit.overflowPixels}};
+}
+
 int runRender(const CommonOptions& common, const RenderOptions& o) {
     if (o.samples != 1 && o.samples != 2 && o.samples != 4 && o.samples != 8)
         throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", o.samples));
@@ -182,14 +193,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
             j["worklist_records"] = readback.worklist.recordCount;
             if (auto oit = readOit(ctx, *visibility, true)) {
                 // The overflow policy at work: dropped fragments and pixels past kOitMaxLayers.
-                j["transparent_lists"] = {{"node_capacity", oit->capacity},
-                                          {"nodes_requested", oit->requested},
-                                          {"nodes_dropped_pool_full", oit->dropped()},
-                                          {"layers", oit->layers},
-                                          {"listed_pixels", oit->listedPixels},
-                                          {"max_layers_per_pixel", oit->maxLayers},
-                                          {"layers_composited_per_pixel", vbgl::kOitMaxLayers},
-                                          {"overflow_pixels", oit->overflowPixels}};
+                j["transparent_lists"] = transparentListsJson(*oit);
             }
         }
         j["pipelines"] = pipelines;

@@ -4,12 +4,18 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "gpu/context.h"
 #include "render/shading_strategy.h"
 #include "render/transparency.h"
 #include "render/targets.h"
 #include "scene/scene.h"
 #include "view/viewer.h"
+
+namespace vb {
+struct OitReadback;
+}
 
 namespace vb::app {
 
@@ -58,6 +64,8 @@ int runView(const CommonOptions& common, const view::ViewerOptions& options);
 Camera cameraFor(const Scene& scene, const std::string& cameraFile);
 // `scenes`: what will be drawn; a scene file turns robustBufferAccess2 on.
 ContextOptions contextOptions(const CommonOptions& common, const std::vector<std::string>& scenes = {});
+// --stats and bench.json: the oit method's lists, the overflow policy at work.
+nlohmann::json transparentListsJson(const OitReadback& lists);
 // loadScene with the common options (--mesh-processing).
 Scene loadScene(const CommonOptions& common, const std::string& nameOrPath);
 

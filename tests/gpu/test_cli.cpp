@@ -244,6 +244,29 @@ TEST(Cli, SceneFilesInEveryCommand) {
     EXPECT_EQ(r.status, 0) << r.err;
 }
 
+// --transparency oit: the visibility pipeline's per-pixel lists, their
+// counters in the report and --stats; one line for a pipeline without it.
+TEST(Cli, TransparencyMethods) {
+    std::string stats = tmp("oit_stats.json");
+    CliRun r = visbuf("render --validate --scene glass --transparency oit --oit-nodes 0.5 --width 160 --height 90 --out " +
+                      tmp("oit.png") + " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("visibility+oit glass"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("transparent lists:"), std::string::npos) << r.out;
+    std::ifstream f(stats);
+    std::string json((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"transparent_lists\"", "\"node_capacity\": 7200", "\"nodes_dropped_pool_full\"",
+                            "\"overflow_pixels\"", "transparent list nodes"})
+        EXPECT_NE(json.find(key), std::string::npos) << key;
+    EXPECT_EQ(json.find("\"nodes_dropped_pool_full\": 0,"), std::string::npos) << "half a node per pixel cannot hold glass";
+    expectCleanError(visbuf("render --scene glass --pipeline gbuffer --transparency oit --out " + tmp("x.png")), 2,
+                     "the gbuffer pipeline does not have it");
+    expectCleanError(visbuf("render --scene glass --pipeline all --transparency oit --out " + tmp("x.png")), 2,
+                     "does not have it");
+    expectCleanError(visbuf("render --scene glass --transparency stochastic --out " + tmp("x.png")), 2, "--transparency");
+    expectCleanError(visbuf("bench --transparency sorted,nosuch --quick --out " + tmp("b")), 2, "--transparency");
+}
+
 }  // namespace
 }  // namespace vb::test
 

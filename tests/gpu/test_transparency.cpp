@@ -17,29 +17,10 @@
 #include "reference_check.h"
 #include "reference_renderer.h"
 #include "scene/gltf_loader.h"
+#include "transparency_oracle.h"
 
 namespace vb::test {
 namespace {
-
-// Unlit: only emission reaches the image (ShadeAmbient adds diffuse * 0.03).
-Material unlit(const std::string& name, glm::vec3 emissive, float opacity, bool blend) {
-    Material m;
-    m.name = name;
-    m.diffuse = glm::vec3(0.0f);
-    m.specular = glm::vec3(0.0f);
-    m.emissive = emissive;
-    m.opacity = opacity;
-    m.blend = blend;
-    return m;
-}
-
-void addInstance(Scene& s, uint32_t mesh, uint32_t material, glm::vec3 at) {
-    Instance in;
-    in.transform = glm::translate(glm::mat4(1.0f), at);
-    in.mesh = mesh;
-    in.material = material;
-    s.instances.push_back(in);
-}
 
 // An opaque wall filling the view behind four overlapping tinted panes, so
 // pixels see 0 to 4 layers. The panes are listed nearest first: drawn in
@@ -70,68 +51,6 @@ Scene paneStack() {
     return s;
 }
 
-// A material's alpha as the GPU sees it: opacity times the texture's alpha (a 1x1 texture here).
-double alphaOf(const Scene& s, const Material& m) {
-    double a = m.opacity;
-    if (m.texture >= 0) a *= s.textures[size_t(m.texture)].mips[0][3] / 255.0;
-    return a;
-}
-
-// Every surface along the ray, nearest first, up to the first opaque one,
-// composited back to front over it (or the clear color).
-glm::dvec3 compositeAlong(const Scene& s, const RayCaster& rc, glm::vec3 origin, glm::vec3 dir, float tnear, float tfar,
-                          uint32_t* layers) {
-    std::vector<const Material*> hits;
-    glm::dvec3 behind = s.clearColor;
-    for (float t0 = tnear;;) {
-        RayHit h = rc.cast(origin, dir, t0, tfar);
-        if (!h.hit()) break;
-        const Material& m = s.materials[s.instances[h.instance].material];
-        if (!m.blend) {
-            behind = m.emissive;
-            break;
-        }
-        hits.push_back(&m);
-        t0 = h.t + 1e-3f;
-    }
-    *layers = uint32_t(hits.size());
-    glm::dvec3 c = behind;
-    for (auto it = hits.rbegin(); it != hits.rend(); ++it) {
-        double a = alphaOf(s, **it);
-        c = a * glm::dvec3((*it)->emissive) + (1.0 - a) * c;
-    }
-    return c;
-}
-
-// The oracle's image: per sample at the standard locations, averaged.
-Rgba8Image oracleImage(const Scene& s, const FrameSettings& f, uint32_t* maxLayers) {
-    RayCaster rc(s, 0.0f);
-    std::vector<glm::dvec2> locations = ref::standardSampleLocations(f.samples);
-    glm::mat4 view = glm::lookAt(f.camera.position, f.camera.target, f.camera.up);
-    glm::mat4 inv = glm::inverse(glm::perspective(glm::radians(f.camera.fovYDegrees), float(f.width) / float(f.height),
-                                                  f.camera.nearPlane, f.camera.farPlane) * view);
-    Rgba8Image img{f.width, f.height, std::vector<uint8_t>(size_t(f.width) * f.height * 4, 255)};
-    *maxLayers = 0;
-    for (uint32_t y = 0; y < f.height; ++y)
-        for (uint32_t x = 0; x < f.width; ++x) {
-            glm::dvec3 sum(0.0);
-            for (glm::dvec2 l : locations) {
-                glm::vec2 ndc(float(2.0 * (x + l.x) / f.width - 1.0), float(1.0 - 2.0 * (y + l.y) / f.height));
-                glm::vec4 nearP = inv * glm::vec4(ndc, 0.0f, 1.0f), farP = inv * glm::vec4(ndc, 1.0f, 1.0f);
-                glm::vec3 a = glm::vec3(nearP) / nearP.w, b = glm::vec3(farP) / farP.w;
-                glm::vec3 dir = glm::normalize(b - a);
-                uint32_t layers = 0;
-                sum += compositeAlong(s, rc, f.camera.position, dir, glm::length(a - f.camera.position),
-                                      glm::length(b - f.camera.position), &layers);
-                *maxLayers = std::max(*maxLayers, layers);
-            }
-            sum /= double(locations.size());
-            uint8_t* p = &img.pixels[(size_t(y) * f.width + x) * 4];
-            for (int c = 0; c < 3; ++c) p[c] = linearToSrgb8(float(sum[c]));
-        }
-    return img;
-}
-
 void expectMatchesOracle(const Scene& scene, uint32_t samples) {
     FrameSettings f = smallFrame(scene, samples);
     uint32_t maxLayers = 0;
@@ -139,12 +58,8 @@ void expectMatchesOracle(const Scene& scene, uint32_t samples) {
     EXPECT_EQ(maxLayers, 4u) << "the stack should hold pixels behind all four panes";
     GpuScene gs(gpu(), scene);
     for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
-        Rgba8Image got = renderWith(kind, gs, f).image;
-        ImageDifference d = compareImages(want, got, 4);
-        std::printf("[transparency] %s %u spp vs oracle: PSNR %.2f dB, %.4f%% over 4/255 (max %d)\n",
-                    pipelineName(kind).c_str(), samples, d.psnr, 100.0 * d.fractionOver, d.maxChannelDiff);
-        EXPECT_GE(d.psnr, 40.0) << pipelineName(kind) << " " << samples << " spp";
-        EXPECT_LE(d.fractionOver, 0.005) << pipelineName(kind) << " " << samples << " spp";
+        expectMatches(want, renderWith(kind, gs, f).image,
+                      fmt::format("{} {} spp vs oracle", pipelineName(kind), samples));
     }
 }
 

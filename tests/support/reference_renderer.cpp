@@ -555,16 +555,19 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
 
 glm::dvec3 Renderer::compositeLayers(const Settings& s, const CameraRays& rays, glm::uvec2 pixel,
                                      const std::vector<std::vector<glm::uvec2>>& sampleLayers, glm::dvec3 opaque) const {
-    // A raster pass: quad uv differences, one shading per triangle per pixel.
+    // A raster pass: quad uv differences, one shading per triangle per pixel;
+    // in depth order the visibility buffer's records shade them.
     Settings quad = s;
     quad.derivatives = Settings::Derivatives::QuadFine;
+    const bool byDepth = s.layerOrder == Settings::LayerOrder::Depth;
+    const Settings& colorSettings = byDepth ? s : quad;
     std::vector<std::pair<glm::uvec2, glm::dvec4>> shaded;  // (instance, triangle) -> color, alpha
     auto shade = [&](glm::uvec2 id) {
         for (auto& [k, v] : shaded)
             if (k == id) return v;
         const Material& m = scene_.materials[scene_.instances[id.x].material];
         bool lit = false;
-        glm::dvec3 c = shadeRecord(quad, rays, pixel, id.x, id.y, lit);
+        glm::dvec3 c = shadeRecord(colorSettings, rays, pixel, id.x, id.y, lit);
         TexCoords tc = texCoords(quad, rays, pixel, id.x, id.y);
         double a = m.opacity;
         if (m.texture >= 0) a *= sampleTextureGrad(scene_.textures[size_t(m.texture)], tc.uv, tc.dx, tc.dy, s.lodShift).a;
@@ -575,9 +578,14 @@ glm::dvec3 Renderer::compositeLayers(const Settings& s, const CameraRays& rays, 
     glm::dvec3 added(0.0);
     double transmitted = 0.0;
     for (std::vector<glm::uvec2> layers : sampleLayers) {
-        std::sort(layers.begin(), layers.end(), [&](glm::uvec2 a, glm::uvec2 b) {
-            return drawRank_[a.x] != drawRank_[b.x] ? drawRank_[a.x] < drawRank_[b.x] : a.y < b.y;
-        });
+        if (byDepth) {  // nearest first along the ray: keep the nearest, then back to front
+            if (layers.size() > s.maxLayers) layers.resize(s.maxLayers);
+            std::reverse(layers.begin(), layers.end());
+        } else {
+            std::sort(layers.begin(), layers.end(), [&](glm::uvec2 a, glm::uvec2 b) {
+                return drawRank_[a.x] != drawRank_[b.x] ? drawRank_[a.x] < drawRank_[b.x] : a.y < b.y;
+            });
+        }
         glm::dvec3 c(0.0);
         double t = 1.0;
         for (glm::uvec2 id : layers) {

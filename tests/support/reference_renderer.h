@@ -61,6 +61,13 @@ struct Settings {
     // pipeline's 2x2-quad differences (fine dFdx/dFdy: along the pixel's own
     // row and column of the quad, what llvmpipe computes).
     enum class Derivatives { NeighbourRays, QuadFine } derivatives = Derivatives::NeighbourRays;
+    // Transparent layers: back to front by the sorted pass's per-instance
+    // order, forward-shaded (quad differences); or by depth along each
+    // sample's ray, the nearest `maxLayers` of them, shaded as the visibility
+    // buffer shades records (--transparency oit: alpha still from quads, as
+    // its transparent visibility pass evaluates it).
+    enum class LayerOrder { Instances, Depth } layerOrder = LayerOrder::Instances;
+    uint32_t maxLayers = UINT32_MAX;
 };
 
 // What the tests read: the resolved linear colour, its sRGB 8-bit encoding
