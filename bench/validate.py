@@ -13,12 +13,23 @@ def main(path):
     jsonschema.validate(data, schema)
     for scene in data["scenes"]:
         for run in scene["runs"]:
-            # The visibility pipeline once per strategy, in --shading order, then the others.
-            names = [p["pipeline"].split(":")[0] for p in run["pipelines"]]
+            # The visibility pipeline once per strategy, in --shading order, then the others;
+            # on scenes with transparent surfaces, then the visibility pipeline once per
+            # transparency method other than sorted.
+            base = [p for p in run["pipelines"] if "+" not in p["pipeline"]]
+            extra = [p for p in run["pipelines"] if "+" in p["pipeline"]]
+            names = [p["pipeline"].split(":")[0] for p in base]
             expected = [n for n in data["pipelines"] for _ in (data["shading"] if n == "visibility" else [n])]
             assert names == expected, f"{scene['name']} {run['samples']} spp: pipelines {names}"
-            shading = [p["shading"] for p in run["pipelines"] if p["pipeline"].startswith("visibility")]
+            shading = [p["shading"] for p in base if p["pipeline"].startswith("visibility")]
             assert shading == (data["shading"] if "visibility" in data["pipelines"] else []), shading
+            transparent = any("transparency" in p for p in base)
+            methods = [m for m in data.get("transparency", ["sorted"]) if m != "sorted"]
+            want = [f"visibility+{m}" for m in methods] if transparent and "visibility" in data["pipelines"] else []
+            assert [p["pipeline"] for p in extra] == want, f"{scene['name']}: {[p['pipeline'] for p in extra]}"
+            for p in extra:
+                assert p["transparency"] == p["pipeline"].split("+")[1], p["pipeline"]
+                assert p["transparency"] != "oit" or "transparent_lists" in p, p["pipeline"]
             for p in run["pipelines"]:
                 stats = {x["name"]: x for x in p["passes"]}
                 assert "frame" in stats, f"{p['pipeline']}: no frame time"
