@@ -1,9 +1,9 @@
 #version 460
 // Order-independent transparency, the deferred material pass: the paper's
 // per-material dispatches over the tiles of the transparent layers' worklist
-// (worklist_build.comp.glsl, OIT variant), each invocation shading its
-// pixel's layers of the material once through the shading record every
-// strategy uses (shade_record.glsl), lit by the tile's list for transparent
+// (worklist_build.comp.glsl, OIT variant), shading each of the tile's layers
+// of the material once through the shading record every strategy uses
+// (shade_record.glsl), lit by the tile's list for transparent
 // surfaces, and adding each one's color times the weight the resolve gave it
 // (oit_resolve.comp.glsl). The weights carry the depth order, so materials
 // add in any order.
@@ -28,28 +28,57 @@ uint gLightBase, gLightCount;
 #define NO_BARYCENTRICS
 #include "shade_record.glsl"
 
+// One round's records, packed: each pixel gives at most one, so the
+// workgroup's invocations shade them side by side whichever pixels hold them
+// (the paper's packing of records, §3.3), and the pixel's own invocation
+// adds the colors shaded for it.
+shared uint sCount;
+shared uvec2 sRecord[kTilePixels];  // (node, pixel index in the tile)
+shared vec3 sColor[kTilePixels];
+
 void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (group >= work[pc.material].tileCount) return;  // the last row of a 2D dispatch
+    if (group >= work[pc.material].tileCount) return;  // the last row of a 2D dispatch: the whole group
     uint tile = tileList[work[pc.material].tileOffset + group];
-    ivec2 pixel = ivec2(uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight) +
-                        gl_LocalInvocationID.xy);
-    if (any(greaterThanEqual(pixel, ivec2(frame.width, frame.height)))) return;
+    uvec2 tileOrigin = uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight);
     // The lists for transparent surfaces follow the opaque surfaces' (light_cull_pass.comp.glsl).
     gLightBase = (frame.tilesX * frame.tilesY + tile) * kTileLightStride;
     gLightCount = min(tileLights[gLightBase], kMaxTileLights);
 
+    ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
+    bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));
+    uint n = inside ? heads[pixel.y * frame.width + pixel.x] : kOitEnd, prev = n + 1u;
     vec3 sum = vec3(0.0);
     bool any = false;
-    uint n = heads[pixel.y * frame.width + pixel.x];
-    for (uint prev = n + 1u; n != kOitEnd && n < prev; prev = n, n = nodes[n].next) {
-        OitNode node = nodes[n];
-        float weight = float(node.cover >> 16) / 65535.0;
-        if (weight == 0.0) continue;
-        uvec2 id = decodeSample(uvec2(node.id, kBackgroundId));
-        if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
-        sum += weight * shadeRecord(id, pixel, pc.material);
-        any = true;
+    for (;;) {
+        if (gl_LocalInvocationIndex == 0u) sCount = 0u;
+        barrier();
+        uint slot = kOitEnd;
+        // This pixel's next layer of the material with a weight, if any.
+        for (; n != kOitEnd && n < prev; prev = n, n = nodes[n].next) {
+            OitNode node = nodes[n];
+            if ((node.cover >> 16) == 0u) continue;
+            uvec2 id = decodeSample(uvec2(node.id, kBackgroundId));
+            if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
+            slot = atomicAdd(sCount, 1u);
+            sRecord[slot] = uvec2(n, gl_LocalInvocationIndex);
+            any = true;
+            prev = n, n = node.next;
+            break;
+        }
+        barrier();
+        uint count = sCount;
+        if (count == 0u) break;  // the same for the whole group
+        uint t = gl_LocalInvocationIndex;
+        if (t < count) {
+            OitNode node = nodes[sRecord[t].x];
+            uvec2 at = tileOrigin + uvec2(sRecord[t].y % kTileWidth, sRecord[t].y / kTileWidth);
+            float weight = float(node.cover >> 16) / 65535.0;
+            sColor[t] = weight * shadeRecord(decodeSample(uvec2(node.id, kBackgroundId)), ivec2(at), pc.material);
+        }
+        barrier();
+        if (slot != kOitEnd) sum += sColor[slot];
+        barrier();  // sCount, sRecord and sColor are rewritten next round
     }
     if (!any) return;
     vec4 c = imageLoad(colorImage, pixel);
