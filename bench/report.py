@@ -26,8 +26,12 @@ PHASES = {
     "light lists": "light lists",
     "worklist build": "worklist", "worklist sort": "worklist",
     "shading": "shading", "lighting": "shading", "forward": "shading",
+    # Transparent surfaces (sorted; oit), on scenes that have them.
+    "transparency": "transparency", "transparent visibility": "transparency", "transparent resolve": "transparency",
+    "transparent worklist": "transparency", "transparent shading": "transparency",
 }
-PHASE_COLORS = {"geometry": "#4c72b0", "light lists": "#8172b2", "worklist": "#222222", "shading": "#dd8452"}
+PHASE_COLORS = {"geometry": "#4c72b0", "light lists": "#8172b2", "worklist": "#222222", "shading": "#dd8452",
+                "transparency": "#64b5cd"}
 PIPE_COLORS = {"visibility": "#c44e52", "gbuffer": "#4c72b0", "forward": "#55a868", "depth": "#8c8c8c"}
 MB = 1e6
 MIB = 2 ** 20
@@ -349,7 +353,7 @@ def table(data):
     for sc in data["scenes"]:
         for run in sc["runs"]:
             for pipe in run["pipelines"]:
-                ps = ", ".join(f"{k} {v:.1f}" for k, v in passes(pipe).items() if k != "frame" and not k.startswith("shading:"))
+                ps = ", ".join(f"{k} {v:.1f}" for k, v in passes(pipe).items() if k != "frame" and not k.startswith(("shading:", "transparent shading:")))
                 ssp = pipe.get("shading_samples_per_covered_pixel")
                 lights = run.get("lights_per_covered_pixel") if pipe["pipeline"] == "visibility" else None
                 lines.append(f"| {sc['name']} | {run['samples']} | {pipe['pipeline']} | {pipe['frame_median_ms']:.1f} | {ps} | "
