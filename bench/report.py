@@ -334,6 +334,12 @@ def transparency(data):
                 mem = sum(v for k, v in res.items() if k.startswith(TRANSPARENT_RESOURCES))
                 lists = pipe.get("transparent_lists")
                 note = ""
+                if pipe["transparency"] == "stochastic":
+                    lines.append(f"| {sc['name']} | {run['samples']} | {pipe['pipeline']} | stochastic | "
+                                 f"{pipe['frame_median_ms']:.1f} | in the opaque passes | | 0 | transparent fragments "
+                                 f"cover alpha x samples of their pixel in the "
+                                 f"{'G-buffer' if pipe['pipeline'].startswith('gbuffer') else 'visibility buffer'} |")
+                    continue
                 if lists:
                     note = (f"{lists['layers']:,} layers, at most {lists['max_layers_per_pixel']} a pixel, "
                             f"{lists['overflow_pixels']} pixels past 16, {lists['nodes_dropped_pool_full']} dropped; "
@@ -399,7 +405,9 @@ def main(folder):
                "pipeline, default shading strategy): per-pixel lists of the layers' depth and visibility ID, the "
                "nearest 16 weighed in depth order and shaded through their own worklist "
                "(`render/visibility/oit_*`). Transparency ms sums the transparent passes; memory is the buffers "
-               "and targets that hold the layers.", ""] + trans
+               "and targets that hold the layers. `stochastic` (visibility and G-buffer pipelines, 4 samples or more): "
+               "each transparent fragment covers a hashed subset of its pixel's samples by its alpha and is stored "
+               "like an opaque one, no sorting, no lists, no extra memory (Enderton et al. 2010).", ""] + trans
     md += ["", "## All numbers", ""] + table(data)
     md += ["", "## Images", "", "![contact sheet](contact_sheet.png)", ""]
     (folder / "report.md").write_text("\n".join(md) + "\n")

@@ -25,7 +25,9 @@ def main(path):
             assert shading == (data["shading"] if "visibility" in data["pipelines"] else []), shading
             transparent = any("transparency" in p for p in base)
             methods = [m for m in data.get("transparency", ["sorted"]) if m != "sorted"]
-            want = [f"visibility+{m}" for m in methods] if transparent and "visibility" in data["pipelines"] else []
+            # oit: the visibility pipeline; stochastic: visibility and gbuffer at 4 samples or more.
+            has = {"oit": ["visibility"], "stochastic": ["visibility", "gbuffer"] if run["samples"] >= 4 else []}
+            want = [f"{k}+{m}" for m in methods for k in data["pipelines"] if k in has[m]] if transparent else []
             assert [p["pipeline"] for p in extra] == want, f"{scene['name']}: {[p['pipeline'] for p in extra]}"
             for p in extra:
                 assert p["transparency"] == p["pipeline"].split("+")[1], p["pipeline"]

@@ -56,6 +56,7 @@ std::string utcNow() {
 class Progress {
 public:
     explicit Progress(uint64_t total) : total_(total), start_(std::chrono::steady_clock::now()), tty_(isatty(2)) {}
+    void add(uint64_t steps) { total_ += steps; }  // runs known only once their scene is loaded
     void step(const std::string& what) {
         ++done_;
         if (!tty_) return;
@@ -105,7 +106,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     }
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
     // Every pipeline draws its scenes' transparent surfaces sorted; each other
-    // method runs once more, where the pipeline has it, on scenes that have them.
+    // method runs once more, in every pipeline that has it at the sample
+    // count, on scenes that have them.
     std::vector<TransparencyMethod> extraMethods;
     for (auto& m : o.transparency)
         if (parseTransparency(m) != TransparencyMethod::Sorted) extraMethods.push_back(parseTransparency(m));
@@ -156,8 +158,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::ofstream csv(csvPath);
     if (!csv) throw Error(fmt::format("{}: cannot open for writing", csvPath));
     csv << "scene,samples,pipeline,frame,pass,ms\n";
-    Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) *
-                      (kinds.size() + extraMethods.size()));
+    Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
     nlohmann::json scenes = nlohmann::json::array();
     for (const std::string& name : o.scenes) {
         Scene scene = loadScene(common, name);
@@ -193,12 +194,13 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
             }
             // The other methods with the default shading strategy.
             for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
-                for (PipelineKind k : allPipelines())
-                    if (pipelineHasTransparency(k, m) && std::find(kinds.begin(), kinds.end(), k) != kinds.end()) {
+                for (const std::string& name : o.pipelines)
+                    if (PipelineKind k = parsePipeline(name); pipelineHasTransparency(k, m, spp)) {
                         fs.shading = defaultShading(dev, spp);
                         fs.transparency = m;
                         renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
                         methods.push_back(m);
+                        progress.add(o.warmup + o.frames);
                         fs.transparency = TransparencyMethod::Sorted;
                     }
             std::string label = fmt::format("{} {} spp", scene.name, spp);

@@ -71,7 +71,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     if (o.out.empty() && !(kinds.size() == 1 && kinds[0] == PipelineKind::Depth))
         throw Error("--out FILE.png is required (only --pipeline depth renders no image)");
     for (PipelineKind k : kinds)
-        if (k != PipelineKind::Depth) requireTransparency(k, parseTransparency(o.transparency));
+        if (k != PipelineKind::Depth) requireTransparency(k, parseTransparency(o.transparency), o.samples);
     checkWritable(o.out, "image");
     checkWritable(o.dumpIds, "ID dump");
     checkWritable(o.stats, "statistics");

@@ -326,6 +326,7 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.indexAddress = words(indices_.address());
     f.vertexExtraAddress = words(vertexExtras_ ? vertexExtras_.address() : 0);
     f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u);
+    f.transparencySeed = s.transparencySeed;
     return f;
 }
 
@@ -339,6 +340,15 @@ VkSampler GpuScene::samplerFor(const Texture& t) {
 void GpuScene::setFrame(const FrameConstants& constants) {
     std::memcpy(frame_.mapped(), &constants, sizeof constants);
     lastFrame_ = constants;
+}
+
+std::vector<uint32_t> GpuScene::shadedMaterials(TransparencyMethod method) const {
+    if (method != TransparencyMethod::Stochastic) return usedMaterials_;
+    std::vector<uint32_t> out = usedMaterials_;
+    out.insert(out.end(), transparentMaterials_.begin(), transparentMaterials_.end());
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
 }
 
 std::vector<uint32_t> GpuScene::backToFront(glm::vec3 eye) const {

@@ -39,6 +39,7 @@ struct FrameSettings {
     ShadingStrategy shading = ShadingStrategy::Paper;
     TransparencyMethod transparency = TransparencyMethod::Sorted;
     float oitNodesPerPixel = 4.0f;  // the OIT node pool, per pixel of the frame (capped by maxStorageBufferRange)
+    uint32_t transparencySeed = 0;  // stochastic transparency: which samples each fragment covers this frame
 };
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).
@@ -77,6 +78,9 @@ public:
     const IdLayout& ids() const { return ids_; }
     // The materials of opaque instances, ascending (the deferred passes' kernels).
     const std::vector<uint32_t>& usedMaterials() const { return usedMaterials_; }
+    // The materials a deferred pass shades from the samples: the opaque ones,
+    // and with stochastic transparency the transparent ones too, ascending.
+    std::vector<uint32_t> shadedMaterials(TransparencyMethod method) const;
     // Transparent (Material::blend) instances and their materials, ascending.
     const std::vector<uint32_t>& transparentInstances() const { return transparent_; }
     const std::vector<uint32_t>& transparentMaterials() const { return transparentMaterials_; }

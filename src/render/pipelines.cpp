@@ -44,7 +44,7 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     if (kind == PipelineKind::Visibility && s.shading != defaultShading(ctx.info(), s.samples))
         d.name += ":" + shadingName(s.shading);
     const bool transparency = kind != PipelineKind::Depth && scene.hasTransparency();
-    if (transparency) requireTransparency(kind, s.transparency);
+    if (transparency) requireTransparency(kind, s.transparency, s.samples);
     if (transparency && s.transparency != TransparencyMethod::Sorted) d.name += "+" + transparencyName(s.transparency);
     d.targets = pipelineTargets(kind, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
     switch (kind) {
@@ -77,6 +77,8 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
         d.passes.push_back(std::make_unique<OitShadingPass>(ctx, scene, s));
         return d;
     }
+    // Stochastic: the transparent samples are in the visibility buffer or G-buffer already.
+    if (s.transparency == TransparencyMethod::Stochastic) return d;
     // Transparent surfaces over the opaque frame, the same pass in every pipeline with a color.
     d.passes.push_back(std::make_unique<TransparentPass>(ctx, scene, s));
     return d;

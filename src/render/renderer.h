@@ -47,6 +47,8 @@ public:
     FrameResult render();
     // Camera and animation time of the next render() (the viewer moves them every frame).
     void setView(const Camera& camera, float time) { settings_.camera = camera, settings_.time = time; }
+    // Stochastic transparency: which samples the next render()'s transparent fragments cover.
+    void setTransparencySeed(uint32_t seed) { settings_.transparencySeed = seed; }
     // Every target and buffer of the frame graph.
     std::vector<ResourceInfo> resources() const;
     // The resolved linear color, RGBA16F, one sample per pixel, in GENERAL

@@ -11,6 +11,7 @@ namespace {
 const std::pair<TransparencyMethod, const char*> kMethods[] = {
     {TransparencyMethod::Sorted, "sorted"},
     {TransparencyMethod::Oit, "oit"},
+    {TransparencyMethod::Stochastic, "stochastic"},
 };
 }  // namespace
 
@@ -39,15 +40,26 @@ bool pipelineHasTransparency(PipelineKind kind, TransparencyMethod m) {
     switch (m) {
         case TransparencyMethod::Sorted: return kind != PipelineKind::Depth;
         case TransparencyMethod::Oit: return kind == PipelineKind::Visibility;
+        case TransparencyMethod::Stochastic: return kind == PipelineKind::Visibility || kind == PipelineKind::GBuffer;
     }
     return false;
 }
 
-void requireTransparency(PipelineKind kind, TransparencyMethod m) {
-    if (!pipelineHasTransparency(kind, m))
-        throw Error(fmt::format("--transparency {}: the {} pipeline does not have it ({} has it: {})", transparencyName(m),
-                                pipelineName(kind), transparencyName(m),
-                                m == TransparencyMethod::Oit ? "visibility" : "visibility, gbuffer, forward"));
+bool pipelineHasTransparency(PipelineKind kind, TransparencyMethod m, uint32_t samples) {
+    return pipelineHasTransparency(kind, m) && (m != TransparencyMethod::Stochastic || samples >= 4);
+}
+
+void requireTransparency(PipelineKind kind, TransparencyMethod m, uint32_t samples) {
+    if (!pipelineHasTransparency(kind, m)) {
+        const char* has = m == TransparencyMethod::Oit          ? "visibility"
+                          : m == TransparencyMethod::Stochastic ? "visibility, gbuffer"
+                                                                : "visibility, gbuffer, forward";
+        throw Error(fmt::format("--transparency {}: the {} pipeline does not have it (pipelines that have it: {})",
+                                transparencyName(m), pipelineName(kind), has));
+    }
+    if (samples != 0 && !pipelineHasTransparency(kind, m, samples))
+        throw Error(fmt::format("--transparency {} needs at least 4 samples per pixel; {} requested", transparencyName(m),
+                                samples));
 }
 
 }  // namespace vb

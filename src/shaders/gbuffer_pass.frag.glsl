@@ -5,6 +5,10 @@
 #include "common.glsl"
 #include "gbuffer_layout.glsl"
 #include "surface_fragment.glsl"
+#if STOCHASTIC
+// Transparent materials: the samples their alpha covers (the visibility pass's choice).
+#include "stochastic_coverage.glsl"
+#endif
 
 layout(location = 0) out vec4 outPosition;
 layout(location = 1) out vec2 outNormal;
@@ -19,6 +23,13 @@ void main() {
     vec3 viewDir;
     ShadedVertex v;
     Surface s = fragmentSurface(viewDir, v);
+#if STOCHASTIC
+    float alpha = surfaceAlpha(materials[draw.material], v, fragmentFootprint());
+    uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, uint(gl_PrimitiveID),
+                                    frame.transparencySeed);
+    if (cover == 0u) discard;
+    gl_SampleMask[0] = int(cover);
+#endif
     outPosition = encodePosition(inWorld - frame.cameraPos);
     outNormal = encodeNormal(s.normal);
     outDiffuse = vec4(s.diffuse, s.occlusion);

@@ -2,8 +2,9 @@
 # buffer (Vulkan forbids binding a 1-sample image to a 2DMS declaration).
 # Visibility and depth passes: opaque, and alpha-tested (masked) materials.
 vb_shader(visibility_pass.vert.glsl VARIANT opaque MASKED=0 VARIANT masked MASKED=1)
-vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 VARIANT ids_masked MASKED=1 DEPTH_ONLY=0
-          VARIANT depth_masked MASKED=1 DEPTH_ONLY=1)
+vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 STOCHASTIC=0
+          VARIANT ids_masked MASKED=1 DEPTH_ONLY=0 STOCHASTIC=0 VARIANT depth_masked MASKED=1 DEPTH_ONLY=1 STOCHASTIC=0
+          VARIANT ids_stochastic MASKED=1 DEPTH_ONLY=0 STOCHASTIC=1)
 foreach(s light_cull_pass shading_pass shading_pixel vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()
@@ -16,7 +17,8 @@ vb_shader(shading_raster.vert.glsl)
 vb_shader(shading_raster.frag.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 vb_shader(surface_pass.vert.glsl)
 # G-buffer pass: Listing 1's targets, and plus an emissive texel target for scenes with emissive textures.
-vb_shader(gbuffer_pass.frag.glsl VARIANT listing1 EMISSIVE=0 VARIANT emissive EMISSIVE=1)
+vb_shader(gbuffer_pass.frag.glsl VARIANT listing1 EMISSIVE=0 STOCHASTIC=0 VARIANT emissive EMISSIVE=1 STOCHASTIC=0
+          VARIANT listing1_stochastic EMISSIVE=0 STOCHASTIC=1 VARIANT emissive_stochastic EMISSIVE=1 STOCHASTIC=1)
 vb_shader(forward_pass.frag.glsl)
 # Transparent surfaces over the opaque frame, in every pipeline.
 vb_shader(transparent_pass.frag.glsl)

@@ -3,11 +3,16 @@
 // (instance, triangle) ID and, implicitly, depth. Nothing else is computed,
 // except the alpha test of alpha-masked materials (MASKED builds), which
 // decides visibility. DEPTH_ONLY builds are the prepass's alpha test alone.
+// STOCHASTIC builds draw transparent materials: the fragment covers the
+// samples stochastic_coverage.glsl picks by its alpha.
 #include "common.glsl"
 #if MASKED
 #include "fragments/vertex.glsl"
 #include "fragments/surface.glsl"
 layout(location = 1) in vec2 inUv;
+#endif
+#if STOCHASTIC
+#include "stochastic_coverage.glsl"
 #endif
 
 // The scene's ID split, fixed when the pipeline is made: no per-fragment loads.
@@ -37,7 +42,13 @@ uvec2 corrupted(uvec2 id) {
 }
 
 void main() {
-#if MASKED
+#if STOCHASTIC
+    float alpha = surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv));
+    uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, uint(gl_PrimitiveID),
+                                    frame.transparencySeed);
+    if (cover == 0u) discard;
+    gl_SampleMask[0] = int(cover);
+#elif MASKED
     if (alphaDiscardedAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
 #endif
 #if !DEPTH_ONLY

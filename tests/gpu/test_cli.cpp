@@ -263,7 +263,8 @@ TEST(Cli, TransparencyMethods) {
                      "the gbuffer pipeline does not have it");
     expectCleanError(visbuf("render --scene glass --pipeline all --transparency oit --out " + tmp("x.png")), 2,
                      "does not have it");
-    expectCleanError(visbuf("render --scene glass --transparency stochastic --out " + tmp("x.png")), 2, "--transparency");
+    expectCleanError(visbuf("render --scene glass --transparency stochastic --out " + tmp("x.png")), 2,
+                     "--transparency stochastic needs at least 4 samples per pixel");
     expectCleanError(visbuf("bench --transparency sorted,nosuch --quick --out " + tmp("b")), 2, "--transparency");
 }
 

@@ -4,9 +4,13 @@
 // with up to 16 layers, interpenetrating panes the per-instance sort cannot
 // order, and the glass scene; the per-pixel lists read back against the
 // oracle's layers; and the overflow policy past 16 layers and a full pool.
+// Stochastic transparency (--transparency stochastic, visibility and G-buffer
+// pipelines at 4 samples or more): its mean over 64 seeds against the same
+// oracle (unbiased), and the two pipelines covering the same samples.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -70,6 +74,7 @@ Scene paneFile(int layers) {
     std::ofstream(p) << embedded(d, bin);
     Scene s = loadGltf(p.string());
     std::filesystem::remove(p);
+    s.name = fmt::format("{} panes", layers);
     s.camera.position = {0, 0, 6};
     s.camera.target = {0, 0, 0};
     s.camera.nearPlane = 0.5f;
@@ -290,6 +295,92 @@ TEST_F(GpuTest, OitOverflowKeepsTheNearestLayersCountsThePixelsAndBoundsThePool)
     EXPECT_EQ(full->requested, lists->requested) << "the same fragments ask for nodes";
     EXPECT_EQ(full->dropped(), lists->requested - full->capacity);
     EXPECT_EQ(full->layers, uint64_t(full->capacity)) << "the lists hold exactly the pool";
+}
+
+// The mean of 64 frames with different seeds against the oracle, per
+// channel over the image (the bias: within 2/255) and per pixel; 4 samples
+// per pixel make single frames noisy.
+TEST_F(GpuTest, StochasticTransparencyIsUnbiasedOverSixtyFourSeeds) {
+    VB_REQUIRE_SAMPLES(4);
+    for (const Scene& scene : {crossedPanes(), paneFile(4)}) {
+        FrameSettings f = smallFrame(scene, 4);
+        f.transparency = TransparencyMethod::Stochastic;
+        uint32_t maxLayers = 0;
+        Rgba8Image want = oracleImage(scene, f, &maxLayers);
+        GpuScene gs(gpu(), scene);
+        for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer}) {
+            auto r = makeRenderer(kind, gpu(), gs, f);
+            std::vector<double> sum(size_t(f.width) * f.height * 3, 0.0);
+            const uint32_t seeds = 64;
+            Rgba8Image first;
+            for (uint32_t seed = 0; seed < seeds; ++seed) {
+                r->setTransparencySeed(seed);
+                r->render();
+                Rgba8Image img{f.width, f.height, readColorRGBA8(gpu(), r->color())};
+                if (seed == 0) first = img;
+                for (size_t i = 0; i < sum.size(); ++i) sum[i] += ref::decodeSrgb8(img.pixels[i / 3 * 4 + i % 3]);
+            }
+            double bias[3] = {0, 0, 0}, meanAbs = 0, worst = 0;
+            for (size_t i = 0; i < sum.size(); ++i) {
+                double d = double(linearToSrgb8(float(sum[i] / seeds))) - double(want.pixels[i / 3 * 4 + i % 3]);
+                bias[i % 3] += d;
+                meanAbs += std::abs(d);
+                worst = std::max(worst, std::abs(d));
+            }
+            const double pixels = double(f.width) * f.height;
+            ImageDifference one = compareImages(want, first, 4);
+            const std::string label = fmt::format("{} {}", scene.name, pipelineName(kind));
+            std::printf("[stochastic] %s: one frame PSNR %.1f dB; mean of %u: bias %.2f %.2f %.2f /255, mean |error| "
+                        "%.2f/255, worst %.0f/255\n",
+                        label.c_str(), one.psnr, seeds, bias[0] / pixels, bias[1] / pixels, bias[2] / pixels,
+                        meanAbs / (3 * pixels), worst);
+            for (int c = 0; c < 3; ++c) EXPECT_LE(std::abs(bias[c] / pixels), 2.0) << label << " channel " << c;
+            EXPECT_LE(meanAbs / (3 * pixels), 2.0) << label;
+        }
+    }
+}
+
+// The visibility and G-buffer pipelines hash the same samples for each
+// fragment, so each frame is the same picture in both.
+TEST_F(GpuTest, StochasticTransparencyCoversTheSameSamplesInBothPipelines) {
+    VB_REQUIRE_SAMPLES(4);
+    const Scene& scene = paperScene("glass");
+    GpuScene gs(gpu(), scene);
+    FrameSettings f = smallFrame(scene, 4);
+    f.transparency = TransparencyMethod::Stochastic;
+    for (uint32_t seed : {0u, 7u}) {
+        f.transparencySeed = seed;
+        Rgba8Image vis = renderWith(PipelineKind::Visibility, gs, f).image;
+        Rgba8Image gb = renderWith(PipelineKind::GBuffer, gs, f).image;
+        ImageDifference d = compareImages(vis, gb, 4);
+        std::printf("[stochastic] glass seed %u visibility vs gbuffer: PSNR %.2f dB, %.4f%% over 4/255\n", seed, d.psnr,
+                    100.0 * d.fractionOver);
+        EXPECT_GE(d.psnr, 40.0);
+        EXPECT_LE(d.fractionOver, 0.001);
+    }
+    // Another seed covers other samples.
+    FrameSettings g = f;
+    g.transparencySeed = 1;
+    EXPECT_LT(compareImages(renderWith(PipelineKind::Visibility, gs, f).image,
+                            renderWith(PipelineKind::Visibility, gs, g).image, 4).psnr, 40.0);
+}
+
+TEST_F(GpuTest, StochasticTransparencyIsRefusedBelowFourSamplesAndInTheForwardPipeline) {
+    const Scene& scene = paperScene("glass");
+    GpuScene gs(gpu(), scene);
+    FrameSettings f = smallFrame(scene, 1);
+    f.transparency = TransparencyMethod::Stochastic;
+    for (auto [kind, samples, what] : {std::tuple{PipelineKind::Visibility, 1u, "at least 4 samples"},
+                                       std::tuple{PipelineKind::Forward, 4u, "does not have it"}}) {
+        f.samples = samples;
+        try {
+            makeRenderer(kind, gpu(), gs, f);
+            FAIL() << pipelineName(kind) << " accepted stochastic at " << samples << " spp";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+            EXPECT_EQ(e.exitCode, 2);
+        }
+    }
 }
 
 TEST_F(GpuTest, OitIsRefusedOutsideTheVisibilityPipeline) {

@@ -10,9 +10,15 @@ LightCullPass::LightCullPass(const Context& ctx, const GpuScene& scene, const Fr
     tilesY_ = (s.height + kTileHeight - 1) / kTileHeight;
 }
 
+// Stochastic transparency stores the transparent samples in the depth
+// buffer: the tiles' depth bounds cover them and the opaque lists serve.
+bool LightCullPass::transparentLists() const {
+    return scene_.hasTransparency() && settings_.transparency != TransparencyMethod::Stochastic;
+}
+
 void LightCullPass::declare(FrameGraph& g) {
     // Transparent surfaces have a second list per tile, after the opaque ones.
-    const uint64_t lists = uint64_t(tilesX_) * tilesY_ * (scene_.hasTransparency() ? 2 : 1);
+    const uint64_t lists = uint64_t(tilesX_) * tilesY_ * (transparentLists() ? 2 : 1);
     g.createBuffer(res::kTileLights, lists * vbgl::kTileLightStride * 4);
     g.createBuffer(res::kLightStats, 16);
     g.addStep({"light list stats clear", StepKind::Transfer, {{res::kLightStats, Use::TransferDst}}, {"light lists"},
@@ -34,7 +40,7 @@ void LightCullPass::build(const FrameGraph& g) {
                            {vbgl::kBindCullTileLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}},
                          0);
     pipeline_.createCompute(settings_.samples > 1 ? spv::light_cull_pass_comp_ms1 : spv::light_cull_pass_comp_ms0,
-                            SpecConstants().set(vbgl::kSpecTransparentLists, scene_.hasTransparency() ? 1u : 0u));
+                            SpecConstants().set(vbgl::kSpecTransparentLists, transparentLists() ? 1u : 0u));
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(vbgl::kSetPass));
     DescriptorWriter(set_)

@@ -18,6 +18,7 @@ public:
     void build(const FrameGraph& graph) override;
 
 private:
+    bool transparentLists() const;  // a second list per tile for transparent surfaces
     uint32_t tilesX_, tilesY_;
     Pipeline pipeline_;
     DescriptorPool pool_;

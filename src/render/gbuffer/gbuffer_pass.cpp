@@ -35,6 +35,13 @@ void GBufferPass::build(const FrameGraph& g) {
     d.depthWrite = true;
     d.alphaTest = true;
     draws_ = std::make_unique<SurfaceDraws>(ctx_, scene_, d);
+    if (settings_.transparency == TransparencyMethod::Stochastic && scene_.hasTransparency()) {
+        d.fragment = scene_.hasEmissiveTextures() ? spv::gbuffer_pass_frag_emissive_stochastic
+                                                  : spv::gbuffer_pass_frag_listing1_stochastic;
+        d.alphaTest = false;
+        d.transparent = true;
+        stochastic_ = std::make_unique<SurfaceDraws>(ctx_, scene_, d);
+    }
     pool_ = DescriptorPool(ctx_.device(), 1);
     emptySet_ = pool_.allocate(draws_->passSetLayout());
 }
@@ -55,6 +62,8 @@ void GBufferPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     depth.clearValue.depthStencil.depth = 1.0f;
     beginRendering(cmd, settings_.width, settings_.height, attachments, &depth);
     draws_->record(cmd, emptySet_);
+    // Any order: each sample keeps its nearest surface.
+    if (stochastic_) stochastic_->record(cmd, emptySet_, scene_.transparentInstances());
     vkCmdEndRendering(cmd);
 }
 

@@ -1,7 +1,9 @@
 // G-buffer pass (paper §3.1): surface shaders with hardware derivatives,
 // results stored. Writes "depth" and Listing 1's targets ("gbuffer position",
 // "gbuffer normal", "gbuffer diffuse", "gbuffer specular", "gbuffer IDs"),
-// plus "gbuffer emissive" where the scene has emissive textures.
+// plus "gbuffer emissive" where the scene has emissive textures. With
+// stochastic transparency the transparent instances follow, each fragment
+// covering the samples its alpha picks (stochastic_coverage.glsl).
 #pragma once
 
 #include <memory>
@@ -21,7 +23,7 @@ private:
     std::vector<const char*> colorTargets() const;  // in attachment (fragment output) order
     void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
 
-    std::unique_ptr<SurfaceDraws> draws_;
+    std::unique_ptr<SurfaceDraws> draws_, stochastic_;
     DescriptorPool pool_;
     VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
 };

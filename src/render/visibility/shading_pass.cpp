@@ -50,7 +50,7 @@ void ShadingPass::declare(FrameGraph& g) {
 
     // Materials share pixels at their boundaries: each blends into the color
     // the previous one left, so each dispatch is a step that reads and writes it.
-    for (uint32_t m : scene_.usedMaterials()) {
+    for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
         const std::string name = "shading: " + scene_.scene().materials[m].name;
         g.addStep({name, StepKind::Compute,
                    {{res::kVisibilityIds, Use::Sampled}, {res::kWorklistCounters, Use::StorageRead},
@@ -82,7 +82,7 @@ void ShadingPass::build(const FrameGraph& g) {
     const ShaderName spv = settings_.shading == ShadingStrategy::Pixel
                                ? (ms ? spv::shading_pixel_comp_ms1 : spv::shading_pixel_comp_ms0)
                                : (ms ? spv::shading_pass_comp_ms1 : spv::shading_pass_comp_ms0);
-    for (uint32_t m : scene_.usedMaterials()) {
+    for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
         const Material& mat = scene_.scene().materials[m];
         MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;

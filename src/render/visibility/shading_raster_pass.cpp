@@ -59,7 +59,7 @@ void ShadingRasterPass::build(const FrameGraph& g) {
     d.samples = VkSampleCountFlagBits(settings_.samples);
     d.depthCompare = VK_COMPARE_OP_EQUAL;
     d.depthWrite = false;
-    for (uint32_t m : scene_.usedMaterials()) {
+    for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
         const Material& mat = scene_.scene().materials[m];
         MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
@@ -92,7 +92,7 @@ void ShadingRasterPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     beginRendering(cmd, settings_.width, settings_.height, {color}, &depth);
     vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
     vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    for (uint32_t m : scene_.usedMaterials()) {
+    for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
         const Material& mat = scene_.scene().materials[m];
         const Pipeline& p = kernels_.at(materialKernel(mat));
         bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});

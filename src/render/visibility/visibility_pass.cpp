@@ -37,14 +37,27 @@ void VisibilityPass::build(const FrameGraph& g) {
     const Scene& sc = scene_.scene();
     bool anyMasked = false;
     for (const Instance& inst : sc.instances) anyMasked = anyMasked || sc.materials[inst.material].alphaMasked();
-    if (!anyMasked) return;
-    masked_ = Pipeline(ctx_.device(), {sceneSetBindings(), {}, materialSetBindings()}, sizeof(vbgl::VisibilityDraw));
+    const bool stochastic = stochasticIds();
+    if (!anyMasked && !stochastic) return;
     d.vertex = spv::visibility_pass_vert_masked;
-    d.fragment = ids_ ? spv::visibility_pass_frag_ids_masked : spv::visibility_pass_frag_depth_masked;
     d.vertexAttributes.push_back({vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
-    masked_.createGraphics(d);
+    const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), {}, materialSetBindings()};
+    if (anyMasked) {
+        masked_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::VisibilityDraw));
+        d.fragment = ids_ ? spv::visibility_pass_frag_ids_masked : spv::visibility_pass_frag_depth_masked;
+        masked_.createGraphics(d);
+    }
+    if (stochastic) {
+        stochastic_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::VisibilityDraw));
+        d.fragment = spv::visibility_pass_frag_ids_stochastic;
+        stochastic_.createGraphics(d);
+    }
     pool_ = DescriptorPool(ctx_.device(), 1);
-    emptySet_ = pool_.allocate(masked_.setLayout(vbgl::kSetPass));
+    emptySet_ = pool_.allocate((anyMasked ? masked_ : stochastic_).setLayout(vbgl::kSetPass));
+}
+
+bool VisibilityPass::stochasticIds() const {
+    return ids_ && settings_.transparency == TransparencyMethod::Stochastic && scene_.hasTransparency();
 }
 
 void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
@@ -68,12 +81,17 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     // same in every pipeline's raster passes.
     CullState cull;
     uint32_t bound = UINT32_MAX;
-    for (uint32_t i : scene_.drawOrder()) {
+    // Stochastic transparency: then the transparent instances, in any order.
+    std::vector<uint32_t> order = scene_.drawOrder();
+    if (stochasticIds())
+        order.insert(order.end(), scene_.transparentInstances().begin(), scene_.transparentInstances().end());
+    for (uint32_t i : order) {
         const Instance& inst = scene.instances[i];
         const Material& mat = scene.materials[inst.material];
-        const Pipeline& p = mat.alphaMasked() ? masked_ : pipeline_;
-        if (mat.alphaMasked() && inst.material != bound) {
-            bindSets(cmd, masked_, {scene_.sceneSet(), emptySet_, scene_.materialSet(inst.material)});
+        const bool textured = mat.alphaMasked() || mat.blend;  // blend: only drawn here when stochastic
+        const Pipeline& p = mat.blend ? stochastic_ : mat.alphaMasked() ? masked_ : pipeline_;
+        if (textured && inst.material != bound) {
+            bindSets(cmd, p, {scene_.sceneSet(), emptySet_, scene_.materialSet(inst.material)});
             bound = inst.material;
         }
         const GpuScene::Draw& d = scene_.draws()[i];

@@ -18,11 +18,15 @@ public:
 
 private:
     void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
+    bool stochasticIds() const;  // the transparent instances are drawn here too
 
     bool ids_;
     Pipeline pipeline_;
     // Alpha-tested materials: their own pipeline with the material texture (set 2).
     Pipeline masked_;
+    // Stochastic transparency: the transparent instances after the others, each
+    // fragment covering the samples its alpha picks (stochastic_coverage.glsl).
+    Pipeline stochastic_;
     DescriptorPool pool_;
     VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
 };

@@ -141,7 +141,7 @@ struct FrameConstants {
     uint materialCount;
     uint instanceCount;
     uint flags;
-    uint pad1;
+    uint transparencySeed;  // stochastic transparency: this frame's coverage (stochastic_coverage.glsl)
     // Device addresses (low, high word) of the scene's Vertex[] and uint[]
     // index arrays: pointers, not storage-buffer bindings, so a scene's
     // geometry may exceed maxStorageBufferRange.
