@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(vb::shadingNames()));
     render->add_option("--transparency", ro.transparency,
                        fmt::format("how transparent (glTF BLEND) surfaces are drawn: {} (sorted: every pipeline; "
-                                   "oit: per-pixel lists, the visibility pipeline)",
+                                   "oit: per-pixel lists, the visibility pipeline; stochastic: samples covered by alpha, the "
+                                   "visibility and gbuffer pipelines at 4 samples or more)",
                                    fmt::join(vb::transparencyNames(), "|")))
         ->check(CLI::IsMember(vb::transparencyNames()))
         ->capture_default_str();
@@ -90,8 +91,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(vb::shadingNames()))
         ->capture_default_str();
     bench->add_option("--transparency", bo.transparency,
-                      "transparency methods: the visibility pipeline runs once more per method other than sorted "
-                      "on scenes with transparent surfaces")
+                      "transparency methods: on scenes with transparent surfaces, each pipeline that has a method "
+                      "other than sorted runs once more with it")
         ->delimiter(',')
         ->check(CLI::IsMember(vb::transparencyNames()))
         ->capture_default_str();
