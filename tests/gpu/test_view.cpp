@@ -61,12 +61,13 @@ std::string writeScript(const fs::path& dir, const std::string& text) {
     return p.string();
 }
 
-ProcessRun view(const std::string& args, const fs::path& dir, const std::string& env = "") {
+ProcessRun view(const std::string& args, const fs::path& dir, const std::string& env = "",
+               const std::string& scene = "spheres") {
     // -a searches upwards from -n for a free display: starting from a number of
     // our own keeps tests that ctest runs in parallel from racing for one.
     const std::string server = std::to_string(100 + ::getpid() % 800);
     return shell(env + " xvfb-run -a -n " + server + " -s '-screen 0 1024x768x24' " + std::string(VB_VISBUF_EXE) +
-                     " view --validate --scene spheres --out-dir " + dir.string() + " " + args,
+                     " view --validate --scene " + scene + " --out-dir " + dir.string() + " " + args,
                  dir);
 }
 
@@ -184,6 +185,20 @@ TEST(View, WindowShowsTheRenderedPicture) {
         EXPECT_LE(d.maxChannelDiff, 1) << "PSNR " << d.psnr;
         if (!HasFailure()) fs::remove_all(dir);
     }
+}
+
+// The transparency method from the command line: oit in the visibility
+// pipeline; F2 to the G-buffer, which lacks it, draws sorted there.
+TEST(View, TransparencyMethodFromTheCommandLine) {
+    REQUIRE_XVFB();
+    fs::path dir = scratch("transparency");
+    std::string script = writeScript(dir, "4 key F2\n");
+    ProcessRun r = view("--width 160 --height 90 --transparency oit --frames 8 --script " + script, dir, "", "glass");
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_EQ(r.err.find("validation error"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("shading, oit transparency"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("pipeline: gbuffer, 1 spp, 160x90, sorted transparency"), std::string::npos) << r.out;
+    if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(View, BadInputIsOneLineAndStatus2) {
