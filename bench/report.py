@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 PHASES = {
     "visibility": "geometry", "gbuffer": "geometry", "depth": "geometry",
     "light lists": "light lists",
-    "worklist build": "worklist", "worklist sort": "worklist",
+    "worklist build": "worklist", "worklist sort": "worklist", "bin scatter": "worklist",
     "shading": "shading", "lighting": "shading", "forward": "shading",
     # Transparent surfaces (sorted; oit), on scenes that have them.
     "transparency": "transparency", "transparent visibility": "transparency", "transparent resolve": "transparency",
@@ -272,7 +272,7 @@ def targets(data):
                         f"shading {vp.get('shading', 0):.0f} ms vs forward pass {fp.get('forward', 0):.0f} ms; visibility "
                         f"pass {vp.get('visibility', 0):.0f} ms vs depth prepass {fp.get('depth', 0):.0f} ms")
                     rows.append((f"forward/visibility >= {goal}x ({label})", ratio >= goal, f"{ratio:.2f}x", why))
-            for name, keys in (("light lists", ("light lists",)), ("worklist", ("worklist build", "worklist sort"))):
+            for name, keys in (("light lists", ("light lists",)), ("worklist", ("worklist build", "worklist sort", "bin scatter"))):
                 ms = sum(vp.get(k, 0) for k in keys)
                 share = 100 * ms / vf
                 rows.append((f"{name} <= 5% of the visibility frame ({label})", share <= 5,

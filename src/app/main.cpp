@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(renderPipelines))
         ->capture_default_str();
     render->add_option("--shading", ro.shading,
-                       fmt::format("the visibility pipeline's shading strategy: {} (default: material-depth at 1 "
-                                   "sample where the device supports it, paper above)",
+                       fmt::format("the visibility pipeline's shading strategy: {} (default: bins, the fastest "
+                                   "measured)",
                                    fmt::join(vb::shadingNames(), "|")))
         ->check(CLI::IsMember(vb::shadingNames()));
     render->add_option("--transparency", ro.transparency,

@@ -27,6 +27,12 @@ inline constexpr const char* kWorklistRecords = "worklist records";    // (tile,
 inline constexpr const char* kTileList = "tile list";                  // tiles packed by material
 inline constexpr const char* kDispatchArgs = "dispatch arguments";     // DispatchArgs per material
 inline constexpr const char* kDrawArgs = "draw arguments";             // DrawArgs per material (material-depth shading)
+// The bins shading strategy's (worklist_pass with bins, shading_pass).
+inline constexpr const char* kBinWork = "shading bins";                 // BinWork per (rank, material)
+inline constexpr const char* kBinRecords = "shading bin records";       // uint per record, packed by bin
+inline constexpr const char* kBinDispatchArgs = "bin dispatch arguments"; // DispatchArgs per bin
+inline constexpr const char* kBinStaging = "shading bin staging";       // per tile, its records in scan order
+inline constexpr const char* kBinTileRecords = "shading bin tile counts"; // per tile, first and further records staged
 // The material-depth shading strategy's targets (visibility/material_depth_pass, shading_raster_pass).
 inline constexpr const char* kMaterialDepth = "material depth";                // D32 per sample: the sample's material
 inline constexpr const char* kShadingColorMultisampled = "shading color (multisampled)";

@@ -13,6 +13,7 @@ const std::pair<ShadingStrategy, const char*> kStrategies[] = {
     {ShadingStrategy::Paper, "paper"},
     {ShadingStrategy::Pixel, "pixel"},
     {ShadingStrategy::MaterialDepth, "material-depth"},
+    {ShadingStrategy::Bins, "bins"},
 };
 }  // namespace
 
@@ -46,8 +47,8 @@ ShadingStrategy parseShading(const std::string& name) {
     throw Error(fmt::format("unknown shading strategy '{}' (strategies: {})", name, fmt::join(shadingNames(), ", ")));
 }
 
-ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples) {
-    return samples == 1 && device.fragmentStores ? ShadingStrategy::MaterialDepth : ShadingStrategy::Paper;
+ShadingStrategy defaultShading(const DeviceInfo&, uint32_t) {
+    return ShadingStrategy::Bins;
 }
 
 }  // namespace vb

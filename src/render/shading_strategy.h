@@ -12,6 +12,7 @@ enum class ShadingStrategy {
     Paper,  // per-material compute dispatches over the worklist's tiles, records packed in group-shared memory
     Pixel,  // the same dispatches, each invocation shading its own pixel's records: no barriers
     MaterialDepth,  // per-material draws of the worklist's tiles, depth-tested against each sample's material
+    Bins,   // per-material dispatches over compacted bins of the material's records, one invocation a record
 };
 
 const std::vector<ShadingStrategy>& allShadingStrategies();
@@ -20,9 +21,9 @@ std::string shadingName(ShadingStrategy s);
 ShadingStrategy parseShading(const std::string& name);  // throws vb::Error listing the names
 struct DeviceInfo;
 // The default of the CLI, the bench and the viewer: the fastest measured on
-// lavapipe at 1920x1080 (docs/results/llvmpipe-2core/shading_strategies.md):
-// material-depth at 1 sample per pixel where the device has what it needs,
-// paper above (its packed records win where pixels hold several).
+// lavapipe (docs/results/llvmpipe-2core/strategies/README.md): bins at every
+// sample count; it needs no optional feature. Kept a function of the device
+// and sample count so a device where another strategy wins can say so.
 ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples);
 
 }  // namespace vb

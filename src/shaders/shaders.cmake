@@ -5,11 +5,13 @@ vb_shader(visibility_pass.vert.glsl VARIANT opaque MASKED=0 VARIANT masked MASKE
 vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 STOCHASTIC=0
           VARIANT ids_masked MASKED=1 DEPTH_ONLY=0 STOCHASTIC=0 VARIANT depth_masked MASKED=1 DEPTH_ONLY=1 STOCHASTIC=0
           VARIANT ids_stochastic MASKED=1 DEPTH_ONLY=0 STOCHASTIC=1)
-foreach(s light_cull_pass shading_pass shading_pixel vis_readback)
+foreach(s light_cull_pass shading_pass shading_pixel shading_bins vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()
-vb_shader(worklist_build.comp.glsl VARIANT ms0 MS=0 OIT=0 VARIANT ms1 MS=1 OIT=0 VARIANT oit MS=0 OIT=1)
-vb_shader(worklist_sort.comp.glsl)
+vb_shader(worklist_build.comp.glsl VARIANT ms0 MS=0 OIT=0 BINS=0 VARIANT ms1 MS=1 OIT=0 BINS=0 VARIANT oit MS=0 OIT=1 BINS=0
+          VARIANT bins_ms0 MS=0 OIT=0 BINS=1 VARIANT bins_ms1 MS=1 OIT=0 BINS=1)
+vb_shader(worklist_sort.comp.glsl VARIANT plain BINS=0 VARIANT bins BINS=1)
+vb_shader(bin_scatter.comp.glsl)
 # Material-depth shading strategy.
 vb_shader(fullscreen.vert.glsl)
 vb_shader(material_depth.frag.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)

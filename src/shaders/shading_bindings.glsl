@@ -1,12 +1,12 @@
 // Set 1 and the push constants of the compute shading strategies
-// (shading_pass.comp.glsl: paper, shading_pixel.comp.glsl: pixel), and their
-// specialization constants: the material's kernel and the sample count.
+// (shading_pass.comp.glsl: paper, shading_pixel.comp.glsl: pixel,
+// shading_bins.comp.glsl: bins), and their specialization constants: the
+// material's kernel and the sample count.
 #ifndef VB_SHADING_BINDINGS_GLSL
 #define VB_SHADING_BINDINGS_GLSL
 #include "common.glsl"
 #include "vis_sampling.glsl"
 
-layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
 layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
 layout(constant_id = kSpecSamples) const uint SAMPLES = 1;

@@ -7,6 +7,8 @@
 // and blended into the color target.
 #include "shading_bindings.glsl"
 
+layout(local_size_x = kTileWidth, local_size_y = kTileHeight) in;  // one tile
+
 shared uint sRecordCount;
 #include "tile_lights.glsl"
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)

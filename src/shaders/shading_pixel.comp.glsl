@@ -7,6 +7,8 @@
 // where a tile's pixels belong to other materials.
 #include "shading_bindings.glsl"
 
+layout(local_size_x = kTileWidth, local_size_y = kTileHeight) in;  // one tile
+
 uint gLightBase, gLightCount;
 #define TILE_LIGHT_COUNT gLightCount
 #define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]

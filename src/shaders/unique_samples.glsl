@@ -16,4 +16,14 @@ void uniqueSamples(in uvec2 raw[kMaxSamples], out uint weight[kMaxSamples]) {
         weight[s] = first ? w : 0u;
     }
 }
+// Bit s set when sample s starts a new ID (the samples uniqueSamples weighs).
+uint uniqueStarts(in uvec2 raw[kMaxSamples]) {
+    uint starts = 0u;
+    for (uint s = 0; s < SAMPLES; ++s) {
+        bool first = true;
+        for (uint t = 0; t < s; ++t) first = first && raw[t] != raw[s];
+        starts |= first ? 1u << s : 0u;
+    }
+    return starts;
+}
 #endif

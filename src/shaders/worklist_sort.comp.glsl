@@ -3,6 +3,8 @@
 // material into one packed tile list, the per-material offsets into it, and
 // the indirect dispatch (and draw) arguments of the shading pass. One workgroup; the
 // histogram and the scatter cursors live in shared memory. No CPU readback.
+// BINS builds also lay the shading bins out one after another (offsets and
+// scatter cursors) and give each its dispatch arguments.
 #include "common.glsl"
 
 layout(local_size_x = 256) in;
@@ -12,9 +14,35 @@ layout(set = kSetPass, binding = kBindWorklistTileList, scalar) writeonly buffer
 layout(set = kSetPass, binding = kBindWorklistDispatch, scalar) writeonly buffer Dispatch { DispatchArgs dispatchArgs[]; };
 layout(set = kSetPass, binding = kBindWorklistDraws, scalar) writeonly buffer Draws { DrawArgs drawArgs[]; };
 layout(push_constant, scalar) uniform Push { WorklistPush pc; };
+#if BINS
+layout(set = kSetPass, binding = kBindWorklistBinWork, scalar) buffer Bins { BinWork bins[]; };
+layout(set = kSetPass, binding = kBindWorklistBinDispatch, scalar) writeonly buffer BinDispatch { DispatchArgs binDispatch[]; };
+#endif
 
 shared uint sCount[kMaxMaterials];   // tiles per material, then the scatter cursor
 shared uint sPartial[256];
+
+// The workgroup's exclusive prefix sum of each thread's `sum`.
+uint exclusivePrefix(uint sum) {
+    uint t = gl_LocalInvocationIndex;
+    sPartial[t] = sum;
+    barrier();
+    for (uint stride = 1u; stride < 256u; stride <<= 1u) {
+        uint v = t >= stride ? sPartial[t - stride] : 0u;
+        barrier();
+        sPartial[t] += v;
+        barrier();
+    }
+    uint prefix = sPartial[t] - sum;
+    barrier();
+    return prefix;
+}
+
+// Two-dimensional when there are more groups than one dimension of a
+// dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least).
+DispatchArgs dispatchOf(uint groups) {
+    return DispatchArgs(min(groups, pc.maxGroupsX), (groups + pc.maxGroupsX - 1u) / pc.maxGroupsX, 1u);
+}
 
 void main() {
     uint t = gl_LocalInvocationIndex;
@@ -31,22 +59,12 @@ void main() {
     uint first = t * perThread, end = min(first + perThread, materials);
     uint sum = 0;
     for (uint m = first; m < end; ++m) sum += sCount[m];
-    sPartial[t] = sum;
-    barrier();
-    for (uint stride = 1u; stride < 256u; stride <<= 1u) {
-        uint v = t >= stride ? sPartial[t - stride] : 0u;
-        barrier();
-        sPartial[t] += v;
-        barrier();
-    }
-    uint running = sPartial[t] - sum;
+    uint running = exclusivePrefix(sum);
     for (uint m = first; m < end; ++m) {
         uint count = sCount[m];
         work[m].tileCount = count;
         work[m].tileOffset = running;
-        // Two-dimensional when a material covers more tiles than one dimension
-        // of a dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least).
-        dispatchArgs[m] = DispatchArgs(min(count, pc.maxGroupsX), (count + pc.maxGroupsX - 1u) / pc.maxGroupsX, 1u);
+        dispatchArgs[m] = dispatchOf(count);
         drawArgs[m] = DrawArgs(6u, count, 0u, running);  // a rectangle per tile; gl_InstanceIndex indexes the tile list
         sCount[m] = running;  // becomes the material's scatter cursor
         running += count;
@@ -56,4 +74,21 @@ void main() {
         uvec2 r = records[i];
         tileList[atomicAdd(sCount[r.y], 1u)] = r.x;
     }
+
+#if BINS
+    // The bins, rank-major: each thread lays out a contiguous run of them.
+    uint binCount = materials * frame.samples;
+    uint binsPerThread = (binCount + 255u) / 256u;
+    uint b0 = t * binsPerThread, b1 = min(b0 + binsPerThread, binCount);
+    uint binned = 0u;
+    for (uint b = b0; b < b1; ++b) binned += bins[b].count;
+    uint offset = exclusivePrefix(binned);
+    for (uint b = b0; b < b1; ++b) {
+        uint c = bins[b].count;
+        bins[b].offset = offset;
+        bins[b].cursor = offset;
+        binDispatch[b] = dispatchOf((c + kBinGroupSize - 1u) / kBinGroupSize);
+        offset += c;
+    }
+#endif
 }

@@ -294,7 +294,7 @@ TEST_F(FrameGraphTest, ShaderInterfaceMismatchesFailAtPipelineCreation) {
                                                    {vbgl::kBindWorklistDispatch, storage},
                                                    {vbgl::kBindWorklistDraws, storage}}},
                              4);
-                  p.createCompute(spv::worklist_sort_comp);
+                  p.createCompute(spv::worklist_sort_comp_plain);
               }).find("the push-constant block is 8 bytes, the pipeline layout has 4"),
               std::string::npos);
     // And the correct layouts make pipelines.

@@ -1,5 +1,6 @@
 // Shading pass (paper Figure 3, §3.3): one kernel per material, dispatched
-// indirectly over the material's tiles from the worklist.
+// indirectly over the material's tiles from the worklist (paper, pixel) or
+// over its shading bins, one round of dispatches per record rank (bins).
 #include "render/visibility/shading_pass.h"
 
 #include <fmt/format.h>
@@ -48,6 +49,33 @@ void ShadingPass::declare(FrameGraph& g) {
                    if (settings_.barycentrics) vkCmdFillBuffer(cmd, g.buffer(res::kBarycentrics).handle(), 0, VK_WHOLE_SIZE, 0);
                }});
 
+    if (settings_.shading == ShadingStrategy::Bins) {
+        // A pixel holds at most one record of each rank: a round's dispatches
+        // write disjoint pixels, so a round is one step (no barrier between
+        // its materials) and only the next rank, which adds to the pixels,
+        // waits for it. Rounds past 0 shade the edges' further records.
+        const uint32_t materials = uint32_t(scene_.scene().materials.size());
+        for (uint32_t round = 0; round < settings_.samples; ++round) {
+            const std::string name = round == 0 ? std::string("shading bins") : fmt::format("shading bins, rank {}", round);
+            g.addStep({name, StepKind::Compute,
+                       {{res::kVisibilityIds, Use::Sampled}, {res::kBinWork, Use::StorageRead},
+                        {res::kBinRecords, Use::StorageRead}, {res::kTileLights, Use::StorageRead},
+                        {res::kColor, Use::StorageReadWrite}, {res::kShadingCounts, Use::StorageReadWrite},
+                        {res::kBarycentrics, Use::StorageWrite}, {res::kBinDispatchArgs, Use::IndirectArgs}},
+                       {"shading", name},
+                       [this, round, materials, &g](VkCommandBuffer cmd) {
+                           for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
+                               const Pipeline& p = kernel(scene_.scene().materials[m]);
+                               bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});
+                               pushConstants(cmd, p, vbgl::ShadingPush{m, round});
+                               vkCmdDispatchIndirect(cmd, g.buffer(res::kBinDispatchArgs).handle(),
+                                                     VkDeviceSize(round * materials + m) * sizeof(vbgl::DispatchArgs));
+                           }
+                       }});
+        }
+        return;
+    }
+
     // Materials share pixels at their boundaries: each blends into the color
     // the previous one left, so each dispatch is a step that reads and writes it.
     for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
@@ -71,17 +99,21 @@ void ShadingPass::declare(FrameGraph& g) {
 void ShadingPass::build(const FrameGraph& g) {
     using namespace vbgl;
     const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    const std::vector<std::vector<BindingDesc>> sets = {
-        sceneSetBindings(),
-        {{kBindShadingIds, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}, {kBindShadingWork, storage},
-         {kBindShadingTileList, storage}, {kBindShadingTileLights, storage},
-         {kBindShadingColor, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}, {kBindShadingCounts, storage},
-         {kBindShadingBarycentrics, storage}},
-        materialSetBindings()};
+    const bool bins = settings_.shading == ShadingStrategy::Bins;
+    std::vector<BindingDesc> pass = {{kBindShadingIds, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                                     {kBindShadingWork, storage},
+                                     {kBindShadingTileList, storage},
+                                     {kBindShadingTileLights, storage},
+                                     {kBindShadingColor, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+                                     {kBindShadingCounts, storage},
+                                     {kBindShadingBarycentrics, storage}};
+    if (bins) pass.insert(pass.end(), {{kBindShadingBinWork, storage}, {kBindShadingBinRecords, storage}});
+    const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass, materialSetBindings()};
     const bool ms = settings_.samples > 1;
     const ShaderName spv = settings_.shading == ShadingStrategy::Pixel
                                ? (ms ? spv::shading_pixel_comp_ms1 : spv::shading_pixel_comp_ms0)
-                               : (ms ? spv::shading_pass_comp_ms1 : spv::shading_pass_comp_ms0);
+                           : bins ? (ms ? spv::shading_bins_comp_ms1 : spv::shading_bins_comp_ms0)
+                                  : (ms ? spv::shading_pass_comp_ms1 : spv::shading_pass_comp_ms0);
     for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
         const Material& mat = scene_.scene().materials[m];
         MaterialKernel key = materialKernel(mat);
@@ -92,16 +124,17 @@ void ShadingPass::build(const FrameGraph& g) {
     }
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(kernels_.begin()->second.setLayout(kSetPass));
-    DescriptorWriter(set_)
-        .sampled(kBindShadingIds, g.image(res::kVisibilityIds).view(), FrameGraph::layout(Use::Sampled),
+    DescriptorWriter w(set_);
+    w.sampled(kBindShadingIds, g.image(res::kVisibilityIds).view(), FrameGraph::layout(Use::Sampled),
                  scene_.nearestSampler())
         .storage(kBindShadingWork, g.buffer(res::kWorklistCounters))
         .storage(kBindShadingTileList, g.buffer(res::kTileList))
         .storage(kBindShadingTileLights, g.buffer(res::kTileLights))
         .storageImage(kBindShadingColor, g.image(res::kColor).view())
         .storage(kBindShadingCounts, g.buffer(res::kShadingCounts))
-        .storage(kBindShadingBarycentrics, g.buffer(res::kBarycentrics))
-        .update(ctx_.device());
+        .storage(kBindShadingBarycentrics, g.buffer(res::kBarycentrics));
+    if (bins) w.storage(kBindShadingBinWork, g.buffer(res::kBinWork)).storage(kBindShadingBinRecords, g.buffer(res::kBinRecords));
+    w.update(ctx_.device());
 }
 
 }  // namespace vb

@@ -23,7 +23,10 @@ WorklistPass::Names WorklistPass::names(WorklistSource source) {
 }
 
 WorklistPass::WorklistPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, WorklistSource source)
-    : ScenePass(ctx, scene, s), source_(source), names_(names(source)) {
+    : ScenePass(ctx, scene, s),
+      source_(source),
+      names_(names(source)),
+      bins_(source == WorklistSource::VisibilityIds && s.shading == ShadingStrategy::Bins) {
     tilesX_ = (s.width + kTileWidth - 1) / kTileWidth;
     tilesY_ = (s.height + kTileHeight - 1) / kTileHeight;
     push_.recordCapacity = recordCapacity(scene, s, source);
@@ -40,29 +43,59 @@ void WorklistPass::declare(FrameGraph& g) {
     g.createBuffer(n.tileList, uint64_t(push_.recordCapacity) * 4);
     g.createBuffer(n.dispatchArgs, uint64_t(materials) * sizeof(vbgl::DispatchArgs));
     g.createBuffer(n.drawArgs, uint64_t(materials) * sizeof(vbgl::DrawArgs));
+    std::vector<Access> clears = {{n.counters, Use::TransferDst}};
+    if (bins_) {
+        // A bin per (rank, material); each sample starts at most one record.
+        const uint64_t bins = uint64_t(materials) * settings_.samples;
+        g.createBuffer(res::kBinWork, bins * sizeof(vbgl::BinWork));
+        g.createBuffer(res::kBinRecords, uint64_t(settings_.width) * settings_.height * settings_.samples * 4);
+        g.createBuffer(res::kBinDispatchArgs, bins * sizeof(vbgl::DispatchArgs));
+        const uint64_t tiles = uint64_t(tilesX_) * tilesY_;
+        g.createBuffer(res::kBinStaging, tiles * vbgl::kTilePixels * settings_.samples * 4);
+        g.createBuffer(res::kBinTileRecords, tiles * 4);
+        clears.push_back({res::kBinWork, Use::TransferDst});
+    }
     const std::string scope = oit ? "transparent worklist" : "worklist build";
-    g.addStep({oit ? "transparent worklist clear" : "worklist clear", StepKind::Transfer,
-               {{n.counters, Use::TransferDst}}, {scope}, [this, &g](VkCommandBuffer cmd) {
+    g.addStep({oit ? "transparent worklist clear" : "worklist clear", StepKind::Transfer, clears, {scope},
+               [this, &g](VkCommandBuffer cmd) {
                    vkCmdFillBuffer(cmd, g.buffer(names_.counters).handle(), 0, VK_WHOLE_SIZE, 0);
+                   if (bins_) vkCmdFillBuffer(cmd, g.buffer(res::kBinWork).handle(), 0, VK_WHOLE_SIZE, 0);
                }});
     std::vector<Access> source = {{res::kVisibilityIds, Use::Sampled}};
     if (oit) source = {{res::kOitHeads, Use::StorageRead}, {res::kOitNodes, Use::StorageRead}};
     source.push_back({n.counters, Use::StorageReadWrite});
     source.push_back({n.records, Use::StorageWrite});
+    if (bins_)
+        source.insert(source.end(), {{res::kBinWork, Use::StorageReadWrite}, {res::kBinStaging, Use::StorageWrite},
+                                     {res::kBinTileRecords, Use::StorageWrite}});
+    std::vector<Access> sorted = {{n.counters, Use::StorageReadWrite}, {n.records, Use::StorageRead},
+                                  {n.tileList, Use::StorageWrite}, {n.dispatchArgs, Use::StorageWrite},
+                                  {n.drawArgs, Use::StorageWrite}};
+    if (bins_) {
+        sorted.push_back({res::kBinWork, Use::StorageReadWrite});
+        sorted.push_back({res::kBinDispatchArgs, Use::StorageWrite});
+    }
     g.addStep({oit ? "transparent worklist build" : "worklist build", StepKind::Compute, source, {scope},
                [this](VkCommandBuffer cmd) {
                    bindSets(cmd, build_, {scene_.sceneSet(), buildSet_});
                    pushConstants(cmd, build_, push_);
                    vkCmdDispatch(cmd, (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup, 1, 1);
                }});
-    g.addStep({oit ? "transparent worklist sort" : "worklist sort", StepKind::Compute,
-               {{n.counters, Use::StorageReadWrite}, {n.records, Use::StorageRead}, {n.tileList, Use::StorageWrite},
-                {n.dispatchArgs, Use::StorageWrite}, {n.drawArgs, Use::StorageWrite}},
+    g.addStep({oit ? "transparent worklist sort" : "worklist sort", StepKind::Compute, sorted,
                {oit ? "transparent worklist" : "worklist sort"},
                [this](VkCommandBuffer cmd) {
                    bindSets(cmd, sort_, {scene_.sceneSet(), sortSet_});
                    pushConstants(cmd, sort_, push_);
                    vkCmdDispatch(cmd, 1, 1, 1);
+               }});
+    if (!bins_) return;
+    g.addStep({"bin scatter", StepKind::Compute,
+               {{res::kBinStaging, Use::StorageRead}, {res::kBinTileRecords, Use::StorageRead},
+                {res::kBinWork, Use::StorageReadWrite}, {res::kBinRecords, Use::StorageWrite}},
+               {"bin scatter"},
+               [this](VkCommandBuffer cmd) {
+                   bindSets(cmd, scatter_, {scene_.sceneSet(), scatterSet_});
+                   vkCmdDispatch(cmd, (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup, 1, 1);
                }});
 }
 
@@ -78,17 +111,27 @@ void WorklistPass::build(const FrameGraph& g) {
     } else {
         buildBindings.push_back({kBindWorklistIds, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER});
     }
+    if (bins_)
+        buildBindings.insert(buildBindings.end(), {{kBindWorklistBinWork, storage}, {kBindWorklistBinStaging, storage},
+                                                   {kBindWorklistBinTileRecords, storage}});
+    const bool ms = settings_.samples > 1;
+    const SpecConstants samples = SpecConstants().set(kSpecSamples, settings_.samples);
     build_ = Pipeline(ctx_.device(), {sceneSetBindings(), buildBindings}, sizeof(WorklistPush));
-    build_.createCompute(oit ? spv::worklist_build_comp_oit
-                             : settings_.samples > 1 ? spv::worklist_build_comp_ms1 : spv::worklist_build_comp_ms0);
-    sort_ = Pipeline(ctx_.device(),
-                     {sceneSetBindings(),
-                      {{kBindWorklistWork, storage}, {kBindWorklistRecords, storage}, {kBindWorklistTileList, storage},
-                       {kBindWorklistDispatch, storage}, {kBindWorklistDraws, storage}}},
-                     sizeof(WorklistPush));
-    sort_.createCompute(spv::worklist_sort_comp);
+    build_.createCompute(oit     ? spv::worklist_build_comp_oit
+                         : bins_ ? (ms ? spv::worklist_build_comp_bins_ms1 : spv::worklist_build_comp_bins_ms0)
+                                 : (ms ? spv::worklist_build_comp_ms1 : spv::worklist_build_comp_ms0),
+                         samples);
+    std::vector<BindingDesc> sortBindings = {{kBindWorklistWork, storage}, {kBindWorklistRecords, storage},
+                                             {kBindWorklistTileList, storage}, {kBindWorklistDispatch, storage},
+                                             {kBindWorklistDraws, storage}};
+    if (bins_) {
+        sortBindings.push_back({kBindWorklistBinWork, storage});
+        sortBindings.push_back({kBindWorklistBinDispatch, storage});
+    }
+    sort_ = Pipeline(ctx_.device(), {sceneSetBindings(), sortBindings}, sizeof(WorklistPush));
+    sort_.createCompute(bins_ ? spv::worklist_sort_comp_bins : spv::worklist_sort_comp_plain);
 
-    pool_ = DescriptorPool(ctx_.device(), 2);
+    pool_ = DescriptorPool(ctx_.device(), 3);
     buildSet_ = pool_.allocate(build_.setLayout(kSetPass));
     DescriptorWriter w(buildSet_);
     w.storage(kBindWorklistWork, g.buffer(n.counters)).storage(kBindWorklistRecords, g.buffer(n.records));
@@ -97,14 +140,34 @@ void WorklistPass::build(const FrameGraph& g) {
     else
         w.sampled(kBindWorklistIds, g.image(res::kVisibilityIds).view(), FrameGraph::layout(Use::Sampled),
                   scene_.nearestSampler());
+    if (bins_)
+        w.storage(kBindWorklistBinWork, g.buffer(res::kBinWork))
+            .storage(kBindWorklistBinStaging, g.buffer(res::kBinStaging))
+            .storage(kBindWorklistBinTileRecords, g.buffer(res::kBinTileRecords));
     w.update(ctx_.device());
     sortSet_ = pool_.allocate(sort_.setLayout(kSetPass));
-    DescriptorWriter(sortSet_)
-        .storage(kBindWorklistWork, g.buffer(n.counters))
+    DescriptorWriter sw(sortSet_);
+    sw.storage(kBindWorklistWork, g.buffer(n.counters))
         .storage(kBindWorklistRecords, g.buffer(n.records))
         .storage(kBindWorklistTileList, g.buffer(n.tileList))
         .storage(kBindWorklistDispatch, g.buffer(n.dispatchArgs))
-        .storage(kBindWorklistDraws, g.buffer(n.drawArgs))
+        .storage(kBindWorklistDraws, g.buffer(n.drawArgs));
+    if (bins_) sw.storage(kBindWorklistBinWork, g.buffer(res::kBinWork)).storage(kBindWorklistBinDispatch, g.buffer(res::kBinDispatchArgs));
+    sw.update(ctx_.device());
+    if (!bins_) return;
+
+    scatter_ = Pipeline(ctx_.device(),
+                        {sceneSetBindings(),
+                         {{kBindWorklistBinWork, storage}, {kBindWorklistBinRecords, storage},
+                          {kBindWorklistBinStaging, storage}, {kBindWorklistBinTileRecords, storage}}},
+                        0);
+    scatter_.createCompute(spv::bin_scatter_comp, samples);
+    scatterSet_ = pool_.allocate(scatter_.setLayout(kSetPass));
+    DescriptorWriter(scatterSet_)
+        .storage(kBindWorklistBinWork, g.buffer(res::kBinWork))
+        .storage(kBindWorklistBinRecords, g.buffer(res::kBinRecords))
+        .storage(kBindWorklistBinStaging, g.buffer(res::kBinStaging))
+        .storage(kBindWorklistBinTileRecords, g.buffer(res::kBinTileRecords))
         .update(ctx_.device());
 }
 

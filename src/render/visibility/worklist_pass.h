@@ -2,7 +2,10 @@
 // IDs", then the counting sort into one packed "tile list" with per-material
 // offsets ("worklist counters") and the shading pass's "dispatch arguments".
 // The OIT source builds the same from the transparent layers' per-pixel
-// lists into its own "transparent ..." buffers.
+// lists into its own "transparent ..." buffers. For the bins shading
+// strategy it also counts, lays out and fills the "shading bins" (every
+// shading record packed by rank and material) and their "bin dispatch
+// arguments".
 #pragma once
 
 #include "render/scene_pass.h"
@@ -32,11 +35,12 @@ public:
 private:
     WorklistSource source_;
     Names names_;
+    bool bins_;
     uint32_t tilesX_, tilesY_;
     vbgl::WorklistPush push_{};
-    Pipeline build_, sort_;
+    Pipeline build_, sort_, scatter_;
     DescriptorPool pool_;
-    VkDescriptorSet buildSet_ = VK_NULL_HANDLE, sortSet_ = VK_NULL_HANDLE;
+    VkDescriptorSet buildSet_ = VK_NULL_HANDLE, sortSet_ = VK_NULL_HANDLE, scatterSet_ = VK_NULL_HANDLE;
 };
 
 }  // namespace vb

@@ -42,8 +42,13 @@ VB_CONST uint kBindWorklistDispatch = 4u;
 VB_CONST uint kBindWorklistDraws = 5u;
 VB_CONST uint kBindWorklistOitHeads = 6u;  // the OIT variant reads the transparent layers' lists instead of the IDs
 VB_CONST uint kBindWorklistOitNodes = 7u;
+VB_CONST uint kBindWorklistBinWork = 8u;      // the bins strategy: BinWork per (rank, material)
+VB_CONST uint kBindWorklistBinRecords = 9u;   // its records, packed by bin (the scatter phase)
+VB_CONST uint kBindWorklistBinDispatch = 10u; // DispatchArgs per bin
+VB_CONST uint kBindWorklistBinStaging = 11u;  // per tile, its records in scan order (build to scatter)
+VB_CONST uint kBindWorklistBinTileRecords = 12u;  // per tile, how many it staged
 
-// Set 1 of shading_pass.comp.glsl.
+// Set 1 of the compute shading strategies (shading_pass, shading_pixel, shading_bins).
 VB_CONST uint kBindShadingIds = 0u;
 VB_CONST uint kBindShadingWork = 1u;
 VB_CONST uint kBindShadingTileList = 2u;
@@ -51,6 +56,8 @@ VB_CONST uint kBindShadingTileLights = 3u;
 VB_CONST uint kBindShadingColor = 4u;
 VB_CONST uint kBindShadingCounts = 5u;
 VB_CONST uint kBindShadingBarycentrics = 6u;
+VB_CONST uint kBindShadingBinWork = 7u;       // shading_bins.comp.glsl only
+VB_CONST uint kBindShadingBinRecords = 8u;
 
 // Set 1 of material_depth.frag.glsl.
 VB_CONST uint kBindMaterialDepthIds = 0u;

@@ -200,6 +200,24 @@ struct DrawArgs {
     uint firstInstance;
 };
 
+// The "bins" shading strategy (Nanite's shading bins): the worklist pass also
+// sorts every shading record into a bin per (rank, material), rank the
+// record's place among its pixel's records (0 for a pixel's first), so a
+// round of per-material dispatches writes each pixel at most once. A record
+// is one uint: tile << kBinTileShift | pixel within the tile << 3 | the first
+// sample holding its ID.
+VB_CONST uint kBinTileShift = 10u;
+// The build stages a tile's records for the scatter as runs of consecutive
+// pixels: bin << kBinRunBinShift | (pixels - 1) << 10 | first pixel << 3 | sample.
+VB_CONST uint kBinRunBinShift = 17u;
+VB_CONST uint kBinGroupSize = 64u;  // records per workgroup of the bins' shading dispatches
+struct BinWork {
+    uint count;   // records in the bin (worklist build)
+    uint offset;  // where they start in the bin records (worklist sort)
+    uint cursor;  // the scatter's next free record, from offset
+    uint pad0;
+};
+
 // Push constants of both worklist phases.
 struct WorklistPush {
     uint recordCapacity;  // records the buffer holds; more are counted, not written
@@ -209,6 +227,7 @@ struct WorklistPush {
 // Push constants of one shading-pass dispatch.
 struct ShadingPush {
     uint material;
+    uint round;  // the bins strategy: the rank of the records this dispatch shades
 };
 
 // Order-independent transparency (render/visibility/oit_*): per pixel, a
@@ -245,7 +264,8 @@ static_assert(sizeof(vbgl::SurfaceDraw) == 120);
 static_assert(sizeof(vbgl::DispatchArgs) == 12);
 static_assert(sizeof(vbgl::DrawArgs) == 16);
 static_assert(sizeof(vbgl::WorklistPush) == 8);
-static_assert(sizeof(vbgl::ShadingPush) == 4);
+static_assert(sizeof(vbgl::ShadingPush) == 8);
+static_assert(sizeof(vbgl::BinWork) == 16);
 static_assert(sizeof(vbgl::OitNode) == 16);
 static_assert(sizeof(vbgl::OitCounters) == 16);
 #endif
