@@ -59,6 +59,71 @@ TEST_P(ShadingStrategyTest, SameRecordsAndPictures) {
     }
 }
 
+// The bins strategy's bins against a CPU recomputation from the read-back
+// IDs: each of §3.3's records (a pixel's unique ID) is in the bin of its
+// rank and material exactly once, the bins lie one after another in bin
+// order, the scatter filled each, and each bin's dispatch covers its
+// records; with a narrow dispatch width, so the dispatches are
+// two-dimensional, the picture is still the paper strategy's.
+TEST_P(ShadingStrategyTest, BinsHoldEveryRecordOnce) {
+    const SceneCase c = GetParam();
+    VB_REQUIRE_SAMPLES(c.samples);
+    const Scene& scene = paperScene(c.scene);
+    const std::string label = c.scene + " " + std::to_string(c.samples) + "spp";
+    FrameSettings s = smallFrame(scene, c.samples);
+    s.maxGroupsX = 5;
+    GpuScene gs(gpu(), scene);
+    const Rgba8Image paper = renderWith(PipelineKind::Visibility, gs, s).image;
+    s.shading = ShadingStrategy::Bins;
+    auto r = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    r->render();
+    const FrameReadback rb = readFrame(gpu(), *r);
+
+    const uint32_t materials = uint32_t(scene.materials.size());
+    std::vector<std::vector<uint32_t>> expected(size_t(materials) * c.samples);
+    for (uint32_t y = 0; y < s.height; ++y)
+        for (uint32_t x = 0; x < s.width; ++x) {
+            const uint32_t tile = (y / kTileHeight) * rb.tilesX + x / kTileWidth;
+            const uint32_t local = (y % kTileHeight) * kTileWidth + x % kTileWidth;
+            uint32_t rank = 0;
+            for (uint32_t i = 0; i < c.samples; ++i) {
+                const glm::uvec2 id = rb.id(x, y, i);
+                bool first = id.x != vbgl::kBackgroundId;
+                for (uint32_t t = 0; t < i; ++t) first = first && rb.id(x, y, t) != id;
+                if (!first) continue;
+                const uint32_t bin = rank++ * materials + rb.instanceMaterial[id.x];
+                expected[bin].push_back((tile << vbgl::kBinTileShift) | (local << 3) | i);
+            }
+        }
+    ASSERT_EQ(rb.bins.work.size(), expected.size()) << label;
+    uint64_t offset = 0, records = 0;
+    for (size_t b = 0; b < expected.size(); ++b) {
+        const vbgl::BinWork& w = rb.bins.work[b];
+        ASSERT_EQ(w.count, expected[b].size()) << label << ": bin " << b;
+        EXPECT_EQ(w.offset, offset) << label << ": bin " << b;
+        EXPECT_EQ(w.cursor, offset + w.count) << label << ": bin " << b << " not filled";
+        std::vector<uint32_t> got(rb.bins.records.begin() + w.offset, rb.bins.records.begin() + w.offset + w.count);
+        std::sort(got.begin(), got.end());
+        std::sort(expected[b].begin(), expected[b].end());
+        EXPECT_EQ(got, expected[b]) << label << ": bin " << b;
+        const uint32_t groups = (w.count + vbgl::kBinGroupSize - 1) / vbgl::kBinGroupSize;
+        const vbgl::DispatchArgs& d = rb.bins.dispatch[b];
+        EXPECT_LE(d.x, 5u);
+        EXPECT_EQ(d.z, 1u);
+        EXPECT_GE(uint64_t(d.x) * d.y, groups) << label << ": bin " << b;
+        EXPECT_LT(uint64_t(d.x) * (d.y > 0 ? d.y - 1 : 0), std::max(groups, 1u)) << label << ": bin " << b;
+        offset += w.count;
+        records += w.count;
+    }
+    EXPECT_GT(records, 0u);
+    const Rgba8Image img{s.width, s.height, readColorRGBA8(gpu(), r->color())};
+    ImageDifference d = compareImages(img, paper, kChannelThreshold);
+    EXPECT_GE(d.psnr, kVsPaper.minPsnr) << label;
+    EXPECT_LE(d.fractionOver, kVsPaper.maxFractionOver) << label;
+    std::printf("[bins] %s: %llu records in %zu bins, vs paper %.2f dB\n", label.c_str(),
+                (unsigned long long)records, expected.size(), d.psnr);
+}
+
 // The material-count sweep's scenes draw the spheres picture itself (1 is
 // one material for every sphere, another picture), and each material's
 // shading ran: the default strategy at 1 sample.

@@ -145,6 +145,11 @@ FrameReadback readFrame(const Context& ctx, const Renderer& p) {
     auto tiles = readBufferAs<uint32_t>(ctx, g.buffer(res::kTileList));
     w.tileList.assign(tiles.begin(), tiles.begin() + kept);
 
+    if (g.findBuffer(res::kBinWork)) {
+        f.bins.work = readBufferAs<vbgl::BinWork>(ctx, g.buffer(res::kBinWork));
+        f.bins.dispatch = readBufferAs<vbgl::DispatchArgs>(ctx, g.buffer(res::kBinDispatchArgs));
+        f.bins.records = readBufferAs<uint32_t>(ctx, g.buffer(res::kBinRecords));
+    }
     if (s.shadingStats) f.shadingCounts = readBufferAs<uint32_t>(ctx, g.buffer(res::kShadingCounts));
     if (s.barycentrics) f.barycentrics = readBufferAs<glm::vec2>(ctx, g.buffer(res::kBarycentrics));
     f.tileLights = readBufferAs<uint32_t>(ctx, g.buffer(res::kTileLights));

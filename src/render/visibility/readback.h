@@ -21,11 +21,19 @@ struct WorklistReadback {
     bool dispatchZOk = true;
 };
 
+// The bins shading strategy's bins (rank * materials + material), when it ran.
+struct BinsReadback {
+    std::vector<vbgl::BinWork> work;           // per bin
+    std::vector<vbgl::DispatchArgs> dispatch;  // per bin
+    std::vector<uint32_t> records;             // the bin records buffer, packed by bin
+};
+
 struct FrameReadback {
     uint32_t width = 0, height = 0, samples = 0, tilesX = 0, tilesY = 0;
     std::vector<glm::uvec2> ids;          // decoded (instance, triangle) per sample; background = all ones
     std::vector<uint32_t> instanceMaterial;
     WorklistReadback worklist;
+    BinsReadback bins;
     std::vector<uint32_t> shadingCounts;  // per pixel, when FrameSettings::shadingStats
     std::vector<glm::vec2> barycentrics;  // per pixel, when FrameSettings::barycentrics
     std::vector<uint32_t> tileLightCount; // per tile
