@@ -154,7 +154,8 @@ def fig5(data, out):
 def fig6(data, out):
     spp = max(data["samples"])
     scenes = data["scenes"]
-    fig, ax = plt.subplots(figsize=(2.2 + 2.6 * len(scenes), 4.2))
+    bars = sum(len(r["pipelines"]) for sc in scenes for r in sc["runs"] if r["samples"] == spp)
+    fig, ax = plt.subplots(figsize=(2.2 + 0.36 * bars + 0.3 * len(scenes), 5.2))
     x, ticks, tick_labels = 0.0, [], []
     used = set()
     for sc in scenes:
@@ -175,10 +176,10 @@ def fig6(data, out):
                     used.add(phase)
                     bottom += totals[phase]
             ticks.append(x)
-            tick_labels.append(f"{pipe['pipeline']}\n{sc['name']}")
+            tick_labels.append(f"{sc['name']}: {pipe['pipeline']}")
             x += 1
         x += 0.8
-    ax.set_xticks(ticks, tick_labels, fontsize=7)
+    ax.set_xticks(ticks, tick_labels, fontsize=7, rotation=90)
     ax.set_ylabel("ms")
     ax.set_title(f"time per phase at {spp} samples per pixel, {data['device']['name']}", fontsize=9)
     ax.legend(fontsize=8)
