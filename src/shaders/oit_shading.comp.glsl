@@ -20,11 +20,7 @@ layout(set = kSetPass, binding = kBindOitTileLights, scalar) readonly buffer Til
 layout(set = kSetPass, binding = kBindOitColor, rgba16f) uniform image2D colorImage;
 layout(push_constant, scalar) uniform Push { ShadingPush pc; };
 
-uint gLightBase, gLightCount;
-#define TILE_LIGHT_COUNT gLightCount
-#define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]
-#define TILE_POINT_LIGHTS tileLights[gLightBase + 1u]
-#define TILE_SPOT_LIGHTS tileLights[gLightBase + 2u]
+#include "tile_list_lights.glsl"
 #define NO_BARYCENTRICS
 #include "shade_record.glsl"
 
@@ -42,8 +38,7 @@ void main() {
     uint tile = tileList[work[pc.material].tileOffset + group];
     uvec2 tileOrigin = uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight);
     // The lists for transparent surfaces follow the opaque surfaces' (light_cull_pass.comp.glsl).
-    gLightBase = (frame.tilesX * frame.tilesY + tile) * kTileLightStride;
-    gLightCount = min(tileLights[gLightBase], kMaxTileLights);
+    useTileLights(frame.tilesX * frame.tilesY + tile);
 
     ivec2 pixel = ivec2(tileOrigin + gl_LocalInvocationID.xy);
     bool inside = all(lessThan(pixel, ivec2(frame.width, frame.height)));

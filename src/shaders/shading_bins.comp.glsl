@@ -13,11 +13,7 @@ layout(local_size_x = kBinGroupSize) in;
 layout(set = kSetPass, binding = kBindShadingBinWork, scalar) readonly buffer BinWorkBuf { BinWork bins[]; };
 layout(set = kSetPass, binding = kBindShadingBinRecords, scalar) readonly buffer BinRecords { uint binRecords[]; };
 
-uint gLightBase, gLightCount;
-#define TILE_LIGHT_COUNT gLightCount
-#define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]
-#define TILE_POINT_LIGHTS tileLights[gLightBase + 1u]
-#define TILE_SPOT_LIGHTS tileLights[gLightBase + 2u]
+#include "tile_list_lights.glsl"
 #include "shade_record.glsl"
 
 void main() {
@@ -31,8 +27,7 @@ void main() {
         uint tile = record >> kBinTileShift, local = (record >> 3u) & (kTilePixels - 1u), first = record & 7u;
         ivec2 pixel = ivec2(uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight) +
                             uvec2(local % kTileWidth, local / kTileWidth));
-        gLightBase = tile * kTileLightStride;
-        gLightCount = min(tileLights[gLightBase], kMaxTileLights);
+        useTileLights(tile);
 
         // The record's weight: the samples holding its ID.
         uvec2 raw = VB_FETCH(visIds, pixel, first).xy;

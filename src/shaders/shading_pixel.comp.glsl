@@ -9,11 +9,7 @@
 
 layout(local_size_x = kTileWidth, local_size_y = kTileHeight) in;  // one tile
 
-uint gLightBase, gLightCount;
-#define TILE_LIGHT_COUNT gLightCount
-#define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]
-#define TILE_POINT_LIGHTS tileLights[gLightBase + 1u]
-#define TILE_SPOT_LIGHTS tileLights[gLightBase + 2u]
+#include "tile_list_lights.glsl"
 #include "shade_record.glsl"
 
 void main() {
@@ -23,8 +19,7 @@ void main() {
     ivec2 pixel = ivec2(uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight) +
                         gl_LocalInvocationID.xy);
     if (any(greaterThanEqual(pixel, ivec2(frame.width, frame.height)))) return;
-    gLightBase = tile * kTileLightStride;
-    gLightCount = min(tileLights[gLightBase], kMaxTileLights);
+    useTileLights(tile);
 
     // §3.3: one record per unique ID among the pixel's samples, weighted by its sample count.
     uvec2 raw[kMaxSamples];

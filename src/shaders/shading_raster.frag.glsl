@@ -24,18 +24,13 @@ layout(set = kSetPass, binding = kBindRasterBarycentrics, scalar) writeonly buff
 layout(push_constant, scalar) uniform Push { ShadingPush pc; };
 layout(location = 0) out vec4 outColor;
 
-uint gLightBase, gLightCount;
-#define TILE_LIGHT_COUNT gLightCount
-#define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]
-#define TILE_POINT_LIGHTS tileLights[gLightBase + 1u]
-#define TILE_SPOT_LIGHTS tileLights[gLightBase + 2u]
+#include "tile_list_lights.glsl"
 #include "shade_record.glsl"
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     uvec2 tile = uvec2(pixel) / uvec2(kTileWidth, kTileHeight);
-    gLightBase = (tile.y * frame.tilesX + tile.x) * kTileLightStride;
-    gLightCount = min(tileLights[gLightBase], kMaxTileLights);
+    useTileLights(tile.y * frame.tilesX + tile.x);
 
     // The samples this fragment's primitive covers: at more than 1 sample a
     // pixel on the tile's diagonal gets a fragment from each of its two
