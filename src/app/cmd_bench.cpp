@@ -196,7 +196,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
             for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
                 for (const std::string& name : o.pipelines)
                     if (PipelineKind k = parsePipeline(name); pipelineHasTransparency(k, m, spp)) {
-                        fs.shading = defaultShading(dev, spp);
+                        fs.shading = defaultShading(dev, spp, o.width, o.height);
                         fs.transparency = m;
                         renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
                         methods.push_back(m);
@@ -224,7 +224,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 nlohmann::json p;
                 p["pipeline"] = r.name();
                 if (k < kinds.size() && kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
-                if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp));
+                if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp, o.width, o.height));
                 if (gpuScene.hasTransparency() && r.name() != "depth") p["transparency"] = transparencyName(methods[k]);
                 if (auto oit = readOit(ctx, r, false))
                     p["transparent_lists"] = transparentListsJson(*oit);

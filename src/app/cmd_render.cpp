@@ -90,7 +90,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.time = common.time;
     fs.camera = camera;
     fs.shadingStats = !o.stats.empty() || o.view == "samples";
-    fs.shading = o.shading.empty() ? defaultShading(ctx.info(), o.samples) : parseShading(o.shading);
+    fs.shading = o.shading.empty() ? defaultShading(ctx.info(), o.samples, o.width, o.height) : parseShading(o.shading);
     fs.transparency = parseTransparency(o.transparency);
     fs.oitNodesPerPixel = o.oitNodesPerPixel;
     std::vector<std::unique_ptr<Renderer>> renderers;

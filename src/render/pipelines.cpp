@@ -41,7 +41,7 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     PipelineDesc d;
     d.name = pipelineName(kind);
     // A strategy other than the default is a pipeline of its own in the bench and the images.
-    if (kind == PipelineKind::Visibility && s.shading != defaultShading(ctx.info(), s.samples))
+    if (kind == PipelineKind::Visibility && s.shading != defaultShading(ctx.info(), s.samples, s.width, s.height))
         d.name += ":" + shadingName(s.shading);
     const bool transparency = kind != PipelineKind::Depth && scene.hasTransparency();
     if (transparency) requireTransparency(kind, s.transparency, s.samples);

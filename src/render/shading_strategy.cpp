@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "gpu/context.h"
+#include "shaders/shared/gpu_types.h"
 
 namespace vb {
 
@@ -47,8 +48,19 @@ ShadingStrategy parseShading(const std::string& name) {
     throw Error(fmt::format("unknown shading strategy '{}' (strategies: {})", name, fmt::join(shadingNames(), ", ")));
 }
 
-ShadingStrategy defaultShading(const DeviceInfo&, uint32_t) {
-    return ShadingStrategy::Bins;
+uint64_t binsBufferBytes(uint32_t samples, uint32_t width, uint32_t height) {
+    // Whole tiles: the staging gives every tile kTilePixels * samples slots.
+    const uint64_t tiles = uint64_t((width + vbgl::kTileWidth - 1) / vbgl::kTileWidth) *
+                           ((height + vbgl::kTileHeight - 1) / vbgl::kTileHeight);
+    return tiles * vbgl::kTilePixels * samples * 4;
+}
+
+bool binsFit(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_t height) {
+    return binsBufferBytes(samples, width, height) <= device.maxStorageBufferRange;
+}
+
+ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_t height) {
+    return binsFit(device, samples, width, height) ? ShadingStrategy::Bins : ShadingStrategy::Paper;
 }
 
 }  // namespace vb

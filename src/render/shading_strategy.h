@@ -20,10 +20,14 @@ const std::vector<std::string>& shadingNames();  // in allShadingStrategies() or
 std::string shadingName(ShadingStrategy s);
 ShadingStrategy parseShading(const std::string& name);  // throws vb::Error listing the names
 struct DeviceInfo;
-// The default of the CLI, the bench and the viewer: the fastest measured on
-// lavapipe (docs/results/llvmpipe-2core/strategies/README.md): bins at every
-// sample count; it needs no optional feature. Kept a function of the device
-// and sample count so a device where another strategy wins can say so.
-ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples);
+// The default of the CLI, the bench and the viewer, as measured on lavapipe
+// (docs/results/llvmpipe-2core/strategies/README.md): bins, the fastest at 4
+// samples and within the noise of the others at 1, where its buffers fit the
+// device's maxStorageBufferRange; paper where they do not.
+ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_t height);
+// The bins strategy's largest buffer (its records, and as much staging) for
+// a frame, and whether the device can bind it.
+uint64_t binsBufferBytes(uint32_t samples, uint32_t width, uint32_t height);
+bool binsFit(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_t height);
 
 }  // namespace vb

@@ -4,7 +4,7 @@
 // so each material's records of each rank lie packed and a dispatch shades
 // them with no idle invocation. One invocation per tile reads the runs of
 // records the build staged for it and reserves each run in its bin with one
-// atomic, so a bin holds a tile's records side by side (they share the
+// atomic, so each run's records lie side by side in the bin (they share the
 // tile's light list).
 #include "common.glsl"
 

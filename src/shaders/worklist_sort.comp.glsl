@@ -39,9 +39,11 @@ uint exclusivePrefix(uint sum) {
 }
 
 // Two-dimensional when there are more groups than one dimension of a
-// dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least).
+// dispatch may hold (maxComputeWorkGroupCount[0], 65535 at least): the
+// fewest rows, each as short as they allow, so fewer than a row's worth idle.
 DispatchArgs dispatchOf(uint groups) {
-    return DispatchArgs(min(groups, pc.maxGroupsX), (groups + pc.maxGroupsX - 1u) / pc.maxGroupsX, 1u);
+    uint rows = (groups + pc.maxGroupsX - 1u) / pc.maxGroupsX;
+    return DispatchArgs(rows == 0u ? 0u : (groups + rows - 1u) / rows, rows, 1u);
 }
 
 void main() {

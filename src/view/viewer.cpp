@@ -126,7 +126,7 @@ Viewer::Viewer(ContextOptions base, const ViewerOptions& o, std::vector<ScriptEv
     settings_.pipeline = indexOf(pipes, o.pipeline, "pipeline");
     settings_.samples = o.samples;
     settings_.shading = indexOf(shadingNames(),
-                                o.shading.empty() ? shadingName(defaultShading(ctx_.info(), o.samples)) : o.shading,
+                                o.shading.empty() ? shadingName(defaultShading(ctx_.info(), o.samples, o.width, o.height)) : o.shading,
                                 "shading strategy");
     settings_.transparency = indexOf(transparencyNames(), o.transparency, "transparency method");
     auto sc = std::find(resolutionScales().begin(), resolutionScales().end(), o.scale);

@@ -190,7 +190,7 @@ TEST_F(FrameGraphTest, EveryBuiltInPipelineRunsItsPasses) {
                             Expect{PipelineKind::Depth, {"depth"}, false, false, false}}) {
         auto r = makeRenderer(e.kind, gpu(), gs, s);
         // The paper strategy (FrameSettings' default) carries its name where it is not the device's default.
-        const bool named = e.kind == PipelineKind::Visibility && defaultShading(gpu().info(), 1) != ShadingStrategy::Paper;
+        const bool named = e.kind == PipelineKind::Visibility && defaultShading(gpu().info(), 1, s.width, s.height) != ShadingStrategy::Paper;
         EXPECT_EQ(r->name(), pipelineName(e.kind) + (named ? ":paper" : ""));
         FrameResult f = r->render();
         std::vector<std::string> scopes;

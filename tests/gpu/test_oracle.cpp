@@ -193,6 +193,17 @@ TEST_F(GpuTest, WideIdsMatchEmbree) {
     EXPECT_GE(r.agreement, 0.995);  // measured 99.5781%
     EXPECT_LE(r.worstWrongShare, kMaxWrongShare) << r.worstInstanceWrong << " wrong pixels on instance " << r.worstInstance;
     EXPECT_LE(r.maxBaryError, 1e-3);  // large triangles near the camera: no fp32 floor to speak of
+
+    // The bins strategy decodes the wide IDs as the paper strategy does: the same picture.
+    for (uint32_t samples : {1u, 4u}) {
+        if (!supports(samples)) continue;
+        FrameSettings s = smallFrame(scene, samples);
+        const Rgba8Image paper = renderWith(PipelineKind::Visibility, probe, s).image;
+        s.shading = ShadingStrategy::Bins;
+        const ImageDifference d = compareImages(renderWith(PipelineKind::Visibility, probe, s).image, paper, kChannelThreshold);
+        EXPECT_GE(d.psnr, 50.0) << samples << " spp";
+        EXPECT_EQ(d.fractionOver, 0.0) << samples << " spp";
+    }
 }
 
 // Geometry past maxStorageBufferRange (128 MiB on lavapipe): the shaders

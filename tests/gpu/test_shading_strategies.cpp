@@ -63,14 +63,15 @@ TEST_P(ShadingStrategyTest, SameRecordsAndPictures) {
 // IDs: each of §3.3's records (a pixel's unique ID) is in the bin of its
 // rank and material exactly once, the bins lie one after another in bin
 // order, the scatter filled each, and each bin's dispatch covers its
-// records; with a narrow dispatch width, so the dispatches are
-// two-dimensional, the picture is still the paper strategy's.
+// records with fewer than a row of idle groups; with a narrow dispatch
+// width, so the dispatches are two-dimensional, and a frame whose right
+// tiles are partial, the picture is still the paper strategy's.
 TEST_P(ShadingStrategyTest, BinsHoldEveryRecordOnce) {
     const SceneCase c = GetParam();
     VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     const std::string label = c.scene + " " + std::to_string(c.samples) + "spp";
-    FrameSettings s = smallFrame(scene, c.samples);
+    FrameSettings s = smallFrame(scene, c.samples, 314, 180);
     s.maxGroupsX = 5;
     GpuScene gs(gpu(), scene);
     const Rgba8Image paper = renderWith(PipelineKind::Visibility, gs, s).image;
@@ -111,7 +112,7 @@ TEST_P(ShadingStrategyTest, BinsHoldEveryRecordOnce) {
         EXPECT_LE(d.x, 5u);
         EXPECT_EQ(d.z, 1u);
         EXPECT_GE(uint64_t(d.x) * d.y, groups) << label << ": bin " << b;
-        EXPECT_LT(uint64_t(d.x) * (d.y > 0 ? d.y - 1 : 0), std::max(groups, 1u)) << label << ": bin " << b;
+        EXPECT_LT(uint64_t(d.x) * d.y - groups, std::max(d.y, 1u)) << label << ": bin " << b << " idles a row";
         offset += w.count;
         records += w.count;
     }
@@ -122,6 +123,30 @@ TEST_P(ShadingStrategyTest, BinsHoldEveryRecordOnce) {
     EXPECT_LE(d.fractionOver, kVsPaper.maxFractionOver) << label;
     std::printf("[bins] %s: %llu records in %zu bins, vs paper %.2f dB\n", label.c_str(),
                 (unsigned long long)records, expected.size(), d.psnr);
+}
+
+// Bins past the device's maxStorageBufferRange: the default falls back to
+// the paper strategy, and asking for bins is one error naming the limit
+// (before anything is allocated).
+TEST_F(GpuTest, BinsPastTheStorageBufferRangeFallBackOrAreRefused) {
+    const DeviceInfo& info = gpu().info();
+    EXPECT_EQ(defaultShading(info, 1, 320, 180), ShadingStrategy::Bins);
+    uint32_t samples = 0;
+    for (uint32_t n : {1u, 2u, 4u, 8u})
+        if (supports(n) && !binsFit(info, n, 16384, 16384)) samples = n;
+    if (samples == 0) GTEST_SKIP() << "the bins of a 16384x16384 frame fit this device at every sample count";
+    EXPECT_EQ(defaultShading(info, samples, 16384, 16384), ShadingStrategy::Paper);
+    const Scene& scene = paperScene("spheres");
+    GpuScene gs(gpu(), scene);
+    FrameSettings s = smallFrame(scene, samples, 16384, 16384);
+    s.shading = ShadingStrategy::Bins;
+    try {
+        makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+        ADD_FAILURE() << "bins past maxStorageBufferRange were built";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("shading strategy 'bins'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("maxStorageBufferRange"), std::string::npos) << e.what();
+    }
 }
 
 // The material-count sweep's scenes draw the spheres picture itself (1 is

@@ -70,8 +70,9 @@ TEST_P(WorklistTest, MatchesCpuRecomputation) {
         EXPECT_EQ(w.tileCount[m], tiles.size()) << "material " << m;
         EXPECT_EQ(w.tileOffset[m], offset) << "material " << m;
         // One workgroup per tile, two-dimensional past the device's X limit.
-        EXPECT_EQ(w.dispatchX[m], std::min<uint64_t>(tiles.size(), maxX)) << "material " << m;
-        EXPECT_EQ(w.dispatchY[m], (tiles.size() + maxX - 1) / maxX) << "material " << m;
+        const uint64_t rows = (tiles.size() + maxX - 1) / maxX;
+        EXPECT_EQ(w.dispatchY[m], rows) << "material " << m;
+        EXPECT_EQ(w.dispatchX[m], rows ? (tiles.size() + rows - 1) / rows : 0) << "material " << m;
         ASSERT_LE(uint64_t(offset) + w.tileCount[m], w.tileList.size()) << "material " << m;
         std::multiset<uint32_t> listed(w.tileList.begin() + offset, w.tileList.begin() + offset + w.tileCount[m]);
         EXPECT_TRUE(std::equal(listed.begin(), listed.end(), tiles.begin(), tiles.end())) << "material " << m;

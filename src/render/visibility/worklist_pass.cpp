@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 #include "render/resource_names.h"
 
 namespace vb {
@@ -30,6 +32,11 @@ WorklistPass::WorklistPass(const Context& ctx, const GpuScene& scene, const Fram
     tilesX_ = (s.width + kTileWidth - 1) / kTileWidth;
     tilesY_ = (s.height + kTileHeight - 1) / kTileHeight;
     push_.recordCapacity = recordCapacity(scene, s, source);
+    if (bins_ && !binsFit(ctx.info(), s.samples, s.width, s.height))
+        throw Error(fmt::format("shading strategy 'bins' at {}x{} with {} samples needs {} bytes of shading bins, more "
+                                "than device '{}''s maxStorageBufferRange ({} bytes); --shading paper needs none",
+                                s.width, s.height, s.samples, binsBufferBytes(s.samples, s.width, s.height),
+                                ctx.info().name, ctx.info().maxStorageBufferRange));
     push_.maxGroupsX = s.maxGroupsX ? std::min(s.maxGroupsX, ctx.info().maxComputeWorkGroupCountX)
                                     : ctx.info().maxComputeWorkGroupCountX;
 }
@@ -48,11 +55,10 @@ void WorklistPass::declare(FrameGraph& g) {
         // A bin per (rank, material); each sample starts at most one record.
         const uint64_t bins = uint64_t(materials) * settings_.samples;
         g.createBuffer(res::kBinWork, bins * sizeof(vbgl::BinWork));
-        g.createBuffer(res::kBinRecords, uint64_t(settings_.width) * settings_.height * settings_.samples * 4);
+        g.createBuffer(res::kBinRecords, uint64_t(settings_.width) * settings_.height * settings_.samples * 4);  // a record a sample at most
         g.createBuffer(res::kBinDispatchArgs, bins * sizeof(vbgl::DispatchArgs));
-        const uint64_t tiles = uint64_t(tilesX_) * tilesY_;
-        g.createBuffer(res::kBinStaging, tiles * vbgl::kTilePixels * settings_.samples * 4);
-        g.createBuffer(res::kBinTileRecords, tiles * 4);
+        g.createBuffer(res::kBinStaging, binsBufferBytes(settings_.samples, settings_.width, settings_.height));
+        g.createBuffer(res::kBinTileRecords, uint64_t(tilesX_) * tilesY_ * 4);
         clears.push_back({res::kBinWork, Use::TransferDst});
     }
     const std::string scope = oit ? "transparent worklist" : "worklist build";
