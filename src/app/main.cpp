@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     render->add_option("--shading", ro.shading,
                        fmt::format("the visibility pipeline's shading strategy: {} (default: bins, the fastest "
-                                   "measured, or paper where the bins exceed the device's storage-buffer range)",
+                                   "measured at 4 samples and level with the others at 1; paper where the bins "
+                                   "exceed the device's storage-buffer range)",
                                    fmt::join(vb::shadingNames(), "|")))
         ->check(CLI::IsMember(vb::shadingNames()));
     render->add_option("--transparency", ro.transparency,
