@@ -19,11 +19,10 @@ layout(set = kSetPass, binding = kBindWorklistBinTileRecords, scalar) readonly b
 void scatter(uint tile, uint i, uint end) {
     uint capacity = uint(binRecords.length());  // the sort's layout fits the records exactly: a guard only
     for (; i < end; ++i) {
-        uint run = binStaging[i];
-        uint n = ((run >> 10u) & (kTilePixels - 1u)) + 1u, local = (run >> 3u) & (kTilePixels - 1u), s = run & 7u;
-        uint first = atomicAdd(bins[run >> kBinRunBinShift].cursor, n);
+        uint run = binStaging[i], n = binRunPixels(run), pixel = binRecordPixel(run), s = binRecordSample(run);
+        uint first = atomicAdd(bins[binRunBin(run)].cursor, n);
         for (uint j = 0u; j < n; ++j)
-            if (first + j < capacity) binRecords[first + j] = (tile << kBinTileShift) | ((local + j) << 3u) | s;
+            if (first + j < capacity) binRecords[first + j] = binRecord(tile, pixel + j, s);
     }
 }
 

@@ -24,7 +24,7 @@ void main() {
     // not the code after a return.
     for (uint i = group * kBinGroupSize + gl_LocalInvocationIndex; i < bins[bin].count; i = ~0u) {
         uint record = binRecords[bins[bin].offset + i];
-        uint tile = record >> kBinTileShift, local = (record >> 3u) & (kTilePixels - 1u), first = record & 7u;
+        uint tile = binRecordTile(record), local = binRecordPixel(record), first = binRecordSample(record);
         ivec2 pixel = ivec2(uvec2(tile % frame.tilesX, tile / frame.tilesX) * uvec2(kTileWidth, kTileHeight) +
                             uvec2(local % kTileWidth, local / kTileWidth));
         useTileLights(tile);

@@ -10,10 +10,9 @@
 // (oit_visibility.frag.glsl): a tile's records are the materials of its
 // layers that the resolve gave a weight. BINS builds (the bins shading
 // strategy) also count every shading record (§3.3: a unique ID of a pixel)
-// into its bin, rank * materials + material, rank its place among the
-// pixel's records,
-// one global atomic per run of a bin along the tile's scan, and stage the
-// tile's records (bin, pixel, first sample) in its own slots for the scatter.
+// into its bin, rank * materials + material (rank: its place among the
+// pixel's records), one global atomic per run along the tile's scan, and
+// stage the runs in the tile's own slots for the scatter.
 #include "common.glsl"
 #include "vis_sampling.glsl"
 
@@ -40,9 +39,9 @@ const uint kMaskWords = kMaxMaterials / 32u;
 shared uint sMask[kCullTilesPerGroup * kMaskWords];  // invocation i owns words [i * kMaskWords, +kMaskWords)
 
 #if BINS
-// Staging: a run's entry (gpu_types.h), one atomic for its bin's count.
+// Staging: a run's entry, one atomic for its bin's count.
 void stageRun(uint slot, uint bin, uint first, uint s, uint n) {
-    binStaging[slot] = (bin << kBinRunBinShift) | ((n - 1u) << 10u) | (first << 3u) | s;
+    binStaging[slot] = binRun(bin, first, s, n);
     atomicAdd(bins[bin].count, n);
 }
 #endif

@@ -49,7 +49,29 @@ void ShadingPass::declare(FrameGraph& g) {
                    if (settings_.barycentrics) vkCmdFillBuffer(cmd, g.buffer(res::kBarycentrics).handle(), 0, VK_WHOLE_SIZE, 0);
                }});
 
-    if (settings_.shading == ShadingStrategy::Bins) {
+    // Every step reads the IDs and light lists and blends into the color;
+    // the work is the worklist's tiles (paper, pixel) or the bins.
+    const bool bins = settings_.shading == ShadingStrategy::Bins;
+    std::vector<Access> access = {{res::kVisibilityIds, Use::Sampled}, {res::kTileLights, Use::StorageRead},
+                                  {res::kColor, Use::StorageReadWrite}, {res::kShadingCounts, Use::StorageReadWrite},
+                                  {res::kBarycentrics, Use::StorageWrite}};
+    if (bins)
+        access.insert(access.end(), {{res::kBinWork, Use::StorageRead}, {res::kBinRecords, Use::StorageRead},
+                                     {res::kBinDispatchArgs, Use::IndirectArgs}});
+    else
+        access.insert(access.end(), {{res::kWorklistCounters, Use::StorageRead}, {res::kTileList, Use::StorageRead},
+                                     {res::kDispatchArgs, Use::IndirectArgs}});
+    const std::vector<uint32_t> shaded = scene_.shadedMaterials(settings_.transparency);
+    // One material's dispatch; `args` indexes the arguments buffer.
+    auto dispatch = [this, &g, bins](VkCommandBuffer cmd, uint32_t m, uint32_t round, uint32_t args) {
+        const Pipeline& p = kernel(scene_.scene().materials[m]);
+        bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});
+        pushConstants(cmd, p, vbgl::ShadingPush{m, round});
+        vkCmdDispatchIndirect(cmd, g.buffer(bins ? res::kBinDispatchArgs : res::kDispatchArgs).handle(),
+                              VkDeviceSize(args) * sizeof(vbgl::DispatchArgs));
+    };
+
+    if (bins) {
         // A pixel holds at most one record of each rank: a round's dispatches
         // write disjoint pixels, so a round is one step (no barrier between
         // its materials) and only the next rank, which adds to the pixels,
@@ -57,20 +79,9 @@ void ShadingPass::declare(FrameGraph& g) {
         const uint32_t materials = uint32_t(scene_.scene().materials.size());
         for (uint32_t round = 0; round < settings_.samples; ++round) {
             const std::string name = round == 0 ? std::string("shading bins") : fmt::format("shading bins, rank {}", round);
-            g.addStep({name, StepKind::Compute,
-                       {{res::kVisibilityIds, Use::Sampled}, {res::kBinWork, Use::StorageRead},
-                        {res::kBinRecords, Use::StorageRead}, {res::kTileLights, Use::StorageRead},
-                        {res::kColor, Use::StorageReadWrite}, {res::kShadingCounts, Use::StorageReadWrite},
-                        {res::kBarycentrics, Use::StorageWrite}, {res::kBinDispatchArgs, Use::IndirectArgs}},
-                       {"shading", name},
-                       [this, round, materials, &g](VkCommandBuffer cmd) {
-                           for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
-                               const Pipeline& p = kernel(scene_.scene().materials[m]);
-                               bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});
-                               pushConstants(cmd, p, vbgl::ShadingPush{m, round});
-                               vkCmdDispatchIndirect(cmd, g.buffer(res::kBinDispatchArgs).handle(),
-                                                     VkDeviceSize(round * materials + m) * sizeof(vbgl::DispatchArgs));
-                           }
+            g.addStep({name, StepKind::Compute, access, {"shading", name},
+                       [dispatch, shaded, round, materials](VkCommandBuffer cmd) {
+                           for (uint32_t m : shaded) dispatch(cmd, m, round, round * materials + m);
                        }});
         }
         return;
@@ -78,21 +89,10 @@ void ShadingPass::declare(FrameGraph& g) {
 
     // Materials share pixels at their boundaries: each blends into the color
     // the previous one left, so each dispatch is a step that reads and writes it.
-    for (uint32_t m : scene_.shadedMaterials(settings_.transparency)) {
+    for (uint32_t m : shaded) {
         const std::string name = "shading: " + scene_.scene().materials[m].name;
-        g.addStep({name, StepKind::Compute,
-                   {{res::kVisibilityIds, Use::Sampled}, {res::kWorklistCounters, Use::StorageRead},
-                    {res::kTileList, Use::StorageRead}, {res::kTileLights, Use::StorageRead},
-                    {res::kColor, Use::StorageReadWrite}, {res::kShadingCounts, Use::StorageReadWrite},
-                    {res::kBarycentrics, Use::StorageWrite}, {res::kDispatchArgs, Use::IndirectArgs}},
-                   {"shading", name},
-                   [this, m, &g](VkCommandBuffer cmd) {
-                       const Pipeline& p = kernel(scene_.scene().materials[m]);
-                       bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});
-                       pushConstants(cmd, p, vbgl::ShadingPush{m});
-                       vkCmdDispatchIndirect(cmd, g.buffer(res::kDispatchArgs).handle(),
-                                             VkDeviceSize(m) * sizeof(vbgl::DispatchArgs));
-                   }});
+        g.addStep({name, StepKind::Compute, access, {"shading", name},
+                   [dispatch, m](VkCommandBuffer cmd) { dispatch(cmd, m, 0, m); }});
     }
 }
 

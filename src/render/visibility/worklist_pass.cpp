@@ -55,13 +55,15 @@ void WorklistPass::declare(FrameGraph& g) {
         // A bin per (rank, material); each sample starts at most one record.
         const uint64_t bins = uint64_t(materials) * settings_.samples;
         g.createBuffer(res::kBinWork, bins * sizeof(vbgl::BinWork));
-        g.createBuffer(res::kBinRecords, uint64_t(settings_.width) * settings_.height * settings_.samples * 4);  // a record a sample at most
+        const uint64_t bytes = binsBufferBytes(settings_.samples, settings_.width, settings_.height);
+        g.createBuffer(res::kBinRecords, bytes);  // a record a sample at most
         g.createBuffer(res::kBinDispatchArgs, bins * sizeof(vbgl::DispatchArgs));
-        g.createBuffer(res::kBinStaging, binsBufferBytes(settings_.samples, settings_.width, settings_.height));
+        g.createBuffer(res::kBinStaging, bytes);  // a run a record at most
         g.createBuffer(res::kBinTileRecords, uint64_t(tilesX_) * tilesY_ * 4);
         clears.push_back({res::kBinWork, Use::TransferDst});
     }
     const std::string scope = oit ? "transparent worklist" : "worklist build";
+    const uint32_t tileGroups = (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup;  // build, scatter
     g.addStep({oit ? "transparent worklist clear" : "worklist clear", StepKind::Transfer, clears, {scope},
                [this, &g](VkCommandBuffer cmd) {
                    vkCmdFillBuffer(cmd, g.buffer(names_.counters).handle(), 0, VK_WHOLE_SIZE, 0);
@@ -82,10 +84,10 @@ void WorklistPass::declare(FrameGraph& g) {
         sorted.push_back({res::kBinDispatchArgs, Use::StorageWrite});
     }
     g.addStep({oit ? "transparent worklist build" : "worklist build", StepKind::Compute, source, {scope},
-               [this](VkCommandBuffer cmd) {
+               [this, tileGroups](VkCommandBuffer cmd) {
                    bindSets(cmd, build_, {scene_.sceneSet(), buildSet_});
                    pushConstants(cmd, build_, push_);
-                   vkCmdDispatch(cmd, (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup, 1, 1);
+                   vkCmdDispatch(cmd, tileGroups, 1, 1);
                }});
     g.addStep({oit ? "transparent worklist sort" : "worklist sort", StepKind::Compute, sorted,
                {oit ? "transparent worklist" : "worklist sort"},
@@ -99,9 +101,9 @@ void WorklistPass::declare(FrameGraph& g) {
                {{res::kBinStaging, Use::StorageRead}, {res::kBinTileRecords, Use::StorageRead},
                 {res::kBinWork, Use::StorageReadWrite}, {res::kBinRecords, Use::StorageWrite}},
                {"bin scatter"},
-               [this](VkCommandBuffer cmd) {
+               [this, tileGroups](VkCommandBuffer cmd) {
                    bindSets(cmd, scatter_, {scene_.sceneSet(), scatterSet_});
-                   vkCmdDispatch(cmd, (tilesX_ * tilesY_ + vbgl::kCullTilesPerGroup - 1) / vbgl::kCullTilesPerGroup, 1, 1);
+                   vkCmdDispatch(cmd, tileGroups, 1, 1);
                }});
 }
 

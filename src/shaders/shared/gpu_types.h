@@ -203,12 +203,8 @@ struct DrawArgs {
 // The "bins" shading strategy (Nanite's shading bins): the worklist pass also
 // sorts every shading record into a bin per (rank, material), rank the
 // record's place among its pixel's records (0 for a pixel's first), so a
-// round of per-material dispatches writes each pixel at most once. A record
-// is one uint: tile << kBinTileShift | pixel within the tile << 3 | the first
-// sample holding its ID.
+// round of per-material dispatches writes each pixel at most once.
 VB_CONST uint kBinTileShift = 10u;
-// The build stages a tile's records for the scatter as runs of consecutive
-// pixels: bin << kBinRunBinShift | (pixels - 1) << 10 | first pixel << 3 | sample.
 VB_CONST uint kBinRunBinShift = 17u;
 VB_CONST uint kBinGroupSize = 64u;  // records per workgroup of the bins' shading dispatches
 struct BinWork {
@@ -217,6 +213,22 @@ struct BinWork {
     uint cursor;  // the scatter's next free record, from offset
     uint pad0;
 };
+
+// A record, one uint: tile << kBinTileShift | pixel within the tile << 3 |
+// the first sample holding its ID.
+VB_INLINE uint binRecord(uint tile, uint pixel, uint firstSample) { return (tile << kBinTileShift) | (pixel << 3u) | firstSample; }
+VB_INLINE uint binRecordTile(uint record) { return record >> kBinTileShift; }
+VB_INLINE uint binRecordPixel(uint record) { return (record >> 3u) & (kTilePixels - 1u); }
+VB_INLINE uint binRecordSample(uint record) { return record & 7u; }
+// The build stages a tile's records for the scatter as runs of consecutive
+// pixels of one bin and first sample: bin << kBinRunBinShift | (pixels - 1)
+// << kBinTileShift | its first record's pixel and sample (binRecordPixel and
+// binRecordSample read them).
+VB_INLINE uint binRun(uint bin, uint pixel, uint firstSample, uint pixels) {
+    return (bin << kBinRunBinShift) | ((pixels - 1u) << kBinTileShift) | binRecord(0u, pixel, firstSample);
+}
+VB_INLINE uint binRunBin(uint run) { return run >> kBinRunBinShift; }
+VB_INLINE uint binRunPixels(uint run) { return ((run >> kBinTileShift) & (kTilePixels - 1u)) + 1u; }
 
 // Push constants of both worklist phases.
 struct WorklistPush {
