@@ -165,11 +165,34 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         Camera camera = cameraFor(scene, o.camera);
         GpuScene gpuScene(ctx, scene);
         const SceneStats& st = gpuScene.stats();
+        // Scenes with patches (paper §5.1): one entry per tessellation level,
+        // named <scene>-L<level> (or -E<pixels> for adaptive levels).
+        struct TessRun { uint32_t level; float edgePixels; std::string name; };
+        std::vector<TessRun> tessRuns = {{kDefaultTessLevel, 0.0f, scene.name}};
+        if (st.patches > 0) {
+            tessRuns.clear();
+            for (uint32_t l : o.tessLevels) tessRuns.push_back({l, 0.0f, fmt::format("{}-L{}", scene.name, l)});
+            if (o.tessEdgePixels > 0)
+                tessRuns.push_back({kDefaultTessLevel, o.tessEdgePixels, fmt::format("{}-E{:g}", scene.name, o.tessEdgePixels)});
+        }
+        for (const TessRun& tess : tessRuns) {
+        if (&tess != &tessRuns.front()) progress.add(uint64_t(samples.size()) * (o.warmup + o.frames) * kinds.size());
+        FrameSettings tessSettings;
+        tessSettings.tessLevel = tess.level;
+        tessSettings.tessEdgePixels = tess.edgePixels;
+        checkTessellation(dev, scene, tessSettings);
         nlohmann::json sj;
-        sj["name"] = scene.name;
+        sj["name"] = tess.name;
+        if (st.patches > 0) {
+            sj["tess_level"] = tess.level;
+            sj["tess_edge_pixels"] = tess.edgePixels;
+            FrameSettings counted = tessSettings;
+            counted.width = o.width, counted.height = o.height, counted.camera = camera;
+            if (dev.pipelineStatistics) sj["rasterized_triangles"] = countRasterizedTriangles(ctx, gpuScene, counted);
+        }
         sj["stats"] = {{"unique_vertices", st.uniqueVertices}, {"unique_triangles", st.uniqueTriangles},
                        {"rasterized_triangles", st.rasterizedTriangles}, {"instances", st.instances},
-                       {"materials", st.materials}, {"lights", st.lights}};
+                       {"materials", st.materials}, {"lights", st.lights}, {"patches", st.patches}};
         sj["id_layout"] = gpuScene.ids().describe();
         if (auto paper = paperStats(scene.name))
             sj["paper"] = {{"unique_vertices", paper->uniqueVertices}, {"unique_triangles", paper->uniqueTriangles},
@@ -185,6 +208,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
             fs.time = common.time;
             fs.camera = camera;
             fs.shadingStats = true;  // one extra store per pixel, in both record-based pipelines alike
+            fs.tessLevel = tess.level;
+            fs.tessEdgePixels = tess.edgePixels;
             std::vector<std::unique_ptr<Renderer>> renderers;
             std::vector<TransparencyMethod> methods;
             for (size_t k = 0; k < kinds.size(); ++k) {
@@ -203,7 +228,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                         progress.add(o.warmup + o.frames);
                         fs.transparency = TransparencyMethod::Sorted;
                     }
-            std::string label = fmt::format("{} {} spp", scene.name, spp);
+            std::string label = fmt::format("{} {} spp", tess.name, spp);
             for (uint32_t i = 0; i < o.warmup; ++i)
                 for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
             std::vector<Timings> timings(renderers.size());
@@ -212,7 +237,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     FrameResult res = renderers[k]->render();
                     timings[k].add(res);
                     for (auto& p : res.passes)
-                        csv << scene.name << ',' << spp << ',' << renderers[k]->name() << ',' << f << ",\"" << p.name
+                        csv << tess.name << ',' << spp << ',' << renderers[k]->name() << ',' << f << ",\"" << p.name
                             << "\"," << p.ms << '\n';
                     progress.step(label);
                 }
@@ -241,7 +266,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     p["shading_samples_per_covered_pixel"] = covered ? double(records) / double(covered) : 0.0;
                 }
                 if (r.name() != "depth") {
-                    std::string img = fmt::format("images/{}_{}_{}spp.png", scene.name, r.name(), spp);
+                    std::string img = fmt::format("images/{}_{}_{}spp.png", tess.name, r.name(), spp);
                     writePng((std::filesystem::path(o.out) / img).string(),
                              {o.width, o.height, readColorRGBA8(ctx, r.color())});
                     p["image"] = img;
@@ -259,6 +284,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         }
         sj["runs"] = runs;
         scenes.push_back(sj);
+        }
     }
     j["scenes"] = scenes;
     const std::string jsonPath = (std::filesystem::path(o.out) / "bench.json").string();

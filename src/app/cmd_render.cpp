@@ -93,6 +93,8 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.shading = o.shading.empty() ? defaultShading(ctx.info(), o.samples, o.width, o.height) : parseShading(o.shading);
     fs.transparency = parseTransparency(o.transparency);
     fs.oitNodesPerPixel = o.oitNodesPerPixel;
+    fs.tessLevel = o.tessLevel;
+    fs.tessEdgePixels = o.tessEdgePixels;
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 
@@ -163,6 +165,12 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
         j["warmup"] = o.warmup;
         j["scene_load_seconds"] = loadSeconds;
         j["id_layout"] = gpuScene.ids().describe();
+        if (st.patches > 0) {
+            j["patches"] = st.patches;
+            j["tess_level"] = o.tessLevel;
+            j["tess_edge_pixels"] = o.tessEdgePixels;
+            if (ctx.info().pipelineStatistics) j["rasterized_triangles"] = countRasterizedTriangles(ctx, gpuScene, fs);
+        }
         j["scene_stats"] = {{"unique_vertices", st.uniqueVertices}, {"unique_triangles", st.uniqueTriangles},
                             {"rasterized_triangles", st.rasterizedTriangles}, {"instances", st.instances},
                             {"materials", st.materials}, {"lights", st.lights}};

@@ -23,7 +23,7 @@ int runScenes(const CommonOptions& common, const std::vector<std::string>& names
         validateScene(scene);
         SceneStats s = computeStats(scene);
         auto paper = paperStats(scene.name);
-        IdLayout ids = chooseIdLayout(s.instances, s.maxMeshTriangles);
+        IdLayout ids = chooseIdLayout(s.instances, s.maxMeshTriangles, s.patches > 0);
         auto opt = [&](uint64_t PaperStats::*field) -> std::optional<uint64_t> {
             if (!paper) return std::nullopt;
             return (*paper).*field;
@@ -34,6 +34,14 @@ int runScenes(const CommonOptions& common, const std::vector<std::string>& names
         fmt::print("  {:<22} {}\n", "unique triangles", versus(s.uniqueTriangles, opt(&PaperStats::uniqueTriangles)));
         fmt::print("  {:<22} {}\n", "rasterized triangles", versus(s.rasterizedTriangles, opt(&PaperStats::rasterizedTriangles)));
         fmt::print("  {:<22} {:>12}\n", "instances", s.instances);
+        if (s.patches) {
+            const float l = float(kDefaultTessLevel);
+            fmt::print("  {:<22} {:>12}  (rasterized, of the triangles above)\n", "patches", s.patches);
+            fmt::print("  {:<22} {:>12}\n", "control points", s.controlPoints);
+            fmt::print("  {:<22} {:>12}  (level {}: {} a patch, from the spec's ring counts; measured by "
+                       "`visbuf render --stats`)\n", "generated triangles", s.patches * patchTriangleCount(l, l, l, l, 64),
+                       kDefaultTessLevel, patchTriangleCount(l, l, l, l, 64));
+        }
         if (s.transparentInstances) {
             fmt::print("  {:<22} {:>12}\n", "  transparent", s.transparentInstances);
             // At a quarter of 1080p: the distribution, not the exact pixels.
@@ -58,7 +66,7 @@ int runScenes(const CommonOptions& common, const std::vector<std::string>& names
         else
             fmt::print("  {:<22} {:>12}\n", "lights", s.lights);
         fmt::print("  {:<22} {}{}\n", "visibility ID", ids.describe(),
-                   ids.wide ? " -- too many instances x triangles for 32 bits, switched to 64-bit IDs" : "");
+                   ids.wide && !ids.patchUv ? " -- too many instances x triangles for 32 bits, switched to 64-bit IDs" : "");
         for (const std::string& w : scene.loadWarnings) fmt::print("  skipped: {}\n", w);
     }
     return 0;

@@ -37,6 +37,8 @@ struct RenderOptions {
     std::string transparency = "sorted";
     float oitNodesPerPixel = 4.0f;
     uint32_t warmup = 0, frames = 1;
+    uint32_t tessLevel = 8;       // patches (paper §5.1): FrameSettings::tessLevel
+    float tessEdgePixels = 0.0f;  // > 0: adaptive levels (FrameSettings::tessEdgePixels)
 };
 
 struct BenchOptions {
@@ -51,6 +53,9 @@ struct BenchOptions {
     bool quick = false;
     bool materialSweep = false;  // the spheres-<N>m scenes at the first sample count instead of --scenes
     std::string out = "out/bench", camera;
+    // Scenes with patches run once per level (and sample count); others once.
+    std::vector<uint32_t> tessLevels = {8};
+    float tessEdgePixels = 0.0f;  // > 0: one more run per sample count with adaptive levels
 };
 
 int runInfo(const CommonOptions& common);

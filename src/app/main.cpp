@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
                        "the oit method's node pool, in layers per pixel (fragments past it are dropped and counted)")
         ->check(CLI::Range(0.0f, 64.0f))
         ->capture_default_str();
+    render->add_option("--tess-level", ro.tessLevel, "patches (paper §5.1): tessellation level, 1 to the device's maximum")
+        ->capture_default_str();
+    render->add_option("--tess-edge", ro.tessEdgePixels,
+                       "patches: adaptive levels aiming at generated edges this many pixels long (0: --tess-level)")
+        ->check(CLI::NonNegativeNumber);
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -99,6 +104,12 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     bench->add_option("--samples", bo.samples, "sample counts (unsupported ones are skipped and reported)")
         ->delimiter(',')->capture_default_str();
+    bench->add_option("--tess-levels", bo.tessLevels, "scenes with patches: tessellation levels, one run each")
+        ->delimiter(',')
+        ->capture_default_str();
+    bench->add_option("--tess-edge", bo.tessEdgePixels,
+                      "scenes with patches: also an adaptive run aiming at edges this many pixels long")
+        ->check(CLI::NonNegativeNumber);
     bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--height", bo.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--warmup", bo.warmup, "untimed frames per pipeline first")->capture_default_str();

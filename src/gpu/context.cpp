@@ -150,6 +150,9 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.multiDrawIndirect = f.features.multiDrawIndirect;
     d.fragmentStores = f.features.fragmentStoresAndAtomics;
     d.sampleRateShading = f.features.sampleRateShading;
+    d.tessellation = f.features.tessellationShader;
+    d.maxTessellationLevel = d.tessellation ? lim.maxTessellationGenerationLevel : 0;
+    d.pipelineStatistics = f.features.pipelineStatisticsQuery;
     d.robustness2 = robExt && rob.robustBufferAccess2 && f.features.robustBufferAccess;
 
     // Sample counts: every format and usage the pipelines put on a multisampled image.
@@ -319,6 +322,8 @@ void Context::init(const ContextOptions& options) {
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
     f.features.fragmentStoresAndAtomics = info_.fragmentStores;
     f.features.sampleRateShading = info_.sampleRateShading;
+    f.features.tessellationShader = info_.tessellation;
+    f.features.pipelineStatisticsQuery = info_.pipelineStatistics;
     std::vector<const char*> exts;
     for (auto& e : options.deviceExtensions) exts.push_back(e.c_str());
     // robustBufferAccess2 is a second line of defence behind the CPU's scene

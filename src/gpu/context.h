@@ -45,6 +45,9 @@ struct DeviceInfo {
     bool multiDrawIndirect = false;
     bool fragmentStores = false;    // fragmentStoresAndAtomics (the material-depth shading strategy)
     bool sampleRateShading = false; // (its material depth at more than 1 sample per pixel)
+    bool tessellation = false;      // tessellationShader (patches, paper §5.1)
+    uint32_t maxTessellationLevel = 0;  // maxTessellationGenerationLevel
+    bool pipelineStatistics = false;    // pipelineStatisticsQuery (counting generated triangles)
     std::vector<std::string> missing;  // required features or limits this device lacks
 
     std::vector<uint32_t> supportedSampleCounts() const;

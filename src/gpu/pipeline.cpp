@@ -94,19 +94,31 @@ void Pipeline::createCompute(ShaderName shader, const SpecConstants& spec) {
 }
 
 void Pipeline::createGraphics(const GraphicsDesc& d) {
-    VkShaderModule vs = module(d.vertex, &d.vertexAttributes);
-    VkShaderModule fs = d.fragment.file ? module(d.fragment, nullptr) : VK_NULL_HANDLE;
     VkSpecializationInfo si = d.spec.info();
-    VkPipelineShaderStageCreateInfo stages[2]{};
-    for (auto& s : stages) {
-        s.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    std::vector<VkPipelineShaderStageCreateInfo> stages;
+    auto destroyModules = [&] {
+        for (auto& s : stages) vkDestroyShaderModule(device_, s.module, nullptr);
+    };
+    auto addStage = [&](VkShaderStageFlagBits stage, ShaderName shader) {
+        VkPipelineShaderStageCreateInfo s{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+        s.stage = stage;
+        try {
+            s.module = module(shader, stage == VK_SHADER_STAGE_VERTEX_BIT ? &d.vertexAttributes : nullptr);
+        } catch (...) {
+            destroyModules();
+            throw;
+        }
         s.pName = "main";
         s.pSpecializationInfo = d.spec.entries.empty() ? nullptr : &si;
+        stages.push_back(s);
+    };
+    addStage(VK_SHADER_STAGE_VERTEX_BIT, d.vertex);
+    const bool tess = d.tessControl.file != nullptr;
+    if (tess) {
+        addStage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, d.tessControl);
+        addStage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, d.tessEval);
     }
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = vs;
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = fs;
+    if (d.fragment.file) addStage(VK_SHADER_STAGE_FRAGMENT_BIT, d.fragment);
 
     VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vi.vertexBindingDescriptionCount = uint32_t(d.vertexBindings.size());
@@ -114,7 +126,9 @@ void Pipeline::createGraphics(const GraphicsDesc& d) {
     vi.vertexAttributeDescriptionCount = uint32_t(d.vertexAttributes.size());
     vi.pVertexAttributeDescriptions = d.vertexAttributes.data();
     VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    ia.topology = tess ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineTessellationStateCreateInfo ts{VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO};
+    ts.patchControlPoints = 3;
     VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     vp.viewportCount = 1;
     vp.scissorCount = 1;
@@ -148,8 +162,9 @@ void Pipeline::createGraphics(const GraphicsDesc& d) {
     ri.depthAttachmentFormat = d.depthFormat;
 
     VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &ri};
-    ci.stageCount = fs ? 2 : 1;
-    ci.pStages = stages;
+    ci.stageCount = uint32_t(stages.size());
+    ci.pStages = stages.data();
+    ci.pTessellationState = tess ? &ts : nullptr;
     ci.pVertexInputState = &vi;
     ci.pInputAssemblyState = &ia;
     ci.pViewportState = &vp;
@@ -160,8 +175,7 @@ void Pipeline::createGraphics(const GraphicsDesc& d) {
     ci.pDynamicState = &dy;
     ci.layout = layout_;
     VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_);
-    vkDestroyShaderModule(device_, vs, nullptr);
-    if (fs) vkDestroyShaderModule(device_, fs, nullptr);
+    for (auto& s : stages) vkDestroyShaderModule(device_, s.module, nullptr);
     VK_CHECK(r);
     bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
 }

@@ -49,6 +49,8 @@ public:
     void createCompute(ShaderName shader, const SpecConstants& spec = {});
     struct GraphicsDesc {
         ShaderName vertex{nullptr}, fragment{nullptr};  // no fragment shader: depth only
+        // Both or neither: patches of three control points (paper §5.1).
+        ShaderName tessControl{nullptr}, tessEval{nullptr};
         std::vector<VkFormat> colorFormats;
         VkFormat depthFormat = VK_FORMAT_UNDEFINED;
         VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;

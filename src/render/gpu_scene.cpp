@@ -21,13 +21,14 @@ std::vector<BindingDesc> materialSetBindings() {
             {vbgl::kBindEmissiveTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
             {vbgl::kBindMetalRoughTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
             {vbgl::kBindOcclusionTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-            {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
+            {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+            {vbgl::kBindHeightTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
 }
 
 uint32_t materialMaps(const Material& m) {
     return (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
            (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u) |
-           (m.normalTexture >= 0 && m.vertexTangents ? vbgl::kMapTangents : 0u) |
+           (m.normalTexture >= 0 && m.vertexTangents ? vbgl::kMapTangents : 0u) | (m.patches ? vbgl::kMapPatches : 0u) |
            (m.readsTexCoord1() ? vbgl::kMapUv1 : 0u);
 }
 
@@ -109,7 +110,7 @@ Image uploadTexture(const Context& ctx, const Texture& tex) {
 GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(scene) {
     validateScene(scene);
     stats_ = computeStats(scene);
-    ids_ = chooseIdLayout(stats_.instances, stats_.maxMeshTriangles);
+    ids_ = chooseIdLayout(stats_.instances, stats_.maxMeshTriangles, stats_.patches > 0);
     if (scene.lights.size() > kMaxLights)
         throw Error(fmt::format("scene '{}' has {} lights; light lists support at most {}", scene.name,
                                 scene.lights.size(), kMaxLights));
@@ -221,6 +222,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.metalRoughUv = uv(m.metalRoughUv);
         g.occlusionUv = uv(m.occlusionUv);
         g.normalUv = uv(m.normalUv);
+        g.displacement = m.heightTexture >= 0 ? m.displacement : 0.0f;  // no map: the white stand-in would offset
+        g.phongShape = m.phongShape;
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");
@@ -273,6 +276,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
             .sampled(vbgl::kBindMetalRoughTexture, image(m.metalRoughTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.metalRoughTexture))
             .sampled(vbgl::kBindOcclusionTexture, image(m.occlusionTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.occlusionTexture))
             .sampled(vbgl::kBindNormalTexture, image(m.normalTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.normalTexture))
+            .sampled(vbgl::kBindHeightTexture, image(m.heightTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.heightTexture))
             .update(ctx.device());
         materialSets_.push_back(set);
     }
@@ -289,6 +293,20 @@ GpuScene::~GpuScene() {
 void CullState::apply(VkCommandBuffer cmd, VkCullModeFlags cull, VkFrontFace frontFace) {
     if (cull != cull_) vkCmdSetCullMode(cmd, cull_ = cull);
     if (frontFace != frontFace_) vkCmdSetFrontFace(cmd, frontFace_ = frontFace);
+}
+
+void checkTessellation(const DeviceInfo& device, const Scene& scene, const FrameSettings& s) {
+    if (s.tessLevel < 1) throw Error("tessellation level 0: levels start at 1");
+    if (!(s.tessEdgePixels >= 0.0f) || !std::isfinite(s.tessEdgePixels))
+        throw Error(fmt::format("adaptive tessellation edge length {} pixels is not a positive number", s.tessEdgePixels));
+    bool patches = false;
+    for (const Material& m : scene.materials) patches = patches || m.patches;
+    if (!patches) return;
+    if (!device.tessellation)
+        throw Error(fmt::format("scene '{}' has patches, but device '{}' lacks tessellationShader", scene.name, device.name));
+    if (s.tessLevel > device.maxTessellationLevel)
+        throw Error(fmt::format("tessellation level {} exceeds device '{}''s maxTessellationGenerationLevel {}", s.tessLevel,
+                                device.name, device.maxTessellationLevel));
 }
 
 FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
@@ -318,7 +336,10 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.tilesY = (s.height + kTileHeight - 1) / kTileHeight;
     f.lightCount = uint32_t(scene_.lights.size());
     f.triBits = ids_.triangleBits;
-    f.wideIds = ids_.wide;
+    f.wideIds = ids_.mode();
+    f.tessLevel = float(s.tessLevel);
+    f.tessEdgePixels = s.tessEdgePixels;
+    f.tessMaxLevel = float(ctx_.info().maxTessellationLevel);
     f.materialCount = uint32_t(scene_.materials.size());
     f.instanceCount = uint32_t(scene_.instances.size());
     auto words = [](VkDeviceAddress a) { return glm::uvec2(uint32_t(a), uint32_t(a >> 32)); };

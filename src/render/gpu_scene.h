@@ -40,7 +40,15 @@ struct FrameSettings {
     TransparencyMethod transparency = TransparencyMethod::Sorted;
     float oitNodesPerPixel = 4.0f;  // the OIT node pool, per pixel of the frame (capped by maxStorageBufferRange)
     uint32_t transparencySeed = 0;  // stochastic transparency: which samples each fragment covers this frame
+    // Patches (paper §5.1, shared/patch.h): the fixed tessellation level, or,
+    // with tessEdgePixels > 0, adaptive levels aiming at generated edges that
+    // many pixels long. Checked against the device by checkTessellation.
+    uint32_t tessLevel = kDefaultTessLevel;
+    float tessEdgePixels = 0.0f;
 };
+// Throws vb::Error (exit 2) naming the problem when the scene has patches and
+// the device lacks tessellation shaders, or a level exceeds its maximum.
+void checkTessellation(const DeviceInfo& device, const Scene& scene, const FrameSettings& settings);
 
 // Set 0 bindings (common.glsl) and set 2 (fragments/surface.glsl).
 std::vector<BindingDesc> sceneSetBindings();
@@ -153,5 +161,19 @@ private:
     std::vector<Draw> draws_;
     std::vector<uint32_t> drawOrder_;
 };
+
+// Records one instance's draw: indexed, or for patches (paper §5.1) as many
+// vertices as indices without the index buffer: patch.vert.glsl reads it.
+// Patches go in draws of at most kPatchesPerDraw: llvmpipe (Mesa 22.3)
+// joins vertices of different patches into stray triangles where it splits
+// a longer draw of patches; short draws cost other devices next to nothing.
+inline constexpr uint32_t kPatchesPerDraw = 256;
+inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches) {
+    if (patches) {
+        for (uint32_t first = 0; first < d.indexCount; first += 3 * kPatchesPerDraw)
+            vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * kPatchesPerDraw), 1, d.firstIndex + first, 0);
+    } else
+        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+}
 
 }  // namespace vb

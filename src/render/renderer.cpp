@@ -41,6 +41,7 @@ std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
 Renderer::Renderer(const Context& ctx, GpuScene& scene, const FrameSettings& s, PipelineDesc desc)
     : ctx_(ctx), scene_(scene), settings_(s), name_(std::move(desc.name)), passes_(std::move(desc.passes)), graph_(ctx) {
     ctx.requireSamples(s.samples);
+    checkTessellation(ctx.info(), scene.scene(), s);
     for (const TargetDesc& t : desc.targets)
         graph_.createImage(t.name, {t.format, s.width, s.height, 1, VkSampleCountFlagBits(t.samples), 0, t.name});
     for (auto& p : passes_) p->declare(graph_);
@@ -68,6 +69,35 @@ FrameResult Renderer::render() {
     for (auto& p : r.passes)
         if (p.name == "frame") r.frameMs = p.ms;
     return r;
+}
+
+uint64_t Renderer::renderCountingPrimitives() {
+    if (!ctx_.info().pipelineStatistics)
+        throw Error(fmt::format("device '{}' lacks pipelineStatisticsQuery: cannot count rasterized triangles", ctx_.info().name));
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+    qi.queryCount = 1;
+    qi.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT;
+    VkQueryPool pool;
+    VK_CHECK(vkCreateQueryPool(ctx_.device(), &qi, nullptr, &pool));
+    scene_.setFrame(scene_.frameConstants(settings_));
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+        vkCmdResetQueryPool(cmd, pool, 0, 1);
+        timer_->reset(cmd);
+        vkCmdBeginQuery(cmd, pool, 0, 0);
+        graph_.execute(cmd, *timer_);
+        vkCmdEndQuery(cmd, pool, 0);
+    });
+    uint64_t count = 0;
+    VkResult r = vkGetQueryPoolResults(ctx_.device(), pool, 0, 1, sizeof count, &count, sizeof count,
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    vkDestroyQueryPool(ctx_.device(), pool, nullptr);
+    VK_CHECK(r);
+    return count;
+}
+
+uint64_t countRasterizedTriangles(const Context& ctx, GpuScene& scene, const FrameSettings& settings) {
+    return makeRenderer(PipelineKind::Depth, ctx, scene, settings)->renderCountingPrimitives();
 }
 
 std::vector<ResourceInfo> Renderer::resources() const {

@@ -45,6 +45,10 @@ public:
     const std::string& name() const { return name_; }
     // Records, submits and waits for one frame; returns its GPU timings.
     FrameResult render();
+    // One frame inside a pipeline-statistics query: the primitives that
+    // reached clipping, i.e. the triangles rasterization saw after
+    // tessellation. Throws where the device lacks pipelineStatisticsQuery.
+    uint64_t renderCountingPrimitives();
     // Camera and animation time of the next render() (the viewer moves them every frame).
     void setView(const Camera& camera, float time) { settings_.camera = camera, settings_.time = time; }
     // Stochastic transparency: which samples the next render()'s transparent fragments cover.
@@ -76,6 +80,10 @@ private:
 // The built-in pipelines (render/pipelines.cpp).
 PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings);
 std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings);
+
+// Triangles the depth prepass rasterizes (generated ones for patches), by
+// a pipeline-statistics query (Renderer::renderCountingPrimitives).
+uint64_t countRasterizedTriangles(const Context& ctx, GpuScene& scene, const FrameSettings& settings);
 
 // The sRGB encoding of a linear value in [0, 1] (clamped), as readColorRGBA8 writes it.
 uint8_t linearToSrgb8(float linear);

@@ -37,7 +37,7 @@ uint32_t sweepMaterials(const std::string& name) {
 bool isProceduralScene(const std::string& name) {
     for (const std::string& n : proceduralSceneNames())
         if (n == name) return true;
-    if (name == "glass") return true;
+    if (name == "glass" || name == "tessellated") return true;
     try {
         return sweepMaterials(name) != 0;
     } catch (const Error&) {
@@ -50,12 +50,13 @@ Scene makeProceduralScene(const std::string& name) {
     if (name == "ecosystem") return procgen::makeEcosystem();
     if (name == "spheres") return procgen::makeSpheres();
     if (name == "glass") return procgen::makeGlass();
+    if (name == "tessellated") return procgen::makeTessellated();
     if (uint32_t n = sweepMaterials(name)) {
         Scene s = procgen::makeSpheres(n);
         s.name = name;
         return s;
     }
-    throw Error(fmt::format("unknown scene '{}' (known: {}, glass, spheres-<N>m with N materials)", name,
+    throw Error(fmt::format("unknown scene '{}' (known: {}, glass, tessellated, spheres-<N>m with N materials)", name,
                             fmt::join(proceduralSceneNames(), ", ")));
 }
 

@@ -372,6 +372,39 @@ Texture groundTexture() {
     });
 }
 
+Texture heightTexture(const char* name, int period, int octaves, uint32_t seed) {
+    Texture tex = makeTexture(name, [&](float u, float v) { return glm::vec3(fbm(u * period, v * period, period, octaves, seed)); });
+    tex.srgb = false;
+    generateMips(tex);  // linear data: filtered as stored
+    return tex;
+}
+
+Texture heightNormalTexture(const Texture& height, float rise) {
+    Texture tex;
+    tex.name = height.name + "_normal";
+    tex.width = height.width;
+    tex.height = height.height;
+    tex.srgb = false;
+    const uint32_t w = height.width, h = height.height;
+    auto at = [&](int x, int y) {
+        return float(height.mips[0][(size_t((y + h) % h) * w + (x + w) % w) * 4]) / 255.0f;
+    };
+    std::vector<uint8_t> level(size_t(w) * h * 4);
+    for (uint32_t y = 0; y < h; ++y)
+        for (uint32_t x = 0; x < w; ++x) {
+            // Central differences, per unit of texture coordinates.
+            float du = (at(int(x) + 1, int(y)) - at(int(x) - 1, int(y))) * 0.5f * float(w) * rise;
+            float dv = (at(int(x), int(y) + 1) - at(int(x), int(y) - 1)) * 0.5f * float(h) * rise;
+            glm::vec3 n = glm::normalize(glm::vec3(-du, -dv, 1.0f));
+            uint8_t* px = &level[(size_t(y) * w + x) * 4];
+            for (int i = 0; i < 3; ++i) px[i] = uint8_t(glm::clamp(n[i] * 0.5f + 0.5f, 0.0f, 1.0f) * 255.0f + 0.5f);
+            px[3] = 255;
+        }
+    tex.mips.push_back(std::move(level));
+    generateMips(tex);
+    return tex;
+}
+
 // ---------------------------------------------------------------- scene
 
 uint32_t add(Scene& scene, Material material) {

@@ -89,6 +89,12 @@ Texture cardboardTexture();
 Texture leafTexture();
 Texture barkTexture();
 Texture groundTexture();
+// Height maps for patches (shared/patch.h): fbm of `octaves` octaves over a
+// `period`-cell lattice in R (linear, tiling), and the tangent-space normal
+// map of that surface where a height of 1 rises `rise` times the distance one
+// unit of texture coordinates spans (displacement / world units per uv).
+Texture heightTexture(const char* name, int period, int octaves, uint32_t seed);
+Texture heightNormalTexture(const Texture& height, float rise);
 
 // Scene helpers: append and return the index.
 uint32_t add(Scene& scene, Material material);
@@ -104,5 +110,8 @@ Scene makeEcosystem();
 Scene makeSpheres(uint32_t materialCount = 4);
 // The transparency benchmark: an opaque room, tinted panes and soft particles.
 Scene makeGlass();
+// Patches (paper §5.1): displaced terrain and rocks, and the spheres scene's
+// cloud as Phong-tessellated patch spheres, under the spheres' lights.
+Scene makeTessellated();
 
 }  // namespace vb::procgen

@@ -24,6 +24,10 @@ SceneStats computeStats(const Scene& scene) {
         used[inst.mesh] = true;
         if (inst.material < scene.materials.size() && scene.materials[inst.material].blend) s.transparentInstances++;
         s.rasterizedTriangles += scene.meshes[inst.mesh].triangleCount();
+        if (inst.material < scene.materials.size() && scene.materials[inst.material].patches) {
+            s.patches += scene.meshes[inst.mesh].triangleCount();
+            s.controlPoints += 3ull * scene.meshes[inst.mesh].triangleCount();
+        }
     }
     for (size_t m = 0; m < scene.meshes.size(); ++m) {
         if (!used[m]) continue;
@@ -97,6 +101,9 @@ void validateTexture(const Texture& tex, size_t index) {
     }
 }
 
+// Patch IDs travel from the domain stage to the fragment stage as floats (patch.tese.glsl).
+constexpr uint32_t kMaxPatchesPerMesh = 1u << 24;
+
 void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
     std::string who = fmt::format("material {} '{}'", index, mat.name);
     if (uint32_t(mat.vertex) > uint32_t(VertexShader::Foliage))
@@ -108,7 +115,8 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
         throw Error(
             fmt::format("{}: texture index {} out of range (scene has {} textures)", who, mat.texture, textureCount));
     for (auto [what, t] : {std::pair{"emissive", mat.emissiveTexture}, std::pair{"metallic-roughness", mat.metalRoughTexture},
-                           std::pair{"occlusion", mat.occlusionTexture}, std::pair{"normal", mat.normalTexture}})
+                           std::pair{"occlusion", mat.occlusionTexture}, std::pair{"normal", mat.normalTexture},
+                           std::pair{"height", mat.heightTexture}})
         if (t < -1 || (t >= 0 && size_t(t) >= textureCount))
             throw Error(fmt::format("{}: {} texture index {} out of range (scene has {} textures)", who, what, t, textureCount));
     // These shaders sample the texture unconditionally.
@@ -123,6 +131,13 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
     for (uint32_t set : {mat.baseTexCoord, mat.emissiveUv.texCoord, mat.metalRoughUv.texCoord, mat.occlusionUv.texCoord,
                          mat.normalUv.texCoord})
         if (set > 1) throw Error(fmt::format("{}: texture coordinates {} (TEXCOORD_0 and TEXCOORD_1 only)", who, set));
+    if (!std::isfinite(mat.displacement) || !std::isfinite(mat.phongShape))
+        throw Error(fmt::format("{}: has a non-finite parameter", who));
+    if (!mat.patches && mat.heightTexture >= 0) throw Error(fmt::format("{}: has a height map but no patches", who));
+    // Patches are tessellated from the static mesh and shaded opaque: the
+    // hull and domain stages run no vertex shader, alpha test or extra stream.
+    if (mat.patches && (mat.vertex != VertexShader::Static || mat.blend || mat.alphaMasked() || mat.usesVertexExtras()))
+        throw Error(fmt::format("{}: patches must be opaque, static and without TEXCOORD_1 or tangents", who));
 }
 
 }  // namespace
@@ -162,6 +177,9 @@ void validateScene(const Scene& scene) {
                                         inst.material, scene.materials.size()));
             if (!finite(inst.transform)) throw Error(fmt::format("instance {}: transform is not finite", i));
             // The shaders read the extra stream of such a material's meshes unchecked.
+            if (scene.materials[inst.material].patches && scene.meshes[inst.mesh].triangleCount() > kMaxPatchesPerMesh)
+                throw Error(fmt::format("instance {}: mesh {} has {} patches; a patch mesh may have at most {}", i,
+                                        inst.mesh, scene.meshes[inst.mesh].triangleCount(), kMaxPatchesPerMesh));
             if (scene.materials[inst.material].usesVertexExtras() && scene.meshes[inst.mesh].extras.empty())
                 throw Error(fmt::format("instance {}: material {} reads tangents or TEXCOORD_1, which mesh {} lacks", i,
                                         inst.material, inst.mesh));
@@ -218,6 +236,21 @@ uint32_t mipLevelCount(uint32_t width, uint32_t height) {
     uint32_t levels = 1;
     for (uint32_t size = std::max(width, height); size > 1; size >>= 1) ++levels;
     return levels;
+}
+
+uint64_t patchTriangleCount(float outer0, float outer1, float outer2, float inner, uint32_t maxLevel) {
+    auto level = [&](float l) { return uint64_t(std::ceil(std::clamp(l, 1.0f, float(maxLevel)))); };
+    const uint64_t e0 = level(outer0), e1 = level(outer1), e2 = level(outer2);
+    uint64_t n = level(inner);
+    if (n == 1 && e0 == 1 && e1 == 1 && e2 == 1) return 1;
+    if (n == 1) n = 2;
+    // The outer ring's vertices and the strip to the first inner ring (a
+    // point where n is 2), then the uniform rings inside.
+    uint64_t k = n - 2, count = e0 + e1 + e2;
+    if (k == 0) return count;
+    count += 3 * k;
+    for (; k >= 3; k -= 2) count += 3 * k + 3 * (k - 2);
+    return count + (k == 1 ? 1 : 6);  // the innermost triangle, or a ring of two segments around the centre
 }
 
 void generateMips(Texture& tex) {

@@ -119,6 +119,13 @@ struct Material {
     // every raster pass; the procedural scenes' surfaces are two-sided.
     bool doubleSided = true;
     bool alphaMasked() const { return alphaCutoff >= 0.0f; }
+    // Patches (paper §5.1; shared/patch.h): each triangle of the material's
+    // meshes is a patch, its vertices the control points, tessellated in
+    // every raster pass. Opaque, static, no vertex extras (validateScene).
+    bool patches = false;
+    int32_t heightTexture = -1;  // linear; R is the height in [0, 1]; -1: none
+    float displacement = 0.0f;   // object units at height 1
+    float phongShape = 0.0f;     // Phong tessellation: 0 flat patches, 0.75 rounded
 };
 
 struct Instance {
@@ -177,6 +184,8 @@ struct SceneStats {
     uint64_t textures = 0;
     uint64_t lights = 0;
     uint32_t maxMeshTriangles = 0;
+    uint64_t patches = 0;        // rasterized patches (instances of patch materials)
+    uint64_t controlPoints = 0;  // their control points, three a patch
 };
 SceneStats computeStats(const Scene& scene);
 
@@ -213,6 +222,16 @@ Bounds meshBounds(const Mesh& mesh);  // of its vertex positions
 // World-space position of a vertex of an instance at `time`, running the
 // material's vertex shader on the CPU (same code as the GPU, foliage.h).
 glm::vec3 worldPosition(const Scene& scene, const Instance& inst, const Vertex& v, float time);
+
+// Triangles the tessellator generates for one triangle patch at these levels
+// (Vulkan spec, triangle tessellation, equal spacing: levels clamped to
+// [1, maxLevel] and rounded up; an inner level of 1 with an outer one above 1
+// counts as 2). The count follows from the rings' vertex counts alone, so it
+// holds whichever triangulation an implementation picks between two rings: a
+// triangulated annulus has as many triangles as its two rings have vertices.
+// The tessellation level of patches unless --tess-level names another.
+inline constexpr uint32_t kDefaultTessLevel = 8;
+uint64_t patchTriangleCount(float outer0, float outer1, float outer2, float inner, uint32_t maxLevel);
 
 // Levels of a full mip chain down to 1x1: floor(log2(max(w, h))) + 1.
 uint32_t mipLevelCount(uint32_t width, uint32_t height);

@@ -30,6 +30,19 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ver
 VertexExtra loadVertexExtra(uint vertex) { return VertexExtraArray(frame.vertexExtraAddress).v[vertex]; }
 layout(set = kSetScene, binding = kBindLights, scalar) readonly buffer Lights { GpuLight lights[]; };
 
+// Storage buffers, or device addresses for geometry past
+// maxStorageBufferRange (slower loads on some devices, llvmpipe among them,
+// so only where needed).
+layout(constant_id = kSpecGeometryByAddress) const bool GEOMETRY_BY_ADDRESS = false;
+uint sceneIndex(uint i) {
+    if (GEOMETRY_BY_ADDRESS) return IndexArray(frame.indexAddress).i[i];
+    return indices[i];
+}
+Vertex sceneVertex(uint i) {
+    if (GEOMETRY_BY_ADDRESS) return VertexArray(frame.vertexAddress).v[i];
+    return vertices[i];
+}
+
 // Decodes a raw visibility sample; out-of-range IDs (a corrupted buffer) are
 // treated as background so no later load leaves its buffer.
 uvec2 decodeSample(uvec2 raw) {

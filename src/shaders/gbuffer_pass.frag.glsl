@@ -10,6 +10,9 @@
 #include "stochastic_coverage.glsl"
 #endif
 
+// Patches: the patch (patch.tese.glsl) in place of gl_PrimitiveID; 0 from surface_pass.vert.
+layout(location = 6) in float inPatch;  // a whole number
+
 layout(location = 0) out vec4 outPosition;
 layout(location = 1) out vec2 outNormal;
 layout(location = 2) out vec4 outDiffuse;
@@ -34,7 +37,8 @@ void main() {
     outNormal = encodeNormal(s.normal);
     outDiffuse = vec4(s.diffuse, s.occlusion);
     outSpecular = vec4(s.specular, encodeExponent(s.exponent));
-    outId = uvec4(encodeVisId(inInstance, uint(gl_PrimitiveID), frame.triBits, frame.wideIds), 0u, 0u);
+    uint primitive = (MATERIAL_MAPS & kMapPatches) != 0u ? uint(round(inPatch)) : uint(gl_PrimitiveID);
+    outId = uvec4(encodeVisId(inInstance, primitive, frame.triBits, frame.wideIds), 0u, 0u);
 #if EMISSIVE
     outEmissive = vec4(emissiveTexel(materials[draw.material], v, fragmentFootprint()), 0.0);
 #endif

@@ -8,6 +8,13 @@
 // tile's list: group-shared or straight from the list) and binds the
 // barycentrics buffer, unless it defines NO_BARYCENTRICS (the record is not
 // the pixel's opaque surface).
+//
+// A patch's record (paper §5.1; materials with kMapPatches) reruns the
+// domain stage instead: the patch's control points are loaded and
+// evaluated at the stored UV, which the visibility pass interpolated at the
+// pixel centre. The neighbouring pixel centres' rays meet the surface's
+// tangent plane there (spanned by the domain's derivatives in the UV, by
+// finite differences) for the differentials.
 #ifndef VB_SHADE_RECORD_GLSL
 #define VB_SHADE_RECORD_GLSL
 #include "intersect.glsl"
@@ -15,30 +22,86 @@
 #include "fragments/surface.glsl"
 #include "fragments/light.glsl"
 #include "fragments/brdf.glsl"
-
-// Storage buffers, or device addresses for geometry past
-// maxStorageBufferRange (slower loads on some devices, llvmpipe among them,
-// so only where needed).
-layout(constant_id = kSpecGeometryByAddress) const bool GEOMETRY_BY_ADDRESS = false;
-uint sceneIndex(uint i) {
-    if (GEOMETRY_BY_ADDRESS) return IndexArray(frame.indexAddress).i[i];
-    return indices[i];
-}
-Vertex sceneVertex(uint i) {
-    if (GEOMETRY_BY_ADDRESS) return VertexArray(frame.vertexAddress).v[i];
-    return vertices[i];
-}
+#include "fragments/patch.glsl"
 
 uint vertexIndex(GpuInstance inst, uint corner, uint triangle) {
     return inst.vertexBase + sceneIndex(inst.indexBase + 3u * triangle + corner);
 }
 
+vec3 shadeSurface(ShadedVertex v, Footprint f, vec3 origin, GpuMaterial mat) {
+    vec3 viewDir = normalize(origin - v.local);
+    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, f);
+    vec3 color = ShadeAmbient(s);
+    VB_ADD_TILE_LIGHTS(color, s, viewDir, TILE_LIGHT_COUNT, TILE_POINT_LIGHTS, TILE_SPOT_LIGHTS, TILE_LIGHT)
+    return color;
+}
+
+// The instance-relative point of a patch at weights b (fragments/patch.glsl).
+vec3 patchLocal(mat3 linear, Vertex c0, Vertex c1, Vertex c2, vec3 b, GpuMaterial mat) {
+    return linear * patchPoint(c0, c1, c2, b, mat).position;
+}
+
+// Where a ray meets the plane through p with normal n.
+vec3 rayPlane(vec3 origin, vec3 dir, vec3 p, vec3 n) {
+    float d = dot(dir, n);
+    return origin + dir * (abs(d) > 1e-30 ? dot(p - origin, n) / d : 0.0);
+}
+
+vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWord, ivec2 pixel) {
+    Vertex c0 = sceneVertex(vertexIndex(inst, 0u, patchId));
+    Vertex c1 = sceneVertex(vertexIndex(inst, 1u, patchId));
+    Vertex c2 = sceneVertex(vertexIndex(inst, 2u, patchId));
+    vec3 b = patchWeights(unpackHalf2x16(uvWord));
+    mat3 linear = mat3(inst.objectToWorld);
+    PatchPoint p = patchPoint(c0, c1, c2, b, mat);
+    vec3 local = linear * p.position;
+    // The tangent plane: derivatives along the weights of corners 0 and 1
+    // (corner 2's weight taking up the difference). At an edge the step may
+    // leave the patch by h: the domain's formulas hold there too.
+    const float h = 1.0 / 16.0;
+    vec3 du = (patchLocal(linear, c0, c1, c2, b + vec3(h, 0.0, -h), mat) - local) / h;
+    vec3 dv = (patchLocal(linear, c0, c1, c2, b + vec3(0.0, h, -h), mat) - local) / h;
+    vec3 n = cross(du, dv);
+    vec3 origin = frame.cameraPos - inst.objectToWorld[3];
+    vec2 centre = vec2(pixel) + 0.5;
+    vec3 dPdx = rayPlane(origin, primaryRay(centre + vec2(1, 0)), local, n) - local;
+    vec3 dPdy = rayPlane(origin, primaryRay(centre + vec2(0, 1)), local, n) - local;
+    // The plane's offsets in weight steps (least squares on du, dv), and so
+    // the texture coordinates' differentials: uv is linear in the weights.
+    float a = dot(du, du), c = dot(du, dv), d = dot(dv, dv);
+    float det = a * d - c * c;
+    mat2 inv = abs(det) > 1e-30 ? mat2(d, -c, -c, a) / det : mat2(0.0);
+    vec2 wx = inv * vec2(dot(dPdx, du), dot(dPdx, dv)), wy = inv * vec2(dot(dPdy, du), dot(dPdy, dv));
+    mat2 uvByWeights = mat2(c0.uv - c2.uv, c1.uv - c2.uv);
+
+    ShadedVertex v;
+    v.local = local;
+    v.position = local + inst.objectToWorld[3];
+    v.normal = inst.normalToWorld * p.normal;
+    v.uv = p.uv;
+    v.uv1 = vec2(0.0);
+    v.tangent = vec4(0.0);
+    Footprint f;
+    f.dUVdx = uvByWeights * wx;
+    f.dUVdy = uvByWeights * wy;
+    f.dUV1dx = vec2(0.0);
+    f.dUV1dy = vec2(0.0);
+    f.dPdx = dPdx;
+    f.dPdy = dPdy;
+#ifndef NO_BARYCENTRICS
+    if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
+#endif
+    return shadeSurface(v, f, origin, mat);
+}
+
 // `material` is the instance's material, passed by the caller as the
 // dispatch's or draw's own (push constant): a uniform load of the material's
 // parameters, as in the raster pipelines, not a gather through the instance.
-vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
+// `uvWord` is the sample's second word: a patch's UV (id_encoding.h).
+vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel, uint material) {
     GpuInstance inst = instances[id.x];
     GpuMaterial mat = materials[material];
+    if ((MATERIAL_MAPS & kMapPatches) != 0u) return shadePatchRecord(inst, mat, id.y, uvWord, pixel);
     // Reload the triangle and rerun the vertex shader on its corners, so the
     // intersection sees the triangle the rasterizer saw (animated foliage too).
     uint i0 = vertexIndex(inst, 0u, id.y), i1 = vertexIndex(inst, 1u, id.y), i2 = vertexIndex(inst, 2u, id.y);
@@ -77,10 +140,6 @@ vec3 shadeRecord(uvec2 id, ivec2 pixel, uint material) {
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
 #endif
 
-    vec3 viewDir = normalize(origin - v.local);
-    Surface s = ShadeSurface(SURFACE_SHADER, mat, v, viewDir, f);
-    vec3 color = ShadeAmbient(s);
-    VB_ADD_TILE_LIGHTS(color, s, viewDir, TILE_LIGHT_COUNT, TILE_POINT_LIGHTS, TILE_SPOT_LIGHTS, TILE_LIGHT)
-    return color;
+    return shadeSurface(v, f, origin, mat);
 }
 #endif

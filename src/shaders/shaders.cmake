@@ -4,7 +4,11 @@
 vb_shader(visibility_pass.vert.glsl VARIANT opaque MASKED=0 VARIANT masked MASKED=1)
 vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 STOCHASTIC=0
           VARIANT ids_masked MASKED=1 DEPTH_ONLY=0 STOCHASTIC=0 VARIANT depth_masked MASKED=1 DEPTH_ONLY=1 STOCHASTIC=0
-          VARIANT ids_stochastic MASKED=1 DEPTH_ONLY=0 STOCHASTIC=1)
+          VARIANT ids_stochastic MASKED=1 DEPTH_ONLY=0 STOCHASTIC=1 VARIANT ids_patch MASKED=0 DEPTH_ONLY=0 STOCHASTIC=0 PATCH=1)
+# Patches (paper §5.1): one hull and domain stage for every raster pass.
+vb_shader(patch.vert.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
+vb_shader(patch.tesc.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
+vb_shader(patch.tese.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
 foreach(s light_cull_pass shading_pass shading_pixel shading_bins vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()

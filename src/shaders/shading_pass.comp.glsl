@@ -11,7 +11,7 @@ layout(local_size_x = kTileWidth, local_size_y = kTileHeight) in;  // one tile
 
 shared uint sRecordCount;
 #include "tile_lights.glsl"
-shared uvec2 sRecordData[kTilePixels * SAMPLES];  // visibility ID, then its shaded color (half4)
+shared uvec2 sRecordData[kTilePixels * SAMPLES];  // raw visibility sample, then its shaded color (half4)
 shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
 #define TILE_LIGHT_COUNT sLightCount
@@ -46,7 +46,7 @@ void main() {
         uvec2 id = decodeSample(raw[s]);
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
         slot[s] = atomicAdd(sRecordCount, 1u);
-        sRecordData[slot[s]] = id;
+        sRecordData[slot[s]] = raw[s];
         sRecordPixel[slot[s]] = local | (weight[s] << 8u);
         recordCount++;
     }
@@ -57,7 +57,8 @@ void main() {
     for (uint r = local; r < n; r += kTilePixels) {
         uint lp = sRecordPixel[r] & 0xFFu;
         ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
-        vec3 c = shadeRecord(sRecordData[r], p, pc.material);
+        uvec2 rec = sRecordData[r];  // checked by decodeSample above
+        vec3 c = shadeRecord(decodeVisId(rec, frame.triBits, frame.wideIds), rec.y, p, pc.material);
         sRecordData[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
     }
     barrier();

@@ -50,11 +50,11 @@ void main() {
     for (uint s = 0; s < SAMPLES; ++s) {
         if (weight[s] == 0u) continue;
         uint mine = 0u;
-        for (uint t = s; t < SAMPLES; ++t) mine += raw[t] == raw[s] && ((covered >> t) & 1u) != 0u ? 1u : 0u;
+        for (uint t = s; t < SAMPLES; ++t) mine += sameVisId(raw[t], raw[s], frame.wideIds) && ((covered >> t) & 1u) != 0u ? 1u : 0u;
         if (mine == 0u) continue;
         uvec2 id = decodeSample(raw[s]);
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another draw's samples
-        vec3 c = shadeRecord(id, pixel, pc.material);
+        vec3 c = shadeRecord(id, raw[s].y, pixel, pc.material);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
         sum += float(mine) * c;

@@ -15,6 +15,7 @@ layout(location = 2) out vec2 outUv;
 layout(location = 3) flat out uint outInstance;
 layout(location = 4) out vec2 outUv1;
 layout(location = 5) out vec4 outTangent;
+layout(location = 6) out float outPatch;  // only patches have one (patch.tese.glsl)
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
 
@@ -31,6 +32,7 @@ void main() {
     outNormal = mat3(draw.normalToWorld) * inNormal;
     outUv = inUv;
     outInstance = draw.instance;
+    outPatch = 0.0;
     outUv1 = vec2(0.0);
     outTangent = vec4(0.0);
     if ((MATERIAL_MAPS & (kMapUv1 | kMapTangents)) != 0u) {

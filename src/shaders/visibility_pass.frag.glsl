@@ -4,8 +4,16 @@
 // except the alpha test of alpha-masked materials (MASKED builds), which
 // decides visibility. DEPTH_ONLY builds are the prepass's alpha test alone.
 // STOCHASTIC builds draw transparent materials: the fragment covers the
-// samples stochastic_coverage.glsl picks by its alpha.
+// samples stochastic_coverage.glsl picks by its alpha. PATCH builds draw
+// patches (paper §5.1): the 8-byte sample adds the patch UV (id_encoding.h).
 #include "common.glsl"
+#ifndef PATCH
+#define PATCH 0
+#endif
+#if PATCH
+layout(location = 2) in vec2 inPatchUv;  // patch.tese.glsl
+layout(location = 3) in float inPatch;  // a whole number (patch.tese.glsl)
+#endif
 #if MASKED
 #include "fragments/vertex.glsl"
 #include "fragments/surface.glsl"
@@ -52,7 +60,15 @@ void main() {
     if (alphaDiscardedAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
 #endif
 #if !DEPTH_ONLY
+#if PATCH
+    uvec2 id = encodeVisId(inInstance, uint(round(inPatch)), TRI_BITS, WIDE_IDS);
+#else
     uvec2 id = encodeVisId(inInstance, uint(gl_PrimitiveID), TRI_BITS, WIDE_IDS);
-    outId = uvec4(CORRUPT_IDS ? corrupted(id) : id, 0u, 0u);
+#endif
+    id = CORRUPT_IDS ? corrupted(id) : id;
+#if PATCH
+    id.y = packHalf2x16(inPatchUv);
+#endif
+    outId = uvec4(id, 0u, 0u);
 #endif
 }

@@ -15,6 +15,13 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const Surf
         Pipeline p(ctx.device(), {sceneSetBindings(), desc.passSet, materialSetBindings()}, sizeof(vbgl::SurfaceDraw));
         Pipeline::GraphicsDesc d;
         d.vertex = spv::surface_pass_vert;
+        if (s.materials[m].patches) {  // paper §5.1: the hull and domain stages every pipeline shares
+            d.vertex = spv::patch_vert_surface;
+            d.tessControl = spv::patch_tesc_surface;
+            d.tessEval = spv::patch_tese_surface;
+            d.vertexBindings.clear();  // patch.vert.glsl reads its indices and vertices itself
+            d.vertexAttributes.clear();
+        }
         d.fragment = desc.fragment;
         d.colorFormats = desc.colorFormats;
         d.depthFormat = desc.depthFormat;
@@ -66,7 +73,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const st
         pushConstants(cmd, *bound, push);
         const GpuScene::Draw& d = scene_.draws()[i];
         cull.apply(cmd, d.cull, d.frontFace);
-        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+        drawInstance(cmd, d, mat.patches);
     }
 }
 

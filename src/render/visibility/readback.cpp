@@ -5,6 +5,7 @@
 #include <memory>
 
 #include <fmt/format.h>
+#include <glm/gtc/packing.hpp>
 
 #include "render/visibility/worklist_pass.h"
 
@@ -116,9 +117,11 @@ FrameReadback readFrame(const Context& ctx, const Renderer& p) {
     const IdLayout& layout = gs.ids();
     const size_t n = size_t(s.width) * s.height * s.samples;
     f.ids.resize(n);
+    if (layout.patchUv) f.patchUv.resize(n);
     for (size_t i = 0; i < n; ++i) {
         glm::uvec2 r = layout.wide ? glm::uvec2(raw[2 * i], raw[2 * i + 1]) : glm::uvec2(raw[i], 0u);
-        f.ids[i] = vbgl::decodeVisId(r, layout.triangleBits, layout.wide);
+        if (layout.patchUv) f.patchUv[i] = glm::unpackHalf2x16(r.y);
+        f.ids[i] = vbgl::decodeVisId(r, layout.triangleBits, layout.mode());
         // As the shaders do: an ID outside the scene (a corrupted buffer) is background.
         if (f.ids[i].x != kBg && (f.ids[i].x >= scene.instances.size() ||
                                   f.ids[i].y >= scene.meshes[scene.instances[f.ids[i].x].mesh].triangleCount()))

@@ -31,6 +31,7 @@ struct BinsReadback {
 struct FrameReadback {
     uint32_t width = 0, height = 0, samples = 0, tilesX = 0, tilesY = 0;
     std::vector<glm::uvec2> ids;          // decoded (instance, triangle) per sample; background = all ones
+    std::vector<glm::vec2> patchUv;       // scenes with patches: each sample's patch UV (id_encoding.h); else empty
     std::vector<uint32_t> instanceMaterial;
     WorklistReadback worklist;
     BinsReadback bins;

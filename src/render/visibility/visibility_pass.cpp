@@ -1,5 +1,7 @@
 // Visibility pass (paper §2, §3.2): rasterizes every instance into depth plus
 // a packed (instance, triangle) ID per sample. No attributes, no textures.
+// Patches (paper §5.1) go through the shared hull and domain stages and add
+// their patch UV to the sample (id_encoding.h).
 #include "render/visibility/visibility_pass.h"
 
 #include "render/resource_names.h"
@@ -30,18 +32,36 @@ void VisibilityPass::build(const FrameGraph& g) {
     d.vertexBindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     d.vertexAttributes = {{vbgl::kAttribPosition, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
     d.spec.set(vbgl::kSpecTriBits, scene_.ids().triangleBits)
-        .set(vbgl::kSpecWideIds, scene_.ids().wide ? 1u : 0u)
+        .set(vbgl::kSpecWideIds, scene_.ids().mode())
         .set(vbgl::kSpecCorruptIds, settings_.corruptIds ? 1u : 0u);
     pipeline_.createGraphics(d);
 
     const Scene& sc = scene_.scene();
-    bool anyMasked = false;
-    for (const Instance& inst : sc.instances) anyMasked = anyMasked || sc.materials[inst.material].alphaMasked();
+    bool anyMasked = false, anyPatches = false;
+    for (const Instance& inst : sc.instances) {
+        anyMasked = anyMasked || sc.materials[inst.material].alphaMasked();
+        anyPatches = anyPatches || sc.materials[inst.material].patches;
+    }
     const bool stochastic = stochasticIds();
+    if (!anyMasked && !stochastic && !anyPatches) return;
+    const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), {}, materialSetBindings()};
+    pool_ = DescriptorPool(ctx_.device(), 1);
+    if (anyPatches) {
+        Pipeline::GraphicsDesc pd = d;
+        pd.vertex = spv::patch_vert_visibility;
+        pd.tessControl = spv::patch_tesc_visibility;
+        pd.tessEval = spv::patch_tese_visibility;
+        if (ids_) pd.fragment = spv::visibility_pass_frag_ids_patch;
+        pd.vertexBindings.clear();  // patch.vert.glsl reads its indices and vertices itself
+        pd.vertexAttributes.clear();
+        pd.spec.set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u);
+        patches_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::VisibilityDraw));
+        patches_.createGraphics(pd);
+        emptySet_ = pool_.allocate(patches_.setLayout(vbgl::kSetPass));
+    }
     if (!anyMasked && !stochastic) return;
     d.vertex = spv::visibility_pass_vert_masked;
     d.vertexAttributes.push_back({vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
-    const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), {}, materialSetBindings()};
     if (anyMasked) {
         masked_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::VisibilityDraw));
         d.fragment = ids_ ? spv::visibility_pass_frag_ids_masked : spv::visibility_pass_frag_depth_masked;
@@ -52,8 +72,7 @@ void VisibilityPass::build(const FrameGraph& g) {
         d.fragment = spv::visibility_pass_frag_ids_stochastic;
         stochastic_.createGraphics(d);
     }
-    pool_ = DescriptorPool(ctx_.device(), 1);
-    emptySet_ = pool_.allocate((anyMasked ? masked_ : stochastic_).setLayout(vbgl::kSetPass));
+    if (!emptySet_) emptySet_ = pool_.allocate((anyMasked ? masked_ : stochastic_).setLayout(vbgl::kSetPass));
 }
 
 bool VisibilityPass::stochasticIds() const {
@@ -81,6 +100,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     // same in every pipeline's raster passes.
     CullState cull;
     uint32_t bound = UINT32_MAX;
+    const Pipeline* boundPipeline = &pipeline_;
     // Stochastic transparency: then the transparent instances, in any order.
     std::vector<uint32_t> order = scene_.drawOrder();
     if (stochasticIds())
@@ -88,17 +108,22 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     for (uint32_t i : order) {
         const Instance& inst = scene.instances[i];
         const Material& mat = scene.materials[inst.material];
-        const bool textured = mat.alphaMasked() || mat.blend;  // blend: only drawn here when stochastic
-        const Pipeline& p = mat.blend ? stochastic_ : mat.alphaMasked() ? masked_ : pipeline_;
-        if (textured && inst.material != bound) {
-            bindSets(cmd, p, {scene_.sceneSet(), emptySet_, scene_.materialSet(inst.material)});
-            bound = inst.material;
+        // blend: only drawn here when stochastic; patches read the height map
+        const bool textured = mat.alphaMasked() || mat.blend || mat.patches;
+        const Pipeline& p = mat.blend ? stochastic_ : mat.alphaMasked() ? masked_ : mat.patches ? patches_ : pipeline_;
+        if (&p != boundPipeline || (textured && inst.material != bound)) {
+            if (textured)
+                bindSets(cmd, p, {scene_.sceneSet(), emptySet_, scene_.materialSet(inst.material)});
+            else
+                bindSets(cmd, p, {scene_.sceneSet()});
+            bound = textured ? inst.material : UINT32_MAX;
+            boundPipeline = &p;
         }
         const GpuScene::Draw& d = scene_.draws()[i];
         cull.apply(cmd, d.cull, d.frontFace);
         vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
         pushConstants(cmd, p, push);
-        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+        drawInstance(cmd, d, mat.patches);
     }
     vkCmdEndRendering(cmd);
 }

@@ -27,6 +27,8 @@ private:
     // Stochastic transparency: the transparent instances after the others, each
     // fragment covering the samples its alpha picks (stochastic_coverage.glsl).
     Pipeline stochastic_;
+    // Patches (paper §5.1): the shared hull and domain stages, the patch UV in the sample.
+    Pipeline patches_;
     DescriptorPool pool_;
     VkDescriptorSet emptySet_ = VK_NULL_HANDLE;
 };

@@ -27,6 +27,7 @@ VB_CONST uint kBindEmissiveTexture = 1u;
 VB_CONST uint kBindMetalRoughTexture = 2u;
 VB_CONST uint kBindOcclusionTexture = 3u;
 VB_CONST uint kBindNormalTexture = 4u;
+VB_CONST uint kBindHeightTexture = 5u;  // patches: displacement (fragments/patch.glsl), linear
 
 // Set 1 of light_cull_pass.comp.glsl.
 VB_CONST uint kBindCullDepth = 0u;

@@ -72,6 +72,9 @@ VB_CONST uint kMapNormal = 4u;      // tangent-space normal, linear
 VB_CONST uint kMapEmissive = 8u;    // emissive color, sRGB
 VB_CONST uint kMapUv1 = 16u;        // some texture reads TEXCOORD_1 (the VertexExtra stream)
 VB_CONST uint kMapTangents = 32u;   // the normal map uses the mesh's TANGENT (the VertexExtra stream)
+// Not a map: the material's triangles are patches (paper §5.1), tessellated
+// in every raster pass and displaced by its height map (shared/patch.h).
+VB_CONST uint kMapPatches = 64u;
 
 struct GpuMaterial {
     vec3 diffuse;
@@ -97,6 +100,10 @@ struct GpuMaterial {
     GpuUvTransform metalRoughUv;
     GpuUvTransform occlusionUv;
     GpuUvTransform normalUv;
+    // Patches (kMapPatches, shared/patch.h): the height map's displacement
+    // along the normal, in object units, and the Phong-tessellation shape.
+    float displacement;
+    float phongShape;
 };
 
 // GpuLight.type (glTF KHR_lights_punctual).
@@ -128,7 +135,7 @@ struct FrameConstants {
     vec3 cameraRight;    // scaled by tan(fov/2)*aspect
     float farPlane;
     vec3 cameraDown;     // scaled by tan(fov/2); NDC y grows downwards in Vulkan
-    float pad0;
+    float tessLevel;     // patches: the fixed tessellation level (shared/patch.h), when tessEdgePixels is 0
     vec4 clearColor;     // linear
     uint width;
     uint height;
@@ -137,7 +144,7 @@ struct FrameConstants {
     uint tilesY;
     uint lightCount;
     uint triBits;        // ID split (id_encoding.h)
-    uint wideIds;        // 1: 64-bit IDs
+    uint wideIds;        // the ID mode (id_encoding.h): kIdsNarrow, kIdsWide or kIdsPatch
     uint materialCount;
     uint instanceCount;
     uint flags;
@@ -148,7 +155,8 @@ struct FrameConstants {
     uvec2 vertexAddress;
     uvec2 indexAddress;
     uvec2 vertexExtraAddress;  // VertexExtra[], 0 when no mesh has one
-    uvec2 pad2;
+    float tessEdgePixels;  // patches: > 0, adaptive levels aiming at edges this many pixels long
+    float tessMaxLevel;    // the device's maxTessellationGenerationLevel
 };
 
 // Push constants of one visibility-pass draw (one instance).
@@ -267,7 +275,7 @@ VB_NAMESPACE_END
 static_assert(sizeof(vbgl::Vertex) == 32);
 static_assert(sizeof(vbgl::VertexExtra) == 24);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 240);
+static_assert(sizeof(vbgl::GpuMaterial) == 248);
 static_assert(sizeof(vbgl::GpuLight) == 64);
 static_assert(sizeof(vbgl::FrameConstants) == 352);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
