@@ -295,6 +295,15 @@ void CullState::apply(VkCommandBuffer cmd, VkCullModeFlags cull, VkFrontFace fro
     if (frontFace != frontFace_) vkCmdSetFrontFace(cmd, frontFace_ = frontFace);
 }
 
+uint32_t patchesPerDraw(const FrameConstants& f) {
+    // The vertices of one patch at level n: its rings of n, n - 2, ...
+    // segments a side, and the centre where n is even.
+    const uint32_t n = uint32_t(std::ceil(std::max(1.0f, f.tessEdgePixels > 0 ? f.tessMaxLevel : f.tessLevel)));
+    uint32_t vertices = n % 2 == 0 ? 1 : 0;
+    for (uint32_t m = n; m >= 1 && m <= n; m -= 2) vertices += 3 * m;
+    return std::max(1u, 65535u / vertices);
+}
+
 void checkTessellation(const DeviceInfo& device, const Scene& scene, const FrameSettings& s) {
     if (s.tessLevel < 1) throw Error("tessellation level 0: levels start at 1");
     if (!(s.tessEdgePixels >= 0.0f) || !std::isfinite(s.tessEdgePixels))

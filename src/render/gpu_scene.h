@@ -162,16 +162,20 @@ private:
     std::vector<uint32_t> drawOrder_;
 };
 
+// How many patches one draw holds at the frame's levels: llvmpipe (Mesa
+// 22.3) numbers a draw's generated vertices in 16 bits and joins vertices of
+// different patches into stray triangles past 2^16, so a draw's patches stay
+// under that at the frame's highest level. A few more draws cost other
+// devices next to nothing.
+uint32_t patchesPerDraw(const FrameConstants& frame);
+
 // Records one instance's draw: indexed, or for patches (paper §5.1) as many
-// vertices as indices without the index buffer: patch.vert.glsl reads it.
-// Patches go in draws of at most kPatchesPerDraw: llvmpipe (Mesa 22.3)
-// joins vertices of different patches into stray triangles where it splits
-// a longer draw of patches; short draws cost other devices next to nothing.
-inline constexpr uint32_t kPatchesPerDraw = 256;
-inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches) {
+// vertices as indices without the index buffer (patch.vert.glsl reads it),
+// in draws of `perDraw` patches.
+inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw = 1) {
     if (patches) {
-        for (uint32_t first = 0; first < d.indexCount; first += 3 * kPatchesPerDraw)
-            vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * kPatchesPerDraw), 1, d.firstIndex + first, 0);
+        for (uint32_t first = 0; first < d.indexCount; first += 3 * perDraw)
+            vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * perDraw), 1, d.firstIndex + first, 0);
     } else
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
 }

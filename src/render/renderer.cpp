@@ -47,6 +47,8 @@ Renderer::Renderer(const Context& ctx, GpuScene& scene, const FrameSettings& s, 
     for (auto& p : passes_) p->declare(graph_);
     // Read after the frame: the color by copies and blits, the IDs by the readback shader.
     if (graph_.has(res::kColor)) graph_.exportImage(res::kColor, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    if (graph_.has(res::kDepth) && s.samples == 1)  // readDepth: a 1-sample image copies to a buffer
+        graph_.exportImage(res::kDepth, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
     if (graph_.has(res::kVisibilityIds))
         graph_.exportImage(res::kVisibilityIds, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_USAGE_SAMPLED_BIT);
     graph_.compile();
@@ -69,6 +71,26 @@ FrameResult Renderer::render() {
     for (auto& p : r.passes)
         if (p.name == "frame") r.frameMs = p.ms;
     return r;
+}
+
+std::vector<float> readDepth(const Context& ctx, const Renderer& pipeline) {
+    const Image* depth = pipeline.graph().findImage(res::kDepth);
+    if (!depth || pipeline.settings().samples != 1)
+        throw Error(fmt::format("the {} pipeline has no 1-sample depth buffer to read", pipeline.name()), 1);
+    const ImageDesc& d = depth->desc();
+    Buffer host(ctx, uint64_t(d.width) * d.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host, "depth readback");
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+        region.imageExtent = {d.width, d.height, 1};
+        vkCmdCopyImageToBuffer(cmd, depth->handle(), VK_IMAGE_LAYOUT_GENERAL, host.handle(), 1, &region);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT);
+    });
+    const float* p = static_cast<const float*>(host.mapped());
+    return std::vector<float>(p, p + size_t(d.width) * d.height);
 }
 
 uint64_t Renderer::renderCountingPrimitives() {

@@ -87,7 +87,7 @@ Scene makeTessellated() {
     scene.clearColor = {0.015f, 0.015f, 0.025f};
 
     // Terrain: the height map rises kTerrainDisplacement over 1 uv unit = 2 * kTerrainHalf world units.
-    Texture terrainHeight = heightTexture("terrain_height", 4, 5, 71);
+    Texture terrainHeight = heightTexture("terrain_height", 4, 3, 71);
     Texture terrainNormal = heightNormalTexture(terrainHeight, kTerrainDisplacement / (2.0f * kTerrainHalf));
     uint32_t terrainHeightTex = add(scene, std::move(terrainHeight));
     uint32_t terrainNormalTex = add(scene, std::move(terrainNormal));
@@ -105,7 +105,7 @@ Scene makeTessellated() {
 
     // Rocks: rounded icospheres with bumps, resting on the terrain's low parts.
     const float rockDisplacement = 0.35f;
-    Texture rockHeight = heightTexture("rock_height", 8, 4, 72);
+    Texture rockHeight = heightTexture("rock_height", 4, 3, 72);
     Texture rockNormal = heightNormalTexture(rockHeight, rockDisplacement / 2.0f);  // the xz projection: uv 1 = 2 units
     uint32_t rockHeightTex = add(scene, std::move(rockHeight));
     uint32_t rockNormalTex = add(scene, std::move(rockNormal));

@@ -12,9 +12,9 @@
 // A patch's record (paper §5.1; materials with kMapPatches) reruns the
 // domain stage instead: the patch's control points are loaded and
 // evaluated at the stored UV, which the visibility pass interpolated at the
-// pixel centre. The neighbouring pixel centres' rays meet the surface's
-// tangent plane there (spanned by the domain's derivatives in the UV, by
-// finite differences) for the differentials.
+// pixel centre. The pixel centre's ray and its neighbours' meet the
+// surface's tangent plane there (spanned by the domain's derivatives in the
+// UV, by finite differences) for the shading point and the differentials.
 #ifndef VB_SHADE_RECORD_GLSL
 #define VB_SHADE_RECORD_GLSL
 #include "intersect.glsl"
@@ -51,23 +51,38 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
     Vertex c0 = sceneVertex(vertexIndex(inst, 0u, patchId));
     Vertex c1 = sceneVertex(vertexIndex(inst, 1u, patchId));
     Vertex c2 = sceneVertex(vertexIndex(inst, 2u, patchId));
+    // The stored UV is the pixel centre's, as a raster pass interpolates
+    // there: outside the patch where the centre is (more than one sample per
+    // pixel). Normal and texture coordinates are linear in the weights, so
+    // they extrapolate there as in a raster pass; the surface is evaluated
+    // at the nearest point of the patch instead.
     vec3 b = patchWeights(unpackHalf2x16(uvWord));
+    vec3 inside = max(b, vec3(0.0));
+    inside /= inside.x + inside.y + inside.z;
     mat3 linear = mat3(inst.objectToWorld);
-    PatchPoint p = patchPoint(c0, c1, c2, b, mat);
-    vec3 local = linear * p.position;
+    vec3 local = patchLocal(linear, c0, c1, c2, inside, mat);
     // The tangent plane: derivatives along the weights of corners 0 and 1
-    // (corner 2's weight taking up the difference). At an edge the step may
-    // leave the patch by h: the domain's formulas hold there too.
+    // (corner 2's weight taking up the difference), over a sixteenth of the
+    // patch, the scale of the triangles the raster passes draw; at an edge
+    // the step may leave the patch: the domain's formulas hold there too.
     const float h = 1.0 / 16.0;
-    vec3 du = (patchLocal(linear, c0, c1, c2, b + vec3(h, 0.0, -h), mat) - local) / h;
-    vec3 dv = (patchLocal(linear, c0, c1, c2, b + vec3(0.0, h, -h), mat) - local) / h;
+    vec3 du = (patchLocal(linear, c0, c1, c2, inside + vec3(h, 0.0, -h), mat) - local) / h;
+    vec3 dv = (patchLocal(linear, c0, c1, c2, inside + vec3(0.0, h, -h), mat) - local) / h;
     vec3 n = cross(du, dv);
+    // On the plane the point moves to where it projects onto the pixel
+    // centre (a raster pass's point lies on the centre's ray), by its offset
+    // in pixels: small, also where the plane meets the rays at a grazing
+    // angle. The neighbouring pixels' rays give the differentials.
     vec3 origin = frame.cameraPos - inst.objectToWorld[3];
-    vec2 centre = vec2(pixel) + 0.5;
-    vec3 dPdx = rayPlane(origin, primaryRay(centre + vec2(1, 0)), local, n) - local;
-    vec3 dPdy = rayPlane(origin, primaryRay(centre + vec2(0, 1)), local, n) - local;
-    // The plane's offsets in weight steps (least squares on du, dv), and so
-    // the texture coordinates' differentials: uv is linear in the weights.
+    vec4 clip = frame.viewProj * vec4(local + inst.objectToWorld[3], 1.0);
+    vec2 seen = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height);
+    vec3 hit = rayPlane(origin, primaryRay(seen), local, n);
+    vec3 dPdx = rayPlane(origin, primaryRay(seen + vec2(1, 0)), local, n) - hit;
+    vec3 dPdy = rayPlane(origin, primaryRay(seen + vec2(0, 1)), local, n) - hit;
+    vec2 toCentre = vec2(pixel) + 0.5 - seen;
+    vec3 at = local + dPdx * toCentre.x + dPdy * toCentre.y;
+    // Texture-coordinate differentials: the plane's offsets as weight steps
+    // (least squares on du, dv), through uv's linear dependence on them.
     float a = dot(du, du), c = dot(du, dv), d = dot(dv, dv);
     float det = a * d - c * c;
     mat2 inv = abs(det) > 1e-30 ? mat2(d, -c, -c, a) / det : mat2(0.0);
@@ -75,10 +90,10 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
     mat2 uvByWeights = mat2(c0.uv - c2.uv, c1.uv - c2.uv);
 
     ShadedVertex v;
-    v.local = local;
-    v.position = local + inst.objectToWorld[3];
-    v.normal = inst.normalToWorld * p.normal;
-    v.uv = p.uv;
+    v.local = at;
+    v.position = at + inst.objectToWorld[3];
+    v.normal = inst.normalToWorld * (b.x * c0.normal + b.y * c1.normal + b.z * c2.normal);
+    v.uv = b.x * c0.uv + b.y * c1.uv + b.z * c2.uv;
     v.uv1 = vec2(0.0);
     v.tangent = vec4(0.0);
     Footprint f;

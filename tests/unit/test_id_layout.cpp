@@ -9,8 +9,8 @@ namespace vb {
 namespace {
 
 glm::uvec2 roundTrip(const IdLayout& l, uint32_t instance, uint32_t triangle) {
-    glm::uvec2 raw = vbgl::encodeVisId(instance, triangle, l.triangleBits, l.wide);
-    return vbgl::decodeVisId(raw, l.triangleBits, l.wide);
+    glm::uvec2 raw = vbgl::encodeVisId(instance, triangle, l.triangleBits, l.mode());
+    return vbgl::decodeVisId(raw, l.triangleBits, l.mode());
 }
 
 TEST(IdLayout, SplitFollowsLargestMesh) {

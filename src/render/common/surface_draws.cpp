@@ -52,6 +52,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const st
     uint32_t boundMaterial = UINT32_MAX;
     const Pipeline* bound = nullptr;
     CullState cull;
+    const uint32_t perDraw = patchesPerDraw(scene_.frame());
     for (uint32_t i : order) {
         const Instance& inst = s.instances[i];
         const Material& mat = s.materials[inst.material];
@@ -73,7 +74,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const st
         pushConstants(cmd, *bound, push);
         const GpuScene::Draw& d = scene_.draws()[i];
         cull.apply(cmd, d.cull, d.frontFace);
-        drawInstance(cmd, d, mat.patches);
+        drawInstance(cmd, d, mat.patches, perDraw);
     }
 }
 

@@ -101,6 +101,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     CullState cull;
     uint32_t bound = UINT32_MAX;
     const Pipeline* boundPipeline = &pipeline_;
+    const uint32_t perDraw = patchesPerDraw(scene_.frame());
     // Stochastic transparency: then the transparent instances, in any order.
     std::vector<uint32_t> order = scene_.drawOrder();
     if (stochasticIds())
@@ -123,7 +124,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
         cull.apply(cmd, d.cull, d.frontFace);
         vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
         pushConstants(cmd, p, push);
-        drawInstance(cmd, d, mat.patches);
+        drawInstance(cmd, d, mat.patches, perDraw);
     }
     vkCmdEndRendering(cmd);
 }

@@ -46,11 +46,13 @@ VB_INLINE vec3 patchDisplaced(PatchPoint o, float height, float displacement) {
 }
 
 // A stored patch UV (id_encoding.h: the weights of corners 0 and 1) as the
-// three weights, clamped into the triangle: a corrupted word reads as a
-// point of the patch, never as NaN or a point outside it.
+// three weights. At more than one sample per pixel the UV is the pixel
+// centre's, which may lie a little outside the patch (as a raster pass
+// extrapolates its attributes there); only a corrupted word lies far out, or
+// is NaN: it is clamped near the patch, never NaN.
 VB_INLINE vec3 patchWeights(vec2 uv) {
-    float u = uv.x >= 0.0f ? min(uv.x, 1.0f) : 0.0f;  // NaN compares false: 0
-    float v = uv.y >= 0.0f ? min(uv.y, 1.0f - u) : 0.0f;
+    float u = uv.x >= -1.0f ? min(uv.x, 2.0f) : -1.0f;  // NaN compares false: -1
+    float v = uv.y >= -1.0f ? min(uv.y, 2.0f) : -1.0f;
     return vec3(u, v, 1.0f - u - v);
 }
 
