@@ -112,6 +112,66 @@ def material_sweep_plot(data, out):
     return True
 
 
+def shading_per_record(run, pipe):
+    """The shading pass's milliseconds per thousand shading records of a run."""
+    records = run.get("covered_pixels", 0) * pipe.get("shading_samples_per_covered_pixel", 0)
+    return 1e3 * passes(pipe).get("shading", 0) / records if records else None
+
+
+def tessellation_plot(data, out):
+    """Scenes with patches run once per tessellation level (<scene>-L<level>):
+    G-buffer/visibility and forward/visibility frame-time ratios against the
+    level, one line per sample count, and the visibility shading pass's cost
+    per record against the plain-triangle scenes'."""
+    tess = [sc for sc in data["scenes"] if "tess_level" in sc and not sc.get("tess_edge_pixels")]
+    if not tess:
+        return False
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
+    for spp in data["samples"]:
+        pts = []
+        for sc in tess:
+            run = next((r for r in sc["runs"] if r["samples"] == spp), None)
+            p = by_pipeline(run) if run else {}
+            if "visibility" not in p:
+                continue
+            v = p["visibility"]["frame_median_ms"]
+            pts.append((sc["tess_level"], p["gbuffer"]["frame_median_ms"] / v if "gbuffer" in p else None,
+                        p["forward"]["frame_median_ms"] / v if "forward" in p else None,
+                        shading_per_record(run, p["visibility"])))
+        pts.sort()
+        xs = [x for x, *_ in pts]
+        if any(g is not None for _, g, _, _ in pts):
+            ax.plot(xs, [g for _, g, _, _ in pts], "o-", color=PIPE_COLORS["gbuffer"], alpha=0.5 + 0.5 * (spp == 1),
+                    label=f"G-buffer / visibility, {spp} spp")
+        if any(f is not None for _, _, f, _ in pts):
+            ax.plot(xs, [f for _, _, f, _ in pts], "s--", color=PIPE_COLORS["forward"], alpha=0.5 + 0.5 * (spp == 1),
+                    label=f"forward / visibility, {spp} spp")
+        bx.plot(xs, [c for *_, c in pts], "o-", label=f"patches, {spp} spp")
+        for sc in data["scenes"]:
+            if "tess_level" in sc:
+                continue
+            run = next((r for r in sc["runs"] if r["samples"] == spp), None)
+            p = by_pipeline(run) if run else {}
+            c = shading_per_record(run, p["visibility"]) if "visibility" in p else None
+            if c is not None:
+                bx.axhline(c, lw=0.8, ls=":", color="gray")
+                bx.annotate(f"{sc['name']} {spp} spp", (xs[-1] if xs else 1, c), fontsize=7, ha="right", va="bottom")
+    for a in (ax, bx):
+        a.set_xscale("log", base=2)
+        a.set_xlabel("tessellation level")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+    ax.axhline(1, color="black", lw=0.8)
+    ax.set_ylabel("frame time / visibility's")
+    bx.set_ylabel("visibility shading ms per 1000 records")
+    fig.suptitle(f"patches (paper §5.1) at {data['resolution'][0]}x{data['resolution'][1]}, {data['device']['name']}",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "tessellation.png", dpi=110)
+    plt.close(fig)
+    return True
+
+
 def passes(pipe):
     return {p["name"]: p["median_ms"] for p in pipe["passes"]}
 
@@ -301,7 +361,11 @@ def targets(data):
         res = {r["name"]: r["bytes"] for r in pipe["resources"]}
         if "visibility IDs" in res:
             ids = res["visibility IDs"] / per * 1920 * 1080 * 8
-            rows.append(("IDs at 1080p, 8 spp = 64 MB", abs(ids - 66_355_200) < 1, f"{ids / MB:.1f} MB ({ids / MIB:.1f} MiB)", ""))
+            if "tess_level" in sc:  # paper §5.1's 8-byte patch sample
+                rows.append(("patch IDs at 1080p, 8 spp = 133 MB", abs(ids - 132_710_400) < 1,
+                             f"{ids / MB:.1f} MB ({ids / MIB:.1f} MiB)", ""))
+            else:
+                rows.append(("IDs at 1080p, 8 spp = 64 MB", abs(ids - 66_355_200) < 1, f"{ids / MB:.1f} MB ({ids / MIB:.1f} MiB)", ""))
         gb = sum(v for k, v in res.items() if k.startswith("gbuffer "))
         if gb:
             gb = gb / per * 1920 * 1080 * 8
@@ -377,6 +441,7 @@ def main(folder):
         fig6(data, folder)
     has_shading = shading_plot(data, folder)
     has_sweep = material_sweep_plot(data, folder)
+    has_tess = tessellation_plot(data, folder)
     memory(data, folder)
     contact_sheet(data, folder, folder)
     dev = data["device"]
@@ -394,6 +459,11 @@ def main(folder):
         md += ["## Shading strategies", "", "![shading](shading.png)", ""]
     if has_sweep:
         md += ["## Material-count sweep", "", "![material sweep](material_sweep.png)", ""]
+    if has_tess:
+        md += ["## Tessellation (paper §5.1)", "",
+               "Patches tessellated in every pipeline by the same hull and domain stages; the visibility buffer "
+               "stores §5.1's 8-byte sample (ID word, patch UV as two 16-bit floats) and reruns the domain stage "
+               "per shading record.", "", "![tessellation](tessellation.png)", ""]
     md += ["## Memory", "", "![memory](memory.png)", "",
            "## Targets", "", "| target | met | measured | responsible |", "|---|---|---|---|"]
     for name, ok, value, why in targets(data):

@@ -46,7 +46,9 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     const bool transparency = kind != PipelineKind::Depth && scene.hasTransparency();
     if (transparency) requireTransparency(kind, s.transparency, s.samples);
     if (transparency && s.transparency != TransparencyMethod::Sorted) d.name += "+" + transparencyName(s.transparency);
-    d.targets = pipelineTargets(kind, s.samples, scene.ids().wide, scene.hasEmissiveTextures());
+    // The G-buffer keeps its IDs for anti-aliasing only: a patch sample's UV word has no use there.
+    const bool wide = scene.ids().wide && !(kind == PipelineKind::GBuffer && scene.ids().patchUv);
+    d.targets = pipelineTargets(kind, s.samples, wide, scene.hasEmissiveTextures());
     switch (kind) {
         case PipelineKind::Visibility:  // the paper (Figure 2, bottom)
             d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::Ids),

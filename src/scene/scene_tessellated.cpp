@@ -88,9 +88,17 @@ Scene makeTessellated() {
 
     // Terrain: the height map rises kTerrainDisplacement over 1 uv unit = 2 * kTerrainHalf world units.
     Texture terrainHeight = heightTexture("terrain_height", 4, 3, 71);
+
     Texture terrainNormal = heightNormalTexture(terrainHeight, kTerrainDisplacement / (2.0f * kTerrainHalf));
     uint32_t terrainHeightTex = add(scene, std::move(terrainHeight));
     uint32_t terrainNormalTex = add(scene, std::move(terrainNormal));
+    // The terrain's surface height at world (x, z): its map's nearest texel.
+    auto groundY = [&](float x, float z) {
+        const Texture& t = scene.textures[terrainHeightTex];
+        auto texel = [&](float w) { return std::min(t.width - 1, uint32_t((w / (2 * kTerrainHalf) + 0.5f) * float(t.width))); };
+        float h = float(t.mips[0][(size_t(texel(z)) * t.width + texel(x)) * 4]) / 255.0f;
+        return kTerrainY + kTerrainDisplacement * h;
+    };
     Material ground{.name = "terrain",
                     .surface = SurfaceShader::Checker,
                     .diffuse = {0.55f, 0.50f, 0.42f},
@@ -123,7 +131,8 @@ Scene makeTessellated() {
     const uint32_t rockMesh = add(scene, icosphereMesh("rock", 1)), rockMaterial = add(scene, rock);
     Rng rng(0x5EED0014);
     for (int i = 0; i < 8; ++i) {
-        glm::vec3 at(rng.range(-24.0f, 24.0f), kTerrainY + 0.5f, rng.range(-10.0f, 14.0f));
+        glm::vec3 at(rng.range(-24.0f, 24.0f), 0.0f, rng.range(-10.0f, 14.0f));
+        at.y = groundY(at.x, at.z) + 0.3f;
         glm::vec3 radii(rng.range(1.2f, 2.6f), rng.range(0.8f, 1.6f), rng.range(1.2f, 2.6f));
         addInstance(scene, rockMesh, rockMaterial, glm::scale(frame(at, rng.range(0.0f, 6.283f)), radii));
     }

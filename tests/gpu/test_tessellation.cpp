@@ -96,9 +96,9 @@ class PatchDecodeTest : public GpuTest, public ::testing::WithParamInterface<Dec
 // domain point at the UV is the patch's surface; the depth is the generated
 // triangle's: they part by the triangle's chord error, which the finer
 // levels shrink. At level 1 a generated triangle is the whole patch, flat
-// through its three displaced corners: measured 93.5% within 1e-4, the
-// worst 1.9e-4, so level 1 is held to 90% (paper §5.1's design, not the
-// decoding: at level 7 every sample is within 1.5e-5).
+// through its three displaced corners: measured 92.8% within 1e-4, the
+// worst 2.7e-4, so level 1 is held to 90% (paper §5.1's design, not the
+// decoding: at level 7 every sample is within 2.5e-5).
 TEST_P(PatchDecodeTest, DomainPointsLandOnTheDepth) {
     const DecodeCase c = GetParam();
     if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
@@ -145,8 +145,10 @@ INSTANTIATE_TEST_SUITE_P(Levels, PatchDecodeTest,
 // The chord error again: the raster pipelines shade the generated triangles'
 // points, the visibility pipeline the surface's at the UV (moved along its
 // tangent plane onto the pixel centre's ray). Measured at 320x180, level 8:
-// 1 spp PSNR 52.2/53.8 dB (G-buffer/forward), 0.29%/0.28% of pixels over
-// 4/255; 4 spp 42.7/40.7 dB, 1.30%/1.83%, on patch edges and silhouettes.
+// 1 spp PSNR 52.2/53.7 dB (G-buffer/forward), 0.32%/0.30% of pixels over
+// 4/255; 4 spp 42.6/40.7 dB, 1.37%/1.87%, on patch edges and silhouettes
+// (at 4 spp forward shades each generated triangle in a pixel, the other two
+// each patch: G-buffer and forward differ by 1.28% themselves).
 constexpr PictureBound kTessellated1spp{50.0, 0.004};
 constexpr PictureBound kTessellated4spp{40.0, 0.025};
 

@@ -1,4 +1,5 @@
 // ID encoding (paper §2) round-trips at the extremes, and the 64-bit switch.
+#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -65,6 +66,26 @@ TEST(IdLayout, WideSwitchAndRoundTrip) {
     EXPECT_FALSE(chooseIdLayout(0xFFFFFFFFull, 1).wide);  // 0 triangle bits: instances 0..2^32-2
     EXPECT_THROW(chooseIdLayout(0xFFFFFFFFull, 2), Error);
     EXPECT_THROW(chooseIdLayout(1, 0xFFFFFFFFull), Error);
+}
+
+// Paper §5.1's 8-byte patch sample: word 0 the 32-bit split, word 1 the
+// patch UV; only word 0 names the surface, and it must hold instance and patch.
+TEST(IdLayout, PatchSample) {
+    IdLayout l = chooseIdLayout(131, 1152, true);
+    EXPECT_TRUE(l.patchUv);
+    EXPECT_EQ(l.bytesPerSample(), 8u);
+    EXPECT_EQ(l.mode(), vbgl::kIdsPatch);
+    EXPECT_EQ(l.triangleBits, 11u);
+    glm::uvec2 raw = vbgl::encodeVisId(130, 1151, l.triangleBits, l.mode());
+    raw.y = glm::packHalf2x16(glm::vec2(0.25f, 0.5f));
+    EXPECT_EQ(vbgl::decodeVisId(raw, l.triangleBits, l.mode()), glm::uvec2(130, 1151));
+    glm::uvec2 other = raw;
+    other.y = glm::packHalf2x16(glm::vec2(0.75f, 0.125f));
+    EXPECT_TRUE(vbgl::sameVisId(raw, other, l.mode()));   // one patch, two UVs: one record
+    EXPECT_FALSE(vbgl::sameVisId(raw, other, vbgl::kIdsWide));
+    other.x ^= 1u;
+    EXPECT_FALSE(vbgl::sameVisId(raw, other, l.mode()));
+    EXPECT_THROW(chooseIdLayout(40001, 1u << 17, true), Error);  // fits only the two-word (instance, triangle) form
 }
 
 }  // namespace

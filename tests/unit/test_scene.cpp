@@ -171,13 +171,30 @@ TEST(Procedural, NamesAndUnknownScene) {
     EXPECT_TRUE(isProceduralScene("spheres"));
     EXPECT_FALSE(isProceduralScene("Spheres"));
     EXPECT_EQ(errorOf([] { makeProceduralScene("x"); }),
-              "unknown scene 'x' (known: warehouse, ecosystem, spheres, glass, spheres-<N>m with N materials)");
+              "unknown scene 'x' (known: warehouse, ecosystem, spheres, glass, tessellated, spheres-<N>m with N materials)");
     EXPECT_FALSE(paperStats("x").has_value());
 }
 
 // The material-count sweep: the spheres' geometry, instances and lights, the
 // materials split into copies of identical parameters (every one used), and
 // the triangles each instance of the paper's scene drew drawn exactly once.
+// Patches: opaque, static, no extra stream; a height map only with patches.
+TEST(Procedural, PatchMaterialsAreChecked) {
+    Scene s = cached("tessellated");
+    EXPECT_NO_THROW(validateScene(s));
+    EXPECT_GT(computeStats(s).patches, 0u);
+    EXPECT_EQ(computeStats(s).controlPoints, 3 * computeStats(s).patches);
+    Scene foliage = s;
+    foliage.materials[0].vertex = VertexShader::Foliage;
+    EXPECT_NE(errorOf([&] { validateScene(foliage); }).find("patches must be opaque, static"), std::string::npos);
+    Scene blend = s;
+    blend.materials[0].blend = true;
+    EXPECT_NE(errorOf([&] { validateScene(blend); }).find("patches must be opaque"), std::string::npos);
+    Scene height = s;
+    height.materials[0].patches = false;
+    EXPECT_NE(errorOf([&] { validateScene(height); }).find("height map but no patches"), std::string::npos);
+}
+
 TEST(Procedural, MaterialSweepScenesSplitOnlyTheMaterials) {
     const Scene& base = cached("spheres");
     EXPECT_TRUE(isProceduralScene("spheres-16m"));
