@@ -26,18 +26,24 @@ mkdir -p "$out"
 tests=0
 if [ -x "$BUILD_DIR/tests/visbuf_gpu_tests" ]; then
   VISBUF_ALL_SAMPLES=1 timeout 300 "$BUILD_DIR/tests/visbuf_gpu_tests" --gtest_brief=1 \
-    --gtest_filter='Reference*:Scenes/WorklistTest.*:Scenes/SamePicturesTest.*:FrameGraphTest.*' > "$out/gpu_tests.log" 2>&1 || tests=$?
+    --gtest_filter='Reference*:Scenes/WorklistTest.*:Scenes/SamePicturesTest.*:FrameGraphTest.*:*Tessellat*:*PatchDecode*' > "$out/gpu_tests.log" 2>&1 || tests=$?
   tail -3 "$out/gpu_tests.log"
   echo "GPU tests: exit status $tests (log: gpu_tests.log)"
 fi
 "$BUILD_DIR/visbuf" bench --out "$out" --warmup 3 --frames 21 "$@"
+# Patches (paper §5.1): the tessellation-level sweep, beside the spheres' plain triangles.
+"$BUILD_DIR/visbuf" bench --out "$out/tessellation" --scenes tessellated,spheres --tess-levels 1,4,16,64 --tess-edge 4 \
+  --warmup 3 --frames 9
 device=$(sed -n 's/.*"name": "\(.*\)",/\1/p' "$out/bench.json" | head -1 | tr -c 'A-Za-z0-9\n' '-' | sed 's/-\+/-/g; s/^-//; s/-$//')
 dest=docs/results/$device
 mkdir -p "$dest"
 cp "$out"/bench.json "$out"/bench.csv "$dest"/
+mkdir -p "$dest/tessellation" && cp "$out"/tessellation/bench.json "$out"/tessellation/bench.csv "$dest"/tessellation/
 [ -f "$out/gpu_tests.log" ] && cp "$out/gpu_tests.log" "$dest"/
 if "$PYTHON" -c "import matplotlib" 2>/dev/null; then
   "$PYTHON" bench/report.py "$out" && cp "$out"/*.png "$out"/report.md "$out"/report.html "$dest"/
+  "$PYTHON" bench/report.py "$out/tessellation" &&
+    cp "$out"/tessellation/*.png "$out"/tessellation/report.md "$out"/tessellation/report.html "$dest"/tessellation/
 else
   echo "no matplotlib here: make the report elsewhere with bench/report.py $dest"
 fi

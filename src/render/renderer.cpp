@@ -15,20 +15,29 @@ uint8_t linearToSrgb8(float v) {
     return uint8_t(std::lround(s * 255.0f));
 }
 
-std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
-    const ImageDesc& d = color.desc();
-    Buffer host(ctx, uint64_t(d.width) * d.height * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host, "color readback");
+namespace {
+// A 1-sample image the frame graph exported in GENERAL layout, copied to a host buffer.
+Buffer copyToHost(const Context& ctx, const Image& image, VkImageAspectFlags aspect, uint32_t texelBytes, const char* name) {
+    const ImageDesc& d = image.desc();
+    Buffer host(ctx, uint64_t(d.width) * d.height * texelBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host, name);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        // The frame graph leaves the color visible to every command (Renderer's export).
+        // The frame graph leaves exported images visible to every command (Renderer's exports).
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
         VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageSubresource = {aspect, 0, 0, 1};
         region.imageExtent = {d.width, d.height, 1};
-        vkCmdCopyImageToBuffer(cmd, color.handle(), VK_IMAGE_LAYOUT_GENERAL, host.handle(), 1, &region);
+        vkCmdCopyImageToBuffer(cmd, image.handle(), VK_IMAGE_LAYOUT_GENERAL, host.handle(), 1, &region);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_HOST_READ_BIT);
     });
+    return host;
+}
+}  // namespace
+
+std::vector<uint8_t> readColorRGBA8(const Context& ctx, const Image& color) {
+    const ImageDesc& d = color.desc();
+    Buffer host = copyToHost(ctx, color, VK_IMAGE_ASPECT_COLOR_BIT, 8, "color readback");
     const uint16_t* half = static_cast<const uint16_t*>(host.mapped());
     std::vector<uint8_t> out(uint64_t(d.width) * d.height * 4);
     for (uint64_t i = 0; i < uint64_t(d.width) * d.height; ++i) {
@@ -78,17 +87,7 @@ std::vector<float> readDepth(const Context& ctx, const Renderer& pipeline) {
     if (!depth || pipeline.settings().samples != 1)
         throw Error(fmt::format("the {} pipeline has no 1-sample depth buffer to read", pipeline.name()), 1);
     const ImageDesc& d = depth->desc();
-    Buffer host(ctx, uint64_t(d.width) * d.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, Memory::Host, "depth readback");
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
-        region.imageExtent = {d.width, d.height, 1};
-        vkCmdCopyImageToBuffer(cmd, depth->handle(), VK_IMAGE_LAYOUT_GENERAL, host.handle(), 1, &region);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
-    });
+    Buffer host = copyToHost(ctx, *depth, VK_IMAGE_ASPECT_DEPTH_BIT, 4, "depth readback");
     const float* p = static_cast<const float*>(host.mapped());
     return std::vector<float>(p, p + size_t(d.width) * d.height);
 }
