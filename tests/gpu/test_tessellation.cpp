@@ -5,13 +5,18 @@
 //    stage on the CPU (shared/patch.h, the height map filtered by hand as
 //    fragments/patch.glsl does), lands on the sample's depth.
 //  - The three pipelines draw the same picture at 1 and 4 spp.
+//  - An independent oracle: the patches tessellated on the CPU where the
+//    spec puts the vertices, ray-cast with Embree, name each pixel centre's
+//    patch and UV as the visibility buffer does.
 //  - Levels the device cannot tessellate are one error line.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/gtc/packing.hpp>
 
 #include "gpu_test.h"
+#include "raycast.h"
 #include "shared/patch.h"
 
 namespace vb::test {
@@ -80,6 +85,158 @@ glm::vec3 domainPoint(const Scene& scene, glm::uvec2 id, glm::vec2 uv) {
     float h = mat.heightTexture >= 0 ? heightAt(scene.textures[size_t(mat.heightTexture)], p.uv) : 0.0f;
     return glm::vec3(inst.transform * glm::vec4(vbgl::patchDisplaced(p, h, mat.heightTexture >= 0 ? mat.displacement : 0.0f), 1.0f));
 }
+
+// The Vulkan spec's triangle tessellation at one uniform integer level n
+// with equal spacing, in barycentric weights (corner 0, 1, 2): concentric
+// rings, ring k's corners at weight 2k/(3n) of the two far corners each
+// (where the lines perpendicular to the outer edges through the subdivision
+// points nearest a corner meet), its sides cut into n - 2k equal segments,
+// the centre a point where n is even. The spec fixes these vertices but not
+// which triangles fill the strip between two rings: between a ring's corner
+// triangles the strip is a row of quads, and each quad's diagonal is the
+// implementation's choice. `flip` picks one diagonal for every quad or the
+// other; the test takes, per pixel, the triangulation that agrees better:
+// the pixel lies in one quad, cut one way or the other. (Cut differently,
+// the patch named is the same but near the patch's edges; the UV is not,
+// where the quad is far from flat and seen at a grazing angle.)
+std::vector<std::array<glm::vec3, 3>> tessellateUniform(uint32_t n, bool flip) {
+    std::vector<std::array<glm::vec3, 3>> out;
+    if (n == 1) return {{glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)}};
+    auto ringPoint = [&](uint32_t k, uint32_t side, uint32_t j) {  // point j of side `side` of ring k
+        float w = 2.0f * float(k) / (3.0f * float(n));
+        glm::vec3 c[3] = {{1 - 2 * w, w, w}, {w, 1 - 2 * w, w}, {w, w, 1 - 2 * w}};
+        uint32_t m = n - 2 * k;
+        return glm::mix(c[side], c[(side + 1) % 3], float(j) / float(m));
+    };
+    for (uint32_t k = 0; 2 * k < n; ++k) {
+        const uint32_t m = n - 2 * k;
+        if (m == 1) {  // the innermost triangle
+            out.push_back({ringPoint(k, 0, 0), ringPoint(k, 1, 0), ringPoint(k, 2, 0)});
+            break;
+        }
+        for (uint32_t side = 0; side < 3; ++side) {
+            auto o = [&](uint32_t j) { return ringPoint(k, side, j); };
+            if (m == 2) {  // a fan around the centre
+                const glm::vec3 centre(1.0f / 3.0f);
+                out.push_back({o(0), o(1), centre});
+                out.push_back({o(1), o(2), centre});
+                continue;
+            }
+            auto in = [&](uint32_t j) { return ringPoint(k + 1, side, j); };
+            out.push_back({o(0), o(1), in(0)});
+            for (uint32_t j = 1; j + 1 < m; ++j) {  // the quad o(j), o(j + 1), in(j), in(j - 1)
+                if (!flip) {
+                    out.push_back({o(j), o(j + 1), in(j)});
+                    out.push_back({o(j), in(j), in(j - 1)});
+                } else {
+                    out.push_back({o(j), o(j + 1), in(j - 1)});
+                    out.push_back({o(j + 1), in(j), in(j - 1)});
+                }
+            }
+            out.push_back({o(m - 1), o(m), in(m - 2)});
+        }
+    }
+    return out;
+}
+
+// The weights' generated triangles of one patch instance, as a mesh, and per
+// generated triangle its patch and its corners' weights.
+struct OracleMesh {
+    Mesh mesh;
+    std::vector<uint32_t> patch;
+    std::vector<std::array<glm::vec3, 3>> weights;
+};
+
+OracleMesh tessellatedMesh(const Scene& scene, const Instance& inst, const std::vector<std::array<glm::vec3, 3>>& pattern) {
+    const Mesh& src = scene.meshes[inst.mesh];
+    const Material& mat = scene.materials[inst.material];
+    OracleMesh o;
+    o.mesh.name = src.name + " tessellated";
+    for (uint32_t p = 0; p < src.triangleCount(); ++p) {
+        const Vertex& a = src.vertices[src.indices[3 * p]];
+        const Vertex& b = src.vertices[src.indices[3 * p + 1]];
+        const Vertex& c = src.vertices[src.indices[3 * p + 2]];
+        for (const auto& tri : pattern) {
+            for (const glm::vec3& w : tri) {
+                vbgl::PatchPoint q = vbgl::patchBase(a.position, b.position, c.position, a.normal, b.normal, c.normal,
+                                                     a.uv, b.uv, c.uv, w, mat.phongShape);
+                float h = mat.heightTexture >= 0 ? heightAt(scene.textures[size_t(mat.heightTexture)], q.uv) : 0.0f;
+                glm::vec3 pos = vbgl::patchDisplaced(q, h, mat.heightTexture >= 0 ? mat.displacement : 0.0f);
+                o.mesh.indices.push_back(uint32_t(o.mesh.vertices.size()));
+                o.mesh.vertices.push_back({pos, q.normal, q.uv});
+            }
+            o.patch.push_back(p);
+            o.weights.push_back(tri);
+        }
+    }
+    return o;
+}
+
+class PatchOracleTest : public GpuTest, public ::testing::WithParamInterface<uint32_t> {};
+
+// Patch IDs agree on >= 99.5% of the pixels both cover; the UVs within 1e-3
+// where the patches agree.
+TEST_P(PatchOracleTest, PatchesAndUvsMatchEmbree) {
+    if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
+    const uint32_t level = GetParam();
+    const Scene& scene = tessellated();
+    FrameSettings s = smallFrame(scene, 1);
+    s.tessLevel = level;
+    RenderedFrame f = renderVisibility(scene, s);
+
+    struct Cut {
+        std::vector<OracleMesh> meshes;
+        std::vector<RayHit> hits;
+    };
+    Cut cuts[2];
+    for (bool flip : {false, true}) {
+        const auto pattern = tessellateUniform(level, flip);
+        ASSERT_EQ(pattern.size(), patchTriangleCount(float(level), float(level), float(level), float(level), 64));
+        Scene cpu = scene;
+        cpu.meshes.clear();
+        for (Instance& inst : cpu.instances) {
+            cuts[flip].meshes.push_back(tessellatedMesh(scene, inst, pattern));
+            cpu.meshes.push_back(cuts[flip].meshes.back().mesh);
+            inst.mesh = uint32_t(cpu.meshes.size() - 1);
+        }
+        cuts[flip].hits = RayCaster(cpu, 0.0f).castPrimary(s.camera, s.width, s.height);
+    }
+    uint64_t both = 0, samePatch = 0, uvWithin = 0, coverDiffers = 0;
+    double worstUv = 0;
+    for (size_t i = 0; i < cuts[0].hits.size(); ++i) {
+        glm::uvec2 id = f.readback.ids[i];
+        const bool gpuHit = id.x != vbgl::kBackgroundId;
+        if (cuts[0].hits[i].hit() != gpuHit) coverDiffers++;
+        if (!cuts[0].hits[i].hit() || !gpuHit) continue;
+        both++;
+        // Of the two cuts, the one naming the same patch with the nearer UV.
+        double err = 1e30;
+        for (const Cut& c : cuts) {
+            const RayHit& e = c.hits[i];
+            if (!e.hit() || id.x != e.instance || id.y != c.meshes[e.instance].patch[e.triangle]) continue;
+            const auto& w = c.meshes[e.instance].weights[e.triangle];
+            glm::vec3 uvw = (1 - e.u - e.v) * w[0] + e.u * w[1] + e.v * w[2];
+            glm::vec2 gpuUv = f.readback.patchUv[i];
+            err = std::min(err, double(std::max(std::abs(gpuUv.x - uvw.x), std::abs(gpuUv.y - uvw.y))));
+        }
+        if (err == 1e30) continue;
+        samePatch++;
+        uvWithin += err <= 1e-3;
+        worstUv = std::max(worstUv, err);
+    }
+    const auto& hits = cuts[0].hits;
+    ASSERT_GT(both, hits.size() / 2);
+    double agree = double(samePatch) / double(both), uvShare = double(uvWithin) / double(samePatch);
+    std::printf("[patch oracle] level %u: patch agrees on %.3f%% of %llu pixels both cover (coverage differs on %llu); "
+                "UV within 1e-3 on %.3f%% of those (worst %.2e)\n",
+                level, 100.0 * agree, (unsigned long long)both, (unsigned long long)coverDiffers, 100.0 * uvShare, worstUv);
+    EXPECT_GE(agree, 0.995);
+    EXPECT_GE(uvShare, 0.995);
+    EXPECT_LE(coverDiffers, hits.size() / 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(Levels, PatchOracleTest, ::testing::Values(1u, 2u, 7u),
+                         [](const auto& info) { return "level" + std::to_string(info.param); });
 
 struct DecodeCase {
     const char* name;
