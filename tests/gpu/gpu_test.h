@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include "core/image_compare.h"
@@ -121,6 +122,48 @@ inline std::vector<uint32_t> cpuUniqueIdCounts(const FrameReadback& r) {
             out[size_t(y) * r.width + x] = uint32_t(unique.size());
         }
     return out;
+}
+
+// A steep checkerboard at grazing angles: mip selection from the visibility
+// pipeline's analytic differentials must match the hardware derivatives.
+inline Scene grazingCheckerboard() {
+    Scene scene;
+    scene.name = "grazing-checkerboard";
+    Mesh plane;
+    const float extent = 200.0f;
+    plane.vertices = {{{-extent, 0, -extent}, {0, 1, 0}, {0, 0}}, {{extent, 0, -extent}, {0, 1, 0}, {100, 0}},
+                      {{extent, 0, extent}, {0, 1, 0}, {100, 100}}, {{-extent, 0, extent}, {0, 1, 0}, {0, 100}}};
+    plane.indices = {0, 2, 1, 0, 3, 2};
+    scene.meshes.push_back(plane);
+    Texture tex;
+    tex.name = "checker";
+    tex.width = tex.height = 256;
+    tex.mips.emplace_back(256 * 256 * 4);
+    for (uint32_t y = 0; y < 256; ++y)
+        for (uint32_t x = 0; x < 256; ++x) {
+            bool white = ((x / 8) + (y / 8)) % 2 == 0;
+            uint8_t* p = &tex.mips[0][(y * 256 + x) * 4];
+            p[0] = white ? 240 : 20, p[1] = white ? 240 : 40, p[2] = white ? 240 : 90, p[3] = 255;
+        }
+    generateMips(tex);
+    scene.textures.push_back(tex);
+    Material m;
+    m.name = "checker";
+    m.surface = SurfaceShader::Textured;
+    m.texture = 0;
+    m.diffuse = glm::vec3(1.0f);
+    m.params = glm::vec4(1.0f);
+    scene.materials.push_back(m);
+    // Tilted a little about z so the checker lines cross pixels diagonally too.
+    scene.instances.push_back({glm::rotate(glm::mat4(1.0f), 0.2f, glm::vec3(0, 1, 0)), 0, 0});
+    for (int i = 0; i < 8; ++i)
+        scene.lights.push_back({{-60.0f + 20.0f * i, 6.0f, -40.0f + 10.0f * (i % 3)}, 150.0f, glm::vec3(600.0f)});
+    scene.camera.position = {0, 1.5f, 30};
+    scene.camera.target = {0, 0, -100};  // about 1 degree above the horizon far away: grazing
+    scene.camera.fovYDegrees = 50;
+    scene.camera.farPlane = 2000;
+    scene.clearColor = {0.3f, 0.4f, 0.6f};
+    return scene;
 }
 
 // The golden images (tests/golden/<name>.png) and their tolerance: a pixel

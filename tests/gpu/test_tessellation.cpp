@@ -17,6 +17,7 @@
 
 #include "gpu_test.h"
 #include "raycast.h"
+#include "scene/procgen.h"
 #include "shared/patch.h"
 
 namespace vb::test {
@@ -318,6 +319,54 @@ TEST_F(GpuTest, TessellatedPipelinesAgree4spp) {
     if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
     VB_REQUIRE_SAMPLES(4);
     expectSamePictures(tessellated(), 4, "tessellated 4spp", nullptr, kTessellated4spp);
+}
+
+// The grazing checkerboard (gpu_test.h) as displaced patches: a 16 x 16 grid
+// of them, bumps of a quarter unit on a 4-unit wavelength. The visibility
+// pipeline's texture LOD comes from the tangent plane's ray differentials,
+// the raster pipelines' from the generated triangles' 2x2-quad derivatives.
+// Measured at 320x180, level 16: 1 spp PSNR 54.3/53.9 dB (G-buffer/forward),
+// 0.061%/0.064% of pixels over 4/255 (at most 9/255); 4 spp 53.9/53.6 dB,
+// 0.078%/0.082%. Held to the tessellated scene's goal: 0.1%.
+constexpr PictureBound kDisplacedChecker{50.0, 0.001};
+
+Scene displacedCheckerboard() {
+    Scene scene = grazingCheckerboard();
+    const Mesh plane = scene.meshes[0];  // corners 0..3, uv 0..100
+    Mesh grid;
+    grid.name = "displaced checkerboard";
+    const int n = 16;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            float u = float(i) / n, v = float(j) / n;
+            glm::vec3 p = glm::mix(glm::mix(plane.vertices[0].position, plane.vertices[1].position, u),
+                                   glm::mix(plane.vertices[3].position, plane.vertices[2].position, u), v);
+            grid.vertices.push_back({p, {0, 1, 0}, {100.0f * u, 100.0f * v}});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            uint32_t a = uint32_t(j * (n + 1) + i), b = a + 1, c = a + uint32_t(n + 1), d = c + 1;
+            grid.indices.insert(grid.indices.end(), {a, d, b, a, c, d});
+        }
+    scene.meshes[0] = grid;
+    Texture height = procgen::heightTexture("bumps", 1, 1, 5);
+    scene.textures.push_back(height);
+    Material& m = scene.materials[0];
+    m.patches = true;
+    m.heightTexture = int32_t(scene.textures.size() - 1);
+    m.displacement = 0.25f;
+    return scene;
+}
+
+TEST_F(GpuTest, DisplacedCheckerboardLodMatchesHardwareDerivatives) {
+    if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
+    Scene scene = displacedCheckerboard();
+    FrameSettings s = smallFrame(scene, 1);
+    s.tessLevel = 16;
+    expectSamePictures(scene, s, "displaced checkerboard 1spp", kDisplacedChecker);
+    if (!supports(4)) return;
+    s.samples = 4;
+    expectSamePictures(scene, s, "displaced checkerboard 4spp", kDisplacedChecker);
 }
 
 TEST_F(GpuTest, TessellationLevelsTheDeviceLacksAreRefused) {
