@@ -129,6 +129,11 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::vector<uint32_t> samples, skipped;
     for (uint32_t s : o.samples) (dev.supportsSamples(s) ? samples : skipped).push_back(s);
     if (samples.empty()) ctx.requireSamples(o.samples.front());  // names what is supported
+    // Every level checked before any frame (checkTessellation: the scenes with patches check again).
+    for (uint32_t l : o.tessLevels)
+        if (l < 1 || (dev.tessellation && l > dev.maxTessellationLevel))
+            throw Error(fmt::format("--tess-levels {}: levels run from 1 to the maxTessellationGenerationLevel {} of device '{}'",
+                                    l, dev.maxTessellationLevel, dev.name));
 
     nlohmann::json j;
     j["schema"] = "visbuf-bench/1";

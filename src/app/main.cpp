@@ -144,6 +144,9 @@ int main(int argc, char** argv) {
                      fmt::format("initial transparency method: {}", fmt::join(vb::transparencyNames(), "|")))
         ->check(CLI::IsMember(vb::transparencyNames()))
         ->capture_default_str();
+    view->add_option("--tess-level", vo.tessLevel, "patches (paper §5.1): tessellation level")->capture_default_str();
+    view->add_option("--tess-edge", vo.tessEdgePixels, "patches: adaptive levels aiming at edges this many pixels long")
+        ->check(CLI::NonNegativeNumber);
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();

@@ -314,8 +314,8 @@ void checkTessellation(const DeviceInfo& device, const Scene& scene, const Frame
     if (!device.tessellation)
         throw Error(fmt::format("scene '{}' has patches, but device '{}' lacks tessellationShader", scene.name, device.name));
     if (s.tessLevel > device.maxTessellationLevel)
-        throw Error(fmt::format("tessellation level {} exceeds device '{}''s maxTessellationGenerationLevel {}", s.tessLevel,
-                                device.name, device.maxTessellationLevel));
+        throw Error(fmt::format("tessellation level {} exceeds the maxTessellationGenerationLevel {} of device '{}'",
+                                s.tessLevel, device.maxTessellationLevel, device.name));
 }
 
 FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {

@@ -181,6 +181,8 @@ FrameSettings Viewer::frameSettings(const RendererKey& k) const {
     fs.time = o_.time;
     fs.camera = camera_.camera();
     fs.shadingStats = k.shadingStats;
+    fs.tessLevel = o_.tessLevel;
+    fs.tessEdgePixels = o_.tessEdgePixels;
     return fs;
 }
 

@@ -28,6 +28,8 @@ struct ViewerOptions {
     std::string reloadCommand;        // R's shader build; "default": defaultShaderBuildCommand()
     float time = 0;                   // animation time
     bool meshProcessing = true;       // scene files: weld and reorder meshes (scene/load.h)
+    uint32_t tessLevel = 8;           // patches: FrameSettings::tessLevel
+    float tessEdgePixels = 0.0f;      // patches: > 0, adaptive levels (FrameSettings::tessEdgePixels)
 };
 
 // `base`: device, validation, robustness (app/commands.h contextOptions).

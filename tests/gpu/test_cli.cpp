@@ -186,6 +186,15 @@ TEST(Cli, BadInputGetsOneClearLine) {
     expectCleanError(visbuf("render --scene spheres --mesh-processing maybe --out " + tmp("x.png")), 2, "--mesh-processing");
     expectCleanError(visbuf("bench --mesh-processing 1 --quick --out " + tmp("b")), 2, "--mesh-processing");
     expectCleanError(visbuf("view --mesh-processing yes --frames 1"), 2, "--mesh-processing");
+    // Patches: a level past the device's maximum, or none.
+    const uint32_t over = gpu().info().maxTessellationLevel + 1;
+    expectCleanError(visbuf("render --scene tessellated --width 32 --height 18 --tess-level " + std::to_string(over) +
+                            " --out " + tmp("x.png")),
+                     2, "maxTessellationGenerationLevel");
+    expectCleanError(visbuf("render --scene tessellated --width 32 --height 18 --tess-level 0 --out " + tmp("x.png")), 2,
+                     "tessellation level 0");
+    expectCleanError(visbuf("bench --scenes tessellated --tess-levels 4," + std::to_string(over) + " --quick --out " + tmp("b")),
+                     2, "maxTessellationGenerationLevel");
 }
 
 // --mesh-processing off shows a file's meshes as stored: simple_skin's 24
