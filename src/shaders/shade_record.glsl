@@ -72,7 +72,12 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
     // On the plane the point moves to where it projects onto the pixel
     // centre (a raster pass's point lies on the centre's ray), by its offset
     // in pixels: small, also where the plane meets the rays at a grazing
-    // angle. The neighbouring pixels' rays give the differentials.
+    // angle. The neighbouring pixels' rays give the differentials. (Measured
+    // against not moving, at 4 spp: the displaced grazing checkerboard
+    // agrees with the raster pipelines on all but 0.08% of pixels instead of
+    // 0.45%; the tessellated scene's sphere silhouettes, where the surface's
+    // plane is more grazing than the generated triangle's, on all but
+    // 1.4-1.9% instead of 1.0-1.6%.)
     vec3 origin = frame.cameraPos - inst.objectToWorld[3];
     vec4 clip = frame.viewProj * vec4(local + inst.objectToWorld[3], 1.0);
     vec2 seen = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height);
