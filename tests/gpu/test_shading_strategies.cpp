@@ -19,6 +19,10 @@ namespace {
 
 constexpr PictureBound kVsPaper{50.0, 0.0};  // not one pixel over 4/255
 constexpr PictureBound kCrossPipeline{40.0, 0.001};
+// Patches (paper §5.1): the raster pipelines shade the generated triangles,
+// the visibility buffer the surface (tests/gpu/test_tessellation.cpp
+// measures it: at most 0.32% at 1 spp, 1.87% at 4 spp).
+constexpr PictureBound kCrossPipelinePatches{40.0, 0.025};
 
 class ShadingStrategyTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
 
@@ -50,6 +54,7 @@ TEST_P(ShadingStrategyTest, SameRecordsAndPictures) {
         struct Pair { const char* what; const Rgba8Image* other; PictureBound bound; };
         for (Pair p : {Pair{"paper", &paper, kVsPaper}, Pair{"gbuffer", &gbuffer, kCrossPipeline},
                        Pair{"forward", &forward, kCrossPipeline}}) {
+            if (p.other != &paper && c.scene == "tessellated") p.bound = kCrossPipelinePatches;
             ImageDifference d = compareImages(img, *p.other, kChannelThreshold);
             std::printf("[strategies] %s vs %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", name.c_str(), p.what,
                         d.psnr, 100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);
@@ -168,7 +173,7 @@ TEST_F(GpuTest, MaterialSweepScenesDrawTheSpheresPicture) {
 
 std::vector<SceneCase> cases() {
     std::vector<SceneCase> out;
-    for (const char* scene : {"warehouse", "ecosystem", "spheres"})
+    for (const char* scene : {"warehouse", "ecosystem", "spheres", "tessellated"})
         for (uint32_t spp : {1u, 4u}) out.push_back({scene, spp});
     return out;
 }
