@@ -14,11 +14,7 @@ layout(location = 0) out vec3 outPosition[];
 layout(location = 1) out vec3 outNormal[];
 layout(location = 2) out vec2 outUv[];
 layout(location = 3) flat out uint outPatch[];  // the patch's index in its mesh (patch.vert.glsl)
-#if SURFACE
-layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
-#else
-layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
-#endif
+#include "patch_draw.glsl"
 
 void main() {
     outPosition[gl_InvocationID] = inPosition[gl_InvocationID];

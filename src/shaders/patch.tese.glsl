@@ -13,8 +13,8 @@ layout(location = 0) in vec3 inPosition[];
 layout(location = 1) in vec3 inNormal[];
 layout(location = 2) in vec2 inUv[];
 layout(location = 3) flat in uint inPatch[];
+#include "patch_draw.glsl"
 #if SURFACE
-layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 layout(location = 0) out vec3 outWorld;
 layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec2 outUv;
@@ -23,7 +23,6 @@ layout(location = 4) out vec2 outUv1;
 layout(location = 5) out vec4 outTangent;
 layout(location = 6) out float outPatch;  // the G-buffer's ID for anti-aliasing
 #else
-layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 layout(location = 0) flat out uint outInstance;
 layout(location = 2) out vec2 outPatchUv;
 // The patch as a float, the same at every vertex (exact below 2^24, which

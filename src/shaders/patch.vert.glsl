@@ -11,11 +11,7 @@ layout(location = 0) out vec3 outPosition;
 layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec2 outUv;
 layout(location = 3) flat out uint outPatch;
-#if SURFACE
-layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
-#else
-layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
-#endif
+#include "patch_draw.glsl"
 
 void main() {
     GpuInstance inst = instances[draw.instance];
