@@ -298,7 +298,9 @@ void CullState::apply(VkCommandBuffer cmd, VkCullModeFlags cull, VkFrontFace fro
 uint32_t patchesPerDraw(const FrameConstants& f) {
     // The vertices of one patch at level n: its rings of n, n - 2, ...
     // segments a side, and the centre where n is even.
-    const uint32_t n = uint32_t(std::ceil(std::max(1.0f, f.tessEdgePixels > 0 ? f.tessMaxLevel : f.tessLevel)));
+    // At most the device's maximum, which the tessellator clamps to (and 1 without tessellation).
+    const float level = f.tessEdgePixels > 0 ? f.tessMaxLevel : std::min(f.tessLevel, f.tessMaxLevel);
+    const uint32_t n = uint32_t(std::ceil(std::max(1.0f, level)));
     uint32_t vertices = n % 2 == 0 ? 1 : 0;
     for (uint32_t m = n; m >= 1 && m <= n; m -= 2) vertices += 3 * m;
     return std::max(1u, 65535u / vertices);

@@ -35,6 +35,7 @@ struct FrameSettings {
     bool barycentrics = false;   // per-pixel barycentrics (1 sample per pixel)
     uint32_t maxGroupsX = 0;     // shading dispatch width limit; 0 = the device's (tests lower it)
     bool corruptIds = false;     // test hook: the visibility pass writes corrupted IDs (visibility_pass.frag.glsl)
+    bool depthReadback = false;  // test hook: 1-sample depth kept copyable for readDepth (renderer.h)
     // The visibility pipeline's shading; the CLI, bench and viewer pass defaultShading().
     ShadingStrategy shading = ShadingStrategy::Paper;
     TransparencyMethod transparency = TransparencyMethod::Sorted;

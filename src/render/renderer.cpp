@@ -56,7 +56,7 @@ Renderer::Renderer(const Context& ctx, GpuScene& scene, const FrameSettings& s, 
     for (auto& p : passes_) p->declare(graph_);
     // Read after the frame: the color by copies and blits, the IDs by the readback shader.
     if (graph_.has(res::kColor)) graph_.exportImage(res::kColor, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-    if (graph_.has(res::kDepth) && s.samples == 1)  // readDepth: a 1-sample image copies to a buffer
+    if (graph_.has(res::kDepth) && s.samples == 1 && s.depthReadback)  // readDepth: a 1-sample image copies to a buffer
         graph_.exportImage(res::kDepth, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
     if (graph_.has(res::kVisibilityIds))
         graph_.exportImage(res::kVisibilityIds, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -84,8 +84,9 @@ FrameResult Renderer::render() {
 
 std::vector<float> readDepth(const Context& ctx, const Renderer& pipeline) {
     const Image* depth = pipeline.graph().findImage(res::kDepth);
-    if (!depth || pipeline.settings().samples != 1)
-        throw Error(fmt::format("the {} pipeline has no 1-sample depth buffer to read", pipeline.name()), 1);
+    if (!depth || pipeline.settings().samples != 1 || !pipeline.settings().depthReadback)
+        throw Error(fmt::format("the {} pipeline has no 1-sample depth buffer made readable (FrameSettings::depthReadback)",
+                                pipeline.name()), 1);
     const ImageDesc& d = depth->desc();
     Buffer host = copyToHost(ctx, *depth, VK_IMAGE_ASPECT_DEPTH_BIT, 4, "depth readback");
     const float* p = static_cast<const float*>(host.mapped());

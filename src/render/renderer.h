@@ -85,8 +85,9 @@ std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, Gp
 // a pipeline-statistics query (Renderer::renderCountingPrimitives).
 uint64_t countRasterizedTriangles(const Context& ctx, GpuScene& scene, const FrameSettings& settings);
 
-// The depth buffer after render() of a 1-sample pipeline, row-major, row 0
-// at the top (tests: decoded visibility samples against it).
+// The depth buffer after render() of a 1-sample pipeline made with
+// FrameSettings::depthReadback, row-major, row 0 at the top (tests: decoded
+// visibility samples against it).
 std::vector<float> readDepth(const Context& ctx, const Renderer& pipeline);
 
 // The sRGB encoding of a linear value in [0, 1] (clamped), as readColorRGBA8 writes it.

@@ -22,11 +22,13 @@ void main() {
     outUv[gl_InvocationID] = inUv[gl_InvocationID];
     outPatch[gl_InvocationID] = inPatch[gl_InvocationID];
     if (gl_InvocationID != 0) return;
-    vec3 w0 = (draw.objectToWorld * vec4(inPosition[0], 1.0)).xyz;
-    vec3 w1 = (draw.objectToWorld * vec4(inPosition[1], 1.0)).xyz;
-    vec3 w2 = (draw.objectToWorld * vec4(inPosition[2], 1.0)).xyz;
+    precise vec3 w0 = (draw.objectToWorld * vec4(inPosition[0], 1.0)).xyz;
+    precise vec3 w1 = (draw.objectToWorld * vec4(inPosition[1], 1.0)).xyz;
+    precise vec3 w2 = (draw.objectToWorld * vec4(inPosition[2], 1.0)).xyz;
     // Outer level i is the edge opposite corner i (weight i zero).
-    float e0 = patchEdgeLevel(w1, w2), e1 = patchEdgeLevel(w2, w0), e2 = patchEdgeLevel(w0, w1);
+    // `precise`: the prepass and the forward pass compile this stage apart
+    // and must generate the same triangles (forward tests depth for equality).
+    precise float e0 = patchEdgeLevel(w1, w2), e1 = patchEdgeLevel(w2, w0), e2 = patchEdgeLevel(w0, w1);
     gl_TessLevelOuter[0] = e0;
     gl_TessLevelOuter[1] = e1;
     gl_TessLevelOuter[2] = e2;

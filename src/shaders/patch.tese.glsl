@@ -8,7 +8,10 @@
 #include "common.glsl"
 #include "fragments/patch.glsl"
 
-layout(triangles, equal_spacing, ccw) in;
+// `cw`: Vulkan's tessellation domain has its origin in the upper left, which
+// reverses the sense of cw and ccw against OpenGL's; with `cw` the generated
+// triangles wind as their patch does (counter-clockwise from the front).
+layout(triangles, equal_spacing, cw) in;
 layout(location = 0) in vec3 inPosition[];
 layout(location = 1) in vec3 inNormal[];
 layout(location = 2) in vec2 inUv[];

@@ -269,6 +269,7 @@ TEST_P(PatchDecodeTest, DomainPointsLandOnTheDepth) {
     }
     s.tessLevel = c.level;
     s.tessEdgePixels = c.edgePixels;
+    s.depthReadback = true;
     RenderedFrame f = renderVisibility(scene, s);
     std::vector<float> depth = readDepth(gpu(), *f.pipeline);
     const FrameConstants fc = f.scene->frameConstants(s);
@@ -367,6 +368,25 @@ TEST_F(GpuTest, DisplacedCheckerboardLodMatchesHardwareDerivatives) {
     if (!supports(4)) return;
     s.samples = 4;
     expectSamePictures(scene, s, "displaced checkerboard 4spp", kDisplacedChecker);
+}
+
+// Single-sided patch materials cull the generated triangles that face away,
+// as their patches would: the tessellator's winding follows the patch's
+// (Vulkan's upper-left domain origin reverses OpenGL's sense of cw/ccw).
+// The scene seen from outside and above draws the same pixels either way.
+TEST_F(GpuTest, SingleSidedPatchesKeepTheirFrontFaces) {
+    if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
+    Scene oneSided = tessellated();
+    for (Material& m : oneSided.materials) m.doubleSided = false;
+    FrameSettings s = smallFrame(tessellated(), 1);
+    RenderedFrame both = renderVisibility(tessellated(), s), front = renderVisibility(oneSided, s);
+    uint64_t same = 0, covered = 0;
+    for (size_t i = 0; i < both.readback.ids.size(); ++i) {
+        covered += both.readback.ids[i].x != vbgl::kBackgroundId;
+        same += both.readback.ids[i] == front.readback.ids[i] && both.readback.ids[i].x != vbgl::kBackgroundId;
+    }
+    EXPECT_GT(covered, both.readback.ids.size() / 2);
+    EXPECT_GE(double(same), 0.999 * double(covered)) << same << " of " << covered;
 }
 
 TEST_F(GpuTest, TessellationLevelsTheDeviceLacksAreRefused) {

@@ -15,13 +15,6 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const Surf
         Pipeline p(ctx.device(), {sceneSetBindings(), desc.passSet, materialSetBindings()}, sizeof(vbgl::SurfaceDraw));
         Pipeline::GraphicsDesc d;
         d.vertex = spv::surface_pass_vert;
-        if (s.materials[m].patches) {  // paper §5.1: the hull and domain stages every pipeline shares
-            d.vertex = spv::patch_vert_surface;
-            d.tessControl = spv::patch_tesc_surface;
-            d.tessEval = spv::patch_tese_surface;
-            d.vertexBindings.clear();  // patch.vert.glsl reads its indices and vertices itself
-            d.vertexAttributes.clear();
-        }
         d.fragment = desc.fragment;
         d.colorFormats = desc.colorFormats;
         d.depthFormat = desc.depthFormat;
@@ -33,6 +26,13 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const Surf
         d.vertexAttributes = {{vbgl::kAttribPosition, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                               {vbgl::kAttribNormal, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                               {vbgl::kAttribUv, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+        if (s.materials[m].patches) {  // paper §5.1: the hull and domain stages every pipeline shares
+            d.vertex = spv::patch_vert_surface;
+            d.tessControl = spv::patch_tesc_surface;
+            d.tessEval = spv::patch_tese_surface;
+            d.vertexBindings.clear();  // patch.vert.glsl reads its indices and vertices itself
+            d.vertexAttributes.clear();
+        }
         d.spec = scene_.specConstants(s.materials[m]).set(vbgl::kSpecAlphaTest, std::get<1>(key) ? 1u : 0u);
         p.createGraphics(d);
         kernels_.emplace(key, std::move(p));

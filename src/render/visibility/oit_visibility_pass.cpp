@@ -25,8 +25,8 @@ OitVisibilityPass::OitVisibilityPass(const Context& ctx, const GpuScene& scene, 
     if (!ctx.info().fragmentStores)
         throw Error(fmt::format("--transparency oit needs fragmentStoresAndAtomics; device '{}' lacks it", ctx.info().name));
     if (scene.ids().wide)
-        throw Error(fmt::format("--transparency oit stores 32-bit visibility IDs; scene '{}' needs 64-bit ones",
-                                scene.scene().name));
+        throw Error(fmt::format("--transparency oit stores 32-bit visibility IDs; scene '{}' needs 64-bit ones{}",
+                                scene.scene().name, scene.ids().patchUv ? " (its patches' UVs)" : ""));
 }
 
 void OitVisibilityPass::declare(FrameGraph& g) {

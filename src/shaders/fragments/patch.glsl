@@ -38,8 +38,9 @@ PatchPoint patchPoint(Vertex c0, Vertex c1, Vertex c2, vec3 b, GpuMaterial mat) 
 // edge agree (no cracks) and edges behind the camera stay finite.
 float patchEdgeLevel(vec3 a, vec3 b) {
     if (frame.tessEdgePixels <= 0.0) return frame.tessLevel;
-    float pixelsPerUnit = float(frame.height) / (2.0 * length(frame.cameraDown));  // at unit distance
-    float dist = max(distance(0.5 * (a + b), frame.cameraPos), frame.nearPlane);
-    return clamp(distance(a, b) * pixelsPerUnit / (dist * frame.tessEdgePixels), 1.0, frame.tessMaxLevel);
+    precise float pixelsPerUnit = float(frame.height) / (2.0 * length(frame.cameraDown));  // at unit distance
+    precise float dist = max(distance(0.5 * (a + b), frame.cameraPos), frame.nearPlane);
+    precise float level = clamp(distance(a, b) * pixelsPerUnit / (dist * frame.tessEdgePixels), 1.0, frame.tessMaxLevel);
+    return level;
 }
 #endif
