@@ -181,114 +181,114 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 tessRuns.push_back({kDefaultTessLevel, o.tessEdgePixels, fmt::format("{}-E{:g}", scene.name, o.tessEdgePixels)});
         }
         for (const TessRun& tess : tessRuns) {
-        if (&tess != &tessRuns.front()) progress.add(uint64_t(samples.size()) * (o.warmup + o.frames) * kinds.size());
-        FrameSettings tessSettings;
-        tessSettings.tessLevel = tess.level;
-        tessSettings.tessEdgePixels = tess.edgePixels;
-        checkTessellation(dev, scene, tessSettings);
-        nlohmann::json sj;
-        sj["name"] = tess.name;
-        if (st.patches > 0) {
-            sj["tess_level"] = tess.level;
-            sj["tess_edge_pixels"] = tess.edgePixels;
-            FrameSettings counted = tessSettings;
-            counted.width = o.width, counted.height = o.height, counted.camera = camera;
-            if (dev.pipelineStatistics) sj["rasterized_triangles"] = countRasterizedTriangles(ctx, gpuScene, counted);
-        }
-        sj["stats"] = {{"unique_vertices", st.uniqueVertices}, {"unique_triangles", st.uniqueTriangles},
-                       {"rasterized_triangles", st.rasterizedTriangles}, {"instances", st.instances},
-                       {"materials", st.materials}, {"lights", st.lights}, {"patches", st.patches}};
-        sj["id_layout"] = gpuScene.ids().describe();
-        if (auto paper = paperStats(scene.name))
-            sj["paper"] = {{"unique_vertices", paper->uniqueVertices}, {"unique_triangles", paper->uniqueTriangles},
-                           {"rasterized_triangles", paper->rasterizedTriangles},
-                           {"lights_per_pixel", paper->lightsPerPixel},
-                           {"shading_samples_per_covered_pixel", paper->shadingSamplesPerCoveredPixel}};
-        nlohmann::json runs = nlohmann::json::array();
-        for (uint32_t spp : samples) {
-            FrameSettings fs;
-            fs.width = o.width;
-            fs.height = o.height;
-            fs.samples = spp;
-            fs.time = common.time;
-            fs.camera = camera;
-            fs.shadingStats = true;  // one extra store per pixel, in both record-based pipelines alike
-            fs.tessLevel = tess.level;
-            fs.tessEdgePixels = tess.edgePixels;
-            std::vector<std::unique_ptr<Renderer>> renderers;
-            std::vector<TransparencyMethod> methods;
-            for (size_t k = 0; k < kinds.size(); ++k) {
-                fs.shading = strategies[k];
-                renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
-                methods.push_back(TransparencyMethod::Sorted);
+            if (&tess != &tessRuns.front()) progress.add(uint64_t(samples.size()) * (o.warmup + o.frames) * kinds.size());
+            FrameSettings tessSettings;
+            tessSettings.tessLevel = tess.level;
+            tessSettings.tessEdgePixels = tess.edgePixels;
+            checkTessellation(dev, scene, tessSettings);
+            nlohmann::json sj;
+            sj["name"] = tess.name;
+            if (st.patches > 0) {
+                sj["tess_level"] = tess.level;
+                sj["tess_edge_pixels"] = tess.edgePixels;
+                FrameSettings counted = tessSettings;
+                counted.width = o.width, counted.height = o.height, counted.camera = camera;
+                if (dev.pipelineStatistics) sj["rasterized_triangles"] = countRasterizedTriangles(ctx, gpuScene, counted);
             }
-            // The other methods with the default shading strategy.
-            for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
-                for (const std::string& name : o.pipelines)
-                    if (PipelineKind k = parsePipeline(name); pipelineHasTransparency(k, m, spp)) {
-                        fs.shading = defaultShading(dev, spp, o.width, o.height);
-                        fs.transparency = m;
-                        renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
-                        methods.push_back(m);
-                        progress.add(o.warmup + o.frames);
-                        fs.transparency = TransparencyMethod::Sorted;
+            sj["stats"] = {{"unique_vertices", st.uniqueVertices}, {"unique_triangles", st.uniqueTriangles},
+                           {"rasterized_triangles", st.rasterizedTriangles}, {"instances", st.instances},
+                           {"materials", st.materials}, {"lights", st.lights}, {"patches", st.patches}};
+            sj["id_layout"] = gpuScene.ids().describe();
+            if (auto paper = paperStats(scene.name))
+                sj["paper"] = {{"unique_vertices", paper->uniqueVertices}, {"unique_triangles", paper->uniqueTriangles},
+                               {"rasterized_triangles", paper->rasterizedTriangles},
+                               {"lights_per_pixel", paper->lightsPerPixel},
+                               {"shading_samples_per_covered_pixel", paper->shadingSamplesPerCoveredPixel}};
+            nlohmann::json runs = nlohmann::json::array();
+            for (uint32_t spp : samples) {
+                FrameSettings fs;
+                fs.width = o.width;
+                fs.height = o.height;
+                fs.samples = spp;
+                fs.time = common.time;
+                fs.camera = camera;
+                fs.shadingStats = true;  // one extra store per pixel, in both record-based pipelines alike
+                fs.tessLevel = tess.level;
+                fs.tessEdgePixels = tess.edgePixels;
+                std::vector<std::unique_ptr<Renderer>> renderers;
+                std::vector<TransparencyMethod> methods;
+                for (size_t k = 0; k < kinds.size(); ++k) {
+                    fs.shading = strategies[k];
+                    renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
+                    methods.push_back(TransparencyMethod::Sorted);
+                }
+                // The other methods with the default shading strategy.
+                for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
+                    for (const std::string& name : o.pipelines)
+                        if (PipelineKind k = parsePipeline(name); pipelineHasTransparency(k, m, spp)) {
+                            fs.shading = defaultShading(dev, spp, o.width, o.height);
+                            fs.transparency = m;
+                            renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
+                            methods.push_back(m);
+                            progress.add(o.warmup + o.frames);
+                            fs.transparency = TransparencyMethod::Sorted;
+                        }
+                std::string label = fmt::format("{} {} spp", tess.name, spp);
+                for (uint32_t i = 0; i < o.warmup; ++i)
+                    for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
+                std::vector<Timings> timings(renderers.size());
+                for (uint32_t f = 0; f < o.frames; ++f)
+                    for (size_t k = 0; k < renderers.size(); ++k) {
+                        FrameResult res = renderers[k]->render();
+                        timings[k].add(res);
+                        for (auto& p : res.passes)
+                            csv << tess.name << ',' << spp << ',' << renderers[k]->name() << ',' << f << ",\"" << p.name
+                                << "\"," << p.ms << '\n';
+                        progress.step(label);
                     }
-            std::string label = fmt::format("{} {} spp", tess.name, spp);
-            for (uint32_t i = 0; i < o.warmup; ++i)
-                for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
-            std::vector<Timings> timings(renderers.size());
-            for (uint32_t f = 0; f < o.frames; ++f)
+                nlohmann::json run;
+                run["samples"] = spp;
+                nlohmann::json pj = nlohmann::json::array();
                 for (size_t k = 0; k < renderers.size(); ++k) {
-                    FrameResult res = renderers[k]->render();
-                    timings[k].add(res);
-                    for (auto& p : res.passes)
-                        csv << tess.name << ',' << spp << ',' << renderers[k]->name() << ',' << f << ",\"" << p.name
-                            << "\"," << p.ms << '\n';
-                    progress.step(label);
+                    Renderer& r = *renderers[k];
+                    nlohmann::json p;
+                    p["pipeline"] = r.name();
+                    if (k < kinds.size() && kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
+                    if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp, o.width, o.height));
+                    if (gpuScene.hasTransparency() && r.name() != "depth") p["transparency"] = transparencyName(methods[k]);
+                    if (auto oit = readOit(ctx, r, false))
+                        p["transparent_lists"] = transparentListsJson(*oit);
+                    p["frame_median_ms"] = timings[k].frame();
+                    p["passes"] = passStats(timings[k]);
+                    nlohmann::json res = nlohmann::json::array();
+                    uint64_t total = 0;
+                    for (auto& ri : r.resources()) res.push_back({{"name", ri.name}, {"bytes", ri.bytes}}), total += ri.bytes;
+                    p["resources"] = res;
+                    p["resource_bytes"] = total;
+                    if (const Buffer* counts = r.shadingCounts()) {
+                        uint64_t covered = 0, records = 0;
+                        for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, records += c;
+                        p["shading_samples_per_covered_pixel"] = covered ? double(records) / double(covered) : 0.0;
+                    }
+                    if (r.name() != "depth") {
+                        std::string img = fmt::format("images/{}_{}_{}spp.png", tess.name, r.name(), spp);
+                        writePng((std::filesystem::path(o.out) / img).string(),
+                                 {o.width, o.height, readColorRGBA8(ctx, r.color())});
+                        p["image"] = img;
+                    }
+                    if (k == firstVisibility) {  // light lists and coverage: the same for every strategy
+                        FrameReadback fr = readFrame(ctx, r);
+                        run["lights_per_covered_pixel"] = fr.lightsPerCoveredPixel();
+                        run["covered_pixels"] = fr.coveredPixels();
+                        run["dropped_light_entries"] = fr.droppedLights;
+                    }
+                    pj.push_back(p);
                 }
-            nlohmann::json run;
-            run["samples"] = spp;
-            nlohmann::json pj = nlohmann::json::array();
-            for (size_t k = 0; k < renderers.size(); ++k) {
-                Renderer& r = *renderers[k];
-                nlohmann::json p;
-                p["pipeline"] = r.name();
-                if (k < kinds.size() && kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
-                if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp, o.width, o.height));
-                if (gpuScene.hasTransparency() && r.name() != "depth") p["transparency"] = transparencyName(methods[k]);
-                if (auto oit = readOit(ctx, r, false))
-                    p["transparent_lists"] = transparentListsJson(*oit);
-                p["frame_median_ms"] = timings[k].frame();
-                p["passes"] = passStats(timings[k]);
-                nlohmann::json res = nlohmann::json::array();
-                uint64_t total = 0;
-                for (auto& ri : r.resources()) res.push_back({{"name", ri.name}, {"bytes", ri.bytes}}), total += ri.bytes;
-                p["resources"] = res;
-                p["resource_bytes"] = total;
-                if (const Buffer* counts = r.shadingCounts()) {
-                    uint64_t covered = 0, records = 0;
-                    for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, records += c;
-                    p["shading_samples_per_covered_pixel"] = covered ? double(records) / double(covered) : 0.0;
-                }
-                if (r.name() != "depth") {
-                    std::string img = fmt::format("images/{}_{}_{}spp.png", tess.name, r.name(), spp);
-                    writePng((std::filesystem::path(o.out) / img).string(),
-                             {o.width, o.height, readColorRGBA8(ctx, r.color())});
-                    p["image"] = img;
-                }
-                if (k == firstVisibility) {  // light lists and coverage: the same for every strategy
-                    FrameReadback fr = readFrame(ctx, r);
-                    run["lights_per_covered_pixel"] = fr.lightsPerCoveredPixel();
-                    run["covered_pixels"] = fr.coveredPixels();
-                    run["dropped_light_entries"] = fr.droppedLights;
-                }
-                pj.push_back(p);
+                run["pipelines"] = pj;
+                runs.push_back(run);
             }
-            run["pipelines"] = pj;
-            runs.push_back(run);
-        }
-        sj["runs"] = runs;
-        scenes.push_back(sj);
+            sj["runs"] = runs;
+            scenes.push_back(sj);
         }
     }
     j["scenes"] = scenes;

@@ -79,6 +79,18 @@ Mesh icosphereMesh(const char* name, int levels) {
     return m;
 }
 
+// Makes `m` patches displaced by `height` (added to the scene, with the
+// normal map of the displaced surface: `unitsPerUv` world units span one unit
+// of texture coordinates); returns the height map's index.
+uint32_t displace(Scene& scene, Material& m, Texture height, float displacement, float unitsPerUv) {
+    Texture normal = heightNormalTexture(height, displacement / unitsPerUv);
+    m.patches = true;
+    m.heightTexture = int32_t(add(scene, std::move(height)));
+    m.normalTexture = int32_t(add(scene, std::move(normal)));
+    m.displacement = displacement;
+    return uint32_t(m.heightTexture);
+}
+
 }  // namespace
 
 Scene makeTessellated() {
@@ -86,12 +98,15 @@ Scene makeTessellated() {
     scene.name = "tessellated";
     scene.clearColor = {0.015f, 0.015f, 0.025f};
 
-    // Terrain: the height map rises kTerrainDisplacement over 1 uv unit = 2 * kTerrainHalf world units.
-    Texture terrainHeight = heightTexture("terrain_height", 4, 3, 71);
-
-    Texture terrainNormal = heightNormalTexture(terrainHeight, kTerrainDisplacement / (2.0f * kTerrainHalf));
-    uint32_t terrainHeightTex = add(scene, std::move(terrainHeight));
-    uint32_t terrainNormalTex = add(scene, std::move(terrainNormal));
+    Material ground{.name = "terrain",
+                    .surface = SurfaceShader::Checker,
+                    .diffuse = {0.55f, 0.50f, 0.42f},
+                    .specular = glm::vec3(0.06f),
+                    .exponent = 16.0f,
+                    .params = {24.0f, 24.0f, 0.0f, 0.0f}};
+    // One unit of texture coordinates spans the terrain, 2 * kTerrainHalf world units.
+    const uint32_t terrainHeightTex =
+        displace(scene, ground, heightTexture("terrain_height", 4, 3, 71), kTerrainDisplacement, 2.0f * kTerrainHalf);
     // The terrain's surface height at world (x, z): its map's nearest texel.
     auto groundY = [&](float x, float z) {
         const Texture& t = scene.textures[terrainHeightTex];
@@ -99,34 +114,16 @@ Scene makeTessellated() {
         float h = float(t.mips[0][(size_t(texel(z)) * t.width + texel(x)) * 4]) / 255.0f;
         return kTerrainY + kTerrainDisplacement * h;
     };
-    Material ground{.name = "terrain",
-                    .surface = SurfaceShader::Checker,
-                    .diffuse = {0.55f, 0.50f, 0.42f},
-                    .specular = glm::vec3(0.06f),
-                    .exponent = 16.0f,
-                    .params = {24.0f, 24.0f, 0.0f, 0.0f}};
-    ground.normalTexture = int32_t(terrainNormalTex);
-    ground.patches = true;
-    ground.heightTexture = int32_t(terrainHeightTex);
-    ground.displacement = kTerrainDisplacement;
     addInstance(scene, add(scene, terrainMesh()), add(scene, ground), glm::translate(glm::mat4(1.0f), {0, kTerrainY, 0}));
 
     // Rocks: rounded icospheres with bumps, resting on the terrain's low parts.
-    const float rockDisplacement = 0.35f;
-    Texture rockHeight = heightTexture("rock_height", 4, 3, 72);
-    Texture rockNormal = heightNormalTexture(rockHeight, rockDisplacement / 2.0f);  // the xz projection: uv 1 = 2 units
-    uint32_t rockHeightTex = add(scene, std::move(rockHeight));
-    uint32_t rockNormalTex = add(scene, std::move(rockNormal));
     Material rock{.name = "rock",
                   .surface = SurfaceShader::Noise,
                   .diffuse = {0.42f, 0.40f, 0.37f},
                   .specular = glm::vec3(0.1f),
                   .exponent = 24.0f,
                   .params = {6.0f, 0.0f, 0.0f, 0.0f}};
-    rock.normalTexture = int32_t(rockNormalTex);
-    rock.patches = true;
-    rock.heightTexture = int32_t(rockHeightTex);
-    rock.displacement = rockDisplacement;
+    displace(scene, rock, heightTexture("rock_height", 4, 3, 72), 0.35f, 2.0f);  // the xz projection: uv 1 = 2 units
     rock.phongShape = 0.75f;
     const uint32_t rockMesh = add(scene, icosphereMesh("rock", 1)), rockMaterial = add(scene, rock);
     Rng rng(0x5EED0014);
