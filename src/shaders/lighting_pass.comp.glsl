@@ -56,6 +56,17 @@ vec3 shadeSample(ivec2 pixel, uint s) {
     return color;
 }
 
+// The sample's fragment, by its position and normal: one fragment wrote
+// the same bits to all its samples; two fragments share a key by chance
+// only (a 32-bit hash).
+uint fragmentKey(ivec2 pixel, uint s) {
+    vec4 p = VB_FETCH(gbufferPosition, pixel, s);
+    uint h = packHalf2x16(p.xy) * 0x9E3779B1u;
+    h = (h ^ packHalf2x16(p.zw)) * 0x85EBCA77u;
+    h = (h ^ packHalf2x16(VB_FETCH(gbufferNormal, pixel, s).xy)) * 0xC2B2AE35u;
+    return h ^ (h >> 16u);
+}
+
 void main() {
     uint local = gl_LocalInvocationIndex;
     uint tile = gl_WorkGroupID.y * frame.tilesX + gl_WorkGroupID.x;
@@ -72,6 +83,13 @@ void main() {
     uvec2 raw[kMaxSamples];
     uint weight[kMaxSamples], slot[kMaxSamples];
     for (uint s = 0; s < SAMPLES; ++s) raw[s] = inside ? VB_FETCH(gbufferIds, pixel, s).xy : uvec2(kBackgroundId);
+    // Patches (paper §5.1): the ID names the patch, which may cover a pixel
+    // with several generated triangles, each a fragment a raster pass shades
+    // once; a fragment is told by what it wrote, as the visibility buffer's
+    // second word tells it (id_encoding.h).
+    if (frame.wideIds == kIdsPatch)
+        for (uint s = 0; s < SAMPLES; ++s)
+            if (raw[s].x != kBackgroundId) raw[s].y = fragmentKey(pixel, s);
     uniqueSamples(raw, weight);
     uint recordCount = 0u;
     for (uint s = 0; s < SAMPLES; ++s) {

@@ -10,11 +10,10 @@
 // the pixel's opaque surface).
 //
 // A patch's record (paper §5.1; materials with kMapPatches) reruns the
-// domain stage instead: the patch's control points are loaded and
-// evaluated at the stored UV, which the visibility pass interpolated at the
-// pixel centre. The pixel centre's ray and its neighbours' meet the
-// surface's tangent plane there (spanned by the domain's derivatives in the
-// UV, by finite differences) for the shading point and the differentials.
+// domain stage instead: the patch's control points are loaded, and the
+// domain at the generated vertices around the stored UV (shared/patch.h
+// patchCell) gives back the generated triangle the sample lies on, which is
+// then shaded as above, as the raster passes shade it.
 #ifndef VB_SHADE_RECORD_GLSL
 #define VB_SHADE_RECORD_GLSL
 #include "intersect.glsl"
@@ -36,82 +35,106 @@ vec3 shadeSurface(ShadedVertex v, Footprint f, vec3 origin, GpuMaterial mat) {
     return color;
 }
 
-// The instance-relative point of a patch at weights b (fragments/patch.glsl).
-vec3 patchLocal(mat3 linear, Vertex c0, Vertex c1, Vertex c2, vec3 b, GpuMaterial mat) {
-    return linear * patchPoint(c0, c1, c2, b, mat).position;
+// The triangle v0 v1 v2 (instance-relative) at barycentrics b, with bx and
+// by those of the neighbouring pixel centres on its plane for the
+// differentials: what a 2x2 quad's finite differences see.
+vec3 shadeTriangleAt(GpuInstance inst, GpuMaterial mat, ShadedVertex v0, ShadedVertex v1, ShadedVertex v2, vec3 b,
+                     vec3 bx, vec3 by) {
+    vec3 instanceOrigin = inst.objectToWorld[3];
+    vec3 origin = frame.cameraPos - instanceOrigin;  // the camera in the vertices' instance-relative frame
+    ShadedVertex v;
+    v.local = b.x * v0.local + b.y * v1.local + b.z * v2.local;
+    v.position = v.local + instanceOrigin;
+    v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
+    v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
+    v.uv1 = b.x * v0.uv1 + b.y * v1.uv1 + b.z * v2.uv1;
+    v.tangent = b.x * v0.tangent + b.y * v1.tangent + b.z * v2.tangent;
+    Footprint f;
+    f.dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
+    f.dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
+    f.dUV1dx = (bx.x * v0.uv1 + bx.y * v1.uv1 + bx.z * v2.uv1) - v.uv1;
+    f.dUV1dy = (by.x * v0.uv1 + by.y * v1.uv1 + by.z * v2.uv1) - v.uv1;
+    f.dPdx = (bx.x * v0.local + bx.y * v1.local + bx.z * v2.local) - v.local;
+    f.dPdy = (by.x * v0.local + by.y * v1.local + by.z * v2.local) - v.local;
+    return shadeSurface(v, f, origin, mat);
 }
 
-// Where a ray meets the plane through p with normal n.
-vec3 rayPlane(vec3 origin, vec3 dir, vec3 p, vec3 n) {
-    float d = dot(dir, n);
-    return origin + dir * (abs(d) > 1e-30 ? dot(p - origin, n) / d : 0.0);
+// Barycentrics on the triangle's plane of the ray through screen point p.
+vec3 triangleRay(GpuInstance inst, ShadedVertex v0, ShadedVertex v1, ShadedVertex v2, vec2 p) {
+    return rayBarycentrics(v0.local, v1.local, v2.local, frame.cameraPos - inst.objectToWorld[3], primaryRay(p));
+}
+
+// The domain stage's vertex at weights w, as the raster passes get it
+// (patch.tese.glsl), instance-relative.
+ShadedVertex patchVertex(GpuInstance inst, GpuMaterial mat, Vertex c0, Vertex c1, Vertex c2, vec3 w) {
+    PatchPoint p = patchPoint(c0, c1, c2, w, mat);
+    ShadedVertex v;
+    v.local = mat3(inst.objectToWorld) * p.position;
+    v.position = v.local + inst.objectToWorld[3];
+    v.normal = inst.normalToWorld * p.normal;
+    v.uv = p.uv;
+    v.uv1 = vec2(0.0);
+    v.tangent = vec4(0.0);
+    return v;
+}
+
+// How far from the pixel centre the point at weights w of the cell's
+// triangle t projects, in pixels squared.
+float patchPixelError(PatchCell cell, uvec3 t, vec3 w, vec3 p0, vec3 p1, vec3 p2, vec3 origin, vec2 centre) {
+    vec3 l = patchTriangleWeights(patchCellCorner(cell, t.x), patchCellCorner(cell, t.y), patchCellCorner(cell, t.z), w);
+    vec4 clip = frame.viewProj * vec4(l.x * p0 + l.y * p1 + l.z * p2 + origin, 1.0);
+    vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - centre;
+    return dot(d, d);
 }
 
 vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWord, ivec2 pixel) {
     Vertex c0 = sceneVertex(vertexIndex(inst, 0u, patchId));
     Vertex c1 = sceneVertex(vertexIndex(inst, 1u, patchId));
     Vertex c2 = sceneVertex(vertexIndex(inst, 2u, patchId));
-    // The stored UV is the pixel centre's, as a raster pass interpolates
-    // there: outside the patch where the centre is (more than one sample per
-    // pixel). Normal and texture coordinates are linear in the weights, so
-    // they extrapolate there as in a raster pass; the surface is evaluated
-    // at the nearest point of the patch instead.
-    vec3 b = patchWeights(unpackHalf2x16(uvWord));
-    vec3 inside = max(b, vec3(0.0));
-    inside /= inside.x + inside.y + inside.z;
-    mat3 linear = mat3(inst.objectToWorld);
-    vec3 local = patchLocal(linear, c0, c1, c2, inside, mat);
-    // The tangent plane: derivatives along the weights of corners 0 and 1
-    // (corner 2's weight taking up the difference), over a sixteenth of the
-    // patch, the scale of the triangles the raster passes draw; at an edge
-    // the step may leave the patch: the domain's formulas hold there too.
-    const float h = 1.0 / 16.0;
-    vec3 du = (patchLocal(linear, c0, c1, c2, inside + vec3(h, 0.0, -h), mat) - local) / h;
-    vec3 dv = (patchLocal(linear, c0, c1, c2, inside + vec3(0.0, h, -h), mat) - local) / h;
-    vec3 n = cross(du, dv);
-    // On the plane the point moves to where it projects onto the pixel
-    // centre (a raster pass's point lies on the centre's ray), by its offset
-    // in pixels: small, also where the plane meets the rays at a grazing
-    // angle. The neighbouring pixels' rays give the differentials. (Measured
-    // against not moving, at 4 spp: the displaced grazing checkerboard
-    // agrees with the raster pipelines on all but 0.08% of pixels instead of
-    // 0.45%; the tessellated scene's sphere silhouettes, where the surface's
-    // plane is more grazing than the generated triangle's, on all but
-    // 1.4-1.9% instead of 1.0-1.6%.)
-    vec3 origin = frame.cameraPos - inst.objectToWorld[3];
-    vec4 clip = frame.viewProj * vec4(local + inst.objectToWorld[3], 1.0);
-    vec2 seen = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height);
-    vec3 hit = rayPlane(origin, primaryRay(seen), local, n);
-    vec3 dPdx = rayPlane(origin, primaryRay(seen + vec2(1, 0)), local, n) - hit;
-    vec3 dPdy = rayPlane(origin, primaryRay(seen + vec2(0, 1)), local, n) - hit;
-    vec2 toCentre = vec2(pixel) + 0.5 - seen;
-    vec3 at = local + dPdx * toCentre.x + dPdy * toCentre.y;
-    // Texture-coordinate differentials: the plane's offsets as weight steps
-    // (least squares on du, dv), through uv's linear dependence on them.
-    float a = dot(du, du), c = dot(du, dv), d = dot(dv, dv);
-    float det = a * d - c * c;
-    mat2 inv = abs(det) > 1e-30 ? mat2(d, -c, -c, a) / det : mat2(0.0);
-    vec2 wx = inv * vec2(dot(dPdx, du), dot(dPdx, dv)), wy = inv * vec2(dot(dPdy, du), dot(dPdy, dv));
-    mat2 uvByWeights = mat2(c0.uv - c2.uv, c1.uv - c2.uv);
-
-    ShadedVertex v;
-    v.local = at;
-    v.position = at + inst.objectToWorld[3];
-    v.normal = inst.normalToWorld * (b.x * c0.normal + b.y * c1.normal + b.z * c2.normal);
-    v.uv = b.x * c0.uv + b.y * c1.uv + b.z * c2.uv;
-    v.uv1 = vec2(0.0);
-    v.tangent = vec4(0.0);
-    Footprint f;
-    f.dUVdx = uvByWeights * wx;
-    f.dUVdy = uvByWeights * wy;
-    f.dUV1dx = vec2(0.0);
-    f.dUV1dy = vec2(0.0);
-    f.dPdx = dPdx;
-    f.dPdy = dPdy;
+    // The levels the hull stage set (patch.tesc.glsl, the same expressions),
+    // as the tessellator spaces them.
+    precise vec3 w0 = inst.objectToWorld * vec4(c0.position, 1.0);
+    precise vec3 w1 = inst.objectToWorld * vec4(c1.position, 1.0);
+    precise vec3 w2 = inst.objectToWorld * vec4(c2.position, 1.0);
+    precise float e0 = patchEdgeLevel(w1, w2), e1 = patchEdgeLevel(w2, w0), e2 = patchEdgeLevel(w0, w1);
+    float top = frame.tessMaxLevel;
+    vec3 outer = vec3(patchSpacedLevel(e0, top), patchSpacedLevel(e1, top), patchSpacedLevel(e2, top));
+    float inner = patchSpacedLevel(max(max(e0, e1), e2), top);
+    // The stored UV is the pixel centre's on the sample's generated triangle
+    // (extrapolated where the centre is outside it), as the raster passes
+    // interpolate there. The generated vertices around it, through the
+    // domain stage, give that triangle back: of the two cuts, the one whose
+    // point at the UV projects onto the pixel centre (the other folds off
+    // the centre's ray where the quad is not flat). Normal and texture
+    // coordinates are linear in the weights, exact at the UV whichever cut;
+    // the triangle gives the position and, with the neighbouring centres'
+    // rays, the differentials.
+    vec3 w = patchWeights(unpackHalf2x16(uvWord));
+    PatchCell cell = patchCell(w, outer, inner);
+    ShadedVertex q[4];
+    q[0] = patchVertex(inst, mat, c0, c1, c2, cell.a);
+    q[1] = patchVertex(inst, mat, c0, c1, c2, cell.b);
+    q[2] = patchVertex(inst, mat, c0, c1, c2, cell.c);
+    q[3] = q[2];
+    uvec3 t = patchCutTriangle(cell, w, 0u);
+    vec2 centre = vec2(pixel) + 0.5;
+    if (cell.corners == 4u) {
+        q[3] = patchVertex(inst, mat, c0, c1, c2, cell.d);
+        uvec3 other = patchCutTriangle(cell, w, 1u);
+        vec3 origin = inst.objectToWorld[3];
+        if (patchPixelError(cell, other, w, q[other.x].local, q[other.y].local, q[other.z].local, origin, centre) <
+            patchPixelError(cell, t, w, q[t.x].local, q[t.y].local, q[t.z].local, origin, centre))
+            t = other;
+    }
+    ShadedVertex v0 = q[t.x], v1 = q[t.y], v2 = q[t.z];
+    vec3 b = patchTriangleWeights(patchCellCorner(cell, t.x), patchCellCorner(cell, t.y), patchCellCorner(cell, t.z), w);
+    vec3 ray = triangleRay(inst, v0, v1, v2, centre);
+    vec3 bx = b + triangleRay(inst, v0, v1, v2, centre + vec2(1, 0)) - ray;
+    vec3 by = b + triangleRay(inst, v0, v1, v2, centre + vec2(0, 1)) - ray;
 #ifndef NO_BARYCENTRICS
-    if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
+    if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = w.yz;
 #endif
-    return shadeSurface(v, f, origin, mat);
+    return shadeTriangleAt(inst, mat, v0, v1, v2, b, bx, by);
 }
 
 // `material` is the instance's material, passed by the caller as the
@@ -134,32 +157,15 @@ vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel, uint material) {
         ShadeVertexExtra(v1, linear, loadVertexExtra(i1));
         ShadeVertexExtra(v2, linear, loadVertexExtra(i2));
     }
-    vec3 instanceOrigin = inst.objectToWorld[3];
-    vec3 origin = frame.cameraPos - instanceOrigin;  // the ray in the vertices' instance-relative frame
+    // The pixel centre's ray meets the triangle's plane for the barycentrics,
+    // the neighbouring centres' rays for the differentials.
     vec2 centre = vec2(pixel) + 0.5;
-    vec3 b = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre));
-    // Texture-coordinate differentials from the rays through the neighbouring
-    // pixel centres on the same plane: what a 2x2 quad's finite differences see.
-    vec3 bx = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(1, 0)));
-    vec3 by = rayBarycentrics(v0.local, v1.local, v2.local, origin, primaryRay(centre + vec2(0, 1)));
-    ShadedVertex v;
-    v.local = b.x * v0.local + b.y * v1.local + b.z * v2.local;
-    v.position = v.local + instanceOrigin;
-    v.normal = b.x * v0.normal + b.y * v1.normal + b.z * v2.normal;
-    v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
-    v.uv1 = b.x * v0.uv1 + b.y * v1.uv1 + b.z * v2.uv1;
-    v.tangent = b.x * v0.tangent + b.y * v1.tangent + b.z * v2.tangent;
-    Footprint f;
-    f.dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
-    f.dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
-    f.dUV1dx = (bx.x * v0.uv1 + bx.y * v1.uv1 + bx.z * v2.uv1) - v.uv1;
-    f.dUV1dy = (by.x * v0.uv1 + by.y * v1.uv1 + by.z * v2.uv1) - v.uv1;
-    f.dPdx = (bx.x * v0.local + bx.y * v1.local + bx.z * v2.local) - v.local;
-    f.dPdy = (by.x * v0.local + by.y * v1.local + by.z * v2.local) - v.local;
+    vec3 b = triangleRay(inst, v0, v1, v2, centre);
+    vec3 bx = triangleRay(inst, v0, v1, v2, centre + vec2(1, 0));
+    vec3 by = triangleRay(inst, v0, v1, v2, centre + vec2(0, 1));
 #ifndef NO_BARYCENTRICS
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = b.yz;
 #endif
-
-    return shadeSurface(v, f, origin, mat);
+    return shadeTriangleAt(inst, mat, v0, v1, v2, b, bx, by);
 }
 #endif

@@ -32,7 +32,7 @@ void main() {
         // The record's weight: the samples holding its ID.
         uvec2 raw = VB_FETCH(visIds, pixel, first).xy;
         uint weight = 0u;
-        for (uint s = 0; s < SAMPLES; ++s) weight += sameVisId(VB_FETCH(visIds, pixel, s).xy, raw, frame.wideIds) ? 1u : 0u;
+        for (uint s = 0; s < SAMPLES; ++s) weight += sameVisId(VB_FETCH(visIds, pixel, s).xy, raw) ? 1u : 0u;
         vec3 c = shadeRecord(decodeSample(raw), raw.y, pixel, pc.material);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);

@@ -50,7 +50,7 @@ void main() {
     for (uint s = 0; s < SAMPLES; ++s) {
         if (weight[s] == 0u) continue;
         uint mine = 0u;
-        for (uint t = s; t < SAMPLES; ++t) mine += sameVisId(raw[t], raw[s], frame.wideIds) && ((covered >> t) & 1u) != 0u ? 1u : 0u;
+        for (uint t = s; t < SAMPLES; ++t) mine += sameVisId(raw[t], raw[s]) && ((covered >> t) & 1u) != 0u ? 1u : 0u;
         if (mine == 0u) continue;
         uvec2 id = decodeSample(raw[s]);
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another draw's samples

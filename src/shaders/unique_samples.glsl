@@ -10,9 +10,9 @@
 void uniqueSamples(in uvec2 raw[kMaxSamples], out uint weight[kMaxSamples]) {
     for (uint s = 0; s < SAMPLES; ++s) {
         bool first = true;
-        for (uint t = 0; t < s; ++t) first = first && !sameVisId(raw[t], raw[s], frame.wideIds);
+        for (uint t = 0; t < s; ++t) first = first && !sameVisId(raw[t], raw[s]);
         uint w = 0u;
-        for (uint t = s; t < SAMPLES; ++t) w += sameVisId(raw[t], raw[s], frame.wideIds) ? 1u : 0u;
+        for (uint t = s; t < SAMPLES; ++t) w += sameVisId(raw[t], raw[s]) ? 1u : 0u;
         weight[s] = first ? w : 0u;
     }
 }
@@ -21,7 +21,7 @@ uint uniqueStarts(in uvec2 raw[kMaxSamples]) {
     uint starts = 0u;
     for (uint s = 0; s < SAMPLES; ++s) {
         bool first = true;
-        for (uint t = 0; t < s; ++t) first = first && !sameVisId(raw[t], raw[s], frame.wideIds);
+        for (uint t = 0; t < s; ++t) first = first && !sameVisId(raw[t], raw[s]);
         starts |= first ? 1u << s : 0u;
     }
     return starts;

@@ -11,7 +11,9 @@
 #define PATCH 0
 #endif
 #if PATCH
-layout(location = 2) in vec2 inPatchUv;  // patch.tese.glsl: at the pixel centre
+// patch.tese.glsl: at the pixel centre, where the raster passes interpolate
+// (shade_record.glsl).
+layout(location = 2) in vec2 inPatchUv;
 layout(location = 3) in float inPatch;  // a whole number (patch.tese.glsl)
 #endif
 #if MASKED

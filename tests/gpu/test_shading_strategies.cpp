@@ -95,7 +95,7 @@ TEST_P(ShadingStrategyTest, BinsHoldEveryRecordOnce) {
             for (uint32_t i = 0; i < c.samples; ++i) {
                 const glm::uvec2 id = rb.id(x, y, i);
                 bool first = id.x != vbgl::kBackgroundId;
-                for (uint32_t t = 0; t < i; ++t) first = first && rb.id(x, y, t) != id;
+                for (uint32_t t = 0; t < i; ++t) first = first && recordKey(rb, x, y, t) != recordKey(rb, x, y, i);
                 if (!first) continue;
                 const uint32_t bin = rank++ * materials + rb.instanceMaterial[id.x];
                 expected[bin].push_back((tile << vbgl::kBinTileShift) | (local << 3) | i);

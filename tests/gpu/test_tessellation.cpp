@@ -3,7 +3,8 @@
 //    the count the spec's ring construction fixes (scene.h patchTriangleCount).
 //  - Decoding: each covered sample's (patch, UV), run through the domain
 //    stage on the CPU (shared/patch.h, the height map filtered by hand as
-//    fragments/patch.glsl does), lands on the sample's depth.
+//    fragments/patch.glsl does) at the generated vertices around the UV,
+//    lands on the sample's depth.
 //  - The three pipelines draw the same picture at 1 and 4 spp.
 //  - An independent oracle: the patches tessellated on the CPU where the
 //    spec puts the vertices, ray-cast with Embree, name each pixel centre's
@@ -87,6 +88,47 @@ glm::vec3 domainPoint(const Scene& scene, glm::uvec2 id, glm::vec2 uv) {
     return glm::vec3(inst.transform * glm::vec4(vbgl::patchDisplaced(p, h, mat.heightTexture >= 0 ? mat.displacement : 0.0f), 1.0f));
 }
 
+// The level of a world-space edge a-b: fragments/patch.glsl's
+// patchEdgeLevel, the oracle's own copy.
+float edgeLevel(const FrameConstants& fc, glm::vec3 a, glm::vec3 b) {
+    if (fc.tessEdgePixels <= 0.0f) return fc.tessLevel;
+    const float pixelsPerUnit = float(fc.height) / (2.0f * glm::length(fc.cameraDown));
+    const float dist = std::max(glm::distance(0.5f * (a + b), fc.cameraPos), fc.nearPlane);
+    return std::clamp(glm::distance(a, b) * pixelsPerUnit / (dist * fc.tessEdgePixels), 1.0f, fc.tessMaxLevel);
+}
+
+// The point of the generated triangle that holds the stored weights, in
+// world space: the patch's levels as the hull stage sets them, the cell of
+// generated vertices around the weights (shared/patch.h), their domain
+// points, and of the cell's two cuts the triangle whose point at the weights
+// projects nearest `pixelCentre` (the cut is the implementation's).
+glm::vec3 generatedPoint(const Scene& scene, const FrameConstants& fc, glm::uvec2 id, glm::vec2 uv, glm::vec2 pixelCentre) {
+    const Instance& inst = scene.instances[id.x];
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    glm::vec3 c[3];
+    for (int i = 0; i < 3; ++i) c[i] = glm::vec3(inst.transform * glm::vec4(mesh.vertices[mesh.indices[3 * id.y + i]].position, 1));
+    const float e0 = edgeLevel(fc, c[1], c[2]), e1 = edgeLevel(fc, c[2], c[0]), e2 = edgeLevel(fc, c[0], c[1]);
+    const float top = fc.tessMaxLevel;
+    const glm::vec3 outer(vbgl::patchSpacedLevel(e0, top), vbgl::patchSpacedLevel(e1, top), vbgl::patchSpacedLevel(e2, top));
+    const float inner = vbgl::patchSpacedLevel(std::max({e0, e1, e2}), top);
+    const glm::vec3 w = vbgl::patchWeights(uv);
+    const vbgl::PatchCell cell = vbgl::patchCell(w, outer, inner);
+    glm::vec3 best(0);
+    float bestError = 1e30f;
+    for (uint32_t cut = 0; cut < (cell.corners == 4 ? 2u : 1u); ++cut) {
+        const glm::uvec3 t = vbgl::patchCutTriangle(cell, w, cut);
+        const glm::vec3 corner[3] = {vbgl::patchCellCorner(cell, t.x), vbgl::patchCellCorner(cell, t.y), vbgl::patchCellCorner(cell, t.z)};
+        const glm::vec3 l = vbgl::patchTriangleWeights(corner[0], corner[1], corner[2], w);
+        glm::vec3 p(0);
+        for (int i = 0; i < 3; ++i) p += l[i] * domainPoint(scene, id, glm::vec2(corner[i]));
+        const glm::vec4 clip = fc.viewProj * glm::vec4(p, 1);
+        const glm::vec2 at = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(fc.width, fc.height);
+        const float error = glm::dot(at - pixelCentre, at - pixelCentre);
+        if (error < bestError) bestError = error, best = p;
+    }
+    return best;
+}
+
 // The Vulkan spec's triangle tessellation at one uniform integer level n
 // with equal spacing, in barycentric weights (corner 0, 1, 2): concentric
 // rings, ring k's corners at weight 2k/(3n) of the two far corners each
@@ -138,6 +180,59 @@ std::vector<std::array<glm::vec3, 3>> tessellateUniform(uint32_t n, bool flip) {
         }
     }
     return out;
+}
+
+// patchCell against the spec's vertices: at uniform levels, for weights
+// all over the patch, the cell's triangle holding them is a generated
+// triangle of the matching triangulation: cut b-d of tessellateUniform(n,
+// true) (the corner quads' usual cut, the strip quads' flip), cut a-c of
+// tessellateUniform(n, false) except in the corner quads (whose a-c cut
+// neither triangulation makes).
+TEST(PatchCell, FindsTheGeneratedTriangleHoldingTheWeights) {
+    auto same = [](glm::vec3 a, glm::vec3 b) { return glm::all(glm::lessThan(glm::abs(a - b), glm::vec3(1e-5f))); };
+    uint32_t seed = 7;
+    auto next = [&] { seed = seed * 1664525u + 1013904223u; return float(seed >> 8) / float(1u << 24); };
+    for (uint32_t n = 1; n <= 11; ++n) {
+        const std::vector<std::array<glm::vec3, 3>> patterns[2] = {tessellateUniform(n, false), tessellateUniform(n, true)};
+        auto isRingCorner = [&](glm::vec3 p) {
+            for (uint32_t k = 0; 2 * k < n; ++k) {
+                const float c = 2.0f * float(k) / (3.0f * float(n));
+                for (int i = 0; i < 3; ++i) {
+                    glm::vec3 corner(c);
+                    corner[i] = 1 - 2 * c;
+                    if (same(p, corner)) return true;
+                }
+            }
+            return false;
+        };
+        uint64_t wrong = 0, corners = 0;
+        for (int i = 0; i < 4000; ++i) {
+            float u = next(), v = next();
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+            const glm::vec3 w(u, v, 1 - u - v);
+            const float l = float(n);
+            const vbgl::PatchCell cell = vbgl::patchCell(w, glm::vec3(l), l);
+            const bool cornerQuad = cell.corners == 4 && isRingCorner(cell.b);
+            corners += cornerQuad;
+            for (uint32_t cut = 0; cut < 2; ++cut) {
+                if (cut == 0 && cornerQuad) continue;
+                const glm::uvec3 t = vbgl::patchCutTriangle(cell, w, cut);
+                const std::array<glm::vec3, 3> tri = {vbgl::patchCellCorner(cell, t.x), vbgl::patchCellCorner(cell, t.y),
+                                                      vbgl::patchCellCorner(cell, t.z)};
+                const glm::vec3 inside = vbgl::patchTriangleWeights(tri[0], tri[1], tri[2], w);
+                bool generated = false;
+                for (const auto& p : patterns[cut]) {
+                    int matched = 0;
+                    for (const glm::vec3& a : tri)
+                        for (const glm::vec3& b : p) matched += same(a, b);
+                    generated = generated || matched == 3;
+                }
+                wrong += !generated || !glm::all(glm::greaterThanEqual(inside, glm::vec3(-1e-5f)));
+            }
+        }
+        EXPECT_EQ(wrong, 0u) << "level " << n;
+        if (n >= 3) EXPECT_GT(corners, 0u) << "level " << n;
+    }
 }
 
 // The weights' generated triangles of one patch instance, as a mesh, and per
@@ -251,12 +346,11 @@ struct DecodeCase {
 class PatchDecodeTest : public GpuTest, public ::testing::WithParamInterface<DecodeCase> {};
 
 // 1e-4 of the depth range [0, 1], for >= 99.5% of covered samples. The
-// domain point at the UV is the patch's surface; the depth is the generated
-// triangle's: they part by the triangle's chord error, which the finer
-// levels shrink. At level 1 a generated triangle is the whole patch, flat
-// through its three displaced corners: measured 92.8% within 1e-4, the
-// worst 2.7e-4, so level 1 is held to 90% (paper §5.1's design, not the
-// decoding: at level 7 every sample is within 2.5e-5).
+// depth is the generated triangle's, so the point recomputed from (patch,
+// UV) is the generated triangle's (generatedPoint), as the deferred pass
+// recomputes it. (The surface's own point at the UV parts from the depth by
+// the triangle's chord error: at level 1, where a generated triangle is the
+// whole patch, 92.8% of samples within 1e-4, the worst 2.7e-4.)
 TEST_P(PatchDecodeTest, DomainPointsLandOnTheDepth) {
     const DecodeCase c = GetParam();
     if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
@@ -280,7 +374,8 @@ TEST_P(PatchDecodeTest, DomainPointsLandOnTheDepth) {
             size_t i = size_t(y) * s.width + x;
             glm::uvec2 id = f.readback.ids[i];
             if (id.x == vbgl::kBackgroundId) continue;
-            glm::vec4 clip = fc.viewProj * glm::vec4(domainPoint(scene, id, f.readback.patchUv[i]), 1.0f);
+            const glm::vec2 centre(float(x) + 0.5f, float(y) + 0.5f);
+            glm::vec4 clip = fc.viewProj * glm::vec4(generatedPoint(scene, fc, id, f.readback.patchUv[i], centre), 1.0f);
             double err = std::abs(double(clip.z / clip.w) - double(depth[i]));
             covered++;
             within += err <= 1e-4;
@@ -294,7 +389,7 @@ TEST_P(PatchDecodeTest, DomainPointsLandOnTheDepth) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Levels, PatchDecodeTest,
-                         ::testing::Values(DecodeCase{"level1", 0, 0, 1, 0, 0.90, false},
+                         ::testing::Values(DecodeCase{"level1", 0, 0, 1, 0, 0.995, false},
                                            DecodeCase{"level7", 0, 0, 7, 0, 0.995, false},
                                            // One rock close up: 80 patches of 6144 triangles.
                                            DecodeCase{"level64", 1, 2, 64, 0, 0.995, true},

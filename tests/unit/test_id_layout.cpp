@@ -69,7 +69,8 @@ TEST(IdLayout, WideSwitchAndRoundTrip) {
 }
 
 // Paper §5.1's 8-byte patch sample: word 0 the 32-bit split, word 1 the
-// patch UV; only word 0 names the surface, and it must hold instance and patch.
+// patch UV; both words name the record (two generated triangles of one
+// patch in a pixel are two), and word 0 must hold instance and patch.
 TEST(IdLayout, PatchSample) {
     IdLayout l = chooseIdLayout(131, 1152, true);
     EXPECT_TRUE(l.patchUv);
@@ -81,10 +82,11 @@ TEST(IdLayout, PatchSample) {
     EXPECT_EQ(vbgl::decodeVisId(raw, l.triangleBits, l.mode()), glm::uvec2(130, 1151));
     glm::uvec2 other = raw;
     other.y = glm::packHalf2x16(glm::vec2(0.75f, 0.125f));
-    EXPECT_TRUE(vbgl::sameVisId(raw, other, l.mode()));   // one patch, two UVs: one record
-    EXPECT_FALSE(vbgl::sameVisId(raw, other, vbgl::kIdsWide));
+    EXPECT_TRUE(vbgl::sameVisId(raw, raw));
+    EXPECT_FALSE(vbgl::sameVisId(raw, other));  // one patch, two UVs: two generated triangles
+    other = raw;
     other.x ^= 1u;
-    EXPECT_FALSE(vbgl::sameVisId(raw, other, l.mode()));
+    EXPECT_FALSE(vbgl::sameVisId(raw, other));
     EXPECT_THROW(chooseIdLayout(40001, 1u << 17, true), Error);  // fits only the two-word (instance, triangle) form
 }
 

@@ -7,8 +7,10 @@
 // 32-bit ID with the patch in place of the triangle (a plain instance's
 // triangle as before), word 1 the patch UV, the barycentric weights of the
 // patch's corners 0 and 1 (gl_TessCoord.xy), as two 16-bit floats
-// (packHalf2x16; 0 for plain triangles). Word 0 alone names the surface: two
-// samples of one patch at different UVs are one shading record.
+// (packHalf2x16; 0 for plain triangles), at the fragment's centroid. Both
+// words name the record: the samples of one generated triangle in a pixel
+// hold one UV, those of two generated triangles of a patch two (a raster
+// pass shades each generated triangle in a pixel once).
 #ifndef VB_ID_ENCODING_H
 #define VB_ID_ENCODING_H
 #include "prelude.h"
@@ -37,11 +39,9 @@ VB_INLINE uvec2 decodeVisId(uvec2 raw, uint triBits, uint mode) {
     return uvec2(raw.x >> triBits, raw.x & mask);
 }
 
-// Whether two raw samples hold the same surface (one shading record, §3.3).
-VB_INLINE bool sameVisId(uvec2 a, uvec2 b, uint mode) {
-    if (mode == kIdsPatch) return a.x == b.x;
-    return a.x == b.x && a.y == b.y;
-}
+// Whether two raw samples hold the same surface (one shading record, §3.3):
+// both words, in every mode (the narrow mode's second word is 0).
+VB_INLINE bool sameVisId(uvec2 a, uvec2 b) { return a.x == b.x && a.y == b.y; }
 
 VB_NAMESPACE_END
 #endif
