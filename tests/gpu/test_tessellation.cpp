@@ -396,15 +396,22 @@ INSTANTIATE_TEST_SUITE_P(Levels, PatchDecodeTest,
                                            DecodeCase{"adaptive4px", 0, 0, 8, 4.0f, 0.995, false}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// The chord error again: the raster pipelines shade the generated triangles'
-// points, the visibility pipeline the surface's at the UV (moved along its
-// tangent plane onto the pixel centre's ray). Measured at 320x180, level 8:
-// 1 spp PSNR 52.2/53.7 dB (G-buffer/forward), 0.32%/0.30% of pixels over
-// 4/255; 4 spp 42.6/40.7 dB, 1.37%/1.87%, on patch edges and silhouettes
-// (at 4 spp forward shades each generated triangle in a pixel, the other two
-// each patch: G-buffer and forward differ by 1.28% themselves).
-constexpr PictureBound kTessellated1spp{50.0, 0.004};
-constexpr PictureBound kTessellated4spp{40.0, 0.025};
+// The visibility pipeline shades the generated triangle it finds again
+// around the stored UV (shade_record.glsl), as the raster pipelines shade
+// it. Measured at 320x180, level 8: 1 spp PSNR 55.5/61.6 dB (G-buffer/
+// forward), 0.033%/0.031% of pixels over 4/255 (the bound). 4 spp
+// 49.8/50.7 dB, 0.54%/0.53%: the pixel-centre UV of a generated triangle
+// smaller than a pixel, seen at a grazing angle, lies far outside it
+// (measured past 10 times the patch), where the cell around the UV holds
+// other generated triangles; the normal and texture coordinates are still
+// exact there (linear in the weights), the position and the differentials
+// are the nearby triangle's. (Taking the UV at the centroid, in every
+// pipeline alike, would keep it on its triangle; llvmpipe's centroid values
+// of a plane seen at a grazing angle lie 1-2 pixels off the pixel, so the
+// displaced checkerboard differed on 4.3% of pixels: not done.) G-buffer and
+// forward agree on all but 0.002%.
+constexpr PictureBound kTessellated1spp{50.0, 0.001};
+constexpr PictureBound kTessellated4spp{45.0, 0.007};
 
 TEST_F(GpuTest, TessellatedPipelinesAgree) {
     if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
