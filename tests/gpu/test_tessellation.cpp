@@ -426,11 +426,11 @@ TEST_F(GpuTest, TessellatedPipelinesAgree4spp) {
 
 // The grazing checkerboard (gpu_test.h) as displaced patches: a 16 x 16 grid
 // of them, bumps of a quarter unit on a 4-unit wavelength. The visibility
-// pipeline's texture LOD comes from the tangent plane's ray differentials,
-// the raster pipelines' from the generated triangles' 2x2-quad derivatives.
-// Measured at 320x180, level 16: 1 spp PSNR 54.3/53.9 dB (G-buffer/forward),
-// 0.061%/0.064% of pixels over 4/255 (at most 9/255); 4 spp 53.9/53.6 dB,
-// 0.078%/0.082%. Held to the tessellated scene's goal: 0.1%.
+// pipeline's texture LOD comes from the neighbouring pixels' rays on the
+// generated triangle it finds again, the raster pipelines' from the
+// generated triangles' 2x2-quad derivatives. Measured at 320x180, level 16:
+// 1 spp PSNR 54.3/53.9 dB (G-buffer/forward), 0.061%/0.064% of pixels over
+// 4/255 (at most 9/255); 4 spp 54.3/53.9 dB, 0.063%/0.063%. Held to 0.1%.
 constexpr PictureBound kDisplacedChecker{50.0, 0.001};
 
 Scene displacedCheckerboard() {
