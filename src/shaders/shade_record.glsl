@@ -12,9 +12,8 @@
 // A patch's record (paper §5.1; materials with kMapPatches) reruns the
 // domain stage instead: the patch's control points are loaded, and the
 // domain at the generated vertices around the stored UV (shared/patch.h
-// patchCell), or on a walk toward the record's first sample where the UV
-// lies far out, gives back the generated triangle the sample lies on, which
-// is then shaded as the raster passes shade it.
+// patchCell) gives back the generated triangle the sample lies on, which is
+// then shaded as the raster passes shade it.
 #ifndef VB_SHADE_RECORD_GLSL
 #define VB_SHADE_RECORD_GLSL
 #include "intersect.glsl"
@@ -23,7 +22,6 @@
 #include "fragments/light.glsl"
 #include "fragments/brdf.glsl"
 #include "fragments/patch.glsl"
-#include "shared/sample_positions.h"
 
 uint vertexIndex(GpuInstance inst, uint corner, uint triangle) {
     return inst.vertexBase + sceneIndex(inst.indexBase + 3u * triangle + corner);
@@ -88,51 +86,49 @@ struct PatchFind {
     vec3 t0, t1, t2;
     float error;
 };
-const float kPatchFound = 0.01;  // 0.1 pixel
 
-// Tries the generated triangles of the cell around weights `at` (either
-// cut) against the stored weights w; returns where the ray through screen
-// point `toward` meets the plane of the cell's triangle holding `at`.
-vec3 patchTryCell(inout PatchFind f, GpuInstance inst, GpuMaterial mat, Vertex c0, Vertex c1, Vertex c2, vec3 outer,
-                  float inner, vec3 at, vec3 w, vec2 centre, vec2 toward) {
-    PatchCell cell = patchCell(at, outer, inner);
-    ShadedVertex q[4];
-    q[0] = patchVertex(inst, mat, c0, c1, c2, cell.a);
-    q[1] = patchVertex(inst, mat, c0, c1, c2, cell.b);
-    q[2] = patchVertex(inst, mat, c0, c1, c2, cell.c);
-    q[3] = q[2];
-    if (cell.corners == 4u) q[3] = patchVertex(inst, mat, c0, c1, c2, cell.d);
-    vec3 next = at;
-    for (uint cut = 0u; cut < (cell.corners == 4u ? 2u : 1u); ++cut) {
-        uvec3 t = patchCutTriangle(cell, at, cut);
-        vec3 t0 = patchCellCorner(cell, t.x), t1 = patchCellCorner(cell, t.y), t2 = patchCellCorner(cell, t.z);
-        vec3 l = patchTriangleWeights(t0, t1, t2, w);
-        vec4 clip = frame.viewProj * vec4(l.x * q[t.x].local + l.y * q[t.y].local + l.z * q[t.z].local + inst.objectToWorld[3], 1.0);
-        vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - centre;
-        if (dot(d, d) < f.error) {
-            f.error = dot(d, d);
-            f.v0 = q[t.x];
-            f.v1 = q[t.y];
-            f.v2 = q[t.z];
-            f.t0 = t0;
-            f.t1 = t1;
-            f.t2 = t2;
-        }
-        if (cut == 0u) {
-            vec3 r = triangleRay(inst, q[t.x], q[t.y], q[t.z], toward);
-            next = r.x * t0 + r.y * t1 + r.z * t2;
-        }
+// Tries the triangle v0 v1 v2, at weights t0 t1 t2, against the stored
+// weights w.
+void patchTry(inout PatchFind f, GpuInstance inst, ShadedVertex v0, ShadedVertex v1, ShadedVertex v2, vec3 t0, vec3 t1,
+              vec3 t2, vec3 w, vec2 centre) {
+    vec3 l = patchTriangleWeights(t0, t1, t2, w);
+    vec4 clip = frame.viewProj * vec4(l.x * v0.local + l.y * v1.local + l.z * v2.local + inst.objectToWorld[3], 1.0);
+    vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - centre;
+    float error = dot(d, d);
+    if (error < f.error || f.error >= 1e30) {  // the first is taken whatever it is: f is never left unset
+        f.error = error;
+        f.v0 = v0;
+        f.v1 = v1;
+        f.v2 = v2;
+        f.t0 = t0;
+        f.t1 = t1;
+        f.t2 = t2;
     }
-    return next;
 }
 
-// The nearest weights inside the patch.
-vec3 patchInside(vec3 w) {
-    vec3 inside = max(w, vec3(0.0));
-    return inside / max(inside.x + inside.y + inside.z, 1e-30);
+// Tries the generated triangles of the cell around the stored weights w
+// (either cut). Selects, not indexing: the corners stay in registers.
+void patchTryCell(inout PatchFind f, GpuInstance inst, GpuMaterial mat, Vertex c0, Vertex c1, Vertex c2, vec3 outer,
+                  float inner, vec3 w, vec2 centre) {
+    PatchCell cell = patchCell(w, outer, inner);
+    ShadedVertex qa = patchVertex(inst, mat, c0, c1, c2, cell.a);
+    ShadedVertex qb = patchVertex(inst, mat, c0, c1, c2, cell.b);
+    ShadedVertex qc = patchVertex(inst, mat, c0, c1, c2, cell.c);
+    bool quad = cell.corners == 4u;
+    bool first = !quad || patchCutFirst(cell, w, 0u);  // a, b, c, or a, c, d
+    ShadedVertex qd = qc;
+    if (quad) qd = patchVertex(inst, mat, c0, c1, c2, cell.d);
+    ShadedVertex m1 = first ? qb : qc, m2 = first ? qc : qd;
+    vec3 s1 = first ? cell.b : cell.c, s2 = first ? cell.c : cell.d;
+    patchTry(f, inst, qa, m1, m2, cell.a, s1, s2, w, centre);
+    if (quad) {
+        bool other = patchCutFirst(cell, w, 1u);  // a, b, d, or b, c, d
+        patchTry(f, inst, other ? qa : qb, other ? qb : qc, qd, other ? cell.a : cell.b, other ? cell.b : cell.c, cell.d,
+                 w, centre);
+    }
 }
 
-vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWord, ivec2 pixel, uint firstSample) {
+vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWord, ivec2 pixel) {
     Vertex c0 = sceneVertex(vertexIndex(inst, 0u, patchId));
     Vertex c1 = sceneVertex(vertexIndex(inst, 1u, patchId));
     Vertex c2 = sceneVertex(vertexIndex(inst, 2u, patchId));
@@ -158,25 +154,11 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
     vec2 centre = vec2(pixel) + 0.5;
     PatchFind f;
     f.error = 1e30;
-    patchTryCell(f, inst, mat, c0, c1, c2, outer, inner, w, w, centre, centre);
-    // Where the centre is outside the triangle, the UV may lie beyond the
-    // cells next to it: far beyond where a triangle smaller than a pixel is
-    // seen at a grazing angle (measured past 10 times the patch at 4 spp).
-    // The triangle covers the record's first sample, so the search walks
-    // from the patch's nearest point to where that sample's ray meets the
-    // generated triangles' planes, trying each cell on the way. (At the
-    // standard sample positions; elsewhere the walk ends near the sample.)
-    if (frame.samples > 1u && f.error > kPatchFound) {
-        vec2 toward = vec2(pixel) + standardSamplePosition(frame.samples, firstSample);
-        vec3 at = patchInside(w);
-        for (uint step = 0u; f.error > kPatchFound && step < 4u; ++step)
-            at = patchInside(patchTryCell(f, inst, mat, c0, c1, c2, outer, inner, at, w, centre, toward));
-    }
+    patchTryCell(f, inst, mat, c0, c1, c2, outer, inner, w, centre);
     // The UV's own weights in the triangle: normal and texture coordinates
-    // exact also where the triangle is a nearby one. (The centre's ray on
-    // the triangle instead, measured: 1.5% of pixels over 4/255 at 4 spp
-    // against 0.3%: at a grazing angle a triangle within kPatchFound of the
-    // UV's point is not always the sample's.)
+    // exact also where the triangle is a nearby one. (The centre's ray on it
+    // instead, measured in a variant that also searched for the triangles of
+    // far-out UVs: 1.5% of pixels over 4/255 at 4 spp against 0.3%.)
     ShadedVertex v0 = f.v0, v1 = f.v1, v2 = f.v2;
     vec3 ray = triangleRay(inst, v0, v1, v2, centre);
     vec3 b = patchTriangleWeights(f.t0, f.t1, f.t2, w);
@@ -191,12 +173,11 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
 // `material` is the instance's material, passed by the caller as the
 // dispatch's or draw's own (push constant): a uniform load of the material's
 // parameters, as in the raster pipelines, not a gather through the instance.
-// `uvWord` is the sample's second word: a patch's UV (id_encoding.h);
-// `firstSample` the record's first sample.
-vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel, uint firstSample, uint material) {
+// `uvWord` is the sample's second word: a patch's UV (id_encoding.h).
+vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel, uint material) {
     GpuInstance inst = instances[id.x];
     GpuMaterial mat = materials[material];
-    if ((MATERIAL_MAPS & kMapPatches) != 0u) return shadePatchRecord(inst, mat, id.y, uvWord, pixel, firstSample);
+    if ((MATERIAL_MAPS & kMapPatches) != 0u) return shadePatchRecord(inst, mat, id.y, uvWord, pixel);
     // Reload the triangle and rerun the vertex shader on its corners, so the
     // intersection sees the triangle the rasterizer saw (animated foliage too).
     uint i0 = vertexIndex(inst, 0u, id.y), i1 = vertexIndex(inst, 1u, id.y), i2 = vertexIndex(inst, 2u, id.y);

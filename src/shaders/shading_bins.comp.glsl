@@ -33,7 +33,7 @@ void main() {
         uvec2 raw = VB_FETCH(visIds, pixel, first).xy;
         uint weight = 0u;
         for (uint s = 0; s < SAMPLES; ++s) weight += sameVisId(VB_FETCH(visIds, pixel, s).xy, raw) ? 1u : 0u;
-        vec3 c = shadeRecord(decodeSample(raw), raw.y, pixel, first, pc.material);
+        vec3 c = shadeRecord(decodeSample(raw), raw.y, pixel, pc.material);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
         // The target starts as the clear color (every sample background);

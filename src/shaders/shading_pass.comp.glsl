@@ -12,7 +12,7 @@ layout(local_size_x = kTileWidth, local_size_y = kTileHeight) in;  // one tile
 shared uint sRecordCount;
 #include "tile_lights.glsl"
 shared uvec2 sRecordData[kTilePixels * SAMPLES];  // raw visibility sample, then its shaded color (half4)
-shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8 | first sample << 16
+shared uint sRecordPixel[kTilePixels * SAMPLES];  // local pixel | weight << 8
 
 #define TILE_LIGHT_COUNT sLightCount
 #define TILE_POINT_LIGHTS sPointLights
@@ -47,7 +47,7 @@ void main() {
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
         slot[s] = atomicAdd(sRecordCount, 1u);
         sRecordData[slot[s]] = raw[s];
-        sRecordPixel[slot[s]] = local | (weight[s] << 8u) | (s << 16u);
+        sRecordPixel[slot[s]] = local | (weight[s] << 8u);
         recordCount++;
     }
     barrier();
@@ -58,7 +58,7 @@ void main() {
         uint lp = sRecordPixel[r] & 0xFFu;
         ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
         uvec2 rec = sRecordData[r];  // checked by decodeSample above
-        vec3 c = shadeRecord(decodeVisId(rec, frame.triBits, frame.wideIds), rec.y, p, sRecordPixel[r] >> 16u, pc.material);
+        vec3 c = shadeRecord(decodeVisId(rec, frame.triBits, frame.wideIds), rec.y, p, pc.material);
         sRecordData[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
     }
     barrier();

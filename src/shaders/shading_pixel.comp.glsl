@@ -32,7 +32,7 @@ void main() {
         if (weight[s] == 0u) continue;
         uvec2 id = decodeSample(raw[s]);
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
-        vec3 c = shadeRecord(id, raw[s].y, pixel, s, pc.material);
+        vec3 c = shadeRecord(id, raw[s].y, pixel, pc.material);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree exactly.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
         sum += float(weight[s]) * (c - frame.clearColor.rgb);

@@ -7,10 +7,12 @@
 // 32-bit ID with the patch in place of the triangle (a plain instance's
 // triangle as before), word 1 the patch UV, the barycentric weights of the
 // patch's corners 0 and 1 (gl_TessCoord.xy), as two 16-bit floats
-// (packHalf2x16; 0 for plain triangles), at the fragment's centroid. Both
+// (packHalf2x16; 0 for plain triangles), interpolated at the pixel centre
+// (extrapolated where the centre is outside the generated triangle). Both
 // words name the record: the samples of one generated triangle in a pixel
-// hold one UV, those of two generated triangles of a patch two (a raster
-// pass shades each generated triangle in a pixel once).
+// hold one UV, those of two generated triangles of a patch almost always
+// two (a raster pass shades each generated triangle in a pixel once; two
+// that agree on the 16-bit UV are one record, shaded alike).
 #ifndef VB_ID_ENCODING_H
 #define VB_ID_ENCODING_H
 #include "prelude.h"

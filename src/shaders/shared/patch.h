@@ -161,13 +161,20 @@ VB_INLINE PatchCell patchCell(vec3 w, vec3 outer, float inner) {
                      patchRingPoint(n, k + 1.0f, s, b + 1.0f, m - 2.0f), patchRingPoint(n, k + 1.0f, s, b, m - 2.0f));
 }
 
-// The corners (of a, b, c, d: 0-3) of the triangle holding w when the cell
-// is cut along a-c (cut 0) or b-d (cut 1), and w's weights in it.
+// The triangle holding w when the cell is cut along a-c (cut 0: a, b, c or
+// a, c, d) or b-d (cut 1: a, b, d or b, c, d): patchCutFirst says whether it
+// is the first of the two; patchCutTriangle names its corners (of a, b, c,
+// d: 0-3). patchTriangleWeights gives w's weights in a triangle.
 VB_INLINE float patchCross(vec3 o, vec3 p, vec3 q) { return (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x); }
+VB_INLINE bool patchCutFirst(PatchCell q, vec3 w, uint cut) {
+    if (cut == 0u) return patchCross(q.a, q.c, w) * patchCross(q.a, q.c, q.b) >= 0.0f;
+    return patchCross(q.b, q.d, w) * patchCross(q.b, q.d, q.a) >= 0.0f;
+}
 VB_INLINE uvec3 patchCutTriangle(PatchCell q, vec3 w, uint cut) {
     if (q.corners == 3u) return uvec3(0u, 1u, 2u);
-    if (cut == 0u) return patchCross(q.a, q.c, w) * patchCross(q.a, q.c, q.b) >= 0.0f ? uvec3(0u, 1u, 2u) : uvec3(0u, 2u, 3u);
-    return patchCross(q.b, q.d, w) * patchCross(q.b, q.d, q.a) >= 0.0f ? uvec3(0u, 1u, 3u) : uvec3(1u, 2u, 3u);
+    bool first = patchCutFirst(q, w, cut);
+    if (cut == 0u) return first ? uvec3(0u, 1u, 2u) : uvec3(0u, 2u, 3u);
+    return first ? uvec3(0u, 1u, 3u) : uvec3(1u, 2u, 3u);
 }
 VB_INLINE vec3 patchCellCorner(PatchCell q, uint i) { return i == 0u ? q.a : (i == 1u ? q.b : (i == 2u ? q.c : q.d)); }
 VB_INLINE vec3 patchTriangleWeights(vec3 p0, vec3 p1, vec3 p2, vec3 w) {
