@@ -405,11 +405,14 @@ INSTANTIATE_TEST_SUITE_P(Levels, PatchDecodeTest,
 // (measured past 10 times the patch), where the cell around the UV holds
 // other generated triangles; the normal and texture coordinates are still
 // exact there (linear in the weights), the position and the differentials
-// are the nearby triangle's. (Taking the UV at the centroid, in every
-// pipeline alike, would keep it on its triangle; llvmpipe's centroid values
-// of a plane seen at a grazing angle lie 1-2 pixels off the pixel, so the
-// displaced checkerboard differed on 4.3% of pixels: not done.) G-buffer and
-// forward agree on all but 0.002%.
+// are the nearby triangle's. (A walk from the patch toward the record's
+// first sample, trying the cells on the way, found some: 0.31%, but its code
+// cost the shading pass half again, also at 1 spp where it never ran: not
+// kept. Taking the UV at the centroid, in every pipeline alike, would keep
+// it on its triangle; llvmpipe's centroid values of a plane seen at a
+// grazing angle lie 1-2 pixels off the pixel, so the displaced checkerboard
+// differed on 4.3% of pixels: not done.) G-buffer and forward agree on all
+// but 0.002%.
 constexpr PictureBound kTessellated1spp{50.0, 0.001};
 constexpr PictureBound kTessellated4spp{45.0, 0.007};
 
