@@ -279,8 +279,9 @@ inline void expectSamePictures(GpuScene& gs, const FrameSettings& s, const std::
     // apart by what it stores (the visibility buffer's UV, the G-buffer's
     // position and normal); two fragments that store the same are one
     // record, so the counts differ where fragments of a patch nearly agree.
-    if (gs.stats().patches == 0)
+    if (gs.stats().patches == 0) {
         EXPECT_TRUE(vis.shadingCounts == gb.shadingCounts) << label << ": shading-sample counts differ";
+    }
     uint64_t total = 0;
     for (uint32_t c : vis.shadingCounts) total += c;
     EXPECT_GT(total, 0u);
