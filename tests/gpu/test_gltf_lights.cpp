@@ -213,7 +213,9 @@ TEST_F(GpuTest, LightListsCullSpotLightsByTheirCone) {
                 }
             }
         covered += any;
-        if (any) EXPECT_TRUE(gpu.count(3)) << "tile " << t << " lacks the directional light";
+        if (any) {
+            EXPECT_TRUE(gpu.count(3)) << "tile " << t << " lacks the directional light";
+        }
     }
     EXPECT_EQ(missing, 0u) << "lights the cull rule keeps are missing";
     EXPECT_EQ(extra, 0u) << "lights the cull rule drops are listed";

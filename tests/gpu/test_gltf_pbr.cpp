@@ -282,7 +282,9 @@ TEST_F(GpuTest, OcclusionMapDarkensTheAmbientTermOnly) {
         if (lit) c.lights = {frontLight({0, 0, 1.5f}, 0.3f)};
         else c.lights = {{{100, 100, 100}, 1.0f, glm::vec3(1.0f)}};  // reaches nothing
         checkCase(c, {"occlusion"});
-        if (!lit) EXPECT_LT(expected(c, 16, kRow).r, 0.3 * expected(c, 48, kRow).r);  // the shifted map darkens the left
+        if (!lit) {
+            EXPECT_LT(expected(c, 16, kRow).r, 0.3 * expected(c, 48, kRow).r);  // the shifted map darkens the left
+        }
     }
 }
 

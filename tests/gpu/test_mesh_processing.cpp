@@ -40,7 +40,9 @@ void expectSameImages(const OnOff& s, uint32_t samples, const std::string& label
                     pipelineName(k).c_str(), samples, d.psnr, 100.0 * d.fractionOver, kGoldenChannelTolerance,
                     d.maxChannelDiff);
         EXPECT_LE(d.fractionOver, kGoldenMaxDifferingFraction) << label << " " << pipelineName(k);
-        if (identical) EXPECT_EQ(d.maxChannelDiff, 0) << label << " " << pipelineName(k);
+        if (identical) {
+            EXPECT_EQ(d.maxChannelDiff, 0) << label << " " << pipelineName(k);
+        }
     }
 }
 

@@ -41,7 +41,9 @@ TEST(IdLayout, ExtremesRoundTrip) {
         // The chooser accepts exactly up to maxInstance + 1 instances for this split.
         uint64_t meshTris = triBits ? (1ull << triBits) : 1;
         EXPECT_FALSE(chooseIdLayout(uint64_t(maxInstance) + 1, meshTris).wide) << triBits;
-        if (triBits > 0) EXPECT_TRUE(chooseIdLayout(uint64_t(maxInstance) + 2, meshTris).wide) << triBits;
+        if (triBits > 0) {
+            EXPECT_TRUE(chooseIdLayout(uint64_t(maxInstance) + 2, meshTris).wide) << triBits;
+        }
     }
 }
 
