@@ -65,17 +65,10 @@ vec3 triangleRay(GpuInstance inst, ShadedVertex v0, ShadedVertex v1, ShadedVerte
 }
 
 // The domain stage's vertex at weights w, as the raster passes get it
-// (patch.tese.glsl), instance-relative.
+// (patch.tese.glsl), instance-relative: patches are static meshes.
 ShadedVertex patchVertex(GpuInstance inst, GpuMaterial mat, Vertex c0, Vertex c1, Vertex c2, vec3 w) {
     PatchPoint p = patchPoint(c0, c1, c2, w, mat);
-    ShadedVertex v;
-    v.local = mat3(inst.objectToWorld) * p.position;
-    v.position = v.local + inst.objectToWorld[3];
-    v.normal = inst.normalToWorld * p.normal;
-    v.uv = p.uv;
-    v.uv1 = vec2(0.0);
-    v.tangent = vec4(0.0);
-    return v;
+    return ShadeVertex(kVertexStatic, inst, mat, Vertex(p.position, p.normal, p.uv));
 }
 
 // A generated triangle tried as the sample's: its corners, their weights,
