@@ -153,6 +153,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.tessellation = f.features.tessellationShader;
     d.maxTessellationLevel = d.tessellation ? lim.maxTessellationGenerationLevel : 0;
     d.pipelineStatistics = f.features.pipelineStatisticsQuery;
+    d.standardSampleLocations = lim.standardSampleLocations;
     d.robustness2 = robExt && rob.robustBufferAccess2 && f.features.robustBufferAccess;
 
     // Sample counts: every format and usage the pipelines put on a multisampled image.

@@ -48,6 +48,7 @@ struct DeviceInfo {
     bool tessellation = false;      // tessellationShader (patches, paper §5.1)
     uint32_t maxTessellationLevel = 0;  // maxTessellationGenerationLevel
     bool pipelineStatistics = false;    // pipelineStatisticsQuery (counting generated triangles)
+    bool standardSampleLocations = false;  // (where a patch sample's UV is taken, shared/sample_locations.h)
     std::vector<std::string> missing;  // required features or limits this device lacks
 
     std::vector<uint32_t> supportedSampleCounts() const;

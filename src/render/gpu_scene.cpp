@@ -357,7 +357,8 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.vertexAddress = words(vertices_.address());
     f.indexAddress = words(indices_.address());
     f.vertexExtraAddress = words(vertexExtras_ ? vertexExtras_.address() : 0);
-    f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u);
+    f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u) |
+              (ctx_.info().standardSampleLocations ? vbgl::kFlagStandardSamples : 0u);
     f.transparencySeed = s.transparencySeed;
     return f;
 }

@@ -22,6 +22,7 @@
 #include "fragments/light.glsl"
 #include "fragments/brdf.glsl"
 #include "fragments/patch.glsl"
+#include "shared/sample_locations.h"
 
 uint vertexIndex(GpuInstance inst, uint corner, uint triangle) {
     return inst.vertexBase + sceneIndex(inst.indexBase + 3u * triangle + corner);
@@ -72,8 +73,9 @@ ShadedVertex patchVertex(GpuInstance inst, GpuMaterial mat, Vertex c0, Vertex c1
 }
 
 // A generated triangle tried as the sample's: its corners, their weights,
-// and how far its point at the stored weights projects from the pixel
-// centre, in pixels squared (0 for the sample's own triangle, to rounding).
+// and how far its point at the stored weights projects from the nearest of
+// the pixel's sample locations, in pixels squared (0 for the sample's own
+// triangle, to rounding).
 struct PatchFind {
     ShadedVertex v0, v1, v2;
     vec3 t0, t1, t2;
@@ -86,8 +88,13 @@ void patchTry(inout PatchFind f, GpuInstance inst, ShadedVertex v0, ShadedVertex
               vec3 t2, vec3 w, vec2 centre) {
     vec3 l = patchTriangleWeights(t0, t1, t2, w);
     vec4 clip = frame.viewProj * vec4(l.x * v0.local + l.y * v1.local + l.z * v2.local + inst.objectToWorld[3], 1.0);
-    vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - centre;
-    float error = dot(d, d);
+    vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - (centre - 0.5);
+    float error = dot(d - 0.5, d - 0.5);
+    if ((frame.flags & kFlagStandardSamples) != 0u)
+        for (uint s = 0u; s < frame.samples; ++s) {
+            vec2 e = d - standardSampleLocation(frame.samples, s);
+            error = min(error, dot(e, e));
+        }
     if (error < f.error || f.error >= 1e30) {  // the first is taken whatever it is: f is never left unset
         f.error = error;
         f.v0 = v0;
@@ -134,29 +141,23 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
     float top = frame.tessMaxLevel;
     vec3 outer = vec3(patchSpacedLevel(e0, top), patchSpacedLevel(e1, top), patchSpacedLevel(e2, top));
     float inner = patchSpacedLevel(max(max(e0, e1), e2), top);
-    // The stored UV is the pixel centre's on the sample's generated triangle
-    // (extrapolated where the centre is outside it), as the raster passes
-    // interpolate there. The generated vertices around it, through the
-    // domain stage, give that triangle back: of the two cuts, the one whose
-    // point at the UV projects onto the pixel centre (the other folds off
-    // the centre's ray where the quad is not flat). Normal and texture
-    // coordinates are linear in the weights, exact at the UV whichever
-    // triangle; the triangle gives the position and, with the neighbouring
-    // centres' rays, the differentials.
+    // The stored UV is that of the fragment's first covered sample, on its
+    // generated triangle (visibility_pass.frag.glsl). The generated vertices
+    // around it, through the domain stage, give that triangle back: of the
+    // two cuts, the one whose point at the UV projects onto one of the
+    // pixel's samples (the other folds off the sample's ray where the quad is
+    // not flat). Then the triangle is shaded as the raster passes shade it:
+    // at the pixel centre's ray, extrapolated where the centre is outside it,
+    // with the neighbouring centres' rays for the differentials.
     vec3 w = patchWeights(unpackHalf2x16(uvWord));
     vec2 centre = vec2(pixel) + 0.5;
     PatchFind f;
     f.error = 1e30;
     patchTryCell(f, inst, mat, c0, c1, c2, outer, inner, w, centre);
-    // The UV's own weights in the triangle: normal and texture coordinates
-    // exact also where the triangle is a nearby one. (The centre's ray on it
-    // instead, measured in a variant that also searched for the triangles of
-    // far-out UVs: 1.5% of pixels over 4/255 at 4 spp against 0.3%.)
     ShadedVertex v0 = f.v0, v1 = f.v1, v2 = f.v2;
-    vec3 ray = triangleRay(inst, v0, v1, v2, centre);
-    vec3 b = patchTriangleWeights(f.t0, f.t1, f.t2, w);
-    vec3 bx = b + triangleRay(inst, v0, v1, v2, centre + vec2(1, 0)) - ray;
-    vec3 by = b + triangleRay(inst, v0, v1, v2, centre + vec2(0, 1)) - ray;
+    vec3 b = triangleRay(inst, v0, v1, v2, centre);
+    vec3 bx = triangleRay(inst, v0, v1, v2, centre + vec2(1, 0));
+    vec3 by = triangleRay(inst, v0, v1, v2, centre + vec2(0, 1));
 #ifndef NO_BARYCENTRICS
     if ((frame.flags & kFlagBarycentrics) != 0u) barycentrics[pixel.y * frame.width + pixel.x] = w.yz;
 #endif

@@ -11,10 +11,25 @@
 #define PATCH 0
 #endif
 #if PATCH
-// patch.tese.glsl: at the pixel centre, where the raster passes interpolate
-// (shade_record.glsl).
+#include "shared/sample_locations.h"
+// patch.tese.glsl: at the pixel centre, where the raster passes interpolate.
 layout(location = 2) in vec2 inPatchUv;
 layout(location = 3) in float inPatch;  // a whole number (patch.tese.glsl)
+
+// The UV at the fragment's first covered sample, which lies on its generated
+// triangle; the centre's is extrapolated where a triangle smaller than the
+// pixel leaves the centre out (far out at grazing angles), and the deferred
+// pass finds the triangle around the UV (shade_record.glsl). uv/w and 1/w are
+// affine in the screen, so the quad's fine differences step them exactly.
+vec2 patchUvAtFirstSample() {
+    vec3 q = vec3(inPatchUv, 1.0) * gl_FragCoord.w;
+    vec3 qx = dFdxFine(q), qy = dFdyFine(q);
+    vec2 o = vec2(0.0);  // the centre, where the sample locations are not known
+    if ((frame.flags & kFlagStandardSamples) != 0u)
+        o = standardSampleLocation(frame.samples, uint(findLSB(uint(gl_SampleMaskIn[0])))) - 0.5;
+    q += qx * o.x + qy * o.y;
+    return q.xy / q.z;
+}
 #endif
 #if MASKED
 #include "fragments/vertex.glsl"
@@ -52,6 +67,9 @@ uvec2 corrupted(uvec2 id) {
 }
 
 void main() {
+#if PATCH && !DEPTH_ONLY
+    vec2 patchUv = patchUvAtFirstSample();  // before any discard: the quad's differences
+#endif
 #if STOCHASTIC
     float alpha = surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv));
     uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, uint(gl_PrimitiveID),
@@ -69,7 +87,7 @@ void main() {
 #endif
     id = CORRUPT_IDS ? corrupted(id) : id;
 #if PATCH
-    id.y = packHalf2x16(inPatchUv);
+    id.y = packHalf2x16(patchUv);
 #endif
     outId = uvec4(id, 0u, 0u);
 #endif

@@ -19,10 +19,6 @@ namespace {
 
 constexpr PictureBound kVsPaper{50.0, 0.0};  // not one pixel over 4/255
 constexpr PictureBound kCrossPipeline{40.0, 0.001};
-// Patches (paper §5.1) at 4 spp: a generated triangle smaller than a pixel
-// is found again only near its pixel-centre UV (tests/gpu/test_tessellation.cpp
-// measures it: 0.03% at 1 spp, within kCrossPipeline; 0.54% at 4 spp).
-constexpr PictureBound kCrossPipelinePatches{45.0, 0.007};
 
 class ShadingStrategyTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
 
@@ -54,7 +50,6 @@ TEST_P(ShadingStrategyTest, SameRecordsAndPictures) {
         struct Pair { const char* what; const Rgba8Image* other; PictureBound bound; };
         for (Pair p : {Pair{"paper", &paper, kVsPaper}, Pair{"gbuffer", &gbuffer, kCrossPipeline},
                        Pair{"forward", &forward, kCrossPipeline}}) {
-            if (p.other != &paper && c.scene == "tessellated" && c.samples > 1) p.bound = kCrossPipelinePatches;
             ImageDifference d = compareImages(img, *p.other, kChannelThreshold);
             std::printf("[strategies] %s vs %s: PSNR %.2f dB, %.4f%% over %d/255 (max %d)\n", name.c_str(), p.what,
                         d.psnr, 100.0 * d.fractionOver, kChannelThreshold, d.maxChannelDiff);

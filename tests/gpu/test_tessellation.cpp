@@ -18,6 +18,7 @@
 
 #include "gpu_test.h"
 #include "raycast.h"
+#include "reference_renderer.h"
 #include "scene/procgen.h"
 #include "shared/patch.h"
 
@@ -101,8 +102,11 @@ float edgeLevel(const FrameConstants& fc, glm::vec3 a, glm::vec3 b) {
 // world space: the patch's levels as the hull stage sets them, the cell of
 // generated vertices around the weights (shared/patch.h), their domain
 // points, and of the cell's two cuts the triangle whose point at the weights
-// projects nearest `pixelCentre` (the cut is the implementation's).
-glm::vec3 generatedPoint(const Scene& scene, const FrameConstants& fc, glm::uvec2 id, glm::vec2 uv, glm::vec2 pixelCentre) {
+// projects nearest one of `targets`, screen points (the cut is the
+// implementation's): the pixel's sample locations, where the visibility pass
+// takes the UV. `distance` gets how far from the nearest, in pixels.
+glm::vec3 generatedPoint(const Scene& scene, const FrameConstants& fc, glm::uvec2 id, glm::vec2 uv,
+                         const std::vector<glm::vec2>& targets, float* distance = nullptr) {
     const Instance& inst = scene.instances[id.x];
     const Mesh& mesh = scene.meshes[inst.mesh];
     glm::vec3 c[3];
@@ -123,9 +127,11 @@ glm::vec3 generatedPoint(const Scene& scene, const FrameConstants& fc, glm::uvec
         for (int i = 0; i < 3; ++i) p += l[i] * domainPoint(scene, id, glm::vec2(corner[i]));
         const glm::vec4 clip = fc.viewProj * glm::vec4(p, 1);
         const glm::vec2 at = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(fc.width, fc.height);
-        const float error = glm::dot(at - pixelCentre, at - pixelCentre);
+        float error = 1e30f;
+        for (glm::vec2 t : targets) error = std::min(error, glm::dot(at - t, at - t));
         if (error < bestError) bestError = error, best = p;
     }
+    if (distance) *distance = std::sqrt(bestError);
     return best;
 }
 
@@ -231,7 +237,9 @@ TEST(PatchCell, FindsTheGeneratedTriangleHoldingTheWeights) {
             }
         }
         EXPECT_EQ(wrong, 0u) << "level " << n;
-        if (n >= 3) EXPECT_GT(corners, 0u) << "level " << n;
+        if (n >= 3) {
+            EXPECT_GT(corners, 0u) << "level " << n;
+        }
     }
 }
 
@@ -375,7 +383,7 @@ TEST_P(PatchDecodeTest, DomainPointsLandOnTheDepth) {
             glm::uvec2 id = f.readback.ids[i];
             if (id.x == vbgl::kBackgroundId) continue;
             const glm::vec2 centre(float(x) + 0.5f, float(y) + 0.5f);
-            glm::vec4 clip = fc.viewProj * glm::vec4(generatedPoint(scene, fc, id, f.readback.patchUv[i], centre), 1.0f);
+            glm::vec4 clip = fc.viewProj * glm::vec4(generatedPoint(scene, fc, id, f.readback.patchUv[i], {centre}), 1.0f);
             double err = std::abs(double(clip.z / clip.w) - double(depth[i]));
             covered++;
             within += err <= 1e-4;
@@ -396,25 +404,57 @@ INSTANTIATE_TEST_SUITE_P(Levels, PatchDecodeTest,
                                            DecodeCase{"adaptive4px", 0, 0, 8, 4.0f, 0.995, false}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// At 4 spp the visibility pass stores the UV of the fragment's first covered
+// sample (visibility_pass.frag.glsl), not the pixel centre's, which a
+// generated triangle smaller than the pixel extrapolates. Each covered
+// sample's generated point at its stored UV then lands on one of its pixel's
+// standard sample locations, within 1/64 px for >= 99.5% of covered samples
+// (the UV's half-float rounding moves it along the triangle). Measured at
+// 320x180, level 8: 99.97%. (The pixel centre's UV stored instead: 37.9%.)
+TEST_F(GpuTest, PatchUvsLieOnACoveredSample4spp) {
+    if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
+    if (!gpu().info().standardSampleLocations) GTEST_SKIP() << "sample locations not the standard ones";
+    VB_REQUIRE_SAMPLES(4);
+    const Scene& scene = tessellated();
+    FrameSettings s = smallFrame(scene, 4);
+    RenderedFrame f = renderVisibility(scene, s);
+    const FrameConstants fc = f.scene->frameConstants(s);
+    const auto locations = ref::standardSampleLocations(4);
+    uint64_t covered = 0, within = 0;
+    float worst = 0;
+    for (uint32_t y = 0; y < s.height; ++y)
+        for (uint32_t x = 0; x < s.width; ++x) {
+            std::vector<glm::vec2> targets;
+            for (glm::dvec2 l : locations) targets.push_back(glm::vec2(x, y) + glm::vec2(l));
+            for (uint32_t k = 0; k < 4; ++k) {
+                const size_t i = (size_t(y) * s.width + x) * 4 + k;
+                if (f.readback.ids[i].x == vbgl::kBackgroundId) continue;
+                float d = 0;
+                generatedPoint(scene, fc, f.readback.ids[i], f.readback.patchUv[i], targets, &d);
+                covered++;
+                within += d <= 1.0f / 64.0f;
+                worst = std::max(worst, d);
+            }
+        }
+    ASSERT_GT(covered, uint64_t(s.width) * s.height);
+    const double fraction = double(within) / double(covered);
+    std::printf("[patch samples] 4 spp: %.3f%% of %llu covered samples' UVs within 1/64 px of a sample location (worst %.3f px)\n",
+                100.0 * fraction, (unsigned long long)covered, worst);
+    EXPECT_GE(fraction, 0.995);
+}
+
 // The visibility pipeline shades the generated triangle it finds again
 // around the stored UV (shade_record.glsl), as the raster pipelines shade
-// it. Measured at 320x180, level 8: 1 spp PSNR 55.5/61.6 dB (G-buffer/
-// forward), 0.033%/0.031% of pixels over 4/255 (the bound). 4 spp
-// 49.8/50.7 dB, 0.54%/0.53%: the pixel-centre UV of a generated triangle
-// smaller than a pixel, seen at a grazing angle, lies far outside it
-// (measured past 10 times the patch), where the cell around the UV holds
-// other generated triangles; the normal and texture coordinates are still
-// exact there (linear in the weights), the position and the differentials
-// are the nearby triangle's. (A walk from the patch toward the record's
-// first sample, trying the cells on the way, found some: 0.31%, but its code
-// cost the shading pass half again, also at 1 spp where it never ran: not
-// kept. Taking the UV at the centroid, in every pipeline alike, would keep
-// it on its triangle; llvmpipe's centroid values of a plane seen at a
-// grazing angle lie 1-2 pixels off the pixel, so the displaced checkerboard
-// differed on 4.3% of pixels: not done.) G-buffer and forward agree on all
-// but 0.002%.
+// it. Measured at 320x180, level 8: 1 spp PSNR 55.6/61.9 dB (G-buffer/
+// forward), 0.033%/0.031% of pixels over 4/255; 4 spp 50.2/51.2 dB,
+// 0.073%/0.076%; G-buffer and forward agree on all but 0.002%. Held to the
+// issue's 0.1%. (With the pixel centre's UV stored instead of the first
+// covered sample's, 4 spp measured 0.54%: the centre's UV of a generated
+// triangle smaller than a pixel, seen at a grazing angle, lies far outside
+// it, measured past 10 times the patch, where the cell around it holds other
+// triangles.)
 constexpr PictureBound kTessellated1spp{50.0, 0.001};
-constexpr PictureBound kTessellated4spp{45.0, 0.007};
+constexpr PictureBound kTessellated4spp{45.0, 0.001};
 
 TEST_F(GpuTest, TessellatedPipelinesAgree) {
     if (!gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
@@ -432,8 +472,8 @@ TEST_F(GpuTest, TessellatedPipelinesAgree4spp) {
 // pipeline's texture LOD comes from the neighbouring pixels' rays on the
 // generated triangle it finds again, the raster pipelines' from the
 // generated triangles' 2x2-quad derivatives. Measured at 320x180, level 16:
-// 1 spp PSNR 54.3/53.9 dB (G-buffer/forward), 0.061%/0.064% of pixels over
-// 4/255 (at most 9/255); 4 spp 54.3/53.9 dB, 0.063%/0.063%. Held to 0.1%.
+// 1 spp PSNR 56.4/55.8 dB (G-buffer/forward), no pixel over 4/255; 4 spp
+// the same. Held to 0.1%, the plain path's bound.
 constexpr PictureBound kDisplacedChecker{50.0, 0.001};
 
 Scene displacedCheckerboard() {

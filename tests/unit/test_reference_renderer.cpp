@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "reference_renderer.h"
+#include "shared/sample_locations.h"
 
 namespace vb::test {
 namespace {
@@ -36,6 +37,16 @@ TEST(ReferenceRenderer, StandardSampleLocationsAreTheSpecsTable) {
         EXPECT_NEAR(mean.y, 0.5, 0.07) << n;
     }
     EXPECT_THROW(ref::standardSampleLocations(3), std::invalid_argument);
+}
+
+// The shaders' packed copy (shared/sample_locations.h) against the table.
+TEST(ReferenceRenderer, SharedSampleLocationsAreTheTable) {
+    for (uint32_t n : {1u, 2u, 4u, 8u, 16u}) {
+        const auto l = ref::standardSampleLocations(n);
+        for (uint32_t s = 0; s < n; ++s) {
+            EXPECT_EQ(glm::dvec2(vbgl::standardSampleLocation(n, s)), l[s]) << n << " samples, sample " << s;
+        }
+    }
 }
 
 TEST(ReferenceRenderer, LodIsLog2OfTheLongerGradientInTexels) {

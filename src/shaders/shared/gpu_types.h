@@ -29,6 +29,8 @@ VB_CONST uint kCullTilesPerGroup = 64u;
 // FrameConstants.flags
 VB_CONST uint kFlagShadingStats = 1u;   // write per-pixel shading-sample counts
 VB_CONST uint kFlagBarycentrics = 2u;   // write per-pixel barycentrics (1 sample per pixel)
+// The device uses the standard sample locations (shared/sample_locations.h).
+VB_CONST uint kFlagStandardSamples = 4u;
 
 // One mesh vertex, as the vertex buffer holds it (scene/scene.h uses it as vb::Vertex).
 struct Vertex {

@@ -7,8 +7,9 @@
 // 32-bit ID with the patch in place of the triangle (a plain instance's
 // triangle as before), word 1 the patch UV, the barycentric weights of the
 // patch's corners 0 and 1 (gl_TessCoord.xy), as two 16-bit floats
-// (packHalf2x16; 0 for plain triangles), interpolated at the pixel centre
-// (extrapolated where the centre is outside the generated triangle). Both
+// (packHalf2x16; 0 for plain triangles), at the fragment's first covered
+// sample, a point on its generated triangle (the pixel centre at 1 spp, or
+// on devices without the standard sample locations). Both
 // words name the record: the samples of one generated triangle in a pixel
 // hold one UV, those of two generated triangles of a patch almost always
 // two (a raster pass shades each generated triangle in a pixel once; two
