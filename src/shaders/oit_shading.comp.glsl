@@ -12,6 +12,7 @@
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = kSpecSurfaceShader) const uint SURFACE_SHADER = 0;
 layout(constant_id = kSpecVertexShader) const uint VERTEX_SHADER = 0;
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
 layout(set = kSetPass, binding = kBindOitHeads, scalar) readonly buffer Heads { uint heads[]; };
 layout(set = kSetPass, binding = kBindOitNodes, scalar) readonly buffer Nodes { OitNode nodes[]; };
 layout(set = kSetPass, binding = kBindOitWork, scalar) readonly buffer Work { WorklistHeader header; MaterialWork work[]; };

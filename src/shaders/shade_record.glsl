@@ -5,7 +5,8 @@
 // the tile's lights give the color. The includer defines SURFACE_SHADER,
 // VERTEX_SHADER, TILE_LIGHT_COUNT, TILE_POINT_LIGHTS, TILE_SPOT_LIGHTS (the
 // list's counts, gpu_types.h) and TILE_LIGHT(i) (the i-th light of the
-// tile's list: group-shared or straight from the list) and binds the
+// tile's list: group-shared or straight from the list) and SAMPLES (the
+// specialization constant of the sample count) and binds the
 // barycentrics buffer, unless it defines NO_BARYCENTRICS (the record is not
 // the pixel's opaque surface).
 //
@@ -91,8 +92,8 @@ void patchTry(inout PatchFind f, GpuInstance inst, ShadedVertex v0, ShadedVertex
     vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - (centre - 0.5);
     float error = dot(d - 0.5, d - 0.5);
     if ((frame.flags & kFlagStandardSamples) != 0u)
-        for (uint s = 0u; s < frame.samples; ++s) {
-            vec2 e = d - standardSampleLocation(frame.samples, s);
+        for (uint s = 0u; s < SAMPLES; ++s) {  // unrolled, the locations constants
+            vec2 e = d - standardSampleLocation(SAMPLES, s);
             error = min(error, dot(e, e));
         }
     if (error < f.error || f.error >= 1e30) {  // the first is taken whatever it is: f is never left unset

@@ -79,7 +79,7 @@ void OitShadingPass::build(const FrameGraph& g) {
         MaterialKernel key = materialKernel(mat);
         if (kernels_.count(key)) continue;
         Pipeline p(ctx_.device(), sets, sizeof(ShadingPush));
-        p.createCompute(spv::oit_shading_comp, scene_.specConstants(mat));
+        p.createCompute(spv::oit_shading_comp, scene_.specConstants(mat).set(kSpecSamples, settings_.samples));
         kernels_.emplace(key, std::move(p));
     }
     pool_ = DescriptorPool(ctx_.device(), 1);
