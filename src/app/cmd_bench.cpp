@@ -93,17 +93,22 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         o.width = 160, o.height = 90, o.frames = 2, o.warmup = 1;
     }
     // The visibility pipeline runs once per shading strategy, as a pipeline of its own.
+    // And every pipeline once per culling mode, interleaved with the others.
     std::vector<PipelineKind> kinds;
     std::vector<ShadingStrategy> strategies;
+    std::vector<Culling> cullings;
     if (o.shading.empty()) throw Error("--shading: name at least one strategy");
-    for (auto& p : o.pipelines) {
-        PipelineKind k = parsePipeline(p);
-        if (k != PipelineKind::Visibility) {
-            kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
-            continue;
+    if (o.culling.empty()) throw Error("--culling: name at least one mode");
+    for (auto& c : o.culling)
+        for (auto& p : o.pipelines) {
+            PipelineKind k = parsePipeline(p);
+            if (k != PipelineKind::Visibility) {
+                kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
+                cullings.push_back(parseCulling(c));
+                continue;
+            }
+            for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(parseCulling(c));
         }
-        for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s));
-    }
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
     // Every pipeline draws its scenes' transparent surfaces sorted; each other
     // method runs once more, in every pipeline that has it at the sample
@@ -126,6 +131,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
 
     Context ctx(contextOptions(common, o.scenes));
     const DeviceInfo& dev = ctx.info();
+    for (Culling c : cullings) checkCulling(dev, c);
     std::vector<uint32_t> samples, skipped;
     for (uint32_t s : o.samples) (dev.supportsSamples(s) ? samples : skipped).push_back(s);
     if (samples.empty()) ctx.requireSamples(o.samples.front());  // names what is supported
@@ -152,6 +158,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["pipelines"] = o.pipelines;
     j["shading"] = o.shading;
     j["transparency"] = o.transparency;
+    j["culling"] = o.culling;
     j["material_sweep"] = o.materialSweep;
     j["mesh_processing"] = common.meshProcessing;
     j["command_line"] = common.commandLine;
@@ -219,9 +226,11 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 std::vector<TransparencyMethod> methods;
                 for (size_t k = 0; k < kinds.size(); ++k) {
                     fs.shading = strategies[k];
+                    fs.culling = cullings[k];
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
                     methods.push_back(TransparencyMethod::Sorted);
                 }
+                fs.culling = cullings.front();
                 // The other methods with the default shading strategy.
                 for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
                     for (const std::string& name : o.pipelines)
@@ -258,6 +267,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     if (gpuScene.hasTransparency() && r.name() != "depth") p["transparency"] = transparencyName(methods[k]);
                     if (auto oit = readOit(ctx, r, false))
                         p["transparent_lists"] = transparentListsJson(*oit);
+                    p["culling"] = cullingJson(ctx, r);
                     p["frame_median_ms"] = timings[k].frame();
                     p["passes"] = passStats(timings[k]);
                     nlohmann::json res = nlohmann::json::array();

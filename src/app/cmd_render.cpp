@@ -60,6 +60,22 @@ nlohmann::json transparentListsJson(const OitReadback& oit) {
             {"overflow_pixels", oit.overflowPixels}};
 }
 
+nlohmann::json cullingJson(const Context& ctx, const Renderer& r) {
+    nlohmann::json j = {{"mode", cullingName(r.settings().culling)}};
+    const Buffer* b = r.cullStats();
+    if (!b) return j;
+    const vbgl::CullStats s = readBufferAs<vbgl::CullStats>(ctx, *b).at(0);
+    j["clusters"] = s.clusters;
+    j["triangles"] = s.triangles;
+    j["frustum_culled_clusters"] = s.frustumClusters;
+    j["frustum_culled_triangles"] = s.frustumTriangles;
+    j["cone_culled_clusters"] = s.coneClusters;
+    j["cone_culled_triangles"] = s.coneTriangles;
+    j["drawn_clusters"] = s.drawnClusters;
+    j["drawn_triangles"] = s.drawnTriangles;
+    return j;
+}
+
 int runRender(const CommonOptions& common, const RenderOptions& o) {
     if (o.samples != 1 && o.samples != 2 && o.samples != 4 && o.samples != 8)
         throw Error(fmt::format("--samples {}: must be 1, 2, 4 or 8", o.samples));
@@ -95,6 +111,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.oitNodesPerPixel = o.oitNodesPerPixel;
     fs.tessLevel = o.tessLevel;
     fs.tessEdgePixels = o.tessEdgePixels;
+    fs.culling = parseCulling(o.culling);
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 
@@ -191,6 +208,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
                 for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, total += c;
                 p["shading_samples_per_covered_pixel"] = covered ? double(total) / double(covered) : 0.0;
             }
+            p["culling"] = cullingJson(ctx, *renderers[k]);
             pipelines.push_back(p);
         }
         if (visibility) {

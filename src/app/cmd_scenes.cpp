@@ -34,6 +34,8 @@ int runScenes(const CommonOptions& common, const std::vector<std::string>& names
         fmt::print("  {:<22} {}\n", "unique triangles", versus(s.uniqueTriangles, opt(&PaperStats::uniqueTriangles)));
         fmt::print("  {:<22} {}\n", "rasterized triangles", versus(s.rasterizedTriangles, opt(&PaperStats::rasterizedTriangles)));
         fmt::print("  {:<22} {:>12}\n", "instances", s.instances);
+        fmt::print("  {:<22} {:>12}  (unique; {} rasterized, at most {} triangles and {} vertices each)\n", "clusters",
+                   s.clusters, s.rasterizedClusters, vbgl::kClusterTriangles, vbgl::kClusterVertices);
         if (s.patches) {
             const float l = float(kDefaultTessLevel);
             fmt::print("  {:<22} {:>12}  (rasterized, of the triangles above)\n", "patches", s.patches);

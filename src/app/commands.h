@@ -15,6 +15,7 @@
 
 namespace vb {
 struct OitReadback;
+class Renderer;
 }
 
 namespace vb::app {
@@ -39,6 +40,7 @@ struct RenderOptions {
     uint32_t warmup = 0, frames = 1;
     uint32_t tessLevel = 8;       // patches (paper §5.1): FrameSettings::tessLevel
     float tessEdgePixels = 0.0f;  // > 0: adaptive levels (FrameSettings::tessEdgePixels)
+    std::string culling = "off";  // FrameSettings::culling
 };
 
 struct BenchOptions {
@@ -56,6 +58,7 @@ struct BenchOptions {
     // Scenes with patches run once per level (and sample count); others once.
     std::vector<uint32_t> tessLevels = {8};
     float tessEdgePixels = 0.0f;  // > 0: one more run per sample count with adaptive levels
+    std::vector<std::string> culling = {"off"};  // every pipeline once per mode
 };
 
 int runInfo(const CommonOptions& common);
@@ -71,6 +74,8 @@ Camera cameraFor(const Scene& scene, const std::string& cameraFile);
 ContextOptions contextOptions(const CommonOptions& common, const std::vector<std::string>& scenes = {});
 // --stats and bench.json: the oit method's lists, the overflow policy at work.
 nlohmann::json transparentListsJson(const OitReadback& lists);
+// --stats and bench.json: the culling mode and, where on, what the last frame's culling counted.
+nlohmann::json cullingJson(const Context& ctx, const Renderer& renderer);
 // loadScene with the common options (--mesh-processing).
 Scene loadScene(const CommonOptions& common, const std::string& nameOrPath);
 

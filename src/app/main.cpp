@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "app/commands.h"
+#include "render/culling.h"
 
 using namespace vb::app;
 
@@ -17,7 +18,9 @@ int main(int argc, char** argv) {
     auto addMeshProcessing = [&](CLI::App* cmd) {
         cmd->add_option("--mesh-processing", meshProcessing,
                         "glTF files: weld identical vertices, then vertex-cache and vertex-fetch order every mesh "
-                        "(meshoptimizer); off: meshes as the file stores them. Procedural scenes are never processed")
+                        "(meshoptimizer), then group the triangles into clusters; off: triangles as the file stores them, "
+                        "clusters of consecutive triangles. Procedural scenes are clustered, not welded or reordered "
+                        "for the cache")
             ->check(CLI::IsMember({"on", "off"}))
             ->capture_default_str();
     };
@@ -73,6 +76,12 @@ int main(int argc, char** argv) {
     render->add_option("--tess-edge", ro.tessEdgePixels,
                        "patches: adaptive levels aiming at generated edges this many pixels long (0: --tess-level)")
         ->check(CLI::NonNegativeNumber);
+    render->add_option("--culling", ro.culling,
+                       fmt::format("cluster culling before every raster pass: {} (frustum: clusters outside the view "
+                                   "frustum or facing away are not drawn)",
+                                   fmt::join(vb::cullingNames(), "|")))
+        ->check(CLI::IsMember(vb::cullingNames()))
+        ->capture_default_str();
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -110,6 +119,12 @@ int main(int argc, char** argv) {
     bench->add_option("--tess-edge", bo.tessEdgePixels,
                       "scenes with patches: also an adaptive run aiming at edges this many pixels long")
         ->check(CLI::NonNegativeNumber);
+    bench->add_option("--culling", bo.culling,
+                      fmt::format("cluster culling modes ({}): every pipeline runs once per mode, interleaved",
+                                  fmt::join(vb::cullingNames(), "|")))
+        ->delimiter(',')
+        ->check(CLI::IsMember(vb::cullingNames()))
+        ->capture_default_str();
     bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--height", bo.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--warmup", bo.warmup, "untimed frames per pipeline first")->capture_default_str();
@@ -147,6 +162,9 @@ int main(int argc, char** argv) {
     view->add_option("--tess-level", vo.tessLevel, "patches (paper §5.1): tessellation level")->capture_default_str();
     view->add_option("--tess-edge", vo.tessEdgePixels, "patches: adaptive levels aiming at edges this many pixels long")
         ->check(CLI::NonNegativeNumber);
+    view->add_option("--culling", vo.culling, fmt::format("cluster culling: {}", fmt::join(vb::cullingNames(), "|")))
+        ->check(CLI::IsMember(vb::cullingNames()))
+        ->capture_default_str();
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();

@@ -148,6 +148,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     if (!f.features.geometryShader) d.missing.push_back("geometryShader (gl_PrimitiveID in fragment shaders)");
     if (!d.timestamps) d.missing.push_back("timestamps on the graphics queue");
     d.multiDrawIndirect = f.features.multiDrawIndirect;
+    d.drawIndirectFirstInstance = f.features.drawIndirectFirstInstance;
     d.fragmentStores = f.features.fragmentStoresAndAtomics;
     d.sampleRateShading = f.features.sampleRateShading;
     d.tessellation = f.features.tessellationShader;
@@ -321,6 +322,7 @@ void Context::init(const ContextOptions& options) {
     VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
+    f.features.drawIndirectFirstInstance = info_.drawIndirectFirstInstance;
     f.features.fragmentStoresAndAtomics = info_.fragmentStores;
     f.features.sampleRateShading = info_.sampleRateShading;
     f.features.tessellationShader = info_.tessellation;

@@ -43,6 +43,7 @@ struct DeviceInfo {
     uint32_t subgroupSize = 0;
     bool robustness2 = false;
     bool multiDrawIndirect = false;
+    bool drawIndirectFirstInstance = false;  // (cluster draws carry their first triangle there)
     bool fragmentStores = false;    // fragmentStoresAndAtomics (the material-depth shading strategy)
     bool sampleRateShading = false; // (its material depth at more than 1 sample per pixel)
     bool tessellation = false;      // tessellationShader (patches, paper §5.1)

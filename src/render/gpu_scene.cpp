@@ -5,7 +5,10 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/clusters.h"
 
 namespace vb {
 
@@ -155,6 +158,23 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     if (geometryByAddress_) geometryPlaceholder_ = uploadVector(ctx, std::vector<Vertex>{}, storage, "geometry placeholder");
     if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT, "vertex extras");
 
+    // Clusters: the mesh's own, or for a mesh made without them (by hand),
+    // runs of its triangles as they are.
+    std::vector<vbgl::Cluster> clusters;
+    std::vector<uint32_t> clusterBase, clusterCount;
+    for (const Mesh& m : scene.meshes) {
+        clusterBase.push_back(uint32_t(clusters.size()));
+        if (m.clusters.empty() && !m.indices.empty()) {
+            Mesh scanned = m;
+            buildClusters(scanned, ClusterOrder::Keep);
+            clusters.insert(clusters.end(), scanned.clusters.begin(), scanned.clusters.end());
+        } else {
+            clusters.insert(clusters.end(), m.clusters.begin(), m.clusters.end());
+        }
+        clusterCount.push_back(uint32_t(clusters.size()) - clusterBase.back());
+    }
+    std::vector<vbgl::ClusterSlot> slots;
+
     std::vector<GpuInstance> instances;
     std::set<uint32_t> used, transparentUsed;
     for (uint32_t i = 0; i < scene.instances.size(); ++i) {
@@ -179,11 +199,25 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         // glTF (and every scene here) winds front faces counter-clockwise; the
         // y-flipped projection keeps that orientation in framebuffer space.
         bool mirrored = glm::determinant(glm::mat3(in.transform)) < 0.0f;
-        draws_.push_back({g.triangleCount * 3, g.indexBase, int32_t(g.vertexBase), i,
-                          scene.materials[in.material].doubleSided ? VkCullModeFlags(VK_CULL_MODE_NONE)
-                                                                   : VkCullModeFlags(VK_CULL_MODE_BACK_BIT),
-                          mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE});
+        const Material& mat = scene.materials[in.material];
+        Draw d{g.triangleCount * 3, g.indexBase, int32_t(g.vertexBase), i,
+               mat.doubleSided ? VkCullModeFlags(VK_CULL_MODE_NONE) : VkCullModeFlags(VK_CULL_MODE_BACK_BIT),
+               mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE};
+        if (!mat.blend && !mat.patches) {
+            // The cone may cull where back faces are culled and the vertices stay put.
+            const uint32_t flags = !mat.doubleSided && mat.vertex == VertexShader::Static ? vbgl::kSlotConeTest : 0u;
+            d.firstSlot = uint32_t(slots.size());
+            d.slotCount = clusterCount[in.mesh];
+            for (uint32_t c = 0; c < d.slotCount; ++c) slots.push_back({i, clusterBase[in.mesh] + c, flags, 0});
+        }
+        draws_.push_back(d);
     }
+    slotCount_ = uint32_t(slots.size());
+    // Never empty: a binding needs a buffer.
+    if (clusters.empty()) clusters.push_back({});
+    if (slots.empty()) slots.push_back({});
+    clusters_ = uploadVector(ctx, clusters, storage, "clusters");
+    clusterSlots_ = uploadVector(ctx, slots, storage, "cluster slots");
     for (uint32_t i = 0; i < scene.instances.size(); ++i)
         if (!scene.materials[scene.instances[i].material].blend) drawOrder_.push_back(i);
     std::stable_sort(drawOrder_.begin(), drawOrder_.end(), [&](uint32_t a, uint32_t b) {
@@ -398,7 +432,8 @@ std::vector<uint32_t> GpuScene::backToFront(glm::vec3 eye) const {
 
 std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
     std::vector<std::pair<std::string, uint64_t>> out;
-    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_}) out.push_back({b->name(), b->size()});
+    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_, &clusters_, &clusterSlots_})
+        out.push_back({b->name(), b->size()});
     if (vertexExtras_) out.push_back({vertexExtras_.name(), vertexExtras_.size()});
     uint64_t tex = 0;
     for (auto& t : textures_) tex += t.bytes();

@@ -4,15 +4,18 @@
 #pragma once
 
 #include <map>
+#include <string>
 #include <tuple>
 #include <vector>
 
 #include "gpu/pipeline.h"
+#include "render/culling.h"
 #include "render/shading_strategy.h"
 #include "render/transparency.h"
 #include "scene/id_layout.h"
 #include "scene/scene.h"
 #include "shared/bindings.h"
+#include "shared/cluster.h"
 #include "shared/gpu_types.h"
 #include "shared/id_encoding.h"
 
@@ -46,6 +49,7 @@ struct FrameSettings {
     // many pixels long. Checked against the device by checkTessellation.
     uint32_t tessLevel = kDefaultTessLevel;
     float tessEdgePixels = 0.0f;
+    Culling culling = Culling::Off;
 };
 // Throws vb::Error (exit 2) naming the problem when the scene has patches and
 // the device lacks tessellation shaders, or a level exceeds its maximum.
@@ -127,12 +131,22 @@ public:
         uint32_t instance;
         VkCullModeFlags cull;  // back faces of single-sided materials
         VkFrontFace frontFace; // clockwise where the instance transform mirrors
+        // Its clusters' draw slots (clusterSlots), [firstSlot, firstSlot +
+        // slotCount); none for patches and transparent instances, which are
+        // drawn whole.
+        uint32_t firstSlot = 0, slotCount = 0;
     };
     const std::vector<Draw>& draws() const { return draws_; }
     // The one order every opaque raster pass draws instances in: opaque ones,
     // then alpha-tested ones, each sorted by material; no transparent ones. With LESS_OR_EQUAL depth
     // tests, coplanar triangles then resolve to the same one in every pipeline.
     const std::vector<uint32_t>& drawOrder() const { return drawOrder_; }
+    // Every mesh's clusters (vbgl::Cluster), meshes one after another, and
+    // the draw slots: one per cluster of each opaque instance that is not
+    // made of patches (vbgl::ClusterSlot), instance by instance.
+    const Buffer& clusters() const { return clusters_; }
+    const Buffer& clusterSlots() const { return clusterSlots_; }
+    uint32_t slotCount() const { return slotCount_; }
     // Bytes of every scene buffer and texture, by name.
     std::vector<std::pair<std::string, uint64_t>> resourceBytes() const;
 
@@ -147,6 +161,8 @@ private:
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
+    Buffer clusters_, clusterSlots_;
+    uint32_t slotCount_ = 0;
     bool geometryByAddress_ = false;
     uint32_t lightTypes_ = 0;  // bit 1 << kLight* for each light type the scene has (kSpecLightTypes)
     Buffer geometryPlaceholder_;  // bound in place of vertices and indices read by address
@@ -173,12 +189,20 @@ uint32_t patchesPerDraw(const FrameConstants& frame);
 // Records one instance's draw: indexed, or for patches (paper §5.1) as many
 // vertices as indices without the index buffer (patch.vert.glsl reads it),
 // in draws of `perDraw` patches.
-inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw = 1) {
+// With `clusterDraws` (the cluster culling pass's "cluster draws"), an
+// instance with draw slots draws its clusters from there, one indirect draw
+// each (those culled have no instance).
+inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw = 1,
+                         VkBuffer clusterDraws = VK_NULL_HANDLE) {
     if (patches) {
         for (uint32_t first = 0; first < d.indexCount; first += 3 * perDraw)
             vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * perDraw), 1, d.firstIndex + first, 0);
-    } else
+    } else if (clusterDraws != VK_NULL_HANDLE && d.slotCount > 0) {
+        vkCmdDrawIndexedIndirect(cmd, clusterDraws, VkDeviceSize(d.firstSlot) * sizeof(vbgl::ClusterDrawArgs), d.slotCount,
+                                 sizeof(vbgl::ClusterDrawArgs));
+    } else {
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    }
 }
 
 }  // namespace vb

@@ -2,6 +2,7 @@
 // targets render/targets.cpp describes. Adding a pass to a pipeline is its
 // own file plus one entry here; the frame graph orders the steps and
 // derives every barrier from what the passes declare.
+#include "render/common/cluster_cull_pass.h"
 #include "render/common/light_cull_pass.h"
 #include "render/common/transparent_pass.h"
 #include "render/forward/forward_pass.h"
@@ -46,6 +47,7 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     const bool transparency = kind != PipelineKind::Depth && scene.hasTransparency();
     if (transparency) requireTransparency(kind, s.transparency, s.samples);
     if (transparency && s.transparency != TransparencyMethod::Sorted) d.name += "+" + transparencyName(s.transparency);
+    if (s.culling != Culling::Off) d.name += "@" + cullingName(s.culling);
     // The G-buffer keeps its IDs for anti-aliasing only: a patch sample's UV word has no use there.
     const bool wide = scene.ids().wide && !(kind == PipelineKind::GBuffer && scene.ids().patchUv);
     d.targets = pipelineTargets(kind, s.samples, wide, scene.hasEmissiveTextures());
@@ -68,11 +70,17 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
             d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::DepthOnly));
             break;
     }
+    // Culling first: every raster pass after it draws what it left.
+    const bool culling = s.culling != Culling::Off;
+    if (culling) {
+        checkCulling(ctx.info(), s.culling);
+        d.passes.insert(d.passes.begin(), std::make_unique<ClusterCullPass>(ctx, scene, s));
+    }
     if (!transparency) return d;
     if (s.transparency == TransparencyMethod::Oit) {
         // The transparent layers' IDs listed per pixel after the opaque ones,
         // resolved and shaded through their own worklist after the opaque shading.
-        auto at = d.passes.begin() + 1;  // after the visibility pass
+        auto at = d.passes.begin() + (culling ? 2 : 1);  // after the visibility pass
         d.passes.insert(at, std::make_unique<OitVisibilityPass>(ctx, scene, s));
         d.passes.push_back(std::make_unique<OitResolvePass>(ctx, scene, s));
         d.passes.push_back(std::make_unique<WorklistPass>(ctx, scene, s, WorklistSource::OitLists));

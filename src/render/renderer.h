@@ -61,6 +61,8 @@ public:
     // Shading records per pixel (FrameSettings::shadingStats), where the
     // pipeline shades from records (visibility, gbuffer); else null.
     const Buffer* shadingCounts() const { return graph_.findBuffer(res::kShadingCounts); }
+    // The last frame's cluster culling counts (vbgl::CullStats) where culling is on; else null.
+    const Buffer* cullStats() const { return graph_.findBuffer(res::kCullStats); }
     // The visibility buffer, in SHADER_READ_ONLY_OPTIMAL after render(); null without one.
     const Image* visibilityIds() const { return graph_.findImage(res::kVisibilityIds); }
     const FrameGraph& graph() const { return graph_; }

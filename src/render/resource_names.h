@@ -18,6 +18,9 @@ inline constexpr const char* kGbufferIds = "gbuffer IDs";
 inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
 
 // Buffers.
+// Cluster culling (common/cluster_cull_pass): every raster pass draws from them.
+inline constexpr const char* kClusterDraws = "cluster draws";  // ClusterDrawArgs per draw slot
+inline constexpr const char* kCullStats = "cull stats";        // CullStats
 // Per tile: count, point and spot counts, then indices (kTileLightStride);
 // where the scene has transparent surfaces, every tile's list for them follows.
 inline constexpr const char* kTileLights = "tile light lists";

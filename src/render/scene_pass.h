@@ -4,6 +4,7 @@
 
 #include "render/frame_graph.h"
 #include "render/gpu_scene.h"
+#include "render/resource_names.h"
 
 namespace vb {
 
@@ -11,6 +12,16 @@ class ScenePass : public Pass {
 protected:
     ScenePass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings)
         : ctx_(ctx), scene_(scene), settings_(settings) {}
+
+    // Where culling is on, the raster passes draw from the cluster culling
+    // pass's "cluster draws": the access they declare, and the buffer their
+    // draws read (VK_NULL_HANDLE when off: every triangle is drawn).
+    void addClusterDraws(std::vector<Access>& accesses) const {
+        if (settings_.culling != Culling::Off) accesses.push_back({res::kClusterDraws, Use::IndirectArgs});
+    }
+    VkBuffer clusterDraws(const FrameGraph& g) const {
+        return settings_.culling != Culling::Off ? g.buffer(res::kClusterDraws).handle() : VK_NULL_HANDLE;
+    }
 
     const Context& ctx_;
     const GpuScene& scene_;

@@ -9,7 +9,9 @@ namespace vb {
 
 struct LoadOptions {
     // Scene files only: weld, vertex-cache and vertex-fetch order every mesh
-    // (mesh_processing.h). The procedural scenes are never processed.
+    // (mesh_processing.h), then regroup its triangles by cluster
+    // (clusters.h); off, the clusters are runs of the file's triangles. The
+    // procedural scenes are clustered (makeProceduralScene), nothing else.
     bool meshProcessing = true;
 };
 

@@ -2,7 +2,8 @@
 // meshoptimizer (Arseny Kapoulkine, github.com/zeux/meshoptimizer; Debian
 // libmeshoptimizer): identical vertices are welded, then triangles are put in
 // vertex-cache order and vertices in first-use (fetch) order. The procedural
-// paper scenes are built indexed and are left as they are.
+// paper scenes are built indexed and are left as they are. Clustering
+// (clusters.h) comes after, for every scene.
 #pragma once
 
 #include <cstdint>

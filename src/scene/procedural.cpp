@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "scene/clusters.h"
 #include "scene/procgen.h"
 #include "shared/gpu_types.h"
 
@@ -45,7 +46,9 @@ bool isProceduralScene(const std::string& name) {
     }
 }
 
-Scene makeProceduralScene(const std::string& name) {
+namespace {
+
+Scene generate(const std::string& name) {
     if (name == "warehouse") return procgen::makeWarehouse();
     if (name == "ecosystem") return procgen::makeEcosystem();
     if (name == "spheres") return procgen::makeSpheres();
@@ -58,6 +61,14 @@ Scene makeProceduralScene(const std::string& name) {
     }
     throw Error(fmt::format("unknown scene '{}' (known: {}, glass, tessellated, spheres-<N>m with N materials)", name,
                             fmt::join(proceduralSceneNames(), ", ")));
+}
+
+}  // namespace
+
+Scene makeProceduralScene(const std::string& name) {
+    Scene s = generate(name);
+    buildClusters(s, ClusterOrder::Reorder);
+    return s;
 }
 
 }  // namespace vb

@@ -15,7 +15,8 @@ const std::vector<std::string>& proceduralSceneNames();  // warehouse, ecosystem
 const std::vector<std::string>& materialSweepSceneNames();
 // Also "glass" (transparency: an opaque room, tinted panes, soft particles).
 bool isProceduralScene(const std::string& name);
-// Throws vb::Error naming the known scenes if `name` is not one of them.
+// The scene, its meshes clustered (clusters.h, triangles regrouped). Throws
+// vb::Error naming the known scenes if `name` is not one of them.
 Scene makeProceduralScene(const std::string& name);
 
 }  // namespace vb

@@ -24,6 +24,7 @@ SceneStats computeStats(const Scene& scene) {
         used[inst.mesh] = true;
         if (inst.material < scene.materials.size() && scene.materials[inst.material].blend) s.transparentInstances++;
         s.rasterizedTriangles += scene.meshes[inst.mesh].triangleCount();
+        s.rasterizedClusters += scene.meshes[inst.mesh].clusters.size();
         if (inst.material < scene.materials.size() && scene.materials[inst.material].patches) {
             s.patches += scene.meshes[inst.mesh].triangleCount();
             s.controlPoints += 3ull * scene.meshes[inst.mesh].triangleCount();
@@ -33,6 +34,7 @@ SceneStats computeStats(const Scene& scene) {
         if (!used[m]) continue;
         s.uniqueVertices += scene.meshes[m].vertices.size();
         s.uniqueTriangles += scene.meshes[m].triangleCount();
+        s.clusters += scene.meshes[m].clusters.size();
         s.maxMeshTriangles = std::max(s.maxMeshTriangles, scene.meshes[m].triangleCount());
     }
     return s;

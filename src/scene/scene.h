@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "shared/cluster.h"
 #include "shared/gpu_types.h"
 #include "shared/scene_types.h"
 
@@ -26,6 +27,9 @@ struct Mesh {
     std::vector<uint32_t> indices;  // triangle list; triangle i = indices[3i..3i+2]
     // Empty, or one per vertex: glTF TANGENT and TEXCOORD_1, for the materials that use them.
     std::vector<VertexExtra> extras;
+    // Its triangles in runs for culling (scene/clusters.h), built at load;
+    // empty for a mesh made by hand.
+    std::vector<vbgl::Cluster> clusters;
     uint32_t triangleCount() const { return uint32_t(indices.size() / 3); }
 };
 
@@ -186,6 +190,8 @@ struct SceneStats {
     uint32_t maxMeshTriangles = 0;
     uint64_t patches = 0;        // rasterized patches (instances of patch materials)
     uint64_t controlPoints = 0;  // their control points, three a patch
+    uint64_t clusters = 0;       // of the meshes (not instanced)
+    uint64_t rasterizedClusters = 0;  // of every instance
 };
 SceneStats computeStats(const Scene& scene);
 

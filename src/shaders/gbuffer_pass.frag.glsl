@@ -12,6 +12,7 @@
 
 // Patches: the patch (patch.tese.glsl) in place of gl_PrimitiveID; 0 from surface_pass.vert.
 layout(location = 6) in float inPatch;  // a whole number
+layout(location = 7) flat in uint inFirstTriangle;  // the draw's (surface_pass.vert.glsl)
 
 layout(location = 0) out vec4 outPosition;
 layout(location = 1) out vec2 outNormal;
@@ -28,7 +29,7 @@ void main() {
     Surface s = fragmentSurface(viewDir, v);
 #if STOCHASTIC
     float alpha = surfaceAlpha(materials[draw.material], v, fragmentFootprint());
-    uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, uint(gl_PrimitiveID),
+    uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, inFirstTriangle + uint(gl_PrimitiveID),
                                     frame.transparencySeed);
     if (cover == 0u) discard;
     gl_SampleMask[0] = int(cover);
@@ -37,7 +38,7 @@ void main() {
     outNormal = encodeNormal(s.normal);
     outDiffuse = vec4(s.diffuse, s.occlusion);
     outSpecular = vec4(s.specular, encodeExponent(s.exponent));
-    uint primitive = (MATERIAL_MAPS & kMapPatches) != 0u ? uint(round(inPatch)) : uint(gl_PrimitiveID);
+    uint primitive = (MATERIAL_MAPS & kMapPatches) != 0u ? uint(round(inPatch)) : inFirstTriangle + uint(gl_PrimitiveID);
     outId = uvec4(encodeVisId(inInstance, primitive, frame.triBits, frame.wideIds), 0u, 0u);
 #if EMISSIVE
     outEmissive = vec4(emissiveTexel(materials[draw.material], v, fragmentFootprint()), 0.0);

@@ -9,6 +9,8 @@ vb_shader(visibility_pass.frag.glsl VARIANT ids MASKED=0 DEPTH_ONLY=0 STOCHASTIC
 vb_shader(patch.vert.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
 vb_shader(patch.tesc.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
 vb_shader(patch.tese.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
+# Cluster culling for every raster pass.
+vb_shader(cluster_cull.comp.glsl)
 foreach(s light_cull_pass shading_pass shading_pixel shading_bins vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()

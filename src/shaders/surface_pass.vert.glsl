@@ -16,6 +16,9 @@ layout(location = 3) flat out uint outInstance;
 layout(location = 4) out vec2 outUv1;
 layout(location = 5) out vec4 outTangent;
 layout(location = 6) out float outPatch;  // only patches have one (patch.tese.glsl)
+// The draw's first triangle in its mesh: a culled cluster's draw carries it
+// in firstInstance (shared/cluster.h); gl_PrimitiveID counts from the draw.
+layout(location = 7) flat out uint outFirstTriangle;
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
 
@@ -33,6 +36,7 @@ void main() {
     outUv = inUv;
     outInstance = draw.instance;
     outPatch = 0.0;
+    outFirstTriangle = uint(gl_InstanceIndex);
     outUv1 = vec2(0.0);
     outTangent = vec4(0.0);
     if ((MATERIAL_MAPS & (kMapUv1 | kMapTangents)) != 0u) {

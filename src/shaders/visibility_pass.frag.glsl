@@ -47,13 +47,21 @@ layout(constant_id = kSpecWideIds) const uint WIDE_IDS = 0;
 // tests can show the later passes neither lose the device nor leave a buffer.
 layout(constant_id = kSpecCorruptIds) const bool CORRUPT_IDS = false;
 layout(location = 0) flat in uint inInstance;
+// The triangle in its mesh: gl_PrimitiveID counts from the draw's start, and a
+// culled cluster's draw carries its first triangle (visibility_pass.vert.glsl).
+#if PATCH
+#define TRIANGLE uint(gl_PrimitiveID)
+#else
+layout(location = 4) flat in uint inFirstTriangle;
+#define TRIANGLE (inFirstTriangle + uint(gl_PrimitiveID))
+#endif
 #if !DEPTH_ONLY
 layout(location = 0) out uvec4 outId;  // R32_UINT, or R32G32_UINT for 64-bit IDs
 #endif
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
 uvec2 corrupted(uvec2 id) {
-    uint h = uint(gl_FragCoord.x) * 73856093u ^ uint(gl_FragCoord.y) * 19349663u ^ uint(gl_PrimitiveID) * 83492791u;
+    uint h = uint(gl_FragCoord.x) * 73856093u ^ uint(gl_FragCoord.y) * 19349663u ^ TRIANGLE * 83492791u;
     h ^= h >> 13u;
     h *= 0x5bd1e995u;
     h ^= h >> 15u;
@@ -72,7 +80,7 @@ void main() {
 #endif
 #if STOCHASTIC
     float alpha = surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv));
-    uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, uint(gl_PrimitiveID),
+    uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, TRIANGLE,
                                     frame.transparencySeed);
     if (cover == 0u) discard;
     gl_SampleMask[0] = int(cover);
@@ -83,7 +91,7 @@ void main() {
 #if PATCH
     uvec2 id = encodeVisId(inInstance, uint(round(inPatch)), TRI_BITS, WIDE_IDS);
 #else
-    uvec2 id = encodeVisId(inInstance, uint(gl_PrimitiveID), TRI_BITS, WIDE_IDS);
+    uvec2 id = encodeVisId(inInstance, TRIANGLE, TRI_BITS, WIDE_IDS);
 #endif
     id = CORRUPT_IDS ? corrupted(id) : id;
 #if PATCH

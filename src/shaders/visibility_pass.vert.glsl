@@ -9,6 +9,9 @@
 
 layout(location = kAttribPosition) in vec3 inPosition;
 layout(location = 0) flat out uint outInstance;
+// The draw's first triangle in its mesh: a culled cluster's draw carries it
+// in firstInstance (shared/cluster.h); gl_PrimitiveID counts from the draw.
+layout(location = 4) flat out uint outFirstTriangle;
 #if MASKED
 layout(location = kAttribUv) in vec2 inUv;
 layout(location = 1) out vec2 outUv;
@@ -25,6 +28,7 @@ void main() {
     precise vec4 clip = frame.viewProj * vec4(world, 1.0);
     gl_Position = clip;
     outInstance = draw.instance;
+    outFirstTriangle = uint(gl_InstanceIndex);
 #if MASKED
     // The base texture's coordinates: TEXCOORD_1 from the extra stream where
     // the material says so (its meshes have one; gl_VertexIndex includes the

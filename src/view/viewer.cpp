@@ -183,6 +183,7 @@ FrameSettings Viewer::frameSettings(const RendererKey& k) const {
     fs.shadingStats = k.shadingStats;
     fs.tessLevel = o_.tessLevel;
     fs.tessEdgePixels = o_.tessEdgePixels;
+    fs.culling = parseCulling(o_.culling);
     return fs;
 }
 

@@ -33,8 +33,10 @@ public:
 
     // Inside vkCmdBeginRendering; binds and draws every opaque instance in
     // GpuScene::drawOrder, or the transparent ones in `order`.
-    void record(VkCommandBuffer cmd, VkDescriptorSet passSet) const;
-    void record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order) const;
+    // With `clusterDraws`, from the culling pass's draws (drawInstance).
+    void record(VkCommandBuffer cmd, VkDescriptorSet passSet, VkBuffer clusterDraws = VK_NULL_HANDLE) const;
+    void record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order,
+                VkBuffer clusterDraws = VK_NULL_HANDLE) const;
     VkDescriptorSetLayout passSetLayout() const { return kernels_.begin()->second.setLayout(vbgl::kSetPass); }
 
 private:

@@ -22,6 +22,7 @@ std::vector<const char*> GBufferPass::colorTargets() const {
 void GBufferPass::declare(FrameGraph& g) {
     std::vector<Access> accesses = {{res::kDepth, Use::DepthTarget}};
     for (const char* t : colorTargets()) accesses.push_back({t, Use::ColorTarget});
+    addClusterDraws(accesses);
     g.addStep({"gbuffer", StepKind::Graphics, accesses, {"gbuffer"}, [this, &g](VkCommandBuffer cmd) { record(cmd, g); }});
 }
 
@@ -61,7 +62,7 @@ void GBufferPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
                                                      VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     depth.clearValue.depthStencil.depth = 1.0f;
     beginRendering(cmd, settings_.width, settings_.height, attachments, &depth);
-    draws_->record(cmd, emptySet_);
+    draws_->record(cmd, emptySet_, clusterDraws(g));
     // Any order: each sample keeps its nearest surface.
     if (stochastic_) stochastic_->record(cmd, emptySet_, scene_.transparentInstances());
     vkCmdEndRendering(cmd);

@@ -15,6 +15,7 @@ VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const 
 void VisibilityPass::declare(FrameGraph& g) {
     std::vector<Access> accesses = {{res::kDepth, Use::DepthTarget}};
     if (ids_) accesses.push_back({res::kVisibilityIds, Use::ColorTarget});
+    addClusterDraws(accesses);
     const char* name = ids_ ? "visibility" : "depth";
     g.addStep({name, StepKind::Graphics, accesses, {name}, [this, &g](VkCommandBuffer cmd) { record(cmd, g); }});
 }
@@ -102,6 +103,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     uint32_t bound = UINT32_MAX;
     const Pipeline* boundPipeline = &pipeline_;
     const uint32_t perDraw = patchesPerDraw(scene_.frame());
+    const VkBuffer draws = clusterDraws(g);
     // Stochastic transparency: then the transparent instances, in any order.
     std::vector<uint32_t> order = scene_.drawOrder();
     if (stochasticIds())
@@ -124,7 +126,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
         cull.apply(cmd, d.cull, d.frontFace);
         vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
         pushConstants(cmd, p, push);
-        drawInstance(cmd, d, mat.patches, perDraw);
+        drawInstance(cmd, d, mat.patches, perDraw, draws);
     }
     vkCmdEndRendering(cmd);
 }

@@ -34,6 +34,13 @@ VB_CONST uint kBindCullDepth = 0u;
 VB_CONST uint kBindCullStats = 1u;
 VB_CONST uint kBindCullTileLights = 2u;
 
+// Set 1 of cluster_cull.comp.glsl.
+VB_CONST uint kBindClusterClusters = 0u;  // the scene's Cluster[]
+VB_CONST uint kBindClusterSlots = 1u;     // ClusterSlot[]
+VB_CONST uint kBindClusterDraws = 2u;     // ClusterDrawArgs[], one per slot
+VB_CONST uint kBindClusterStats = 3u;     // CullStats
+VB_CONST uint kClusterCullGroup = 64u;    // slots a workgroup
+
 // Set 1 of the worklist pass (worklist_build, worklist_sort).
 VB_CONST uint kBindWorklistIds = 0u;
 VB_CONST uint kBindWorklistWork = 1u;
