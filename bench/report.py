@@ -418,6 +418,42 @@ def transparency(data):
             "|---|---|---|---|---|---|---|---|---|"] + lines
 
 
+# The raster pass of each pipeline that culling relieves.
+RASTER_PASS = {"visibility": "visibility", "depth": "depth", "gbuffer": "gbuffer", "forward": "depth"}
+
+
+def culling(data):
+    """Every pipeline with a culling mode (<pipeline>@<mode>) beside itself
+    without (--culling off in the same interleaving): the frame, its raster
+    pass (the forward pipeline's depth prepass; its colour pass draws the
+    same triangles), and the triangles the culling pass left."""
+    lines = []
+    for sc in data["scenes"]:
+        for run in sc["runs"]:
+            p = by_pipeline(run)
+            for name, pipe in p.items():
+                if "@" not in name:
+                    continue
+                base, mode = name.split("@", 1)
+                off = p.get(base)
+                if off is None:
+                    continue
+                rp = RASTER_PASS.get(base.split(":")[0].split("+")[0], "")
+                a, b = passes(off).get(rp), passes(pipe).get(rp)
+                cu = pipe.get("culling", {})
+                tris = cu.get("triangles", 0)
+                drawn = f"{cu.get('drawn_triangles', 0):,} of {tris:,} ({100 * cu.get('drawn_triangles', 0) / tris:.0f}%)" if tris else ""
+                lines.append(f"| {sc['name']} | {run['samples']} | {base} | {mode} | {off['frame_median_ms']:.1f} | "
+                             f"{pipe['frame_median_ms']:.1f} | {pipe['frame_median_ms'] / off['frame_median_ms']:.2f} | "
+                             f"{rp} {'' if a is None else f'{a:.1f}'} → {'' if b is None else f'{b:.1f}'} "
+                             f"({'' if not a or b is None else f'{b / a:.2f}'}) | {drawn} | "
+                             f"{cu.get('frustum_culled_triangles', 0):,} / {cu.get('cone_culled_triangles', 0):,} |")
+    if not lines:
+        return []
+    return ["| scene | spp | pipeline | culling | frame ms off | frame ms on | on / off | raster pass ms off → on (ratio) | "
+            "triangles drawn | culled by frustum / cone |", "|---|---|---|---|---|---|---|---|---|---|"] + lines
+
+
 def table(data):
     lines = ["| scene | spp | pipeline | frame ms | passes (median ms) | shading samples / covered px | lights / covered px |",
              "|---|---|---|---|---|---|---|"]
@@ -468,6 +504,12 @@ def main(folder):
            "## Targets", "", "| target | met | measured | responsible |", "|---|---|---|---|"]
     for name, ok, value, why in targets(data):
         md.append(f"| {name} | {'yes' if ok else '**no**'} | {value} | {why} |")
+    cull = culling(data)
+    if cull:
+        md += ["", "## Cluster culling", "",
+               "Each pipeline with a culling mode beside itself with `--culling off`, interleaved in the same run: "
+               "clusters (meshoptimizer meshlets, at most 124 triangles) outside the frustum or facing away are not "
+               "drawn by any raster pass (`render/common/cluster_cull_pass`).", ""] + cull
     trans = transparency(data)
     if trans:
         md += ["", "## Transparency", "",

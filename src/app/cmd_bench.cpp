@@ -260,11 +260,12 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 nlohmann::json pj = nlohmann::json::array();
                 for (size_t k = 0; k < renderers.size(); ++k) {
                     Renderer& r = *renderers[k];
+                    const bool depthOnly = k < kinds.size() && kinds[k] == PipelineKind::Depth;  // no image
                     nlohmann::json p;
                     p["pipeline"] = r.name();
                     if (k < kinds.size() && kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
                     if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp, o.width, o.height));
-                    if (gpuScene.hasTransparency() && r.name() != "depth") p["transparency"] = transparencyName(methods[k]);
+                    if (gpuScene.hasTransparency() && !depthOnly) p["transparency"] = transparencyName(methods[k]);
                     if (auto oit = readOit(ctx, r, false))
                         p["transparent_lists"] = transparentListsJson(*oit);
                     p["culling"] = cullingJson(ctx, r);
@@ -280,7 +281,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                         for (uint32_t c : readBufferAs<uint32_t>(ctx, *counts)) covered += c > 0, records += c;
                         p["shading_samples_per_covered_pixel"] = covered ? double(records) / double(covered) : 0.0;
                     }
-                    if (r.name() != "depth") {
+                    if (!depthOnly) {
                         std::string img = fmt::format("images/{}_{}_{}spp.png", tess.name, r.name(), spp);
                         writePng((std::filesystem::path(o.out) / img).string(),
                                  {o.width, o.height, readColorRGBA8(ctx, r.color())});

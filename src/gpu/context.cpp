@@ -149,6 +149,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     if (!d.timestamps) d.missing.push_back("timestamps on the graphics queue");
     d.multiDrawIndirect = f.features.multiDrawIndirect;
     d.drawIndirectFirstInstance = f.features.drawIndirectFirstInstance;
+    d.drawIndirectCount = f12.drawIndirectCount;
     d.fragmentStores = f.features.fragmentStoresAndAtomics;
     d.sampleRateShading = f.features.sampleRateShading;
     d.tessellation = f.features.tessellationShader;
@@ -319,6 +320,7 @@ void Context::init(const ContextOptions& options) {
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
     f12.scalarBlockLayout = VK_TRUE;
     f12.bufferDeviceAddress = VK_TRUE;  // the scene's vertices and indices, past maxStorageBufferRange
+    f12.drawIndirectCount = info_.drawIndirectCount;
     VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;

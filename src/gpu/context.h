@@ -44,6 +44,7 @@ struct DeviceInfo {
     bool robustness2 = false;
     bool multiDrawIndirect = false;
     bool drawIndirectFirstInstance = false;  // (cluster draws carry their first triangle there)
+    bool drawIndirectCount = false;          // (an instance's cluster draws are counted on the GPU)
     bool fragmentStores = false;    // fragmentStoresAndAtomics (the material-depth shading strategy)
     bool sampleRateShading = false; // (its material depth at more than 1 sample per pixel)
     bool tessellation = false;      // tessellationShader (patches, paper §5.1)

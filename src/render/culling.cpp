@@ -22,9 +22,9 @@ Culling parseCulling(const std::string& name) {
 
 void checkCulling(const DeviceInfo& device, Culling c) {
     if (c == Culling::Off) return;
-    if (!device.multiDrawIndirect || !device.drawIndirectFirstInstance)
-        throw Error(fmt::format("culling '{}' draws clusters indirectly and needs multiDrawIndirect and "
-                                "drawIndirectFirstInstance, which device '{}' lacks",
+    if (!device.multiDrawIndirect || !device.drawIndirectFirstInstance || !device.drawIndirectCount)
+        throw Error(fmt::format("culling '{}' draws clusters indirectly and needs multiDrawIndirect, "
+                                "drawIndirectFirstInstance and drawIndirectCount, which device '{}' lacks",
                                 cullingName(c), device.name));
 }
 

@@ -174,6 +174,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         clusterCount.push_back(uint32_t(clusters.size()) - clusterBase.back());
     }
     std::vector<vbgl::ClusterSlot> slots;
+    std::vector<glm::uvec2> slotRanges;  // per instance
 
     std::vector<GpuInstance> instances;
     std::set<uint32_t> used, transparentUsed;
@@ -211,6 +212,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
             for (uint32_t c = 0; c < d.slotCount; ++c) slots.push_back({i, clusterBase[in.mesh] + c, flags, 0});
         }
         draws_.push_back(d);
+        slotRanges.push_back({d.firstSlot, d.slotCount});
     }
     slotCount_ = uint32_t(slots.size());
     // Never empty: a binding needs a buffer.
@@ -218,6 +220,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     if (slots.empty()) slots.push_back({});
     clusters_ = uploadVector(ctx, clusters, storage, "clusters");
     clusterSlots_ = uploadVector(ctx, slots, storage, "cluster slots");
+    if (slotRanges.empty()) slotRanges.push_back({0, 0});
+    clusterInstances_ = uploadVector(ctx, slotRanges, storage, "cluster slot ranges");
     for (uint32_t i = 0; i < scene.instances.size(); ++i)
         if (!scene.materials[scene.instances[i].material].blend) drawOrder_.push_back(i);
     std::stable_sort(drawOrder_.begin(), drawOrder_.end(), [&](uint32_t a, uint32_t b) {
@@ -432,7 +436,7 @@ std::vector<uint32_t> GpuScene::backToFront(glm::vec3 eye) const {
 
 std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
     std::vector<std::pair<std::string, uint64_t>> out;
-    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_, &clusters_, &clusterSlots_})
+    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_, &clusters_, &clusterSlots_, &clusterInstances_})
         out.push_back({b->name(), b->size()});
     if (vertexExtras_) out.push_back({vertexExtras_.name(), vertexExtras_.size()});
     uint64_t tex = 0;

@@ -146,6 +146,7 @@ public:
     // made of patches (vbgl::ClusterSlot), instance by instance.
     const Buffer& clusters() const { return clusters_; }
     const Buffer& clusterSlots() const { return clusterSlots_; }
+    const Buffer& clusterInstances() const { return clusterInstances_; }  // uvec2 per instance: Draw's firstSlot, slotCount
     uint32_t slotCount() const { return slotCount_; }
     // Bytes of every scene buffer and texture, by name.
     std::vector<std::pair<std::string, uint64_t>> resourceBytes() const;
@@ -161,7 +162,7 @@ private:
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
-    Buffer clusters_, clusterSlots_;
+    Buffer clusters_, clusterSlots_, clusterInstances_;
     uint32_t slotCount_ = 0;
     bool geometryByAddress_ = false;
     uint32_t lightTypes_ = 0;  // bit 1 << kLight* for each light type the scene has (kSpecLightTypes)
@@ -189,17 +190,23 @@ uint32_t patchesPerDraw(const FrameConstants& frame);
 // Records one instance's draw: indexed, or for patches (paper §5.1) as many
 // vertices as indices without the index buffer (patch.vert.glsl reads it),
 // in draws of `perDraw` patches.
-// With `clusterDraws` (the cluster culling pass's "cluster draws"), an
-// instance with draw slots draws its clusters from there, one indirect draw
-// each (those culled have no instance).
+// The cluster culling pass's output (common/cluster_cull_pass.h): per
+// instance with draw slots, its draws from its first slot on, and their count.
+struct ClusterDraws {
+    VkBuffer draws = VK_NULL_HANDLE, counts = VK_NULL_HANDLE;
+};
+
+// With `cluster` draws, an instance with draw slots draws what culling kept
+// of it: one indirect draw per run of kept clusters, counted on the GPU.
 inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw = 1,
-                         VkBuffer clusterDraws = VK_NULL_HANDLE) {
+                         ClusterDraws cluster = {}) {
     if (patches) {
         for (uint32_t first = 0; first < d.indexCount; first += 3 * perDraw)
             vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * perDraw), 1, d.firstIndex + first, 0);
-    } else if (clusterDraws != VK_NULL_HANDLE && d.slotCount > 0) {
-        vkCmdDrawIndexedIndirect(cmd, clusterDraws, VkDeviceSize(d.firstSlot) * sizeof(vbgl::ClusterDrawArgs), d.slotCount,
-                                 sizeof(vbgl::ClusterDrawArgs));
+    } else if (cluster.draws != VK_NULL_HANDLE && d.slotCount > 0) {
+        vkCmdDrawIndexedIndirectCount(cmd, cluster.draws, VkDeviceSize(d.firstSlot) * sizeof(vbgl::ClusterDrawArgs),
+                                      cluster.counts, VkDeviceSize(d.instance) * sizeof(uint32_t), d.slotCount,
+                                      sizeof(vbgl::ClusterDrawArgs));
     } else {
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }

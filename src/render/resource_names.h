@@ -19,7 +19,9 @@ inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
 
 // Buffers.
 // Cluster culling (common/cluster_cull_pass): every raster pass draws from them.
-inline constexpr const char* kClusterDraws = "cluster draws";  // ClusterDrawArgs per draw slot
+inline constexpr const char* kClusterDraws = "cluster draws";  // ClusterDrawArgs, room for one per draw slot
+inline constexpr const char* kClusterDrawCounts = "cluster draw counts";  // uint per instance
+inline constexpr const char* kClusterVisible = "cluster visibility";      // uint per draw slot: kept
 inline constexpr const char* kCullStats = "cull stats";        // CullStats
 // Per tile: count, point and spot counts, then indices (kTileLightStride);
 // where the scene has transparent surfaces, every tile's list for them follows.

@@ -15,12 +15,15 @@ protected:
 
     // Where culling is on, the raster passes draw from the cluster culling
     // pass's "cluster draws": the access they declare, and the buffer their
-    // draws read (VK_NULL_HANDLE when off: every triangle is drawn).
+    // draws read (none when off: every triangle is drawn).
     void addClusterDraws(std::vector<Access>& accesses) const {
-        if (settings_.culling != Culling::Off) accesses.push_back({res::kClusterDraws, Use::IndirectArgs});
+        if (settings_.culling == Culling::Off) return;
+        accesses.push_back({res::kClusterDraws, Use::IndirectArgs});
+        accesses.push_back({res::kClusterDrawCounts, Use::IndirectArgs});
     }
-    VkBuffer clusterDraws(const FrameGraph& g) const {
-        return settings_.culling != Culling::Off ? g.buffer(res::kClusterDraws).handle() : VK_NULL_HANDLE;
+    ClusterDraws clusterDraws(const FrameGraph& g) const {
+        if (settings_.culling == Culling::Off) return {};
+        return {g.buffer(res::kClusterDraws).handle(), g.buffer(res::kClusterDrawCounts).handle()};
     }
 
     const Context& ctx_;

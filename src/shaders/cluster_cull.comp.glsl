@@ -1,12 +1,11 @@
 #version 460
 // Cluster culling, shared by every raster pass (visibility, depth prepass,
 // G-buffer, forward): one invocation per draw slot (an instance's cluster)
-// writes the cluster's indexed draw, with no instance where the cluster's
-// bounding sphere lies outside the view frustum or its normal cone faces
-// away from the camera (meshopt_computeMeshletBounds; the test as in zeux's
-// niagara and meshoptimizer's documentation). Slots keep their place, so
-// each instance's surviving clusters draw in the mesh's triangle order and
-// the depth test resolves ties as without culling.
+// decides whether the cluster is drawn: not where its bounding sphere lies
+// outside the view frustum or its normal cone faces away from the camera
+// (meshopt_computeMeshletBounds; the test as in zeux's niagara and
+// meshoptimizer's documentation). cluster_runs.comp.glsl then turns each
+// instance's kept clusters into draws.
 #include "common.glsl"
 #include "shared/cluster.h"
 #include "shared/foliage.h"
@@ -14,7 +13,7 @@
 layout(local_size_x = kClusterCullGroup) in;
 layout(set = kSetPass, binding = kBindClusterClusters, scalar) readonly buffer Clusters { Cluster clusters[]; };
 layout(set = kSetPass, binding = kBindClusterSlots, scalar) readonly buffer Slots { ClusterSlot slots[]; };
-layout(set = kSetPass, binding = kBindClusterDraws, scalar) writeonly buffer Draws { ClusterDrawArgs draws[]; };
+layout(set = kSetPass, binding = kBindClusterVisible, scalar) writeonly buffer Visible { uint visible[]; };
 layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullStats stats; };
 layout(push_constant, scalar) uniform Push { uint slotCount; };
 
@@ -57,8 +56,7 @@ void main() {
     bool cone = !frustum && (s.flags & kSlotConeTest) != 0u && c.coneCutoff < 1.0 &&
                 dot(normalize(c.coneApex - eye), c.coneAxis) >= c.coneCutoff + kConeMargin;
     bool drawn = !frustum && !cone;
-    draws[slot] = ClusterDrawArgs(3u * c.triangleCount, drawn ? 1u : 0u, inst.indexBase + 3u * c.firstTriangle,
-                                  int(inst.vertexBase), c.firstTriangle);
+    visible[slot] = drawn ? 1u : 0u;
     atomicAdd(stats.clusters, 1u);
     atomicAdd(stats.triangles, c.triangleCount);
     if (frustum) {

@@ -11,6 +11,7 @@ vb_shader(patch.tesc.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1
 vb_shader(patch.tese.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
 # Cluster culling for every raster pass.
 vb_shader(cluster_cull.comp.glsl)
+vb_shader(cluster_runs.comp.glsl)
 foreach(s light_cull_pass shading_pass shading_pixel shading_bins vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()

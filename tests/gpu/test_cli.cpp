@@ -283,6 +283,28 @@ TEST(Cli, TransparencyMethods) {
 namespace vb::test {
 namespace {
 
+// --culling frustum: the culling pass's counts in --stats, every pipeline
+// named with its mode in a bench, one line for a mode that does not exist.
+TEST(Cli, CullingModes) {
+    std::string stats = tmp("cull_stats.json");
+    CliRun r = visbuf("render --validate --scene warehouse --pipeline all --culling frustum --width 160 --height 90 --out " +
+                      tmp("cull.png") + " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream f(stats);
+    std::string json((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"mode\": \"frustum\"", "\"clusters\": 22642", "\"triangles\": 559604", "\"drawn_triangles\"",
+                            "\"frustum_culled_triangles\"", "\"cone_culled_clusters\"", "\"visibility@frustum\""})
+        EXPECT_NE(json.find(key), std::string::npos) << key;
+    r = visbuf("bench --scenes spheres --pipelines visibility,depth --shading bins --samples 1 --culling off,frustum --quick --out " +
+               tmp("cull_bench"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream b(tmp("cull_bench") + "/bench.json");
+    std::string bj((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"visibility@frustum\"", "\"depth@frustum\"", "\"mode\": \"off\"", "\"drawn_clusters\""})
+        EXPECT_NE(bj.find(key), std::string::npos) << key;
+    expectCleanError(visbuf("render --scene spheres --culling nosuch --out " + tmp("x.png")), 2, "--culling");
+}
+
 TEST(Cli, AllPipelinesSideBySideWithDifference) {
     std::string png = tmp("all.png"), diff = tmp("all.diff.png"), stats = tmp("all.json");
     CliRun r = visbuf("render --validate --scene spheres --pipeline all --samples 4 --width 80 --height 48 --out " + png +

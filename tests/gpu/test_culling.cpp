@@ -137,6 +137,7 @@ TEST(Culling, DevicesWithoutIndirectFirstInstanceAreRefused) {
     DeviceInfo d;
     d.name = "test device";
     d.multiDrawIndirect = true;
+    d.drawIndirectCount = true;
     d.drawIndirectFirstInstance = false;
     EXPECT_NO_THROW(checkCulling(d, Culling::Off));
     try {
@@ -144,8 +145,8 @@ TEST(Culling, DevicesWithoutIndirectFirstInstanceAreRefused) {
         ADD_FAILURE() << "no error";
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()),
-                  "culling 'frustum' draws clusters indirectly and needs multiDrawIndirect and drawIndirectFirstInstance, "
-                  "which device 'test device' lacks");
+                  "culling 'frustum' draws clusters indirectly and needs multiDrawIndirect, drawIndirectFirstInstance "
+                  "and drawIndirectCount, which device 'test device' lacks");
         EXPECT_EQ(e.exitCode, 2);
     }
     EXPECT_THROW(parseCulling("occlusionx"), Error);

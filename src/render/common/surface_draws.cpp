@@ -39,12 +39,12 @@ SurfaceDraws::SurfaceDraws(const Context& ctx, const GpuScene& scene, const Surf
     }
 }
 
-void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, VkBuffer clusterDraws) const {
-    record(cmd, passSet, scene_.drawOrder(), clusterDraws);
+void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, ClusterDraws cluster) const {
+    record(cmd, passSet, scene_.drawOrder(), cluster);
 }
 
 void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order,
-                          VkBuffer clusterDraws) const {
+                          ClusterDraws cluster) const {
     const Scene& s = scene_.scene();
     VkDeviceSize zero = 0;
     VkBuffer vb = scene_.vertexBuffer().handle();
@@ -75,7 +75,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const st
         pushConstants(cmd, *bound, push);
         const GpuScene::Draw& d = scene_.draws()[i];
         cull.apply(cmd, d.cull, d.frontFace);
-        drawInstance(cmd, d, mat.patches, perDraw, clusterDraws);
+        drawInstance(cmd, d, mat.patches, perDraw, cluster);
     }
 }
 

@@ -34,9 +34,9 @@ public:
     // Inside vkCmdBeginRendering; binds and draws every opaque instance in
     // GpuScene::drawOrder, or the transparent ones in `order`.
     // With `clusterDraws`, from the culling pass's draws (drawInstance).
-    void record(VkCommandBuffer cmd, VkDescriptorSet passSet, VkBuffer clusterDraws = VK_NULL_HANDLE) const;
+    void record(VkCommandBuffer cmd, VkDescriptorSet passSet, ClusterDraws cluster = {}) const;
     void record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order,
-                VkBuffer clusterDraws = VK_NULL_HANDLE) const;
+                ClusterDraws cluster = {}) const;
     VkDescriptorSetLayout passSetLayout() const { return kernels_.begin()->second.setLayout(vbgl::kSetPass); }
 
 private:

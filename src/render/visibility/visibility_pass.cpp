@@ -103,7 +103,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     uint32_t bound = UINT32_MAX;
     const Pipeline* boundPipeline = &pipeline_;
     const uint32_t perDraw = patchesPerDraw(scene_.frame());
-    const VkBuffer draws = clusterDraws(g);
+    const ClusterDraws draws = clusterDraws(g);
     // Stochastic transparency: then the transparent instances, in any order.
     std::vector<uint32_t> order = scene_.drawOrder();
     if (stochasticIds())

@@ -34,12 +34,15 @@ VB_CONST uint kBindCullDepth = 0u;
 VB_CONST uint kBindCullStats = 1u;
 VB_CONST uint kBindCullTileLights = 2u;
 
-// Set 1 of cluster_cull.comp.glsl.
-VB_CONST uint kBindClusterClusters = 0u;  // the scene's Cluster[]
-VB_CONST uint kBindClusterSlots = 1u;     // ClusterSlot[]
-VB_CONST uint kBindClusterDraws = 2u;     // ClusterDrawArgs[], one per slot
-VB_CONST uint kBindClusterStats = 3u;     // CullStats
-VB_CONST uint kClusterCullGroup = 64u;    // slots a workgroup
+// Set 1 of cluster_cull.comp.glsl and cluster_runs.comp.glsl.
+VB_CONST uint kBindClusterClusters = 0u;   // the scene's Cluster[]
+VB_CONST uint kBindClusterSlots = 1u;      // ClusterSlot[]
+VB_CONST uint kBindClusterDraws = 2u;      // ClusterDrawArgs[], room for one per slot
+VB_CONST uint kBindClusterStats = 3u;      // CullStats
+VB_CONST uint kBindClusterVisible = 4u;    // uint per slot: 1 where its cluster is drawn
+VB_CONST uint kBindClusterInstances = 5u;  // uvec2 per instance: its first slot and slot count
+VB_CONST uint kBindClusterCounts = 6u;     // uint per instance: its draws
+VB_CONST uint kClusterCullGroup = 64u;     // slots (instances) a workgroup
 
 // Set 1 of the worklist pass (worklist_build, worklist_sort).
 VB_CONST uint kBindWorklistIds = 0u;

@@ -29,11 +29,12 @@ struct Cluster {
     uint pad0, pad1;
 };
 
-// One cluster's draw as the raster passes read it (VkDrawIndexedIndirectCommand):
-// instanceCount 0 where culling removed it. firstInstance carries the
-// cluster's first triangle in its mesh, which the vertex stage passes on
-// (gl_InstanceIndex) and the fragment stage adds to gl_PrimitiveID, which
-// counts from each draw's start: the visibility ID stays the mesh's triangle.
+// One draw as the raster passes read it (VkDrawIndexedIndirectCommand): a
+// run of consecutive clusters of an instance that culling kept, which are
+// consecutive triangles of its mesh. firstInstance carries the run's first
+// triangle in the mesh, which the vertex stage passes on (gl_InstanceIndex)
+// and the fragment stage adds to gl_PrimitiveID, which counts from each
+// draw's start: the visibility ID stays the mesh's triangle.
 struct ClusterDrawArgs {
     uint indexCount;
     uint instanceCount;

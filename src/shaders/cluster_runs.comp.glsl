@@ -1,0 +1,44 @@
+#version 460
+// Cluster culling's second step (cluster_cull.comp.glsl decided which
+// clusters are drawn): one invocation per instance walks its draw slots in
+// order and writes one indexed draw per run of consecutive kept clusters,
+// which are consecutive triangles of its mesh, packed from its first slot,
+// and the number of draws. The raster passes draw them with an indirect
+// count, so a frame pays per run, not per cluster, and the kept triangles
+// draw in the mesh's order: the depth test resolves ties as without culling.
+#include "common.glsl"
+#include "shared/cluster.h"
+
+layout(local_size_x = kClusterCullGroup) in;
+layout(set = kSetPass, binding = kBindClusterClusters, scalar) readonly buffer Clusters { Cluster clusters[]; };
+layout(set = kSetPass, binding = kBindClusterSlots, scalar) readonly buffer Slots { ClusterSlot slots[]; };
+layout(set = kSetPass, binding = kBindClusterDraws, scalar) writeonly buffer Draws { ClusterDrawArgs draws[]; };
+layout(set = kSetPass, binding = kBindClusterVisible, scalar) readonly buffer Visible { uint visible[]; };
+layout(set = kSetPass, binding = kBindClusterInstances, scalar) readonly buffer Ranges { uvec2 ranges[]; };
+layout(set = kSetPass, binding = kBindClusterCounts, scalar) writeonly buffer Counts { uint counts[]; };
+layout(push_constant, scalar) uniform Push { uint instanceCount; };
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= instanceCount) return;
+    uvec2 range = ranges[i];  // first slot, slot count (0: drawn whole, without slots)
+    GpuInstance inst = instances[i];
+    // An instance's slots are its mesh's clusters in order, each cluster's
+    // triangles following the one before's: a run is [first, first + count).
+    uint n = 0u, first = 0u, count = 0u;
+    uint end = range.x + range.y;
+    for (uint s = range.x; s <= end; ++s) {
+        bool kept = false;
+        if (s < end) kept = visible[s] != 0u;
+        if (kept) {
+            Cluster c = clusters[slots[s].cluster];
+            if (count == 0u) first = c.firstTriangle;
+            count += c.triangleCount;
+        } else if (count > 0u) {  // the run ends: one draw
+            draws[range.x + n] = ClusterDrawArgs(3u * count, 1u, inst.indexBase + 3u * first, int(inst.vertexBase), first);
+            n++;
+            count = 0u;
+        }
+    }
+    counts[i] = n;
+}
