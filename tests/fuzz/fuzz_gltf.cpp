@@ -1,6 +1,7 @@
-// libFuzzer target for the glTF loader: arbitrary bytes as a .glb or .gltf
-// file (chosen by the first byte) must load or fail with vb::Error, never
-// crash, hang or read out of bounds (built with ASan and UBSan).
+// libFuzzer target for the glTF loader and the load-time mesh processing and
+// clustering: arbitrary bytes as a .glb or .gltf file (chosen by the first
+// byte) must load or fail with vb::Error, never crash, hang or read out of
+// bounds (built with ASan and UBSan).
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -8,7 +9,9 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "scene/clusters.h"
 #include "scene/gltf_loader.h"
+#include "scene/mesh_processing.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::string dir = [] {
@@ -22,7 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         std::fclose(f);
     }
     try {
-        vb::loadGltf(path);
+        // What loadScene does with a file: the mesh processing and the
+        // clusters run on whatever the loader accepted.
+        vb::Scene scene = vb::loadGltf(path);
+        vb::processMeshes(scene);
+        vb::buildClusters(scene, vb::ClusterOrder::Reorder);
     } catch (const vb::Error&) {
     }
     return 0;
