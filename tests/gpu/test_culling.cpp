@@ -1,13 +1,16 @@
 // Cluster culling (common/cluster_cull_pass.h, cluster_cull.comp.glsl):
 //  - it never removes a visible triangle: every sample's ID with culling
 //    equals the ID without, on every paper scene, glass, the tessellated
-//    scene and along camera paths through the warehouse and the ecosystem
-//    (animated foliage included), at 1 and 4 spp;
+//    scene, the reference tests' scene files and along 30-frame camera paths
+//    through the warehouse and the ecosystem (animated foliage included), at
+//    1 and 4 spp;
 //  - every pipeline draws from the same culled draws: each pipeline's
 //    picture with culling is its picture without, to the bit;
 //  - it culls: frustum and cone counts on the paper scenes, and the counts
 //    add up to the draw slots;
 //  - a device without the features it needs gets one error line.
+#include <filesystem>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
@@ -18,22 +21,31 @@ namespace vb::test {
 namespace {
 
 // Every sample's ID (and patch UV) with frustum culling against without.
-uint64_t differingSamples(const Scene& scene, FrameSettings s, vbgl::CullStats* stats = nullptr) {
+uint64_t differingSamples(GpuScene& gs, FrameSettings s, vbgl::CullStats* stats = nullptr) {
     s.culling = Culling::Off;
-    RenderedFrame off = renderVisibility(scene, s);
-    EXPECT_GT(off.readback.coveredPixels(), 0u) << "nothing in view";
+    auto off = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    off->render();
+    const FrameReadback a = readFrame(gpu(), *off);
+    EXPECT_GT(a.coveredPixels(), 0u) << "nothing in view";
     s.culling = Culling::Frustum;
-    RenderedFrame on = renderVisibility(scene, s);
-    EXPECT_EQ(off.readback.ids.size(), on.readback.ids.size());
+    auto on = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    on->render();
+    const FrameReadback b = readFrame(gpu(), *on);
+    EXPECT_EQ(a.ids.size(), b.ids.size());
     uint64_t differ = 0;
-    for (size_t i = 0; i < off.readback.ids.size(); ++i) {
-        differ += off.readback.ids[i] != on.readback.ids[i];
+    for (size_t i = 0; i < a.ids.size(); ++i) {
+        differ += a.ids[i] != b.ids[i];
         // Patch UVs where there is a patch (the background's word is a NaN).
-        if (!off.readback.patchUv.empty() && off.readback.ids[i].x != vbgl::kBackgroundId)
-            differ += glm::packHalf2x16(off.readback.patchUv[i]) != glm::packHalf2x16(on.readback.patchUv[i]);
+        if (!a.patchUv.empty() && a.ids[i].x != vbgl::kBackgroundId)
+            differ += glm::packHalf2x16(a.patchUv[i]) != glm::packHalf2x16(b.patchUv[i]);
     }
-    if (stats) *stats = readBufferAs<vbgl::CullStats>(gpu(), *on.pipeline->cullStats()).at(0);
+    if (stats) *stats = readBufferAs<vbgl::CullStats>(gpu(), *on->cullStats()).at(0);
     return differ;
+}
+
+uint64_t differingSamples(const Scene& scene, const FrameSettings& s, vbgl::CullStats* stats = nullptr) {
+    GpuScene gs(gpu(), scene);
+    return differingSamples(gs, s, stats);
 }
 
 class CullingTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
@@ -65,21 +77,24 @@ INSTANTIATE_TEST_SUITE_P(Scenes, CullingTest,
                                            SceneCase{"glass", 4}, SceneCase{"tessellated", 1}),
                          caseName<SceneCase>);
 
-// A camera path through the scene: 8 frames from the scene's camera turning
-// and moving inside it, the foliage swaying with the frame's time.
+// A camera path through the scene: 30 frames from the scene's camera
+// turning once around and moving inside it, the foliage swaying with the
+// frame's time, 1 and 4 spp alternating.
 TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
+    constexpr int kFrames = 30;
     for (const char* name : {"warehouse", "ecosystem"}) {
         const Scene& scene = paperScene(name);
-        for (int frame = 0; frame < 8; ++frame) {
+        GpuScene gs(gpu(), scene);
+        for (int frame = 0; frame < kFrames; ++frame) {
             FrameSettings s = smallFrame(scene, frame % 2 ? 4 : 1, 160, 90);
             if (s.samples > 1 && !gpu().info().supportsSamples(s.samples)) s.samples = 1;
-            const float t = float(frame) / 8.0f;
+            const float t = float(frame) / float(kFrames);
             const glm::vec3 dir = s.camera.target - s.camera.position;
             const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), 6.2831853f * t, glm::vec3(0, 1, 0));
             s.camera.position += 0.5f * t * dir;
             s.camera.target = s.camera.position + glm::vec3(turn * glm::vec4(dir, 0.0f));
             s.time = 0.7f * float(frame);
-            EXPECT_EQ(differingSamples(scene, s), 0u) << name << " frame " << frame;
+            EXPECT_EQ(differingSamples(gs, s), 0u) << name << " frame " << frame;
         }
     }
 }
@@ -103,9 +118,26 @@ TEST_F(GpuTest, CulledPicturesEqualUnculledInEveryPipeline) {
     }
 }
 
+// The scene files of the reference tests, from their own cameras, at 1
+// and 4 spp: no ID changes.
+TEST_F(GpuTest, CullingKeepsEveryIdOfTheSceneFiles) {
+    for (const char* f : {"2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTextured-glTF/BoxTextured.gltf",
+                          "BoxTexcoords-glTF/boxTexcoords.gltf", "ClearCoat-glTF/ClearCoatTest.gltf",
+                          "cameras/Cameras.gltf", "textureTransform/TextureTransformTest.gltf"}) {
+        if (!std::filesystem::exists(assimpGltf2(f))) GTEST_SKIP() << "assimp-testmodels not installed";
+        Scene scene = loadScene(assimpGltf2(f));
+        for (uint32_t spp : {1u, 4u}) {
+            if (!gpu().info().supportsSamples(spp)) continue;
+            EXPECT_EQ(differingSamples(scene, smallFrame(scene, spp)), 0u) << f << ", " << spp << " spp";
+        }
+    }
+}
+
 // A scene file with single-sided materials: the cones cull, and no ID
-// changes, also seen from behind and from inside.
+// changes, also seen from behind and from close by.
 TEST_F(GpuTest, ConesCullBackFacingClustersOfSingleSidedFiles) {
+    if (!std::filesystem::exists(assimpGltf2("2CylinderEngine-glTF-Binary/2CylinderEngine.glb")))
+        GTEST_SKIP() << "assimp-testmodels not installed";
     Scene scene = loadScene(assimpGltf2("2CylinderEngine-glTF-Binary/2CylinderEngine.glb"));
     FrameSettings s = smallFrame(scene, 1);
     Bounds bounds;
