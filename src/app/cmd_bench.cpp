@@ -99,16 +99,18 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::vector<Culling> cullings;
     if (o.shading.empty()) throw Error("--shading: name at least one strategy");
     if (o.culling.empty()) throw Error("--culling: name at least one mode");
-    for (auto& c : o.culling)
+    for (auto& name : o.culling) {
+        const Culling c = parseCulling(name);
         for (auto& p : o.pipelines) {
             PipelineKind k = parsePipeline(p);
             if (k != PipelineKind::Visibility) {
                 kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
-                cullings.push_back(parseCulling(c));
+                cullings.push_back(c);
                 continue;
             }
-            for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(parseCulling(c));
+            for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(c);
         }
+    }
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
     // Every pipeline draws its scenes' transparent surfaces sorted; each other
     // method runs once more, in every pipeline that has it at the sample
@@ -230,7 +232,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
                     methods.push_back(TransparencyMethod::Sorted);
                 }
-                fs.culling = cullings.front();
+                fs.culling = cullings.front();  // the other transparency methods run at the first mode
                 // The other methods with the default shading strategy.
                 for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
                     for (const std::string& name : o.pipelines)

@@ -41,9 +41,10 @@ int runInfo(const CommonOptions&) {
         fmt::print("  compute shared memory: {} bytes, max workgroup invocations: {}\n", d.maxComputeSharedMemory,
                    d.maxComputeWorkGroupInvocations);
         fmt::print("  sampled images per stage: {}\n", d.maxPerStageSampledImages);
-        fmt::print("  robustBufferAccess2: {}, multiDrawIndirect: {}, drawIndirectFirstInstance: {}\n",
+        fmt::print("  robustBufferAccess2: {}, multiDrawIndirect: {}, drawIndirectFirstInstance: {}, "
+                   "drawIndirectCount: {}\n",
                    d.robustness2 ? "yes" : "no", d.multiDrawIndirect ? "yes" : "no",
-                   d.drawIndirectFirstInstance ? "yes" : "no");
+                   d.drawIndirectFirstInstance ? "yes" : "no", d.drawIndirectCount ? "yes" : "no");
         if (d.missing.empty()) {
             fmt::print("  usable: yes\n");
         } else {

@@ -5,7 +5,6 @@
 #include <set>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/clusters.h"

@@ -73,13 +73,12 @@ ShadedVertex patchVertex(GpuInstance inst, GpuMaterial mat, Vertex c0, Vertex c1
     return ShadeVertex(kVertexStatic, inst, mat, Vertex(p.position, p.normal, p.uv));
 }
 
-// A generated triangle tried as the sample's: its corners, their weights,
-// and how far its point at the stored weights projects from the nearest of
-// the pixel's sample locations, in pixels squared (0 for the sample's own
+// The generated triangle taken as the sample's so far: its corners, and how
+// far its point at the stored weights projects from the nearest of the
+// pixel's sample locations, in pixels squared (0 for the sample's own
 // triangle, to rounding).
 struct PatchFind {
     ShadedVertex v0, v1, v2;
-    vec3 t0, t1, t2;
     float error;
 };
 
@@ -89,11 +88,11 @@ void patchTry(inout PatchFind f, GpuInstance inst, ShadedVertex v0, ShadedVertex
               vec3 t2, vec3 w, vec2 centre) {
     vec3 l = patchTriangleWeights(t0, t1, t2, w);
     vec4 clip = frame.viewProj * vec4(l.x * v0.local + l.y * v1.local + l.z * v2.local + inst.objectToWorld[3], 1.0);
-    vec2 d = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height) - (centre - 0.5);
-    float error = dot(d - 0.5, d - 0.5);
+    vec2 at = (clip.xy / clip.w * 0.5 + 0.5) * vec2(frame.width, frame.height);
+    float error = dot(at - centre, at - centre);
     if ((frame.flags & kFlagStandardSamples) != 0u)
         for (uint s = 0u; s < SAMPLES; ++s) {  // unrolled, the locations constants
-            vec2 e = d - standardSampleLocation(SAMPLES, s);
+            vec2 e = at - (centre - 0.5 + standardSampleLocation(SAMPLES, s));
             error = min(error, dot(e, e));
         }
     if (error < f.error || f.error >= 1e30) {  // the first is taken whatever it is: f is never left unset
@@ -101,9 +100,6 @@ void patchTry(inout PatchFind f, GpuInstance inst, ShadedVertex v0, ShadedVertex
         f.v0 = v0;
         f.v1 = v1;
         f.v2 = v2;
-        f.t0 = t0;
-        f.t1 = t1;
-        f.t2 = t2;
     }
 }
 

@@ -33,7 +33,7 @@ public:
 
     // Inside vkCmdBeginRendering; binds and draws every opaque instance in
     // GpuScene::drawOrder, or the transparent ones in `order`.
-    // With `clusterDraws`, from the culling pass's draws (drawInstance).
+    // With `cluster` draws, what the culling pass kept (drawInstance).
     void record(VkCommandBuffer cmd, VkDescriptorSet passSet, ClusterDraws cluster = {}) const;
     void record(VkCommandBuffer cmd, VkDescriptorSet passSet, const std::vector<uint32_t>& order,
                 ClusterDraws cluster = {}) const;
