@@ -423,35 +423,42 @@ RASTER_PASS = {"visibility": "visibility", "depth": "depth", "gbuffer": "gbuffer
 
 
 def culling(data):
-    """Every pipeline with a culling mode (<pipeline>@<mode>) beside itself
-    without (--culling off in the same interleaving): the frame, its raster
-    pass (the forward pipeline's depth prepass; its colour pass draws the
-    same triangles), and the triangles the culling pass left."""
+    """Every pipeline with a culling mode beside itself with --culling off
+    in the same interleaving (a mode other than the device's default is named
+    <pipeline>@<mode>): the frame, its raster pass (the forward pipeline's
+    depth prepass; its colour pass draws the same triangles), and the
+    triangles each culling test left."""
     lines = []
     for sc in data["scenes"]:
         for run in sc["runs"]:
-            p = by_pipeline(run)
-            for name, pipe in p.items():
-                if "@" not in name:
-                    continue
-                base, mode = name.split("@", 1)
-                off = p.get(base)
+            groups = {}
+            for pipe in run["pipelines"]:
+                groups.setdefault(pipe["pipeline"].split("@", 1)[0], []).append(pipe)
+            for base, pipes in groups.items():
+                off = next((q for q in pipes if q.get("culling", {}).get("mode") == "off"), None)
                 if off is None:
                     continue
                 rp = RASTER_PASS.get(base.split(":")[0].split("+")[0], "")
-                a, b = passes(off).get(rp), passes(pipe).get(rp)
-                cu = pipe.get("culling", {})
-                tris = cu.get("triangles", 0)
-                drawn = f"{cu.get('drawn_triangles', 0):,} of {tris:,} ({100 * cu.get('drawn_triangles', 0) / tris:.0f}%)" if tris else ""
-                lines.append(f"| {sc['name']} | {run['samples']} | {base} | {mode} | {off['frame_median_ms']:.1f} | "
-                             f"{pipe['frame_median_ms']:.1f} | {pipe['frame_median_ms'] / off['frame_median_ms']:.2f} | "
-                             f"{rp} {'' if a is None else f'{a:.1f}'} → {'' if b is None else f'{b:.1f}'} "
-                             f"({'' if not a or b is None else f'{b / a:.2f}'}) | {drawn} | "
-                             f"{cu.get('frustum_culled_triangles', 0):,} / {cu.get('cone_culled_triangles', 0):,} |")
+                for pipe in pipes:
+                    cu = pipe.get("culling", {})
+                    mode = cu.get("mode", "off")
+                    if pipe is off or mode == "off":
+                        continue
+                    a, b = passes(off).get(rp), passes(pipe).get(rp)
+                    tris = cu.get("triangles", 0)
+                    drawn = f"{cu.get('drawn_triangles', 0):,} of {tris:,} ({100 * cu.get('drawn_triangles', 0) / tris:.0f}%)" if tris else ""
+                    occ = f"{cu['occlusion_culled_triangles']:,}" if "occlusion_culled_triangles" in cu else "–"
+                    lines.append(f"| {sc['name']} | {run['samples']} | {base} | {mode} | {off['frame_median_ms']:.1f} | "
+                                 f"{pipe['frame_median_ms']:.1f} | {pipe['frame_median_ms'] / off['frame_median_ms']:.2f} | "
+                                 f"{rp} {'' if a is None else f'{a:.1f}'} → {'' if b is None else f'{b:.1f}'} "
+                                 f"({'' if not a or b is None else f'{b / a:.2f}'}) | {drawn} | "
+                                 f"{cu.get('frustum_culled_triangles', 0):,} / {cu.get('cone_culled_triangles', 0):,} / {occ} | "
+                                 f"{passes(pipe).get('culling', 0):.1f} |")
     if not lines:
         return []
     return ["| scene | spp | pipeline | culling | frame ms off | frame ms on | on / off | raster pass ms off → on (ratio) | "
-            "triangles drawn | culled by frustum / cone |", "|---|---|---|---|---|---|---|---|---|---|"] + lines
+            "triangles drawn | culled by frustum / cone / occlusion | culling pass ms |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"] + lines
 
 
 def table(data):
@@ -508,8 +515,10 @@ def main(folder):
     if cull:
         md += ["", "## Cluster culling", "",
                "Each pipeline with a culling mode beside itself with `--culling off`, interleaved in the same run: "
-               "clusters (meshoptimizer meshlets, at most 124 triangles) outside the frustum or facing away are not "
-               "drawn by any raster pass (`render/common/cluster_cull_pass`).", ""] + cull
+               "clusters (meshoptimizer meshlets, at most 124 triangles) outside the frustum or facing away, and with "
+               "occlusion culling those behind the depth pyramid of what the frame before saw, are not drawn by any "
+               "raster pass (`render/common/cluster_cull_pass`). Raster pass times of occlusion culling are both "
+               "phases together; the culling pass's time includes the depth pyramid.", ""] + cull
     trans = transparency(data)
     if trans:
         md += ["", "## Transparency", "",

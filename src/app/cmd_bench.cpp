@@ -98,7 +98,9 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::vector<ShadingStrategy> strategies;
     std::vector<Culling> cullings;
     if (o.shading.empty()) throw Error("--shading: name at least one strategy");
-    if (o.culling.empty()) throw Error("--culling: name at least one mode");
+    // Without --culling: the default mode (occlusion, or off where the device cannot cull).
+    const bool defaultMode = o.culling.empty();
+    if (defaultMode) o.culling = {cullingName(Culling::Occlusion)};
     for (auto& name : o.culling) {
         const Culling c = parseCulling(name);
         for (auto& p : o.pipelines) {
@@ -133,6 +135,10 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
 
     Context ctx(contextOptions(common, o.scenes));
     const DeviceInfo& dev = ctx.info();
+    if (defaultMode && defaultCulling(dev) == Culling::Off) {
+        std::fill(cullings.begin(), cullings.end(), Culling::Off);
+        o.culling = {cullingName(Culling::Off)};
+    }
     for (Culling c : cullings) checkCulling(dev, c);
     std::vector<uint32_t> samples, skipped;
     for (uint32_t s : o.samples) (dev.supportsSamples(s) ? samples : skipped).push_back(s);

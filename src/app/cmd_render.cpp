@@ -71,6 +71,14 @@ nlohmann::json cullingJson(const Context& ctx, const Renderer& r) {
     j["frustum_culled_triangles"] = s.frustumTriangles;
     j["cone_culled_clusters"] = s.coneClusters;
     j["cone_culled_triangles"] = s.coneTriangles;
+    if (r.settings().culling == Culling::Occlusion) {
+        j["occlusion_culled_clusters"] = s.occlusionClusters;
+        j["occlusion_culled_triangles"] = s.occlusionTriangles;
+        j["late_drawn_clusters"] = s.lateClusters;
+        j["late_drawn_triangles"] = s.lateTriangles;
+        j["redrawn_clusters"] = s.redrawnClusters;  // drawn early and again late (the draw order's ties)
+        j["redrawn_triangles"] = s.redrawnTriangles;
+    }
     j["drawn_clusters"] = s.drawnClusters;
     j["drawn_triangles"] = s.drawnTriangles;
     return j;
@@ -111,7 +119,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.oitNodesPerPixel = o.oitNodesPerPixel;
     fs.tessLevel = o.tessLevel;
     fs.tessEdgePixels = o.tessEdgePixels;
-    fs.culling = parseCulling(o.culling);
+    fs.culling = o.culling.empty() ? defaultCulling(ctx.info()) : parseCulling(o.culling);
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 

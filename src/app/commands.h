@@ -40,7 +40,7 @@ struct RenderOptions {
     uint32_t warmup = 0, frames = 1;
     uint32_t tessLevel = 8;       // patches (paper §5.1): FrameSettings::tessLevel
     float tessEdgePixels = 0.0f;  // > 0: adaptive levels (FrameSettings::tessEdgePixels)
-    std::string culling = "off";  // FrameSettings::culling
+    std::string culling;  // FrameSettings::culling; empty: defaultCulling
 };
 
 struct BenchOptions {
@@ -58,7 +58,7 @@ struct BenchOptions {
     // Scenes with patches run once per level (and sample count); others once.
     std::vector<uint32_t> tessLevels = {8};
     float tessEdgePixels = 0.0f;  // > 0: one more run per sample count with adaptive levels
-    std::vector<std::string> culling = {"off"};  // every pipeline once per mode
+    std::vector<std::string> culling;  // every pipeline once per mode; empty: defaultCulling
 };
 
 int runInfo(const CommonOptions& common);

@@ -78,10 +78,10 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     render->add_option("--culling", ro.culling,
                        fmt::format("cluster culling before every raster pass: {} (frustum: clusters outside the view "
-                                   "frustum or facing away are not drawn)",
+                                   "frustum or facing away are not drawn; occlusion: and those behind what was visible "
+                                   "the frame before; default: occlusion where the device can cull, else off)",
                                    fmt::join(vb::cullingNames(), "|")))
-        ->check(CLI::IsMember(vb::cullingNames()))
-        ->capture_default_str();
+        ->check(CLI::IsMember(vb::cullingNames()));
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -120,11 +120,11 @@ int main(int argc, char** argv) {
                       "scenes with patches: also an adaptive run aiming at edges this many pixels long")
         ->check(CLI::NonNegativeNumber);
     bench->add_option("--culling", bo.culling,
-                      fmt::format("cluster culling modes ({}): every pipeline runs once per mode, interleaved",
+                      fmt::format("cluster culling modes ({}): every pipeline runs once per mode, interleaved; a mode "
+                                  "other than the default (occlusion where the device can cull) is named <pipeline>@<mode>",
                                   fmt::join(vb::cullingNames(), "|")))
         ->delimiter(',')
-        ->check(CLI::IsMember(vb::cullingNames()))
-        ->capture_default_str();
+        ->check(CLI::IsMember(vb::cullingNames()));
     bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--height", bo.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--warmup", bo.warmup, "untimed frames per pipeline first")->capture_default_str();
@@ -162,9 +162,10 @@ int main(int argc, char** argv) {
     view->add_option("--tess-level", vo.tessLevel, "patches (paper §5.1): tessellation level")->capture_default_str();
     view->add_option("--tess-edge", vo.tessEdgePixels, "patches: adaptive levels aiming at edges this many pixels long")
         ->check(CLI::NonNegativeNumber);
-    view->add_option("--culling", vo.culling, fmt::format("cluster culling: {}", fmt::join(vb::cullingNames(), "|")))
-        ->check(CLI::IsMember(vb::cullingNames()))
-        ->capture_default_str();
+    view->add_option("--culling", vo.culling,
+                     fmt::format("cluster culling: {} (default: occlusion where the device can cull)",
+                                 fmt::join(vb::cullingNames(), "|")))
+        ->check(CLI::IsMember(vb::cullingNames()));
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gpu/context.h"
@@ -12,10 +13,24 @@ namespace vb {
 enum class Culling {
     Off,      // every triangle of every instance
     Frustum,  // clusters outside the view frustum or facing away are not drawn
+    // And those hidden behind the depth, in two phases: what was visible the
+    // frame before, then the rest tested against its depth pyramid.
+    Occlusion,
 };
+// Which of a frame's cluster draws a raster step draws. Without occlusion
+// culling there is one set, All.
+enum class ClusterPhase {
+    Early,  // occlusion: the clusters visible the frame before (and still in the frustum)
+    Late,   // occlusion: those that pass the depth pyramid of the early phase and were not drawn early
+    All,    // what the frame draws: both phases' clusters (forward's colour pass)
+};
+// The frame graph's draws and draw counts a phase draws from (resource_names.h).
+std::pair<const char*, const char*> clusterDrawNames(Culling c, ClusterPhase phase);
 const std::vector<std::string>& cullingNames();
 std::string cullingName(Culling c);
 Culling parseCulling(const std::string& name);  // throws vb::Error listing the names
+// What the command line uses without --culling: occlusion where the device can cull, else off.
+Culling defaultCulling(const DeviceInfo& device);
 // Throws vb::Error (exit 2) naming what the device lacks for culling `c`.
 void checkCulling(const DeviceInfo& device, Culling c);
 

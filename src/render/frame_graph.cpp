@@ -13,15 +13,19 @@ namespace {
 bool isShaderUse(Use u) {
     return u == Use::Sampled || u == Use::StorageRead || u == Use::StorageWrite || u == Use::StorageReadWrite;
 }
-bool isAttachmentUse(Use u) { return u == Use::ColorTarget || u == Use::DepthTarget || u == Use::DepthTest; }
+bool isAttachmentUse(Use u) {
+    return u == Use::ColorTarget || u == Use::DepthTarget || u == Use::DepthTest || u == Use::ColorTargetLoad ||
+           u == Use::DepthTargetLoad;
+}
 bool isTransferUse(Use u) { return u == Use::TransferDst || u == Use::TransferSrc; }
 
 bool reads(Use u) {
-    return u == Use::DepthTarget || u == Use::DepthTest || u == Use::Sampled || u == Use::StorageRead ||
+    return u == Use::DepthTarget || u == Use::ColorTargetLoad || u == Use::DepthTargetLoad || u == Use::DepthTest || u == Use::Sampled || u == Use::StorageRead ||
            u == Use::StorageReadWrite || u == Use::IndirectArgs || u == Use::TransferSrc;
 }
 bool writes(Use u) {
-    return u == Use::ColorTarget || u == Use::DepthTarget || u == Use::StorageWrite || u == Use::StorageReadWrite ||
+    return u == Use::ColorTarget || u == Use::DepthTarget || u == Use::ColorTargetLoad || u == Use::DepthTargetLoad ||
+           u == Use::StorageWrite || u == Use::StorageReadWrite ||
            u == Use::TransferDst;
 }
 // The previous contents do not matter (an image may start from UNDEFINED).
@@ -32,6 +36,8 @@ const char* useName(Use u) {
         case Use::ColorTarget: return "color target";
         case Use::DepthTarget: return "depth target";
         case Use::DepthTest: return "depth test";
+        case Use::ColorTargetLoad: return "color target (loaded)";
+        case Use::DepthTargetLoad: return "depth target (loaded)";
         case Use::Sampled: return "sampled";
         case Use::StorageRead: return "storage read";
         case Use::StorageWrite: return "storage write";
@@ -45,8 +51,10 @@ const char* useName(Use u) {
 
 VkPipelineStageFlags2 stages(Use u, StepKind kind) {
     switch (u) {
-        case Use::ColorTarget: return VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+        case Use::ColorTarget:
+        case Use::ColorTargetLoad: return VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
         case Use::DepthTarget:
+        case Use::DepthTargetLoad:
         case Use::DepthTest:
             return VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
         case Use::IndirectArgs: return VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT;
@@ -60,8 +68,10 @@ VkPipelineStageFlags2 stages(Use u, StepKind kind) {
 
 VkAccessFlags2 access(Use u) {
     switch (u) {
-        case Use::ColorTarget: return VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT;
+        case Use::ColorTarget:
+        case Use::ColorTargetLoad: return VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT;
         case Use::DepthTarget:
+        case Use::DepthTargetLoad:
             return VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
         case Use::DepthTest: return VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
         case Use::Sampled: return VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
@@ -82,8 +92,10 @@ constexpr VkAccessFlags2 kWriteAccess = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
 
 VkImageUsageFlags imageUsage(Use u) {
     switch (u) {
-        case Use::ColorTarget: return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+        case Use::ColorTarget:
+        case Use::ColorTargetLoad: return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
         case Use::DepthTarget:
+        case Use::DepthTargetLoad:
         case Use::DepthTest: return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
         case Use::Sampled: return VK_IMAGE_USAGE_SAMPLED_BIT;
         case Use::TransferDst: return VK_IMAGE_USAGE_TRANSFER_DST_BIT;
@@ -174,8 +186,10 @@ const FrameGraph::Resource& FrameGraph::resource(const std::string& name) const 
 
 VkImageLayout FrameGraph::layout(Use use) {
     switch (use) {
-        case Use::ColorTarget: return VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        case Use::DepthTarget: return VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        case Use::ColorTarget:
+        case Use::ColorTargetLoad: return VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        case Use::DepthTarget:
+        case Use::DepthTargetLoad: return VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
         case Use::DepthTest: return VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL;
         case Use::Sampled: return VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
         case Use::TransferDst: return VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
@@ -184,30 +198,36 @@ VkImageLayout FrameGraph::layout(Use use) {
     }
 }
 
-// The order: a stable topological sort of the declared steps. Per resource, a
-// step that only reads it runs after every step that writes it; steps that
-// write it keep their declared order among themselves.
+// The order: a stable topological sort of the declared steps. Per resource,
+// steps see each other in declaration order: a step that only reads it runs
+// after the writes declared before it, and a write waits for the steps
+// declared before it. A read declared before every write runs after all of
+// them (the last contents).
 void FrameGraph::orderSteps() {
     const size_t n = steps_.size();
     std::vector<std::set<uint32_t>> after(n);  // after[i]: steps that must run before step i
     for (auto& res : resources_) {
-        std::vector<uint32_t> writers;
+        std::vector<std::pair<uint32_t, bool>> users;  // (step, writes), in declaration order
         for (uint32_t i = 0; i < n; ++i)
             for (const Access& a : steps_[i].accesses)
-                if (a.resource == res->name && writes(a.use)) writers.push_back(i);
-        for (uint32_t i = 0; i < n; ++i)
-            for (const Access& a : steps_[i].accesses) {
-                if (a.resource != res->name) continue;
-                if (!writes(a.use)) {
-                    if (writers.empty())
-                        throw Error(fmt::format("frame graph: step '{}' reads '{}', which no step writes", steps_[i].name,
-                                                res->name), 1);
-                    after[i].insert(writers.begin(), writers.end());
-                } else {
-                    for (uint32_t w : writers)
-                        if (w < i) after[i].insert(w);
-                }
+                if (a.resource == res->name) users.push_back({i, writes(a.use)});
+        const bool written = std::any_of(users.begin(), users.end(), [](auto& u) { return u.second; });
+        bool writtenBefore = false;
+        std::vector<std::pair<uint32_t, bool>> seen;  // users declared before that order this one
+        for (auto [i, w] : users) {
+            if (!w && !written)
+                throw Error(fmt::format("frame graph: step '{}' reads '{}', which no step writes", steps_[i].name,
+                                        res->name), 1);
+            if (!w && !writtenBefore) {  // a read before every write: after all of them
+                for (auto [j, wj] : users)
+                    if (wj) after[i].insert(j);
+                continue;
             }
+            for (auto [j, wj] : seen)
+                if (w || wj) after[i].insert(j);  // a write after every earlier use, a read after earlier writes
+            seen.push_back({i, w});
+            writtenBefore = writtenBefore || w;
+        }
     }
     std::vector<uint32_t> pending(n);
     std::vector<std::vector<uint32_t>> before(n);

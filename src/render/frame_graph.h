@@ -29,6 +29,8 @@ enum class Use {
     ColorTarget,       // color attachment; previous contents are replaced (cleared or resolved into)
     DepthTarget,       // depth attachment, tested and written; previous contents are replaced (cleared)
     DepthTest,         // read-only depth attachment
+    ColorTargetLoad,   // color attachment drawn over: previous contents kept (a second raster phase)
+    DepthTargetLoad,   // depth attachment tested and written over its previous contents
     Sampled,           // sampled image
     StorageRead,       // storage buffer or image, read
     StorageWrite,      // storage buffer or image, written (not read)
@@ -75,7 +77,11 @@ public:
     FrameGraph(const FrameGraph&) = delete;
     FrameGraph& operator=(const FrameGraph&) = delete;
 
-    // Declaration (before compile). Images and buffers get the usage flags their accesses need.
+    // Declaration (before compile). Steps that use one resource see each
+    // other in declaration order: a read sees the writes declared before it,
+    // and a write declared after a read waits for it. A read declared before
+    // every write of its resource sees all of them (passes may be listed in
+    // any order where each resource has one writer). Images and buffers get the usage flags their accesses need.
     void createImage(const std::string& name, const ImageDesc& desc);  // desc.usage: extra flags
     void createBuffer(const std::string& name, VkDeviceSize bytes, VkBufferUsageFlags extraUsage = 0);
     void addStep(Step step);

@@ -213,6 +213,17 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         draws_.push_back(d);
         slotRanges.push_back({d.firstSlot, d.slotCount});
     }
+    for (uint32_t i = 0; i < scene.instances.size(); ++i)
+        if (!scene.materials[scene.instances[i].material].blend) drawOrder_.push_back(i);
+    std::stable_sort(drawOrder_.begin(), drawOrder_.end(), [&](uint32_t a, uint32_t b) {
+        const Material &ma = scene.materials[scene.instances[a].material], &mb = scene.materials[scene.instances[b].material];
+        if (ma.alphaMasked() != mb.alphaMasked()) return mb.alphaMasked();
+        return scene.instances[a].material < scene.instances[b].material;
+    });
+    // Each slot's place in the draw order (occlusion culling keeps its tie-breaking, cluster_cull.comp.glsl).
+    uint32_t rank = 0;
+    for (uint32_t i : drawOrder_)
+        for (uint32_t k = 0; k < draws_[i].slotCount; ++k) slots[draws_[i].firstSlot + k].rank = rank++;
     slotCount_ = uint32_t(slots.size());
     // Never empty: a binding needs a buffer.
     if (clusters.empty()) clusters.push_back({});
@@ -221,13 +232,6 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     clusterSlots_ = uploadVector(ctx, slots, storage, "cluster slots");
     if (slotRanges.empty()) slotRanges.push_back({0, 0});
     clusterInstances_ = uploadVector(ctx, slotRanges, storage, "cluster slot ranges");
-    for (uint32_t i = 0; i < scene.instances.size(); ++i)
-        if (!scene.materials[scene.instances[i].material].blend) drawOrder_.push_back(i);
-    std::stable_sort(drawOrder_.begin(), drawOrder_.end(), [&](uint32_t a, uint32_t b) {
-        const Material &ma = scene.materials[scene.instances[a].material], &mb = scene.materials[scene.instances[b].material];
-        if (ma.alphaMasked() != mb.alphaMasked()) return mb.alphaMasked();
-        return scene.instances[a].material < scene.instances[b].material;
-    });
     usedMaterials_.assign(used.begin(), used.end());
     transparentMaterials_.assign(transparentUsed.begin(), transparentUsed.end());
     for (uint32_t m : usedMaterials_) hasEmissiveTextures_ = hasEmissiveTextures_ || scene.materials[m].emissiveTexture >= 0;

@@ -194,12 +194,14 @@ uint32_t patchesPerDraw(const FrameConstants& frame);
 // instance with draw slots, its draws from its first slot on, and their count.
 struct ClusterDraws {
     VkBuffer draws = VK_NULL_HANDLE, counts = VK_NULL_HANDLE;
+    bool late = false;  // occlusion culling's late phase: instances without draw slots were drawn whole early
 };
 
 // With `cluster` draws, an instance with draw slots draws what culling kept
 // of it: one indirect draw per run of kept clusters, counted on the GPU.
 inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw = 1,
                          ClusterDraws cluster = {}) {
+    if (cluster.late && (patches || d.slotCount == 0)) return;
     if (patches) {
         for (uint32_t first = 0; first < d.indexCount; first += 3 * perDraw)
             vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * perDraw), 1, d.firstIndex + first, 0);

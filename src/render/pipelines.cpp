@@ -3,6 +3,7 @@
 // own file plus one entry here; the frame graph orders the steps and
 // derives every barrier from what the passes declare.
 #include "render/common/cluster_cull_pass.h"
+#include "render/common/depth_pyramid_pass.h"
 #include "render/common/light_cull_pass.h"
 #include "render/common/transparent_pass.h"
 #include "render/forward/forward_pass.h"
@@ -47,7 +48,8 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     const bool transparency = kind != PipelineKind::Depth && scene.hasTransparency();
     if (transparency) requireTransparency(kind, s.transparency, s.samples);
     if (transparency && s.transparency != TransparencyMethod::Sorted) d.name += "+" + transparencyName(s.transparency);
-    if (s.culling != Culling::Off) d.name += "@" + cullingName(s.culling);
+    // A culling mode other than the device's default is a pipeline of its own too.
+    if (s.culling != defaultCulling(ctx.info())) d.name += "@" + cullingName(s.culling);
     // The G-buffer keeps its IDs for anti-aliasing only: a patch sample's UV word has no use there.
     const bool wide = scene.ids().wide && !(kind == PipelineKind::GBuffer && scene.ids().patchUv);
     d.targets = pipelineTargets(kind, s.samples, wide, scene.hasEmissiveTextures());
@@ -70,17 +72,30 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
             d.passes = passes(std::make_unique<VisibilityPass>(ctx, scene, s, VisibilityOutput::DepthOnly));
             break;
     }
-    // Culling first: every raster pass after it draws what it left.
-    const bool culling = s.culling != Culling::Off;
-    if (culling) {
+    // Culling first: every raster pass after it draws what it left. Occlusion
+    // culling's late phase follows the first raster pass (the visibility
+    // pass, the depth prepass or the G-buffer pass): the depth pyramid of
+    // what it drew, the late culling step, and its second draw.
+    size_t afterRaster = 1;  // where the first raster pass's work ends
+    if (s.culling != Culling::Off) {
         checkCulling(ctx.info(), s.culling);
-        d.passes.insert(d.passes.begin(), std::make_unique<ClusterCullPass>(ctx, scene, s));
+        d.passes.insert(d.passes.begin(), std::make_unique<ClusterCullPass>(ctx, scene, s, CullStep::First));
+        afterRaster = 2;
+    }
+    if (s.culling == Culling::Occlusion) {
+        auto& raster = static_cast<RasterScenePass&>(*d.passes[1]);
+        const bool forward = kind == PipelineKind::Forward;  // its colour pass draws both phases' clusters
+        auto at = d.passes.begin() + 2;
+        at = d.passes.insert(at, std::make_unique<DepthPyramidPass>(ctx, scene, s)) + 1;
+        at = d.passes.insert(at, std::make_unique<ClusterCullPass>(ctx, scene, s, CullStep::Late, forward)) + 1;
+        d.passes.insert(at, std::make_unique<LatePhase>(raster));
+        afterRaster = 5;
     }
     if (!transparency) return d;
     if (s.transparency == TransparencyMethod::Oit) {
         // The transparent layers' IDs listed per pixel after the opaque ones,
         // resolved and shaded through their own worklist after the opaque shading.
-        auto at = d.passes.begin() + (culling ? 2 : 1);  // after the visibility pass
+        auto at = d.passes.begin() + afterRaster;  // after the visibility pass
         d.passes.insert(at, std::make_unique<OitVisibilityPass>(ctx, scene, s));
         d.passes.push_back(std::make_unique<OitResolvePass>(ctx, scene, s));
         d.passes.push_back(std::make_unique<WorklistPass>(ctx, scene, s, WorklistSource::OitLists));

@@ -76,7 +76,12 @@ FrameResult Renderer::render() {
         timer_->end(cmd, frame);
     });
     FrameResult r;
-    r.passes = timer_->results();
+    // A pass recorded in two phases (occlusion culling) opens its scope twice: one time, summed.
+    for (const PassTime& t : timer_->results()) {
+        auto same = std::find_if(r.passes.begin(), r.passes.end(), [&](const PassTime& p) { return p.name == t.name; });
+        if (same == r.passes.end()) r.passes.push_back(t);
+        else same->ms += t.ms;
+    }
     for (auto& p : r.passes)
         if (p.name == "frame") r.frameMs = p.ms;
     return r;

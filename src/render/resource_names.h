@@ -21,7 +21,14 @@ inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
 // Cluster culling (common/cluster_cull_pass): every raster pass draws from them.
 inline constexpr const char* kClusterDraws = "cluster draws";  // ClusterDrawArgs, room for one per draw slot
 inline constexpr const char* kClusterDrawCounts = "cluster draw counts";  // uint per instance
-inline constexpr const char* kClusterVisible = "cluster visibility";      // uint per draw slot: kept
+inline constexpr const char* kClusterVisible = "cluster visibility";      // uint per draw slot: kSlot* bits
+// Occlusion culling's late phase, and both phases' draws together (forward's colour pass).
+inline constexpr const char* kClusterLateDraws = "late cluster draws";
+inline constexpr const char* kClusterLateDrawCounts = "late cluster draw counts";
+inline constexpr const char* kClusterAllDraws = "all cluster draws";
+inline constexpr const char* kClusterAllDrawCounts = "all cluster draw counts";
+inline constexpr const char* kClusterHistory = "cluster history";  // uint per draw slot: visible the frame before
+inline constexpr const char* kDepthPyramid = "depth pyramid";      // float levels (shared/cluster.h)
 inline constexpr const char* kCullStats = "cull stats";        // CullStats
 // Per tile: count, point and spot counts, then indices (kTileLightStride);
 // where the scene has transparent surfaces, every tile's list for them follows.

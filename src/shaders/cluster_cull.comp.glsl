@@ -6,6 +6,18 @@
 // (meshopt_computeMeshletBounds; the test as in zeux's niagara and
 // meshoptimizer's documentation). cluster_runs.comp.glsl then turns each
 // instance's kept clusters into draws.
+//
+// Occlusion culling runs it twice a frame, as niagara and Bevy do. The early
+// phase draws what passes the frustum and cone tests and was visible the
+// frame before ("cluster history"). The late phase tests every cluster in
+// view against the depth pyramid of what the early phase drew
+// (depth_pyramid.comp.glsl), draws those in front of it that the early
+// phase did not draw, and keeps which are visible for the next frame. What
+// the early phase drew is nearer than or as near as the frame's final depth
+// everywhere, so a cluster behind the pyramid is behind the final depth:
+// culling never removes a visible triangle. The late phase also records
+// the least draw-order rank it draws (CullStats::lateRankBound), from which
+// its draws repeat the early ones (cluster_runs.comp.glsl).
 #include "common.glsl"
 #include "shared/cluster.h"
 #include "shared/foliage.h"
@@ -13,9 +25,18 @@
 layout(local_size_x = kClusterCullGroup) in;
 layout(set = kSetPass, binding = kBindClusterClusters, scalar) readonly buffer Clusters { Cluster clusters[]; };
 layout(set = kSetPass, binding = kBindClusterSlots, scalar) readonly buffer Slots { ClusterSlot slots[]; };
-layout(set = kSetPass, binding = kBindClusterVisible, scalar) writeonly buffer Visible { uint visible[]; };
+layout(set = kSetPass, binding = kBindClusterVisible, scalar) buffer Visible { uint visible[]; };
 layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullStats stats; };
-layout(push_constant, scalar) uniform Push { uint slotCount; };
+// Two variants: LATE=1 the late phase, which reads the pyramid and writes
+// the history; LATE=0 frustum culling and the early phase, which touch
+// neither but the early phase's read of the history.
+#if LATE
+layout(set = kSetPass, binding = kBindClusterPyramid, scalar) readonly buffer Pyramid { float pyramid[]; };
+layout(set = kSetPass, binding = kBindClusterHistory, scalar) buffer History { uint history[]; };
+#else
+layout(set = kSetPass, binding = kBindClusterHistory, scalar) readonly buffer History { uint history[]; };
+#endif
+layout(push_constant, scalar) uniform Push { ClusterCullPush p; };
 
 // A cosine margin on the cone test: a triangle almost edge-on to the camera
 // may still come out front-facing once the rasterizer snaps its vertices.
@@ -32,9 +53,58 @@ bool outsideFrustum(vec3 centre, float radius) {
     return outside;
 }
 
+#if LATE
+// Depth a triangle may come out nearer than its vertices after the
+// rasterizer's interpolation (a few ulp near 1).
+const float kDepthMargin = 1e-6;
+
+// The largest depth in the pyramid over pixels a..b (inclusive): the
+// smallest level where they span at most 2x2 texels.
+float pyramidDepth(ivec2 a, ivec2 b) {
+    uint level = 0u;
+    ivec2 ta, tb;
+    for (;; ++level) {
+        ta = a >> int(level + 1u);
+        tb = b >> int(level + 1u);
+        if ((tb.x - ta.x <= 1 && tb.y - ta.y <= 1) || level + 1u >= p.pyramidLevels) break;
+    }
+    uint w = depthPyramidSize(p.pyramidWidth, level);
+    uint base = depthPyramidOffset(p.pyramidWidth, p.pyramidHeight, level);
+    float d = max(pyramid[base + ta.y * w + ta.x], pyramid[base + ta.y * w + tb.x]);
+    return max(d, max(pyramid[base + tb.y * w + ta.x], pyramid[base + tb.y * w + tb.x]));
+}
+
+// Behind the pyramid: the nearest depth of the sphere's bounding cube is
+// farther than the pyramid's farthest over the pixels the cube projects to.
+// The cube's corners bound it: depth (z/w) is linear-fractional, so its
+// least over the cube is at a corner. A cube crossing the near plane is
+// never occluded.
+bool behindPyramid(vec3 centre, float radius) {
+    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    float nearest = 1.0;
+    for (uint i = 0u; i < 8u; ++i) {
+        vec3 corner = centre + radius * vec3((i & 1u) != 0u ? 1.0 : -1.0, (i & 2u) != 0u ? 1.0 : -1.0,
+                                             (i & 4u) != 0u ? 1.0 : -1.0);
+        vec4 c = frame.viewProj * vec4(corner, 1.0);
+        if (c.z <= 0.0 || c.w <= 0.0) return false;
+        vec3 ndc = c.xyz / c.w;
+        lo = min(lo, ndc.xy);
+        hi = max(hi, ndc.xy);
+        nearest = min(nearest, ndc.z);
+    }
+    vec2 size = vec2(frame.width, frame.height);
+    ivec2 last = ivec2(frame.width, frame.height) - 1;
+    // A pixel's margin each side: the rasterizer snaps vertices to its subpixel grid.
+    ivec2 a = clamp(ivec2(floor((lo * 0.5 + 0.5) * size)) - 1, ivec2(0), last);
+    ivec2 b = clamp(ivec2(floor((hi * 0.5 + 0.5) * size)) + 1, ivec2(0), last);
+    return nearest > pyramidDepth(a, b) + kDepthMargin;
+}
+
+#endif
+
 void main() {
     uint slot = gl_GlobalInvocationID.x;
-    if (slot >= slotCount) return;
+    if (slot >= p.slotCount) return;
     ClusterSlot s = slots[slot];
     Cluster c = clusters[s.cluster];
     GpuInstance inst = instances[s.instance];
@@ -55,8 +125,31 @@ void main() {
     vec3 eye = transpose(inst.normalToWorld) * (frame.cameraPos - inst.objectToWorld[3]);
     bool cone = !frustum && (s.flags & kSlotConeTest) != 0u && c.coneCutoff < 1.0 &&
                 dot(normalize(c.coneApex - eye), c.coneAxis) >= c.coneCutoff + kConeMargin;
-    bool drawn = !frustum && !cone;
-    visible[slot] = drawn ? 1u : 0u;
+    bool inView = !frustum && !cone;
+#if LATE  // the early phase's tests stand in the slot's word
+    uint v = visible[slot];
+    if ((v & kSlotInView) == 0u) {
+        history[slot] = 0u;
+        return;
+    }
+    bool occluded = behindPyramid(centre, radius);
+    history[slot] = occluded ? 0u : 1u;
+    if ((v & kSlotDrawnEarly) != 0u) return;  // drawn and counted
+    if (occluded) {
+        atomicAdd(stats.occlusionClusters, 1u);
+        atomicAdd(stats.occlusionTriangles, c.triangleCount);
+        return;
+    }
+    visible[slot] = v | kSlotDrawnLate;
+    atomicMax(stats.lateRankBound, p.slotCount - s.rank);
+    atomicAdd(stats.drawnClusters, 1u);
+    atomicAdd(stats.drawnTriangles, c.triangleCount);
+    atomicAdd(stats.lateClusters, 1u);
+    atomicAdd(stats.lateTriangles, c.triangleCount);
+#else
+    // The frustum phase draws all in view, the early phase those visible the frame before.
+    bool drawn = inView && (p.phase == kCullPhaseFrustum || history[slot] != 0u);
+    visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u);
     atomicAdd(stats.clusters, 1u);
     atomicAdd(stats.triangles, c.triangleCount);
     if (frustum) {
@@ -65,8 +158,9 @@ void main() {
     } else if (cone) {
         atomicAdd(stats.coneClusters, 1u);
         atomicAdd(stats.coneTriangles, c.triangleCount);
-    } else {
+    } else if (drawn) {
         atomicAdd(stats.drawnClusters, 1u);
         atomicAdd(stats.drawnTriangles, c.triangleCount);
     }
+#endif
 }

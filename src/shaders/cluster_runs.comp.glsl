@@ -6,6 +6,15 @@
 // and the number of draws. The raster passes draw them with an indirect
 // count, so a frame pays per run, not per cluster, and the kept triangles
 // draw in the mesh's order: the depth test resolves ties as without culling.
+//
+// Occlusion culling's late draws come after every early one, and the depth
+// test (LESS_OR_EQUAL) gives a sample whose nearest depth two triangles
+// share to the one drawn last. Without culling that is the later in the draw
+// order. So the late draws also repeat every early-drawn cluster from the
+// least rank the late phase draws on, in the draw order: among the
+// triangles tied nearest at a sample, the last in the draw order is then
+// drawn last (a repeated one changes only samples where it is tied nearest).
+// A frame that finds nothing new (a still camera) repeats nothing.
 #include "common.glsl"
 #include "shared/cluster.h"
 
@@ -16,7 +25,16 @@ layout(set = kSetPass, binding = kBindClusterDraws, scalar) writeonly buffer Dra
 layout(set = kSetPass, binding = kBindClusterVisible, scalar) readonly buffer Visible { uint visible[]; };
 layout(set = kSetPass, binding = kBindClusterInstances, scalar) readonly buffer Ranges { uvec2 ranges[]; };
 layout(set = kSetPass, binding = kBindClusterCounts, scalar) writeonly buffer Counts { uint counts[]; };
-layout(push_constant, scalar) uniform Push { uint instanceCount; };
+layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullStats stats; };
+// Which slots to draw: those with a bit of `mask` (kSlotDrawn*): one phase's
+// or both; with `repeat` (the late draws), also the early ones from the late
+// phase's least rank on.
+layout(push_constant, scalar) uniform Push {
+    uint instanceCount;
+    uint mask;
+    uint repeat;
+    uint slotCount;
+};
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
@@ -27,9 +45,19 @@ void main() {
     // triangles following the one before's: a run is [first, first + count).
     uint n = 0u, first = 0u, count = 0u;
     uint end = range.x + range.y;
+    uint repeatFrom = repeat != 0u ? slotCount - stats.lateRankBound : 0xFFFFFFFFu;
     for (uint s = range.x; s <= end; ++s) {
         bool kept = false;
-        if (s < end) kept = visible[s] != 0u;
+        if (s < end) {
+            uint v = visible[s];
+            kept = (v & mask) != 0u;
+            if (!kept && (v & kSlotDrawnEarly) != 0u && slots[s].rank >= repeatFrom) {
+                kept = true;
+                Cluster c = clusters[slots[s].cluster];
+                atomicAdd(stats.redrawnClusters, 1u);
+                atomicAdd(stats.redrawnTriangles, c.triangleCount);
+            }
+        }
         if (kept) {
             Cluster c = clusters[slots[s].cluster];
             if (count == 0u) first = c.firstTriangle;

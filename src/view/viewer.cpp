@@ -183,7 +183,7 @@ FrameSettings Viewer::frameSettings(const RendererKey& k) const {
     fs.shadingStats = k.shadingStats;
     fs.tessLevel = o_.tessLevel;
     fs.tessEdgePixels = o_.tessEdgePixels;
-    fs.culling = parseCulling(o_.culling);
+    fs.culling = o_.culling.empty() ? defaultCulling(ctx_.info()) : parseCulling(o_.culling);
     return fs;
 }
 

@@ -30,7 +30,7 @@ struct ViewerOptions {
     bool meshProcessing = true;       // scene files: weld and reorder meshes (scene/load.h)
     uint32_t tessLevel = 8;           // patches: FrameSettings::tessLevel
     float tessEdgePixels = 0.0f;      // patches: > 0, adaptive levels (FrameSettings::tessEdgePixels)
-    std::string culling = "off";      // FrameSettings::culling
+    std::string culling;              // FrameSettings::culling; empty: defaultCulling
 };
 
 // `base`: device, validation, robustness (app/commands.h contextOptions).

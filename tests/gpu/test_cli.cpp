@@ -302,6 +302,17 @@ TEST(Cli, CullingModes) {
     std::string bj((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
     for (const char* key : {"\"visibility@frustum\"", "\"depth@frustum\"", "\"mode\": \"off\"", "\"drawn_clusters\""})
         EXPECT_NE(bj.find(key), std::string::npos) << key;
+    // The default: occlusion culling, the pipeline under its own name; its
+    // third frame (two warm-up frames) culls by occlusion.
+    r = visbuf("render --validate --scene warehouse --width 160 --height 90 --warmup 2 --out " + tmp("occ.png") +
+               " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream g(stats);
+    json.assign(std::istreambuf_iterator<char>(g), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"mode\": \"occlusion\"", "\"pipeline\": \"visibility\"", "\"occlusion_culled_triangles\"",
+                            "\"late_drawn_clusters\"", "\"redrawn_clusters\""})
+        EXPECT_NE(json.find(key), std::string::npos) << key;
+    EXPECT_EQ(json.find("\"occlusion_culled_triangles\": 0,"), std::string::npos) << json;
     expectCleanError(visbuf("render --scene spheres --culling nosuch --out " + tmp("x.png")), 2, "--culling");
 }
 

@@ -1,51 +1,72 @@
-// Cluster culling (common/cluster_cull_pass.h, cluster_cull.comp.glsl):
+// Cluster culling (common/cluster_cull_pass.h, cluster_cull.comp.glsl),
+// frustum and occlusion (two phases against the depth pyramid,
+// common/depth_pyramid_pass.h):
 //  - it never removes a visible triangle: every sample's ID with culling
 //    equals the ID without, on every paper scene, glass, the tessellated
 //    scene, the reference tests' scene files and along 30-frame camera paths
 //    through the warehouse and the ecosystem (animated foliage included), at
-//    1 and 4 spp;
+//    1 and 4 spp; occlusion culling in every frame of a renderer (the first
+//    without history, the next drawing all in view early, then what the
+//    frame before saw);
+//  - the depth pyramid holds the farthest depth of the pixels each texel covers;
 //  - every pipeline draws from the same culled draws: each pipeline's
 //    picture with culling is its picture without, to the bit;
 //  - it culls: frustum and cone counts on the paper scenes, and the counts
 //    add up to the draw slots;
 //  - a device without the features it needs gets one error line.
 #include <filesystem>
+#include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
 #include "gpu_test.h"
 #include "scene/load.h"
+#include "shared/cluster.h"
 
 namespace vb::test {
 namespace {
 
-// Every sample's ID (and patch UV) with frustum culling against without.
-uint64_t differingSamples(GpuScene& gs, FrameSettings s, vbgl::CullStats* stats = nullptr) {
-    s.culling = Culling::Off;
-    auto off = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
-    off->render();
-    const FrameReadback a = readFrame(gpu(), *off);
-    EXPECT_GT(a.coveredPixels(), 0u) << "nothing in view";
-    s.culling = Culling::Frustum;
-    auto on = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
-    on->render();
-    const FrameReadback b = readFrame(gpu(), *on);
+// Samples whose ID (or patch UV) differs between two frames of a scene.
+uint64_t differing(const FrameReadback& a, const FrameReadback& b) {
     EXPECT_EQ(a.ids.size(), b.ids.size());
     uint64_t differ = 0;
-    for (size_t i = 0; i < a.ids.size(); ++i) {
+    for (size_t i = 0; i < a.ids.size() && i < b.ids.size(); ++i) {
         differ += a.ids[i] != b.ids[i];
         // Patch UVs where there is a patch (the background's word is a NaN).
         if (!a.patchUv.empty() && a.ids[i].x != vbgl::kBackgroundId)
             differ += glm::packHalf2x16(a.patchUv[i]) != glm::packHalf2x16(b.patchUv[i]);
     }
+    return differ;
+}
+
+// Frames occlusion culling renders to check every phase: the first has no
+// history (its early phase draws nothing), the second draws everything the
+// first found in view early, the third only what the second saw.
+constexpr int kOcclusionFrames = 3;
+
+// Every sample's ID (and patch UV) with culling `mode` against without, in
+// each frame of one renderer; `stats`: the last frame's counts.
+uint64_t differingSamples(GpuScene& gs, FrameSettings s, Culling mode, vbgl::CullStats* stats = nullptr) {
+    s.culling = Culling::Off;
+    auto off = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    off->render();
+    const FrameReadback a = readFrame(gpu(), *off);
+    EXPECT_GT(a.coveredPixels(), 0u) << "nothing in view";
+    s.culling = mode;
+    auto on = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    uint64_t differ = 0;
+    for (int f = 0; f < (mode == Culling::Occlusion ? kOcclusionFrames : 1); ++f) {
+        on->render();
+        differ += differing(a, readFrame(gpu(), *on));
+    }
     if (stats) *stats = readBufferAs<vbgl::CullStats>(gpu(), *on->cullStats()).at(0);
     return differ;
 }
 
-uint64_t differingSamples(const Scene& scene, const FrameSettings& s, vbgl::CullStats* stats = nullptr) {
+uint64_t differingSamples(const Scene& scene, const FrameSettings& s, Culling mode, vbgl::CullStats* stats = nullptr) {
     GpuScene gs(gpu(), scene);
-    return differingSamples(gs, s, stats);
+    return differingSamples(gs, s, mode, stats);
 }
 
 class CullingTest : public GpuTest, public ::testing::WithParamInterface<SceneCase> {};
@@ -55,19 +76,28 @@ TEST_P(CullingTest, NeverRemovesAVisibleTriangle) {
     VB_REQUIRE_SAMPLES(c.samples);
     if (c.scene == "tessellated" && !gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
     const Scene& scene = paperScene(c.scene);
-    vbgl::CullStats st{};
-    EXPECT_EQ(differingSamples(scene, smallFrame(scene, c.samples), &st), 0u) << c.scene;
-    // Every slot counted once, as culled by one test or drawn.
     GpuScene gs(gpu(), scene);
-    EXPECT_EQ(st.clusters, gs.slotCount());
-    EXPECT_EQ(st.frustumClusters + st.coneClusters + st.drawnClusters, st.clusters);
-    EXPECT_EQ(st.frustumTriangles + st.coneTriangles + st.drawnTriangles, st.triangles);
-    std::printf("[culling] %s %u spp: %u clusters, %u triangles; frustum culled %u (%u triangles), cone %u (%u), drawn %u (%u)\n",
-                c.scene.c_str(), c.samples, st.clusters, st.triangles, st.frustumClusters, st.frustumTriangles,
-                st.coneClusters, st.coneTriangles, st.drawnClusters, st.drawnTriangles);
-    // The procedural scenes' materials are double-sided: no cone test there.
-    if (c.scene == "warehouse" || c.scene == "ecosystem") {
-        EXPECT_GT(st.frustumClusters, 0u) << c.scene;
+    for (Culling mode : {Culling::Frustum, Culling::Occlusion}) {
+        const std::string m = cullingName(mode);
+        vbgl::CullStats st{};
+        EXPECT_EQ(differingSamples(gs, smallFrame(scene, c.samples), mode, &st), 0u) << c.scene << " " << m;
+        // Every slot counted once, as culled by one test or drawn.
+        EXPECT_EQ(st.clusters, gs.slotCount()) << m;
+        EXPECT_EQ(st.frustumClusters + st.coneClusters + st.occlusionClusters + st.drawnClusters, st.clusters) << m;
+        EXPECT_EQ(st.frustumTriangles + st.coneTriangles + st.occlusionTriangles + st.drawnTriangles, st.triangles) << m;
+        EXPECT_LE(st.lateClusters, st.drawnClusters) << m;
+        std::printf("[culling] %s %u spp %s: %u clusters, %u triangles; frustum culled %u (%u triangles), cone %u (%u), "
+                    "occlusion %u (%u), drawn %u (%u; late %u)\n",
+                    c.scene.c_str(), c.samples, m.c_str(), st.clusters, st.triangles, st.frustumClusters,
+                    st.frustumTriangles, st.coneClusters, st.coneTriangles, st.occlusionClusters, st.occlusionTriangles,
+                    st.drawnClusters, st.drawnTriangles, st.lateClusters);
+        if (mode == Culling::Frustum) EXPECT_EQ(st.occlusionClusters + st.lateClusters, 0u);
+        // The procedural scenes' materials are double-sided: no cone test there.
+        if (c.scene == "warehouse" || c.scene == "ecosystem") {
+            EXPECT_GT(st.frustumClusters, 0u) << c.scene;
+            // The third frame's early phase drew what the second saw: the rest is hidden (the camera stands still).
+            if (mode == Culling::Occlusion) EXPECT_GT(st.occlusionClusters, st.clusters / 20) << c.scene;
+        }
     }
 }
 
@@ -79,12 +109,16 @@ INSTANTIATE_TEST_SUITE_P(Scenes, CullingTest,
 
 // A camera path through the scene: 30 frames from the scene's camera
 // turning once around and moving inside it, the foliage swaying with the
-// frame's time, 1 and 4 spp alternating.
+// frame's time, 1 and 4 spp alternating. One renderer per mode and sample
+// count follows the path, so occlusion culling's early phase draws what was
+// visible two frames before, from another camera.
 TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
     constexpr int kFrames = 30;
     for (const char* name : {"warehouse", "ecosystem"}) {
         const Scene& scene = paperScene(name);
         GpuScene gs(gpu(), scene);
+        std::map<std::pair<uint32_t, Culling>, std::unique_ptr<Renderer>> renderers;
+        uint64_t occluded = 0, late = 0, repeated = 0;
         for (int frame = 0; frame < kFrames; ++frame) {
             FrameSettings s = smallFrame(scene, frame % 2 ? 4 : 1, 160, 90);
             if (s.samples > 1 && !gpu().info().supportsSamples(s.samples)) s.samples = 1;
@@ -94,9 +128,65 @@ TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
             s.camera.position += 0.5f * t * dir;
             s.camera.target = s.camera.position + glm::vec3(turn * glm::vec4(dir, 0.0f));
             s.time = 0.7f * float(frame);
-            EXPECT_EQ(differingSamples(gs, s), 0u) << name << " frame " << frame;
+            FrameReadback frames[3];
+            for (Culling mode : {Culling::Off, Culling::Frustum, Culling::Occlusion}) {
+                auto& r = renderers[{s.samples, mode}];
+                if (!r) s.culling = mode, r = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+                r->setView(s.camera, s.time);
+                r->render();
+                frames[int(mode)] = readFrame(gpu(), *r);
+                if (mode == Culling::Occlusion) {
+                    const auto st = readBufferAs<vbgl::CullStats>(gpu(), *r->cullStats()).at(0);
+                    occluded += st.occlusionClusters, late += st.lateClusters, repeated += st.redrawnClusters;
+                }
+            }
+            EXPECT_GT(frames[0].coveredPixels(), 0u) << name << " frame " << frame;
+            EXPECT_EQ(differing(frames[0], frames[1]), 0u) << name << " frustum, frame " << frame;
+            EXPECT_EQ(differing(frames[0], frames[2]), 0u) << name << " occlusion, frame " << frame;
         }
+        // The path culls by occlusion and finds newly visible clusters late
+        // (and repeats early ones after them: without that, a warehouse
+        // sample two boxes share the depth of goes to the wrong one).
+        std::printf("[culling] %s path: %llu clusters occlusion-culled, %llu drawn late, %llu repeated late\n", name,
+                    (unsigned long long)occluded, (unsigned long long)late, (unsigned long long)repeated);
+        EXPECT_GT(occluded, 0u) << name;
+        EXPECT_GT(late, 0u) << name;
     }
+}
+
+// The depth pyramid, read back after a frame whose late phase drew nothing
+// (the third, the camera still): level 0 is the farthest depth of each 2x2
+// pixels, each next level the farthest of the 2x2 texels below it, at an
+// odd frame size.
+TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
+    const Scene& scene = paperScene("warehouse");
+    GpuScene gs(gpu(), scene);
+    FrameSettings s = smallFrame(scene, 1, 157, 89);
+    s.culling = Culling::Occlusion;
+    s.depthReadback = true;
+    auto r = makeRenderer(PipelineKind::Depth, gpu(), gs, s);
+    for (int f = 0; f < kOcclusionFrames; ++f) r->render();
+    ASSERT_EQ(readBufferAs<vbgl::CullStats>(gpu(), *r->cullStats()).at(0).lateClusters, 0u);
+    const std::vector<float> depth = readDepth(gpu(), *r);
+    const std::vector<float> pyramid = readBufferAs<float>(gpu(), *r->graph().findBuffer(res::kDepthPyramid));
+    const uint32_t w0 = (s.width + 1) / 2, h0 = (s.height + 1) / 2, levels = vbgl::depthPyramidLevels(w0, h0);
+    EXPECT_EQ(levels, 8u);  // 79x45 ... 1x1
+    ASSERT_EQ(pyramid.size(), vbgl::depthPyramidOffset(w0, h0, levels));
+    uint64_t wrong = 0, partial = 0;
+    for (uint32_t l = 0; l < levels; ++l) {
+        const uint32_t w = vbgl::depthPyramidSize(w0, l), h = vbgl::depthPyramidSize(h0, l), span = 2u << l;
+        for (uint32_t y = 0; y < h; ++y)
+            for (uint32_t x = 0; x < w; ++x) {
+                float far = 0.0f;
+                for (uint32_t py = y * span; py < std::min((y + 1) * span, s.height); ++py)
+                    for (uint32_t px = x * span; px < std::min((x + 1) * span, s.width); ++px)
+                        far = std::max(far, depth[size_t(py) * s.width + px]);
+                wrong += pyramid[vbgl::depthPyramidOffset(w0, h0, l) + y * w + x] != far;
+                partial += far < 1.0f;
+            }
+    }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_GT(partial, 0u) << "no texel is covered";
 }
 
 // Every pipeline draws from the one culling pass's draws: its picture is
@@ -112,9 +202,19 @@ TEST_F(GpuTest, CulledPicturesEqualUnculledInEveryPipeline) {
             s.culling = Culling::Frustum;
             PipelineImage on = renderWith(k, gs, s);
             EXPECT_TRUE(off.image.pixels == on.image.pixels) << name << " " << pipelineName(k);
+            // Occlusion: each frame of a renderer, both phases (the G-buffer's and the prepass's) in the last.
+            s.culling = Culling::Occlusion;
+            auto r = makeRenderer(k, gpu(), gs, s);
+            for (int f = 0; f < kOcclusionFrames; ++f) {
+                r->render();
+                EXPECT_TRUE(readColorRGBA8(gpu(), r->color()) == off.image.pixels)
+                    << name << " " << pipelineName(k) << " occlusion, frame " << f;
+            }
         }
-        s.culling = Culling::Frustum;
-        expectSamePictures(gs, s, std::string(name) + " culled");
+        for (Culling mode : {Culling::Frustum, Culling::Occlusion}) {
+            s.culling = mode;
+            expectSamePictures(gs, s, std::string(name) + " " + cullingName(mode));
+        }
     }
 }
 
@@ -128,7 +228,9 @@ TEST_F(GpuTest, CullingKeepsEveryIdOfTheSceneFiles) {
         Scene scene = loadScene(assimpGltf2(f));
         for (uint32_t spp : {1u, 4u}) {
             if (!gpu().info().supportsSamples(spp)) continue;
-            EXPECT_EQ(differingSamples(scene, smallFrame(scene, spp)), 0u) << f << ", " << spp << " spp";
+            for (Culling mode : {Culling::Frustum, Culling::Occlusion})
+                EXPECT_EQ(differingSamples(scene, smallFrame(scene, spp), mode), 0u)
+                    << f << ", " << spp << " spp, " << cullingName(mode);
         }
     }
 }
@@ -156,7 +258,7 @@ TEST_F(GpuTest, ConesCullBackFacingClustersOfSingleSidedFiles) {
             if (!gpu().info().supportsSamples(spp)) continue;
             s.samples = spp;
             vbgl::CullStats st{};
-            EXPECT_EQ(differingSamples(scene, s, &st), 0u) << "view " << view << ", " << spp << " spp";
+            EXPECT_EQ(differingSamples(scene, s, Culling::Frustum, &st), 0u) << "view " << view << ", " << spp << " spp";
             coneCulled += st.coneClusters;
             std::printf("[culling] 2CylinderEngine view %d %u spp: %u clusters; frustum %u, cone %u, drawn %u\n", view,
                         spp, st.clusters, st.frustumClusters, st.coneClusters, st.drawnClusters);
@@ -181,6 +283,10 @@ TEST(Culling, DevicesWithoutIndirectFirstInstanceAreRefused) {
                   "and drawIndirectCount, which device 'test device' lacks");
         EXPECT_EQ(e.exitCode, 2);
     }
+    EXPECT_THROW(checkCulling(d, Culling::Occlusion), Error);
+    EXPECT_EQ(defaultCulling(d), Culling::Off);  // the command line's default falls back
+    d.drawIndirectFirstInstance = true;
+    EXPECT_EQ(defaultCulling(d), Culling::Occlusion);
     EXPECT_THROW(parseCulling("occlusionx"), Error);
 }
 

@@ -117,8 +117,9 @@ TEST_F(FrameGraphTest, AssemblesAndOrdersAPipelineFromPasses) {
         FrameResult times = r.render();
         std::vector<std::string> scopes;
         for (auto& p : times.passes) scopes.push_back(p.name);
-        EXPECT_EQ(scopes, (std::vector<std::string>{"frame", "count ids", "visibility", "count ids"}))
-            << "consecutive steps share a timer scope, others do not";
+        EXPECT_EQ(scopes, (std::vector<std::string>{"frame", "count ids", "visibility"}))
+            << "a pass's scope opened twice (its clear, its count) is reported once";
+        EXPECT_EQ(r.graph().scopeCount(), 3u) << "consecutive steps share a timer scope, others do not";
 
         std::vector<uint32_t> raw = readRawIds(gpu(), r);
         const uint64_t expected =
@@ -191,7 +192,9 @@ TEST_F(FrameGraphTest, EveryBuiltInPipelineRunsItsPasses) {
         auto r = makeRenderer(e.kind, gpu(), gs, s);
         // The paper strategy (FrameSettings' default) carries its name where it is not the device's default.
         const bool named = e.kind == PipelineKind::Visibility && defaultShading(gpu().info(), 1, s.width, s.height) != ShadingStrategy::Paper;
-        EXPECT_EQ(r->name(), pipelineName(e.kind) + (named ? ":paper" : ""));
+        // So does culling off (FrameSettings' default) where the device's default is occlusion.
+        const bool culled = defaultCulling(gpu().info()) != Culling::Off;
+        EXPECT_EQ(r->name(), pipelineName(e.kind) + (named ? ":paper" : "") + (culled ? "@off" : ""));
         FrameResult f = r->render();
         std::vector<std::string> scopes;
         uint32_t materials = 0;

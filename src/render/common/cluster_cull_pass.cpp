@@ -5,62 +5,132 @@
 
 namespace vb {
 
-ClusterCullPass::ClusterCullPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ScenePass(ctx, scene, s) {}
+ClusterCullPass::ClusterCullPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s, CullStep step,
+                                 bool allDraws)
+    : ScenePass(ctx, scene, s), step_(step), allDraws_(allDraws) {}
+
+uint32_t ClusterCullPass::phase() const {
+    if (step_ == CullStep::Late) return vbgl::kCullPhaseLate;
+    return settings_.culling == Culling::Occlusion ? vbgl::kCullPhaseEarly : vbgl::kCullPhaseFrustum;
+}
+
+void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phase, uint32_t mask) {
+    const uint64_t slots = std::max(scene_.slotCount(), 1u), instances = std::max<size_t>(scene_.draws().size(), 1);
+    auto [draws, counts] = clusterDrawNames(settings_.culling, phase);
+    g.createBuffer(draws, slots * sizeof(vbgl::ClusterDrawArgs));
+    g.createBuffer(counts, instances * sizeof(uint32_t));
+    const size_t k = runSteps_.size();
+    runSteps_.push_back({phase, mask});
+    g.addStep({name, StepKind::Compute,
+               {{res::kClusterVisible, Use::StorageRead},
+                {draws, Use::StorageWrite},
+                {counts, Use::StorageWrite},
+                {res::kCullStats, Use::StorageReadWrite}},
+               {"culling"},
+               [this, k](VkCommandBuffer cmd) {
+                   const uint32_t push[4] = {uint32_t(scene_.draws().size()), runSteps_[k].mask,
+                                             runSteps_[k].phase == ClusterPhase::Late ? 1u : 0u, scene_.slotCount()};
+                   bindSets(cmd, runs_, {scene_.sceneSet(), runSteps_[k].set});
+                   pushConstants(cmd, runs_, push);
+                   vkCmdDispatch(cmd, (push[0] + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
+               }});
+}
 
 void ClusterCullPass::declare(FrameGraph& g) {
-    const uint64_t slots = std::max(scene_.slotCount(), 1u), instances = std::max<size_t>(scene_.draws().size(), 1);
-    g.createBuffer(res::kClusterVisible, slots * sizeof(uint32_t));
-    g.createBuffer(res::kClusterDraws, slots * sizeof(vbgl::ClusterDrawArgs));
-    g.createBuffer(res::kClusterDrawCounts, instances * sizeof(uint32_t));
-    g.createBuffer(res::kCullStats, sizeof(vbgl::CullStats));
-    g.addStep({"cull stats clear", StepKind::Transfer, {{res::kCullStats, Use::TransferDst}}, {"culling"},
-               [this, &g](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, g.buffer(res::kCullStats).handle(), 0, VK_WHOLE_SIZE, 0); }});
-    g.addStep({"cluster culling", StepKind::Compute,
-               {{res::kClusterVisible, Use::StorageWrite}, {res::kCullStats, Use::StorageReadWrite}},
-               {"culling"},
-               [this](VkCommandBuffer cmd) {
+    const uint64_t slots = std::max(scene_.slotCount(), 1u);
+    const bool occlusion = settings_.culling == Culling::Occlusion;
+    std::vector<Access> cull;
+    if (step_ == CullStep::First) {
+        g.createBuffer(res::kClusterVisible, slots * sizeof(uint32_t));
+        g.createBuffer(res::kCullStats, sizeof(vbgl::CullStats));
+        g.addStep({"cull stats clear", StepKind::Transfer, {{res::kCullStats, Use::TransferDst}}, {"culling"},
+                   [this, &g](VkCommandBuffer cmd) {
+                       vkCmdFillBuffer(cmd, g.buffer(res::kCullStats).handle(), 0, VK_WHOLE_SIZE, 0);
+                   }});
+        cull = {{res::kClusterVisible, Use::StorageWrite}, {res::kCullStats, Use::StorageReadWrite}};
+        // (cluster_cull.comp.glsl's first variant reads the history, never the pyramid.)
+        if (occlusion) {
+            g.createBuffer(res::kClusterHistory, slots * sizeof(uint32_t));
+            // Nothing was visible before a renderer's first frame; later frames keep what the late phase wrote.
+            g.addStep({"cluster history clear", StepKind::Transfer, {{res::kClusterHistory, Use::TransferDst}}, {"culling"},
+                       [this, &g](VkCommandBuffer cmd) {
+                           if (historyCleared_) return;
+                           vkCmdFillBuffer(cmd, g.buffer(res::kClusterHistory).handle(), 0, VK_WHOLE_SIZE, 0);
+                           historyCleared_ = true;
+                       }});
+            cull.push_back({res::kClusterHistory, Use::StorageRead});
+        }
+    } else {
+        cull = {{res::kClusterVisible, Use::StorageReadWrite},
+                {res::kCullStats, Use::StorageReadWrite},
+                {res::kClusterHistory, Use::StorageReadWrite},
+                {res::kDepthPyramid, Use::StorageRead}};
+    }
+    const bool late = step_ == CullStep::Late;
+    g.addStep({late ? "cluster culling: late" : occlusion ? "cluster culling: early" : "cluster culling",
+               StepKind::Compute, cull, {"culling"}, [this](VkCommandBuffer cmd) {
                    const uint32_t slots = scene_.slotCount();
                    if (slots == 0) return;
+                   vbgl::ClusterCullPush push{};
+                   push.slotCount = slots;
+                   push.phase = phase();
+                   push.pyramidWidth = (settings_.width + 1) / 2;
+                   push.pyramidHeight = (settings_.height + 1) / 2;
+                   push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
                    bindSets(cmd, cull_, {scene_.sceneSet(), set_});
-                   pushConstants(cmd, cull_, slots);
+                   pushConstants(cmd, cull_, push);
                    vkCmdDispatch(cmd, (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
                }});
-    g.addStep({"cluster runs", StepKind::Compute,
-               {{res::kClusterVisible, Use::StorageRead},
-                {res::kClusterDraws, Use::StorageWrite},
-                {res::kClusterDrawCounts, Use::StorageWrite}},
-               {"culling"},
-               [this](VkCommandBuffer cmd) {
-                   const uint32_t instances = uint32_t(scene_.draws().size());
-                   bindSets(cmd, runs_, {scene_.sceneSet(), set_});
-                   pushConstants(cmd, runs_, instances);
-                   vkCmdDispatch(cmd, (instances + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
-               }});
+    if (!late) {
+        addRuns(g, occlusion ? "cluster runs: early" : "cluster runs", occlusion ? ClusterPhase::Early : ClusterPhase::All,
+                vbgl::kSlotDrawnEarly);
+        return;
+    }
+    addRuns(g, "cluster runs: late", ClusterPhase::Late, vbgl::kSlotDrawnLate);
+    if (allDraws_) addRuns(g, "cluster runs: all", ClusterPhase::All, vbgl::kSlotDrawnEarly | vbgl::kSlotDrawnLate);
+}
+
+// The set both pipelines share; `phase`'s draws. Occlusion's buffers stand in
+// by "cluster visibility" where a step does not read them (frustum culling).
+void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, ClusterPhase phase) const {
+    auto [draws, counts] = clusterDrawNames(settings_.culling, phase);
+    const Buffer& visible = g.buffer(res::kClusterVisible);
+    const Buffer* pyramid = g.findBuffer(res::kDepthPyramid);
+    const Buffer* history = g.findBuffer(res::kClusterHistory);
+    w.storage(vbgl::kBindClusterClusters, scene_.clusters())
+        .storage(vbgl::kBindClusterSlots, scene_.clusterSlots())
+        .storage(vbgl::kBindClusterDraws, g.buffer(draws))
+        .storage(vbgl::kBindClusterStats, g.buffer(res::kCullStats))
+        .storage(vbgl::kBindClusterVisible, visible)
+        .storage(vbgl::kBindClusterInstances, scene_.clusterInstances())
+        .storage(vbgl::kBindClusterCounts, g.buffer(counts))
+        .storage(vbgl::kBindClusterPyramid, pyramid ? *pyramid : visible)
+        .storage(vbgl::kBindClusterHistory, history ? *history : visible);
 }
 
 void ClusterCullPass::build(const FrameGraph& g) {
     const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    const std::vector<std::vector<BindingDesc>> sets = {
-        sceneSetBindings(),
-        {{vbgl::kBindClusterClusters, storage}, {vbgl::kBindClusterSlots, storage}, {vbgl::kBindClusterDraws, storage},
-         {vbgl::kBindClusterStats, storage}, {vbgl::kBindClusterVisible, storage}, {vbgl::kBindClusterInstances, storage},
-         {vbgl::kBindClusterCounts, storage}}};
-    cull_ = Pipeline(ctx_.device(), sets, sizeof(uint32_t));
-    cull_.createCompute(spv::cluster_cull_comp);
-    runs_ = Pipeline(ctx_.device(), sets, sizeof(uint32_t));
+    std::vector<BindingDesc> pass;
+    for (uint32_t b : {vbgl::kBindClusterClusters, vbgl::kBindClusterSlots, vbgl::kBindClusterDraws,
+                       vbgl::kBindClusterStats, vbgl::kBindClusterVisible, vbgl::kBindClusterInstances,
+                       vbgl::kBindClusterCounts, vbgl::kBindClusterPyramid, vbgl::kBindClusterHistory})
+        pass.push_back({b, storage});
+    const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
+    cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
+    cull_.createCompute(step_ == CullStep::Late ? spv::cluster_cull_comp_late : spv::cluster_cull_comp_first);
+    runs_ = Pipeline(ctx_.device(), sets, 4 * sizeof(uint32_t));
     runs_.createCompute(spv::cluster_runs_comp);
-    pool_ = DescriptorPool(ctx_.device(), 1);
+    pool_ = DescriptorPool(ctx_.device(), uint32_t(1 + runSteps_.size()));
     set_ = pool_.allocate(cull_.setLayout(vbgl::kSetPass));
-    DescriptorWriter(set_)
-        .storage(vbgl::kBindClusterClusters, scene_.clusters())
-        .storage(vbgl::kBindClusterSlots, scene_.clusterSlots())
-        .storage(vbgl::kBindClusterDraws, g.buffer(res::kClusterDraws))
-        .storage(vbgl::kBindClusterStats, g.buffer(res::kCullStats))
-        .storage(vbgl::kBindClusterVisible, g.buffer(res::kClusterVisible))
-        .storage(vbgl::kBindClusterInstances, scene_.clusterInstances())
-        .storage(vbgl::kBindClusterCounts, g.buffer(res::kClusterDrawCounts))
-        .update(ctx_.device());
+    DescriptorWriter w(set_);
+    bindPassSet(w, g, runSteps_.front().phase);
+    w.update(ctx_.device());
+    for (Runs& r : runSteps_) {
+        r.set = pool_.allocate(runs_.setLayout(vbgl::kSetPass));
+        DescriptorWriter rw(r.set);
+        bindPassSet(rw, g, r.phase);
+        rw.update(ctx_.device());
+    }
 }
 
 }  // namespace vb

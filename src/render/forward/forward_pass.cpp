@@ -13,7 +13,7 @@ void ForwardPass::declare(FrameGraph& g) {
     std::vector<Access> accesses = {{res::kDepth, Use::DepthTest}, {res::kTileLights, Use::StorageRead},
                                     {res::kColor, Use::ColorTarget}};
     if (settings_.samples > 1) accesses.push_back({res::kColorMultisampled, Use::ColorTarget});
-    addClusterDraws(accesses);
+    addClusterDraws(accesses, ClusterPhase::All);
     g.addStep({"forward", StepKind::Graphics, accesses, {"forward"}, [this, &g](VkCommandBuffer cmd) { record(cmd, g); }});
 }
 
@@ -43,7 +43,7 @@ void ForwardPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     VkRenderingAttachmentInfo depth = attachmentInfo(g.image(res::kDepth).view(), FrameGraph::layout(Use::DepthTest),
                                                      VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
     beginRendering(cmd, settings_.width, settings_.height, {color}, &depth);
-    draws_->record(cmd, set_, clusterDraws(g));
+    draws_->record(cmd, set_, clusterDraws(g, ClusterPhase::All));
     vkCmdEndRendering(cmd);
 }
 

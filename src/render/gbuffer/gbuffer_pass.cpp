@@ -10,7 +10,7 @@
 namespace vb {
 
 GBufferPass::GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
-    : ScenePass(ctx, scene, s) {}
+    : RasterScenePass(ctx, scene, s) {}
 
 std::vector<const char*> GBufferPass::colorTargets() const {
     std::vector<const char*> c = {res::kGbufferPosition, res::kGbufferNormal, res::kGbufferDiffuse,
@@ -19,11 +19,13 @@ std::vector<const char*> GBufferPass::colorTargets() const {
     return c;
 }
 
-void GBufferPass::declare(FrameGraph& g) {
-    std::vector<Access> accesses = {{res::kDepth, Use::DepthTarget}};
-    for (const char* t : colorTargets()) accesses.push_back({t, Use::ColorTarget});
-    addClusterDraws(accesses);
-    g.addStep({"gbuffer", StepKind::Graphics, accesses, {"gbuffer"}, [this, &g](VkCommandBuffer cmd) { record(cmd, g); }});
+void GBufferPass::declarePhase(FrameGraph& g, ClusterPhase phase) {
+    const bool late = phase == ClusterPhase::Late;
+    std::vector<Access> accesses = {{res::kDepth, late ? Use::DepthTargetLoad : Use::DepthTarget}};
+    for (const char* t : colorTargets()) accesses.push_back({t, late ? Use::ColorTargetLoad : Use::ColorTarget});
+    addClusterDraws(accesses, phase);
+    g.addStep({late ? "gbuffer: late" : "gbuffer", StepKind::Graphics, accesses, {"gbuffer"},
+               [this, &g, phase](VkCommandBuffer cmd) { record(cmd, g, phase); }});
 }
 
 void GBufferPass::build(const FrameGraph& g) {
@@ -47,24 +49,28 @@ void GBufferPass::build(const FrameGraph& g) {
     emptySet_ = pool_.allocate(draws_->passSetLayout());
 }
 
-void GBufferPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
+void GBufferPass::record(VkCommandBuffer cmd, const FrameGraph& g, ClusterPhase phase) const {
+    const bool late = phase == ClusterPhase::Late;  // drawn over the early phase's targets
     std::vector<VkRenderingAttachmentInfo> attachments;
     for (const char* t : colorTargets()) {
         // Only the ID target needs clearing: the lighting pass reads nothing else at background samples.
         const bool ids = std::strcmp(t, res::kGbufferIds) == 0;
         VkRenderingAttachmentInfo a =
             attachmentInfo(g.image(t).view(), FrameGraph::layout(Use::ColorTarget),
-                           ids ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_STORE);
+                           late  ? VK_ATTACHMENT_LOAD_OP_LOAD
+                           : ids ? VK_ATTACHMENT_LOAD_OP_CLEAR
+                                 : VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_STORE);
         a.clearValue.color.uint32[0] = a.clearValue.color.uint32[1] = vbgl::kBackgroundId;
         attachments.push_back(a);
     }
-    VkRenderingAttachmentInfo depth = attachmentInfo(g.image(res::kDepth).view(), FrameGraph::layout(Use::DepthTarget),
-                                                     VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+    VkRenderingAttachmentInfo depth =
+        attachmentInfo(g.image(res::kDepth).view(), FrameGraph::layout(Use::DepthTarget),
+                       late ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     depth.clearValue.depthStencil.depth = 1.0f;
     beginRendering(cmd, settings_.width, settings_.height, attachments, &depth);
-    draws_->record(cmd, emptySet_, clusterDraws(g));
+    draws_->record(cmd, emptySet_, clusterDraws(g, phase));
     // Any order: each sample keeps its nearest surface.
-    if (stochastic_) stochastic_->record(cmd, emptySet_, scene_.transparentInstances());
+    if (stochastic_ && !late) stochastic_->record(cmd, emptySet_, scene_.transparentInstances());
     vkCmdEndRendering(cmd);
 }
 

@@ -13,15 +13,15 @@
 
 namespace vb {
 
-class GBufferPass : public ScenePass {
+class GBufferPass : public RasterScenePass {
 public:
     GBufferPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
-    void declare(FrameGraph& graph) override;
+    void declarePhase(FrameGraph& graph, ClusterPhase phase) override;
     void build(const FrameGraph& graph) override;
 
 private:
     std::vector<const char*> colorTargets() const;  // in attachment (fragment output) order
-    void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
+    void record(VkCommandBuffer cmd, const FrameGraph& graph, ClusterPhase phase) const;
 
     std::unique_ptr<SurfaceDraws> draws_, stochastic_;
     DescriptorPool pool_;

@@ -10,14 +10,16 @@ namespace vb {
 
 VisibilityPass::VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings,
                                VisibilityOutput output)
-    : ScenePass(ctx, scene, settings), ids_(output == VisibilityOutput::Ids) {}
+    : RasterScenePass(ctx, scene, settings), ids_(output == VisibilityOutput::Ids) {}
 
-void VisibilityPass::declare(FrameGraph& g) {
-    std::vector<Access> accesses = {{res::kDepth, Use::DepthTarget}};
-    if (ids_) accesses.push_back({res::kVisibilityIds, Use::ColorTarget});
-    addClusterDraws(accesses);
+void VisibilityPass::declarePhase(FrameGraph& g, ClusterPhase phase) {
+    const bool late = phase == ClusterPhase::Late;
+    std::vector<Access> accesses = {{res::kDepth, late ? Use::DepthTargetLoad : Use::DepthTarget}};
+    if (ids_) accesses.push_back({res::kVisibilityIds, late ? Use::ColorTargetLoad : Use::ColorTarget});
+    addClusterDraws(accesses, phase);
     const char* name = ids_ ? "visibility" : "depth";
-    g.addStep({name, StepKind::Graphics, accesses, {name}, [this, &g](VkCommandBuffer cmd) { record(cmd, g); }});
+    g.addStep({late ? std::string(name) + ": late" : name, StepKind::Graphics, accesses, {name},
+               [this, &g, phase](VkCommandBuffer cmd) { record(cmd, g, phase); }});
 }
 
 void VisibilityPass::build(const FrameGraph& g) {
@@ -80,14 +82,16 @@ bool VisibilityPass::stochasticIds() const {
     return ids_ && settings_.transparency == TransparencyMethod::Stochastic && scene_.hasTransparency();
 }
 
-void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
+void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g, ClusterPhase phase) const {
+    // The late phase draws over the early one's depth and IDs.
+    const VkAttachmentLoadOp load = phase == ClusterPhase::Late ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
     VkRenderingAttachmentInfo color =
         attachmentInfo(ids_ ? g.image(res::kVisibilityIds).view() : VK_NULL_HANDLE, FrameGraph::layout(Use::ColorTarget),
-                       VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+                       load, VK_ATTACHMENT_STORE_OP_STORE);
     color.clearValue.color.uint32[0] = vbgl::kBackgroundId;
     color.clearValue.color.uint32[1] = vbgl::kBackgroundId;
     VkRenderingAttachmentInfo depth = attachmentInfo(g.image(res::kDepth).view(), FrameGraph::layout(Use::DepthTarget),
-                                                     VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+                                                     load, VK_ATTACHMENT_STORE_OP_STORE);
     depth.clearValue.depthStencil.depth = 1.0f;
     beginRendering(cmd, settings_.width, settings_.height,
                    ids_ ? std::vector<VkRenderingAttachmentInfo>{color} : std::vector<VkRenderingAttachmentInfo>{}, &depth);
@@ -103,12 +107,15 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     uint32_t bound = UINT32_MAX;
     const Pipeline* boundPipeline = &pipeline_;
     const uint32_t perDraw = patchesPerDraw(scene_.frame());
-    const ClusterDraws draws = clusterDraws(g);
+    const ClusterDraws draws = clusterDraws(g, phase);
     // Stochastic transparency: then the transparent instances, in any order.
     std::vector<uint32_t> order = scene_.drawOrder();
     if (stochasticIds())
         order.insert(order.end(), scene_.transparentInstances().begin(), scene_.transparentInstances().end());
     for (uint32_t i : order) {
+        // Drawn whole in the early phase: patches, transparent and unclustered instances.
+        if (draws.late && (scene_.draws()[i].slotCount == 0 || scene.materials[scene.instances[i].material].patches))
+            continue;
         const Instance& inst = scene.instances[i];
         const Material& mat = scene.materials[inst.material];
         // blend: only drawn here when stochastic; patches read the height map

@@ -10,14 +10,14 @@ namespace vb {
 
 enum class VisibilityOutput { Ids, DepthOnly };
 
-class VisibilityPass : public ScenePass {
+class VisibilityPass : public RasterScenePass {
 public:
     VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, VisibilityOutput output);
-    void declare(FrameGraph& graph) override;
+    void declarePhase(FrameGraph& graph, ClusterPhase phase) override;
     void build(const FrameGraph& graph) override;
 
 private:
-    void record(VkCommandBuffer cmd, const FrameGraph& graph) const;
+    void record(VkCommandBuffer cmd, const FrameGraph& graph, ClusterPhase phase) const;
     bool stochasticIds() const;  // the transparent instances are drawn here too
 
     bool ids_;

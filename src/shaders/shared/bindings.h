@@ -39,9 +39,15 @@ VB_CONST uint kBindClusterClusters = 0u;   // the scene's Cluster[]
 VB_CONST uint kBindClusterSlots = 1u;      // ClusterSlot[]
 VB_CONST uint kBindClusterDraws = 2u;      // ClusterDrawArgs[], room for one per slot
 VB_CONST uint kBindClusterStats = 3u;      // CullStats
-VB_CONST uint kBindClusterVisible = 4u;    // uint per slot: 1 where its cluster is drawn
+VB_CONST uint kBindClusterVisible = 4u;    // uint per slot: kSlotDrawn* bits
 VB_CONST uint kBindClusterInstances = 5u;  // uvec2 per instance: its first slot and slot count
 VB_CONST uint kBindClusterCounts = 6u;     // uint per instance: its draws
+VB_CONST uint kBindClusterPyramid = 7u;    // occlusion: the depth pyramid (float[], shared/cluster.h)
+VB_CONST uint kBindClusterHistory = 8u;    // occlusion: uint per slot, 1 where it was visible the frame before
+
+// Set 1 of depth_pyramid.comp.glsl.
+VB_CONST uint kBindPyramidDepth = 0u;
+VB_CONST uint kBindPyramidTexels = 1u;
 VB_CONST uint kClusterCullGroup = 64u;     // slots (instances) a workgroup
 
 // Set 1 of the worklist pass (worklist_build, worklist_sort).

@@ -50,10 +50,11 @@ struct ClusterSlot {
     uint instance;
     uint cluster;  // into the scene's cluster array
     uint flags;
-    uint pad;
+    uint rank;     // its place in the draw order (GpuScene::drawOrder, clusters in order)
 };
 
-// What one culling pass counted (cluster_cull.comp.glsl).
+// What a frame's culling counted (cluster_cull.comp.glsl): clusters =
+// frustum + cone + occlusion + drawn, and the same for triangles.
 struct CullStats {
     uint clusters;
     uint triangles;
@@ -61,8 +62,70 @@ struct CullStats {
     uint frustumTriangles;
     uint coneClusters;      // culled facing away
     uint coneTriangles;
-    uint drawnClusters;
+    uint drawnClusters;     // drawn, in either phase
     uint drawnTriangles;
+    uint occlusionClusters;  // culled behind the early phase's depth pyramid
+    uint occlusionTriangles;
+    uint lateClusters;       // of the drawn, those the late phase drew
+    uint lateTriangles;
+    uint redrawnClusters;    // drawn early and again late, to keep the draw order's ties (cluster_runs.comp.glsl)
+    uint redrawnTriangles;
+    // slotCount - the least rank the late phase drew (0: it drew none); the
+    // late draws redraw what the early phase drew from that rank on.
+    uint lateRankBound;
+    uint pad0;
+};
+
+// A slot's word in "cluster visibility": which phase draws it this frame.
+// The runs step (cluster_runs.comp.glsl) draws the slots with a bit of its mask.
+VB_CONST uint kSlotDrawnEarly = 1u;
+VB_CONST uint kSlotDrawnLate = 2u;
+VB_CONST uint kSlotInView = 4u;  // passed the frustum and cone tests (the late phase tests only these)
+
+// The culling step's phase (ClusterCullPush::phase).
+VB_CONST uint kCullPhaseFrustum = 0u;  // one phase: frustum and cone tests only
+VB_CONST uint kCullPhaseEarly = 1u;    // frustum and cone; drawn if visible the frame before
+VB_CONST uint kCullPhaseLate = 2u;     // the rest of the view against the depth pyramid; keeps visibility for the next frame
+
+struct ClusterCullPush {
+    uint slotCount;
+    uint phase;
+    uint pyramidWidth;   // the depth pyramid's level 0 (half the frame, rounded up)
+    uint pyramidHeight;
+    uint pyramidLevels;
+    uint pad0, pad1, pad2;
+};
+
+// The depth pyramid (common/depth_pyramid_pass.h): a float buffer of levels,
+// level 0 the largest depth of each 2x2 pixels' samples, each next level the
+// largest of 2x2 texels of the one before (a texel past the edge is left
+// out), down to 1x1. Level l is ceil(w0 / 2^l) x ceil(h0 / 2^l) texels from
+// depthPyramidOffset(l); a texel at level l covers 2^(l+1) pixels square.
+VB_CONST uint kDepthPyramidMaxLevels = 16u;
+VB_CONST uint kDepthPyramidGroup = 8u;  // texels a workgroup, each way
+VB_INLINE uint depthPyramidSize(uint w0, uint level) { return (w0 + (1u << level) - 1u) >> level; }
+VB_INLINE uint depthPyramidOffset(uint w0, uint h0, uint level) {
+    uint offset = 0u;
+    for (uint l = 0u; l < level; ++l) offset += depthPyramidSize(w0, l) * depthPyramidSize(h0, l);
+    return offset;
+}
+
+// Levels down to 1x1 from a level 0 of w0 x h0.
+VB_INLINE uint depthPyramidLevels(uint w0, uint h0) {
+    uint levels = 1u;
+    while (depthPyramidSize(w0, levels - 1u) > 1u || depthPyramidSize(h0, levels - 1u) > 1u) levels++;
+    return levels;
+}
+
+struct DepthPyramidPush {
+    uint width;   // this level's texels
+    uint height;
+    uint srcWidth;   // the level it reduces (the frame's pixels for level 0)
+    uint srcHeight;
+    uint srcOffset;  // into the pyramid buffer (level > 0)
+    uint dstOffset;
+    uint samples;    // level 0: the depth buffer's
+    uint fromDepth;  // 1: level 0, from the depth buffer
 };
 
 VB_NAMESPACE_END
