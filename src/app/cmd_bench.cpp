@@ -97,6 +97,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::vector<PipelineKind> kinds;
     std::vector<ShadingStrategy> strategies;
     std::vector<Culling> cullings;
+    std::vector<Raster> rasters;
+    if (o.raster.empty()) throw Error("--raster: name at least one mode");
     if (o.shading.empty()) throw Error("--shading: name at least one strategy");
     // Without --culling: the default mode (occlusion, or off where the device cannot cull).
     const bool defaultMode = o.culling.empty();
@@ -107,10 +109,16 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
             PipelineKind k = parsePipeline(p);
             if (k != PipelineKind::Visibility) {
                 kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
-                cullings.push_back(c);
+                cullings.push_back(c), rasters.push_back(Raster::Hardware);
                 continue;
             }
-            for (auto& s : o.shading) kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(c);
+            // The compute rasterizer draws the clusters culling classifies: not with culling off.
+            for (auto& rn : o.raster) {
+                const Raster r = parseRaster(rn);
+                if (r != Raster::Hardware && c == Culling::Off) continue;
+                for (auto& s : o.shading)
+                    kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(c), rasters.push_back(r);
+            }
         }
     }
     if (kinds.empty()) throw Error("--pipelines: name at least one pipeline");
@@ -167,6 +175,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["shading"] = o.shading;
     j["transparency"] = o.transparency;
     j["culling"] = o.culling;
+    j["raster"] = o.raster;
+    j["compute_raster_area"] = o.computeRasterArea;
     j["material_sweep"] = o.materialSweep;
     j["mesh_processing"] = common.meshProcessing;
     j["command_line"] = common.commandLine;
@@ -235,6 +245,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 for (size_t k = 0; k < kinds.size(); ++k) {
                     fs.shading = strategies[k];
                     fs.culling = cullings[k];
+                    fs.raster = rasters[k];
+                    fs.computeRasterArea = o.computeRasterArea;
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
                     methods.push_back(TransparencyMethod::Sorted);
                 }

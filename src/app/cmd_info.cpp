@@ -45,6 +45,10 @@ int runInfo(const CommonOptions&) {
                    "drawIndirectCount: {}\n",
                    d.robustness2 ? "yes" : "no", d.multiDrawIndirect ? "yes" : "no",
                    d.drawIndirectFirstInstance ? "yes" : "no", d.drawIndirectCount ? "yes" : "no");
+        fmt::print("  compute rasterizer: shaderInt64: {}, shaderBufferInt64Atomics: {}, sampleRateShading: {}, "
+                   "subPixelPrecisionBits: {}\n",
+                   d.shaderInt64 ? "yes" : "no", d.shaderBufferInt64Atomics ? "yes" : "no",
+                   d.sampleRateShading ? "yes" : "no", d.subPixelPrecisionBits);
         if (d.missing.empty()) {
             fmt::print("  usable: yes\n");
         } else {

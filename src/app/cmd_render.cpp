@@ -71,6 +71,11 @@ nlohmann::json cullingJson(const Context& ctx, const Renderer& r) {
     j["frustum_culled_triangles"] = s.frustumTriangles;
     j["cone_culled_clusters"] = s.coneClusters;
     j["cone_culled_triangles"] = s.coneTriangles;
+    if (r.settings().raster != Raster::Hardware) {
+        j["raster"] = rasterName(r.settings().raster);
+        j["compute_rasterized_clusters"] = s.computeClusters;
+        j["compute_rasterized_triangles"] = s.computeTriangles;
+    }
     if (r.settings().culling == Culling::Occlusion) {
         j["occlusion_culled_clusters"] = s.occlusionClusters;
         j["occlusion_culled_triangles"] = s.occlusionTriangles;
@@ -120,6 +125,8 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.tessLevel = o.tessLevel;
     fs.tessEdgePixels = o.tessEdgePixels;
     fs.culling = o.culling.empty() ? defaultCulling(ctx.info()) : parseCulling(o.culling);
+    fs.raster = parseRaster(o.raster);
+    fs.computeRasterArea = o.computeRasterArea;
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 

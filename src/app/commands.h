@@ -7,6 +7,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "gpu/context.h"
+#include "render/culling.h"
 #include "render/shading_strategy.h"
 #include "render/transparency.h"
 #include "render/targets.h"
@@ -41,6 +42,8 @@ struct RenderOptions {
     uint32_t tessLevel = 8;       // patches (paper §5.1): FrameSettings::tessLevel
     float tessEdgePixels = 0.0f;  // > 0: adaptive levels (FrameSettings::tessEdgePixels)
     std::string culling;  // FrameSettings::culling; empty: defaultCulling
+    std::string raster = "hardware";  // FrameSettings::raster
+    float computeRasterArea = kDefaultComputeRasterArea;  // FrameSettings::computeRasterArea
 };
 
 struct BenchOptions {
@@ -59,6 +62,10 @@ struct BenchOptions {
     std::vector<uint32_t> tessLevels = {8};
     float tessEdgePixels = 0.0f;  // > 0: one more run per sample count with adaptive levels
     std::vector<std::string> culling;  // every pipeline once per mode; empty: defaultCulling
+    std::vector<std::string> raster = {"hardware"};  // the visibility pipeline once per mode (with culling on)
+    float computeRasterArea = kDefaultComputeRasterArea;
+    // Triangle-size sweep: instead of --scenes, grids of equal triangles of these areas (pixels).
+    std::vector<float> triangleSweep;
 };
 
 int runInfo(const CommonOptions& common);

@@ -82,6 +82,17 @@ int main(int argc, char** argv) {
                                    "the frame before; default: occlusion where the device can cull, else off)",
                                    fmt::join(vb::cullingNames(), "|")))
         ->check(CLI::IsMember(vb::cullingNames()));
+    render->add_option("--raster", ro.raster,
+                       fmt::format("the visibility pass's rasterizer: {} (compute: the clusters that can, hybrid: those "
+                                   "with small triangles; both need --culling frustum or occlusion)",
+                                   fmt::join(vb::rasterNames(), "|")))
+        ->check(CLI::IsMember(vb::rasterNames()))
+        ->capture_default_str();
+    render->add_option("--compute-raster-area", ro.computeRasterArea,
+                       "hybrid raster: a cluster goes to compute where its screen rectangle per triangle is at most "
+                       "this many pixels")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     render->add_option("--samples", ro.samples, "visibility samples per pixel (1, 2, 4, 8 where supported)")->capture_default_str();
     render->add_option("--width", ro.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     render->add_option("--height", ro.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
@@ -125,6 +136,22 @@ int main(int argc, char** argv) {
                                   fmt::join(vb::cullingNames(), "|")))
         ->delimiter(',')
         ->check(CLI::IsMember(vb::cullingNames()));
+    bench->add_option("--raster", bo.raster,
+                      fmt::format("the visibility pipeline's rasterizers ({}): it runs once per mode, named "
+                                  "<pipeline>~<mode> past hardware, with culling on",
+                                  fmt::join(vb::rasterNames(), "|")))
+        ->delimiter(',')
+        ->check(CLI::IsMember(vb::rasterNames()))
+        ->capture_default_str();
+    bench->add_option("--compute-raster-area", bo.computeRasterArea,
+                      "hybrid raster: largest screen rectangle per triangle (pixels) a cluster goes to compute with")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    bench->add_option("--triangle-sweep", bo.triangleSweep,
+                      "instead of --scenes: screen-filling grids of equal triangles of these areas in pixels "
+                      "(e.g. 0.25,1,4,16,64), the visibility pass against triangle size")
+        ->delimiter(',')
+        ->check(CLI::PositiveNumber);
     bench->add_option("--width", bo.width, "image width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--height", bo.height, "image height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     bench->add_option("--warmup", bo.warmup, "untimed frames per pipeline first")->capture_default_str();
@@ -166,6 +193,9 @@ int main(int argc, char** argv) {
                      fmt::format("cluster culling: {} (default: occlusion where the device can cull)",
                                  fmt::join(vb::cullingNames(), "|")))
         ->check(CLI::IsMember(vb::cullingNames()));
+    view->add_option("--raster", vo.raster, fmt::format("the visibility pass's rasterizer: {}", fmt::join(vb::rasterNames(), "|")))
+        ->check(CLI::IsMember(vb::rasterNames()))
+        ->capture_default_str();
     view->add_option("--width", vo.width, "initial window width")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--height", vo.height, "initial window height")->check(CLI::Range(1u, 16384u))->capture_default_str();
     view->add_option("--scale", vo.scale, "resolution scale: 0.25, 0.5, 0.75, 1, 1.5, 2")->capture_default_str();

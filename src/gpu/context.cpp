@@ -156,6 +156,9 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.maxTessellationLevel = d.tessellation ? lim.maxTessellationGenerationLevel : 0;
     d.pipelineStatistics = f.features.pipelineStatisticsQuery;
     d.standardSampleLocations = lim.standardSampleLocations;
+    d.shaderInt64 = f.features.shaderInt64;
+    d.shaderBufferInt64Atomics = f12.shaderBufferInt64Atomics;
+    d.subPixelPrecisionBits = lim.subPixelPrecisionBits;
     d.robustness2 = robExt && rob.robustBufferAccess2 && f.features.robustBufferAccess;
 
     // Sample counts: every format and usage the pipelines put on a multisampled image.
@@ -321,6 +324,7 @@ void Context::init(const ContextOptions& options) {
     f12.scalarBlockLayout = VK_TRUE;
     f12.bufferDeviceAddress = VK_TRUE;  // the scene's vertices and indices, past maxStorageBufferRange
     f12.drawIndirectCount = info_.drawIndirectCount;
+    f12.shaderBufferInt64Atomics = info_.shaderBufferInt64Atomics;
     VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
     f.features.geometryShader = VK_TRUE;
     f.features.multiDrawIndirect = info_.multiDrawIndirect;
@@ -329,6 +333,7 @@ void Context::init(const ContextOptions& options) {
     f.features.sampleRateShading = info_.sampleRateShading;
     f.features.tessellationShader = info_.tessellation;
     f.features.pipelineStatisticsQuery = info_.pipelineStatistics;
+    f.features.shaderInt64 = info_.shaderInt64;
     std::vector<const char*> exts;
     for (auto& e : options.deviceExtensions) exts.push_back(e.c_str());
     // robustBufferAccess2 is a second line of defence behind the CPU's scene

@@ -51,6 +51,11 @@ struct DeviceInfo {
     uint32_t maxTessellationLevel = 0;  // maxTessellationGenerationLevel
     bool pipelineStatistics = false;    // pipelineStatisticsQuery (counting generated triangles)
     bool standardSampleLocations = false;  // (where a patch sample's UV is taken, shared/sample_locations.h)
+    // The compute rasterizer (render/culling.h, Raster): 64-bit integers and
+    // their atomics on storage buffers, and the rasterizer's subpixel grid.
+    bool shaderInt64 = false;
+    bool shaderBufferInt64Atomics = false;
+    uint32_t subPixelPrecisionBits = 0;
     std::vector<std::string> missing;  // required features or limits this device lacks
 
     std::vector<uint32_t> supportedSampleCounts() const;

@@ -27,6 +27,39 @@ Culling parseCulling(const std::string& name) {
     throw Error(fmt::format("unknown culling '{}' (known: {})", name, fmt::join(cullingNames(), ", ")));
 }
 
+const std::vector<std::string>& rasterNames() {
+    static const std::vector<std::string> names{"hardware", "compute", "hybrid"};
+    return names;
+}
+
+std::string rasterName(Raster r) { return rasterNames()[size_t(r)]; }
+
+Raster parseRaster(const std::string& name) {
+    for (size_t i = 0; i < rasterNames().size(); ++i)
+        if (rasterNames()[i] == name) return Raster(i);
+    throw Error(fmt::format("unknown raster mode '{}' (known: {})", name, fmt::join(rasterNames(), ", ")));
+}
+
+void checkRaster(const DeviceInfo& device, Raster r, Culling c, uint32_t samples, bool narrowIds) {
+    if (r == Raster::Hardware) return;
+    const std::string n = rasterName(r);
+    if (c == Culling::Off)
+        throw Error(fmt::format("raster '{}' rasterizes the clusters culling classifies: it needs --culling frustum or "
+                                "occlusion, not off", n));
+    if (!narrowIds)
+        throw Error(fmt::format("raster '{}' writes a 32-bit ID and a depth with one 64-bit atomic; this scene needs "
+                                "64-bit IDs or patch UVs", n));
+    std::vector<std::string> lack;
+    if (!device.shaderInt64) lack.push_back("shaderInt64");
+    if (!device.shaderBufferInt64Atomics) lack.push_back("shaderBufferInt64Atomics");
+    if (samples > 1 && !device.sampleRateShading) lack.push_back("sampleRateShading");
+    if (device.subPixelPrecisionBits == 0 || device.subPixelPrecisionBits > 8)
+        lack.push_back("subPixelPrecisionBits of 1 to 8");
+    if (!device.standardSampleLocations && samples > 1) lack.push_back("standardSampleLocations");
+    if (!lack.empty())
+        throw Error(fmt::format("raster '{}' needs {}, which device '{}' lacks", n, fmt::join(lack, ", "), device.name));
+}
+
 Culling defaultCulling(const DeviceInfo& device) {
     return device.multiDrawIndirect && device.drawIndirectFirstInstance && device.drawIndirectCount ? Culling::Occlusion
                                                                                                   : Culling::Off;

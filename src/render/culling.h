@@ -26,6 +26,24 @@ enum class ClusterPhase {
 };
 // The frame graph's draws and draw counts a phase draws from (resource_names.h).
 std::pair<const char*, const char*> clusterDrawNames(Culling c, ClusterPhase phase);
+// The visibility pass's rasterizer (visibility/compute_raster_pass.h). Only
+// a visibility buffer can rasterize in compute: a sample is one 32-bit ID
+// and a depth, which one 64-bit atomic max writes; a G-buffer sample cannot.
+enum class Raster {
+    Hardware,  // every cluster through the fixed-function rasterizer
+    Compute,   // every cluster that can (on screen, small, opaque untextured visibility) in compute
+    Hybrid,    // in compute those whose triangles are small (FrameSettings::computeRasterArea)
+};
+// Raster::Hybrid's default threshold, chosen by the bench's triangle-size sweep (docs/bench.md).
+inline constexpr float kDefaultComputeRasterArea = 4.0f;
+const std::vector<std::string>& rasterNames();
+std::string rasterName(Raster r);
+Raster parseRaster(const std::string& name);  // throws vb::Error listing the names
+// Throws vb::Error (exit 2) naming what the device or the settings lack for
+// raster mode `r`: cluster culling to classify clusters, 64-bit integer
+// atomics, sample-rate shading above 1 sample, 32-bit IDs.
+void checkRaster(const DeviceInfo& device, Raster r, Culling c, uint32_t samples, bool narrowIds);
+
 const std::vector<std::string>& cullingNames();
 std::string cullingName(Culling c);
 Culling parseCulling(const std::string& name);  // throws vb::Error listing the names

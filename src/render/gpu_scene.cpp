@@ -205,7 +205,11 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
                mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE};
         if (!mat.blend && !mat.patches) {
             // The cone may cull where back faces are culled and the vertices stay put.
-            const uint32_t flags = !mat.doubleSided && mat.vertex == VertexShader::Static ? vbgl::kSlotConeTest : 0u;
+            uint32_t flags = !mat.doubleSided && mat.vertex == VertexShader::Static ? vbgl::kSlotConeTest : 0u;
+            // The compute rasterizer tests no texture and culls as the draw does.
+            if (!mat.alphaMasked()) flags |= vbgl::kSlotComputeRaster;
+            if (!mat.doubleSided) flags |= vbgl::kSlotBackfaceCull;
+            if (mirrored) flags |= vbgl::kSlotMirrored;
             d.firstSlot = uint32_t(slots.size());
             d.slotCount = clusterCount[in.mesh];
             for (uint32_t c = 0; c < d.slotCount; ++c) slots.push_back({i, clusterBase[in.mesh] + c, flags, 0});

@@ -50,6 +50,12 @@ struct FrameSettings {
     uint32_t tessLevel = kDefaultTessLevel;
     float tessEdgePixels = 0.0f;
     Culling culling = Culling::Off;
+    // The visibility pass's rasterizer (checked by checkRaster); the other
+    // pipelines' raster passes are always hardware.
+    Raster raster = Raster::Hardware;
+    // Raster::Hybrid: a cluster goes to compute where its screen rectangle
+    // per triangle is at most this many pixels.
+    float computeRasterArea = kDefaultComputeRasterArea;
 };
 // Throws vb::Error (exit 2) naming the problem when the scene has patches and
 // the device lacks tessellation shaders, or a level exceeds its maximum.

@@ -10,6 +10,7 @@
 #include "render/gbuffer/gbuffer_pass.h"
 #include "render/gbuffer/lighting_pass.h"
 #include "render/renderer.h"
+#include "render/visibility/compute_raster_pass.h"
 #include "render/visibility/material_depth_pass.h"
 #include "render/visibility/oit_shading_pass.h"
 #include "render/visibility/oit_visibility_pass.h"
@@ -39,7 +40,10 @@ std::vector<std::unique_ptr<Pass>> passes(std::unique_ptr<P>... p) {
 }
 }  // namespace
 
-PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& s) {
+PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings) {
+    // The compute rasterizer is the visibility pass's alone: every other raster pass draws in hardware.
+    FrameSettings s = settings;
+    if (kind != PipelineKind::Visibility) s.raster = Raster::Hardware;
     PipelineDesc d;
     d.name = pipelineName(kind);
     // A strategy other than the default is a pipeline of its own in the bench and the images.
@@ -50,6 +54,7 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     if (transparency && s.transparency != TransparencyMethod::Sorted) d.name += "+" + transparencyName(s.transparency);
     // A culling mode other than the device's default is a pipeline of its own too.
     if (s.culling != defaultCulling(ctx.info())) d.name += "@" + cullingName(s.culling);
+    if (s.raster != Raster::Hardware) d.name += "~" + rasterName(s.raster);
     // The G-buffer keeps its IDs for anti-aliasing only: a patch sample's UV word has no use there.
     const bool wide = scene.ids().wide && !(kind == PipelineKind::GBuffer && scene.ids().patchUv);
     d.targets = pipelineTargets(kind, s.samples, wide, scene.hasEmissiveTextures());
@@ -82,14 +87,21 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
         d.passes.insert(d.passes.begin(), std::make_unique<ClusterCullPass>(ctx, scene, s, CullStep::First));
         afterRaster = 2;
     }
+    // The compute rasterizer after the visibility pass's hardware draws, each phase.
+    std::vector<RasterScenePass*> raster = {static_cast<RasterScenePass*>(d.passes[afterRaster - 1].get())};
+    if (s.raster != Raster::Hardware) {
+        checkRaster(ctx.info(), s.raster, s.culling, s.samples, scene.ids().mode() == vbgl::kIdsNarrow);
+        auto cr = std::make_unique<ComputeRasterPass>(ctx, scene, s);
+        raster.push_back(cr.get());
+        d.passes.insert(d.passes.begin() + afterRaster++, std::move(cr));
+    }
     if (s.culling == Culling::Occlusion) {
-        auto& raster = static_cast<RasterScenePass&>(*d.passes[1]);
         const bool forward = kind == PipelineKind::Forward;  // its colour pass draws both phases' clusters
-        auto at = d.passes.begin() + 2;
+        auto at = d.passes.begin() + afterRaster;
         at = d.passes.insert(at, std::make_unique<DepthPyramidPass>(ctx, scene, s)) + 1;
         at = d.passes.insert(at, std::make_unique<ClusterCullPass>(ctx, scene, s, CullStep::Late, forward)) + 1;
-        d.passes.insert(at, std::make_unique<LatePhase>(raster));
-        afterRaster = 5;
+        for (RasterScenePass* r : raster) at = d.passes.insert(at, std::make_unique<LatePhase>(*r)) + 1;
+        afterRaster = size_t(at - d.passes.begin());
     }
     if (!transparency) return d;
     if (s.transparency == TransparencyMethod::Oit) {

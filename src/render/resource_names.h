@@ -29,6 +29,10 @@ inline constexpr const char* kClusterAllDraws = "all cluster draws";
 inline constexpr const char* kClusterAllDrawCounts = "all cluster draw counts";
 inline constexpr const char* kClusterHistory = "cluster history";  // uint per draw slot: visible the frame before
 inline constexpr const char* kDepthPyramid = "depth pyramid";      // float levels (shared/cluster.h)
+// The compute rasterizer (visibility/compute_raster_pass): the clusters it draws per phase, its dispatches, its samples.
+inline constexpr const char* kComputeRasterList = "compute raster list";
+inline constexpr const char* kComputeRasterArgs = "compute raster arguments";
+inline constexpr const char* kComputeRasterSamples = "compute raster samples";  // uint64 per sample
 inline constexpr const char* kCullStats = "cull stats";        // CullStats
 // Per tile: count, point and spot counts, then indices (kTileLightStride);
 // where the scene has transparent surfaces, every tile's list for them follows.

@@ -36,6 +36,8 @@ layout(set = kSetPass, binding = kBindClusterHistory, scalar) buffer History { u
 #else
 layout(set = kSetPass, binding = kBindClusterHistory, scalar) readonly buffer History { uint history[]; };
 #endif
+layout(set = kSetPass, binding = kBindClusterComputeList, scalar) writeonly buffer ComputeList { uint computeList[]; };
+layout(set = kSetPass, binding = kBindClusterComputeArgs, scalar) buffer ComputeArgs { uint computeArgs[]; };
 layout(push_constant, scalar) uniform Push { ClusterCullPush p; };
 
 // A cosine margin on the cone test: a triangle almost edge-on to the camera
@@ -51,6 +53,61 @@ bool outsideFrustum(vec3 centre, float radius) {
     for (int i = 0; i < 6; ++i)
         outside = outside || dot(planes[i].xyz, centre) + planes[i].w < -radius * length(planes[i].xyz);
     return outside;
+}
+
+// Where the bounding sphere's cube lands on screen: the pixels a..b
+// (clamped to the frame, a pixel's margin each side for the rasterizer's
+// vertex snapping), and the cube's nearest and farthest depth. The corners
+// bound it: depth (z/w) is linear-fractional, so its least and greatest over
+// the cube are at corners. Not valid where a corner lies in front of the
+// near plane (or behind the eye).
+struct ScreenRect {
+    bool valid;
+    ivec2 a, b;
+    vec2 extent;  // the unclamped rectangle's size in pixels
+    float nearest, farthest;
+};
+ScreenRect screenRect(vec3 centre, float radius) {
+    ScreenRect r;
+    r.valid = true;
+    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    r.nearest = 1.0;
+    r.farthest = 0.0;
+    for (uint i = 0u; i < 8u; ++i) {
+        vec3 corner = centre + radius * vec3((i & 1u) != 0u ? 1.0 : -1.0, (i & 2u) != 0u ? 1.0 : -1.0,
+                                             (i & 4u) != 0u ? 1.0 : -1.0);
+        vec4 c = frame.viewProj * vec4(corner, 1.0);
+        r.valid = r.valid && c.z > 0.0 && c.w > 0.0;
+        vec3 ndc = c.xyz / c.w;
+        lo = min(lo, ndc.xy);
+        hi = max(hi, ndc.xy);
+        r.nearest = min(r.nearest, ndc.z);
+        r.farthest = max(r.farthest, ndc.z);
+    }
+    vec2 size = vec2(frame.width, frame.height);
+    ivec2 last = ivec2(frame.width, frame.height) - 1;
+    r.extent = (hi - lo) * 0.5 * size + 2.0;
+    r.a = clamp(ivec2(floor((lo * 0.5 + 0.5) * size)) - 1, ivec2(0), last);
+    r.b = clamp(ivec2(floor((hi * 0.5 + 0.5) * size)) + 1, ivec2(0), last);
+    return r;
+}
+
+// The compute rasterizer takes a drawn cluster (compute_raster.comp.glsl)
+// that is opaque and untextured, lies between the near and far planes, and
+// spans at most kComputeRasterMaxExtent pixels each way; in hybrid mode,
+// only where its rectangle per triangle is at most computeArea pixels.
+bool computeRaster(ClusterSlot s, Cluster c, ScreenRect r) {
+    if (p.raster == 0u || (s.flags & kSlotComputeRaster) == 0u || !r.valid || r.farthest > 1.0) return false;
+    if (r.extent.x > float(kComputeRasterMaxExtent) || r.extent.y > float(kComputeRasterMaxExtent)) return false;
+    return p.raster == 1u || r.extent.x * r.extent.y <= p.computeArea * float(c.triangleCount);
+}
+
+// Adds a drawn cluster to the compute rasterizer's list of this phase.
+void addToComputeList(uint slot, uint phase, Cluster c) {
+    uint k = atomicAdd(computeArgs[phase * kComputeRasterArgsStride], 1u);
+    computeList[phase * p.slotCount + k] = slot;
+    atomicAdd(stats.computeClusters, 1u);
+    atomicAdd(stats.computeTriangles, c.triangleCount);
 }
 
 #if LATE
@@ -74,30 +131,11 @@ float pyramidDepth(ivec2 a, ivec2 b) {
     return max(d, max(pyramid[base + tb.y * w + ta.x], pyramid[base + tb.y * w + tb.x]));
 }
 
-// Behind the pyramid: the nearest depth of the sphere's bounding cube is
-// farther than the pyramid's farthest over the pixels the cube projects to.
-// The cube's corners bound it: depth (z/w) is linear-fractional, so its
-// least over the cube is at a corner. A cube crossing the near plane is
-// never occluded.
-bool behindPyramid(vec3 centre, float radius) {
-    vec2 lo = vec2(1e30), hi = vec2(-1e30);
-    float nearest = 1.0;
-    for (uint i = 0u; i < 8u; ++i) {
-        vec3 corner = centre + radius * vec3((i & 1u) != 0u ? 1.0 : -1.0, (i & 2u) != 0u ? 1.0 : -1.0,
-                                             (i & 4u) != 0u ? 1.0 : -1.0);
-        vec4 c = frame.viewProj * vec4(corner, 1.0);
-        if (c.z <= 0.0 || c.w <= 0.0) return false;
-        vec3 ndc = c.xyz / c.w;
-        lo = min(lo, ndc.xy);
-        hi = max(hi, ndc.xy);
-        nearest = min(nearest, ndc.z);
-    }
-    vec2 size = vec2(frame.width, frame.height);
-    ivec2 last = ivec2(frame.width, frame.height) - 1;
-    // A pixel's margin each side: the rasterizer snaps vertices to its subpixel grid.
-    ivec2 a = clamp(ivec2(floor((lo * 0.5 + 0.5) * size)) - 1, ivec2(0), last);
-    ivec2 b = clamp(ivec2(floor((hi * 0.5 + 0.5) * size)) + 1, ivec2(0), last);
-    return nearest > pyramidDepth(a, b) + kDepthMargin;
+// Behind the pyramid: the nearest depth of the cluster's screen rectangle
+// is farther than the pyramid's farthest over it. A cube crossing the near
+// plane is never occluded.
+bool behindPyramid(ScreenRect r) {
+    return r.valid && r.nearest > pyramidDepth(r.a, r.b) + kDepthMargin;
 }
 
 #endif
@@ -132,7 +170,8 @@ void main() {
         history[slot] = 0u;
         return;
     }
-    bool occluded = behindPyramid(centre, radius);
+    ScreenRect rect = screenRect(centre, radius);
+    bool occluded = behindPyramid(rect);
     history[slot] = occluded ? 0u : 1u;
     if ((v & kSlotDrawnEarly) != 0u) return;  // drawn and counted
     if (occluded) {
@@ -140,7 +179,9 @@ void main() {
         atomicAdd(stats.occlusionTriangles, c.triangleCount);
         return;
     }
-    visible[slot] = v | kSlotDrawnLate;
+    bool compute = computeRaster(s, c, rect);
+    if (compute) addToComputeList(slot, 1u, c);
+    visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
     atomicMax(stats.lateRankBound, p.slotCount - s.rank);
     atomicAdd(stats.drawnClusters, 1u);
     atomicAdd(stats.drawnTriangles, c.triangleCount);
@@ -149,7 +190,10 @@ void main() {
 #else
     // The frustum phase draws all in view, the early phase those visible the frame before.
     bool drawn = inView && (p.phase == kCullPhaseFrustum || history[slot] != 0u);
-    visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u);
+    bool compute = false;
+    if (drawn && p.raster != 0u) compute = computeRaster(s, c, screenRect(centre, radius));
+    if (compute) addToComputeList(slot, 0u, c);
+    visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u);
     atomicAdd(stats.clusters, 1u);
     atomicAdd(stats.triangles, c.triangleCount);
     if (frustum) {

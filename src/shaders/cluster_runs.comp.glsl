@@ -50,8 +50,10 @@ void main() {
         bool kept = false;
         if (s < end) {
             uint v = visible[s];
-            kept = (v & mask) != 0u;
-            if (!kept && (v & kSlotDrawnEarly) != 0u && slots[s].rank >= repeatFrom) {
+            // The compute rasterizer draws its clusters itself (compute_raster.comp.glsl).
+            bool hardware = (v & kSlotCompute) == 0u;
+            kept = hardware && (v & mask) != 0u;
+            if (!kept && hardware && (v & kSlotDrawnEarly) != 0u && slots[s].rank >= repeatFrom) {
                 kept = true;
                 Cluster c = clusters[slots[s].cluster];
                 atomicAdd(stats.redrawnClusters, 1u);

@@ -13,6 +13,9 @@ vb_shader(patch.tese.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1
 vb_shader(cluster_cull.comp.glsl VARIANT first LATE=0 VARIANT late LATE=1)
 vb_shader(cluster_runs.comp.glsl)
 vb_shader(depth_pyramid.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
+# The compute rasterizer (visibility pass) and its merge into the depth and IDs.
+vb_shader(compute_raster.comp.glsl)
+vb_shader(compute_raster_merge.frag.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 foreach(s light_cull_pass shading_pass shading_pixel shading_bins vis_readback)
     vb_shader(${s}.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 endforeach()

@@ -184,6 +184,7 @@ FrameSettings Viewer::frameSettings(const RendererKey& k) const {
     fs.tessLevel = o_.tessLevel;
     fs.tessEdgePixels = o_.tessEdgePixels;
     fs.culling = o_.culling.empty() ? defaultCulling(ctx_.info()) : parseCulling(o_.culling);
+    fs.raster = parseRaster(o_.raster);
     return fs;
 }
 

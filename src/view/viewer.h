@@ -31,6 +31,7 @@ struct ViewerOptions {
     uint32_t tessLevel = 8;           // patches: FrameSettings::tessLevel
     float tessEdgePixels = 0.0f;      // patches: > 0, adaptive levels (FrameSettings::tessEdgePixels)
     std::string culling;              // FrameSettings::culling; empty: defaultCulling
+    std::string raster = "hardware";  // FrameSettings::raster
 };
 
 // `base`: device, validation, robustness (app/commands.h contextOptions).

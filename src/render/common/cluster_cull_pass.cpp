@@ -49,6 +49,18 @@ void ClusterCullPass::declare(FrameGraph& g) {
                    }});
         cull = {{res::kClusterVisible, Use::StorageWrite}, {res::kCullStats, Use::StorageReadWrite}};
         // (cluster_cull.comp.glsl's first variant reads the history, never the pyramid.)
+        if (settings_.raster != Raster::Hardware) {
+            // Each phase's clusters for the compute rasterizer, and its dispatch (x counted on the GPU).
+            g.createBuffer(res::kComputeRasterList, 2 * slots * sizeof(uint32_t));
+            g.createBuffer(res::kComputeRasterArgs, 2 * vbgl::kComputeRasterArgsStride * sizeof(uint32_t));
+            g.addStep({"compute raster arguments clear", StepKind::Transfer, {{res::kComputeRasterArgs, Use::TransferDst}},
+                       {"culling"}, [this, &g](VkCommandBuffer cmd) {
+                           const uint32_t args[2 * vbgl::kComputeRasterArgsStride] = {0, 1, 1, 0, 0, 1, 1, 0};
+                           vkCmdUpdateBuffer(cmd, g.buffer(res::kComputeRasterArgs).handle(), 0, sizeof args, args);
+                       }});
+            cull.push_back({res::kComputeRasterList, Use::StorageWrite});
+            cull.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
+        }
         if (occlusion) {
             g.createBuffer(res::kClusterHistory, slots * sizeof(uint32_t));
             // Nothing was visible before a renderer's first frame; later frames keep what the late phase wrote.
@@ -65,6 +77,10 @@ void ClusterCullPass::declare(FrameGraph& g) {
                 {res::kCullStats, Use::StorageReadWrite},
                 {res::kClusterHistory, Use::StorageReadWrite},
                 {res::kDepthPyramid, Use::StorageRead}};
+        if (settings_.raster != Raster::Hardware) {
+            cull.push_back({res::kComputeRasterList, Use::StorageReadWrite});
+            cull.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
+        }
     }
     const bool late = step_ == CullStep::Late;
     g.addStep({late ? "cluster culling: late" : occlusion ? "cluster culling: early" : "cluster culling",
@@ -77,6 +93,8 @@ void ClusterCullPass::declare(FrameGraph& g) {
                    push.pyramidWidth = (settings_.width + 1) / 2;
                    push.pyramidHeight = (settings_.height + 1) / 2;
                    push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
+                   push.raster = uint32_t(settings_.raster);
+                   push.computeArea = settings_.computeRasterArea;
                    bindSets(cmd, cull_, {scene_.sceneSet(), set_});
                    pushConstants(cmd, cull_, push);
                    vkCmdDispatch(cmd, (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
@@ -97,6 +115,8 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
     const Buffer& visible = g.buffer(res::kClusterVisible);
     const Buffer* pyramid = g.findBuffer(res::kDepthPyramid);
     const Buffer* history = g.findBuffer(res::kClusterHistory);
+    const Buffer* computeList = g.findBuffer(res::kComputeRasterList);
+    const Buffer* computeArgs = g.findBuffer(res::kComputeRasterArgs);
     w.storage(vbgl::kBindClusterClusters, scene_.clusters())
         .storage(vbgl::kBindClusterSlots, scene_.clusterSlots())
         .storage(vbgl::kBindClusterDraws, g.buffer(draws))
@@ -105,7 +125,9 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
         .storage(vbgl::kBindClusterInstances, scene_.clusterInstances())
         .storage(vbgl::kBindClusterCounts, g.buffer(counts))
         .storage(vbgl::kBindClusterPyramid, pyramid ? *pyramid : visible)
-        .storage(vbgl::kBindClusterHistory, history ? *history : visible);
+        .storage(vbgl::kBindClusterHistory, history ? *history : visible)
+        .storage(vbgl::kBindClusterComputeList, computeList ? *computeList : visible)
+        .storage(vbgl::kBindClusterComputeArgs, computeArgs ? *computeArgs : visible);
 }
 
 void ClusterCullPass::build(const FrameGraph& g) {
@@ -113,7 +135,8 @@ void ClusterCullPass::build(const FrameGraph& g) {
     std::vector<BindingDesc> pass;
     for (uint32_t b : {vbgl::kBindClusterClusters, vbgl::kBindClusterSlots, vbgl::kBindClusterDraws,
                        vbgl::kBindClusterStats, vbgl::kBindClusterVisible, vbgl::kBindClusterInstances,
-                       vbgl::kBindClusterCounts, vbgl::kBindClusterPyramid, vbgl::kBindClusterHistory})
+                       vbgl::kBindClusterCounts, vbgl::kBindClusterPyramid, vbgl::kBindClusterHistory,
+                       vbgl::kBindClusterComputeList, vbgl::kBindClusterComputeArgs})
         pass.push_back({b, storage});
     const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
     cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));

@@ -44,6 +44,14 @@ VB_CONST uint kBindClusterInstances = 5u;  // uvec2 per instance: its first slot
 VB_CONST uint kBindClusterCounts = 6u;     // uint per instance: its draws
 VB_CONST uint kBindClusterPyramid = 7u;    // occlusion: the depth pyramid (float[], shared/cluster.h)
 VB_CONST uint kBindClusterHistory = 8u;    // occlusion: uint per slot, 1 where it was visible the frame before
+VB_CONST uint kBindClusterComputeList = 9u;  // compute raster: slots per phase (shared/cluster.h)
+VB_CONST uint kBindClusterComputeArgs = 10u; // compute raster: dispatch arguments per phase
+
+// Set 1 of compute_raster.comp.glsl and compute_raster_merge.frag.glsl.
+VB_CONST uint kBindRasterClusters = 0u;
+VB_CONST uint kBindRasterSlots = 1u;
+VB_CONST uint kBindRasterList = 2u;
+VB_CONST uint kBindRasterSamples = 3u;  // uint64 per sample: ~depth bits << 32 | ID (0: none)
 
 // Set 1 of depth_pyramid.comp.glsl.
 VB_CONST uint kBindPyramidDepth = 0u;

@@ -46,6 +46,9 @@ struct ClusterDrawArgs {
 // A draw slot: one cluster of one instance (GpuScene numbers them instance
 // by instance, clusters in order, so the culled draws keep the draw order).
 VB_CONST uint kSlotConeTest = 1u;  // single-sided and static: the normal cone may cull it
+VB_CONST uint kSlotComputeRaster = 2u;  // opaque, not alpha-tested: the compute rasterizer may draw it
+VB_CONST uint kSlotBackfaceCull = 4u;   // single-sided: back faces are not drawn
+VB_CONST uint kSlotMirrored = 8u;       // the instance transform mirrors: front faces wind clockwise
 struct ClusterSlot {
     uint instance;
     uint cluster;  // into the scene's cluster array
@@ -70,6 +73,8 @@ struct CullStats {
     uint lateTriangles;
     uint redrawnClusters;    // drawn early and again late, to keep the draw order's ties (cluster_runs.comp.glsl)
     uint redrawnTriangles;
+    uint computeClusters;    // of the drawn, those the compute rasterizer drew
+    uint computeTriangles;
     // slotCount - the least rank the late phase drew (0: it drew none); the
     // late draws redraw what the early phase drew from that rank on.
     uint lateRankBound;
@@ -81,6 +86,7 @@ struct CullStats {
 VB_CONST uint kSlotDrawnEarly = 1u;
 VB_CONST uint kSlotDrawnLate = 2u;
 VB_CONST uint kSlotInView = 4u;  // passed the frustum and cone tests (the late phase tests only these)
+VB_CONST uint kSlotCompute = 8u;  // drawn by the compute rasterizer, not by the raster passes' draws
 
 // The culling step's phase (ClusterCullPush::phase).
 VB_CONST uint kCullPhaseFrustum = 0u;  // one phase: frustum and cone tests only
@@ -93,7 +99,26 @@ struct ClusterCullPush {
     uint pyramidWidth;   // the depth pyramid's level 0 (half the frame, rounded up)
     uint pyramidHeight;
     uint pyramidLevels;
-    uint pad0, pad1, pad2;
+    uint raster;         // vb::Raster: 0 hardware, 1 compute, 2 hybrid
+    float computeArea;   // hybrid: largest screen rectangle per triangle (pixels) drawn in compute
+    uint pad0;
+};
+
+// The compute rasterizer (compute_raster.comp.glsl): one workgroup per
+// cluster, one invocation per triangle. A cluster it draws has a screen
+// rectangle at most this many pixels each way, so its triangles' edge
+// functions fit 32-bit integers at 8 subpixel bits.
+VB_CONST uint kComputeRasterMaxExtent = 64u;
+VB_CONST uint kComputeRasterGroup = 128u;  // >= kClusterTriangles
+// "compute raster arguments": a VkDispatchIndirectCommand per phase (early
+// or frustum, late), kComputeRasterArgsStride uints apart; x counts the
+// phase's clusters in "compute raster list" (slotCount entries per phase).
+VB_CONST uint kComputeRasterArgsStride = 4u;
+struct ComputeRasterPush {
+    uint phase;      // 0: the first phase's list, 1: the late phase's
+    uint slotCount;
+    uint subpixelBits;
+    uint pad;
 };
 
 // The depth pyramid (common/depth_pyramid_pass.h): a float buffer of levels,
