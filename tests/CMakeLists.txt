@@ -29,7 +29,7 @@ if(VB_GPU_TESTS)
     gtest_discover_tests(visbuf_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu TIMEOUT 600)
     # The same passes again under synchronization validation (hazards are errors).
     add_test(NAME gpu_sync_validation
-             COMMAND visbuf_gpu_tests --gtest_filter=*WorklistTest*spheres*:*WideIds*:*SamePictures*spheres*:*Grazing*:*ShadingStrategy*spheres*:*Transparen*:*OitOverflow*:*OitOrders*:*StochasticTransparencyCovers*:*NeverRemoves*spheres*:*DepthPyramid*)
+             COMMAND visbuf_gpu_tests --gtest_filter=*WorklistTest*spheres*:*WideIds*:*SamePictures*spheres*:*Grazing*:*ShadingStrategy*spheres*:*Transparen*:*OitOverflow*:*OitOrders*:*StochasticTransparencyCovers*:*NeverRemoves*spheres*:*DepthPyramid*:*ComputeRasterTest*spheres*)
     set_tests_properties(gpu_sync_validation PROPERTIES ENVIRONMENT VISBUF_SYNC_VALIDATION=1 LABELS gpu TIMEOUT 600)
 endif()
 

@@ -1,5 +1,7 @@
 #include "scene/clusters.h"
 
+#include <limits>
+
 #include <meshoptimizer.h>
 
 namespace vb {
@@ -42,6 +44,12 @@ void buildClusters(Mesh& mesh, ClusterOrder order) {
         c.coneApex = glm::vec3(b.cone_apex[0], b.cone_apex[1], b.cone_apex[2]);
         c.coneAxis = glm::vec3(b.cone_axis[0], b.cone_axis[1], b.cone_axis[2]);
         c.coneCutoff = b.cone_cutoff;
+        c.boxMin = glm::vec3(std::numeric_limits<float>::max());
+        c.boxMax = glm::vec3(std::numeric_limits<float>::lowest());
+        for (size_t v = 0; v < ml.vertex_count; ++v) {
+            c.boxMin = glm::min(c.boxMin, mesh.vertices[verts[v]].position);
+            c.boxMax = glm::max(c.boxMax, mesh.vertices[verts[v]].position);
+        }
         mesh.clusters.push_back(c);
     }
     // The scan keeps the order; the meshlets' local indices give it back.

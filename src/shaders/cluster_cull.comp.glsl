@@ -55,27 +55,27 @@ bool outsideFrustum(vec3 centre, float radius) {
     return outside;
 }
 
-// Where the bounding sphere's cube lands on screen: the pixels a..b
-// (clamped to the frame, a pixel's margin each side for the rasterizer's
-// vertex snapping), and the cube's nearest and farthest depth. The corners
-// bound it: depth (z/w) is linear-fractional, so its least and greatest over
-// the cube are at corners. Not valid where a corner lies in front of the
-// near plane (or behind the eye).
+// Where a world-space box (centre + the sum of +-axes[i]) holding the
+// cluster lands on screen: the pixels a..b (clamped to the frame, a pixel's
+// margin each side for the rasterizer's vertex snapping), and the box's
+// nearest and farthest depth. The corners bound it: depth (z/w) is
+// linear-fractional, so its least and greatest over the box are at corners.
+// Not valid where a corner lies in front of the near plane (or behind the eye).
 struct ScreenRect {
     bool valid;
     ivec2 a, b;
     vec2 extent;  // the unclamped rectangle's size in pixels
     float nearest, farthest;
 };
-ScreenRect screenRect(vec3 centre, float radius) {
+ScreenRect screenRect(vec3 centre, mat3 axes) {
     ScreenRect r;
     r.valid = true;
     vec2 lo = vec2(1e30), hi = vec2(-1e30);
     r.nearest = 1.0;
     r.farthest = 0.0;
     for (uint i = 0u; i < 8u; ++i) {
-        vec3 corner = centre + radius * vec3((i & 1u) != 0u ? 1.0 : -1.0, (i & 2u) != 0u ? 1.0 : -1.0,
-                                             (i & 4u) != 0u ? 1.0 : -1.0);
+        vec3 corner = centre + axes * vec3((i & 1u) != 0u ? 1.0 : -1.0, (i & 2u) != 0u ? 1.0 : -1.0,
+                                           (i & 4u) != 0u ? 1.0 : -1.0);
         vec4 c = frame.viewProj * vec4(corner, 1.0);
         r.valid = r.valid && c.z > 0.0 && c.w > 0.0;
         vec3 ndc = c.xyz / c.w;
@@ -164,13 +164,22 @@ void main() {
     bool cone = !frustum && (s.flags & kSlotConeTest) != 0u && c.coneCutoff < 1.0 &&
                 dot(normalize(c.coneApex - eye), c.coneAxis) >= c.coneCutoff + kConeMargin;
     bool inView = !frustum && !cone;
+    // The box the screen rectangle comes from: the vertices' box for a static
+    // instance, the sphere's cube grown by the sway for foliage.
+    vec3 boxCentre = centre;
+    mat3 boxAxes = mat3(radius);
+    if (mat.vertexShader != kVertexFoliage) {
+        boxCentre = linear * (0.5 * (c.boxMin + c.boxMax)) + inst.objectToWorld[3];
+        vec3 extent = 0.5 * (c.boxMax - c.boxMin);
+        boxAxes = mat3(linear[0] * extent.x, linear[1] * extent.y, linear[2] * extent.z);
+    }
 #if LATE  // the early phase's tests stand in the slot's word
     uint v = visible[slot];
     if ((v & kSlotInView) == 0u) {
         history[slot] = 0u;
         return;
     }
-    ScreenRect rect = screenRect(centre, radius);
+    ScreenRect rect = screenRect(boxCentre, boxAxes);
     bool occluded = behindPyramid(rect);
     history[slot] = occluded ? 0u : 1u;
     if ((v & kSlotDrawnEarly) != 0u) return;  // drawn and counted
@@ -191,7 +200,7 @@ void main() {
     // The frustum phase draws all in view, the early phase those visible the frame before.
     bool drawn = inView && (p.phase == kCullPhaseFrustum || history[slot] != 0u);
     bool compute = false;
-    if (drawn && p.raster != 0u) compute = computeRaster(s, c, screenRect(centre, radius));
+    if (drawn && p.raster != 0u) compute = computeRaster(s, c, screenRect(boxCentre, boxAxes));
     if (compute) addToComputeList(slot, 0u, c);
     visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u);
     atomicAdd(stats.clusters, 1u);

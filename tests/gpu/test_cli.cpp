@@ -314,6 +314,16 @@ TEST(Cli, CullingModes) {
         EXPECT_NE(json.find(key), std::string::npos) << key;
     EXPECT_EQ(json.find("\"occlusion_culled_triangles\": 0,"), std::string::npos) << json;
     expectCleanError(visbuf("render --scene spheres --culling nosuch --out " + tmp("x.png")), 2, "--culling");
+    // The compute rasterizer: its counts, its name, and its refusal without culling.
+    r = visbuf("render --validate --scene spheres --raster hybrid --width 160 --height 90 --out " + tmp("cr.png") +
+               " --stats " + stats);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream h(stats);
+    json.assign(std::istreambuf_iterator<char>(h), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"raster\": \"hybrid\"", "\"visibility~hybrid\"", "\"compute_rasterized_triangles\""})
+        EXPECT_NE(json.find(key), std::string::npos) << key;
+    expectCleanError(visbuf("render --scene spheres --culling off --raster compute --out " + tmp("x.png")), 2,
+                     "raster 'compute' rasterizes the clusters culling classifies");
 }
 
 TEST(Cli, AllPipelinesSideBySideWithDifference) {

@@ -44,8 +44,10 @@ struct OracleResult {
     uint64_t hits = 0, within1e3 = 0;
 };
 
-OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float time, uint32_t w = 320, uint32_t h = 180) {
+OracleResult compareWithEmbree(const Scene& scene, const Camera& camera, float time, uint32_t w = 320, uint32_t h = 180,
+                               Raster raster = Raster::Hardware) {
     FrameSettings s = smallFrame(scene, 1, w, h);
+    if (raster != Raster::Hardware) s.culling = Culling::Frustum, s.raster = raster;
     s.camera = camera;
     s.time = time;
     s.barycentrics = true;
@@ -145,6 +147,18 @@ TEST_P(OracleTest, IdsAndBarycentricsMatchEmbree) {
                     "shared hits, max error %.2e, worst error/bound %.2f\n",
                     GetParam().c_str(), i, 100.0 * r.agreement, r.worstInstanceWrong, r.worstInstance, 100.0 * r.worstWrongShare, 100.0 * double(r.within1e3) / double(r.hits),
                     (unsigned long long)r.hits, r.maxBaryError, r.worstRatio);
+    }
+}
+
+// The compute rasterizer's IDs (every cluster it can take) against Embree
+// too, at the scene cameras: the floor the issue sets, 99.5%.
+TEST_P(OracleTest, ComputeRasterIdsMatchEmbree) {
+    const Scene& scene = paperScene(GetParam());
+    for (Raster r : {Raster::Compute, Raster::Hybrid}) {
+        OracleResult o = compareWithEmbree(scene, scene.camera, 0.0f, 320, 180, r);
+        std::printf("[oracle] %s raster %s: %.4f%% of pixels agree\n", GetParam().c_str(), rasterName(r).c_str(),
+                    100.0 * o.agreement);
+        EXPECT_GE(o.agreement, 0.995) << rasterName(r);
     }
 }
 

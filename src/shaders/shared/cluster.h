@@ -26,7 +26,12 @@ struct Cluster {
     uint firstTriangle;  // the mesh's triangles [firstTriangle, firstTriangle + triangleCount)
     uint triangleCount;
     uint vertexCount;    // distinct vertices its triangles use
-    uint pad0, pad1;
+    // Its vertices' box: tighter than the sphere for flat and long clusters
+    // (the occlusion test and the screen rectangle of static instances).
+    vec3 boxMin;
+    uint pad0;
+    vec3 boxMax;
+    uint pad1;
 };
 
 // One draw as the raster passes read it (VkDrawIndexedIndirectCommand): a
