@@ -1,11 +1,17 @@
 #version 460
-// One level of the depth pyramid occlusion culling tests clusters against
-// (hierarchical Z: Greene, Kass and Miller 1993; the two-phase use as in
-// zeux's niagara and Bevy's meshlets). A texel holds the largest depth
-// (the farthest, depth testing LESS) of the 2x2 texels below it; level 0
-// of the 2x2 pixels' every sample. A texel past the edge of the level below
-// is left out, so a texel at level l covers exactly its 2^(l+1) pixels
-// square that are in the frame (shared/cluster.h).
+// The depth pyramid occlusion culling tests clusters against (hierarchical
+// Z: Greene, Kass and Miller 1993; the two-phase use as in zeux's niagara
+// and Bevy's meshlets). A texel holds the largest depth (the farthest,
+// depth testing LESS_OR_EQUAL) of the 2x2 texels below it; level 0 of the
+// 2x2 pixels' every sample. A texel past the edge of the level below is
+// left out (0, which no depth is below), so a texel at level l covers
+// exactly its 2^(l+1) pixels square that are in the frame (shared/cluster.h).
+//
+// Two dispatches, not one per level: p.fromDepth = 1: an invocation
+// reduces 4x4 pixels to its texels of levels 0 and 1 (no shared memory, no
+// barrier: on a CPU device a workgroup barrier costs more than the loads);
+// 0: one workgroup makes the levels from 2 on, level by level, with a
+// barrier between.
 #include "common.glsl"
 #include "shared/cluster.h"
 #include "vis_sampling.glsl"
@@ -15,18 +21,54 @@ layout(set = kSetPass, binding = kBindPyramidDepth) uniform VB_SAMPLER depthTex;
 layout(set = kSetPass, binding = kBindPyramidTexels, scalar) buffer Pyramid { float texels[]; };
 layout(push_constant, scalar) uniform Push { DepthPyramidPush p; };
 
-void main() {
-    uvec2 t = gl_GlobalInvocationID.xy;
-    if (t.x >= p.width || t.y >= p.height) return;
+uint levelWidth(uint l) { return depthPyramidSize(p.width, l); }
+uint levelHeight(uint l) { return depthPyramidSize(p.height, l); }
+
+// The farthest of texel t's 2x2 children at level l - 1 (0 past the edge).
+float children(uint l, uvec2 t) {
+    uint w = levelWidth(l - 1u), h = levelHeight(l - 1u), base = depthPyramidOffset(p.width, p.height, l - 1u);
     float d = 0.0;
     for (uint j = 0u; j < 2u; ++j)
         for (uint i = 0u; i < 2u; ++i) {
-            uvec2 s = 2u * t + uvec2(i, j);
-            if (s.x >= p.srcWidth || s.y >= p.srcHeight) continue;
-            if (p.fromDepth != 0u)
-                for (uint k = 0u; k < p.samples; ++k) d = max(d, VB_FETCH(depthTex, ivec2(s), k).r);
-            else
-                d = max(d, texels[p.srcOffset + s.y * p.srcWidth + s.x]);
+            uvec2 c = 2u * t + uvec2(i, j);
+            if (c.x < w && c.y < h) d = max(d, texels[base + c.y * w + c.x]);
         }
-    texels[p.dstOffset + t.y * p.width + t.x] = d;
+    return d;
+}
+
+void store(uint l, uvec2 t, float d) {
+    if (t.x < levelWidth(l) && t.y < levelHeight(l))
+        texels[depthPyramidOffset(p.width, p.height, l) + t.y * levelWidth(l) + t.x] = d;
+}
+
+void main() {
+    uvec2 local = gl_LocalInvocationID.xy;
+    if (p.fromDepth != 0u) {
+        // Level 1's texel t: its four level-0 texels, each of 2x2 pixels' every sample.
+        uvec2 t = gl_GlobalInvocationID.xy;
+        float far1 = 0.0;
+        for (uint q = 0u; q < 4u; ++q) {
+            uvec2 t0 = 2u * t + uvec2(q & 1u, q >> 1u);
+            float d = 0.0;
+            for (uint j = 0u; j < 2u; ++j)
+                for (uint i = 0u; i < 2u; ++i) {
+                    uvec2 s = 2u * t0 + uvec2(i, j);
+                    if (s.x < p.frameWidth && s.y < p.frameHeight)
+                        for (uint k = 0u; k < p.samples; ++k) d = max(d, VB_FETCH(depthTex, ivec2(s), k).r);
+                }
+            store(0u, t0, d);
+            far1 = max(far1, d);
+        }
+        if (p.levels > 1u) store(1u, t, far1);
+        return;
+    }
+    // The levels from p.firstLevel on, from the buffer, one at a time.
+    uint invocation = local.y * kDepthPyramidGroup + local.x;
+    for (uint l = p.firstLevel; l < p.levels; ++l) {
+        uint w = levelWidth(l), h = levelHeight(l);
+        for (uint i = invocation; i < w * h; i += kDepthPyramidGroup * kDepthPyramidGroup)
+            store(l, uvec2(i % w, i / w), children(l, uvec2(i % w, i / w)));
+        memoryBarrierBuffer();
+        barrier();
+    }
 }

@@ -16,24 +16,28 @@ DepthPyramidPass::DepthPyramidPass(const Context& ctx, const GpuScene& scene, co
 void DepthPyramidPass::declare(FrameGraph& g) {
     g.createBuffer(res::kDepthPyramid,
                    uint64_t(vbgl::depthPyramidOffset(width0_, height0_, levels_)) * sizeof(float));
-    for (uint32_t level = 0; level < levels_; ++level) {
-        std::vector<Access> accesses = {{res::kDepthPyramid, level == 0 ? Use::StorageWrite : Use::StorageReadWrite}};
-        if (level == 0) accesses.push_back({res::kDepth, Use::Sampled});
-        g.addStep({fmt::format("depth pyramid {}", level), StepKind::Compute, accesses, {"culling", "depth pyramid"},
-                   [this, level](VkCommandBuffer cmd) {
+    // Levels 0 and 1 from the depth, then the rest in one workgroup (depth_pyramid.comp.glsl).
+    for (uint32_t step = 0; step < 2; ++step) {
+        if (step == 1 && levels_ <= vbgl::kDepthPyramidTileLevels) break;
+        std::vector<Access> accesses = {{res::kDepthPyramid, step == 0 ? Use::StorageWrite : Use::StorageReadWrite}};
+        if (step == 0) accesses.push_back({res::kDepth, Use::Sampled});
+        g.addStep({step == 0 ? "depth pyramid" : "depth pyramid: top levels", StepKind::Compute, accesses,
+                   {"culling", "depth pyramid"}, [this, step](VkCommandBuffer cmd) {
                        vbgl::DepthPyramidPush p{};
-                       p.width = vbgl::depthPyramidSize(width0_, level);
-                       p.height = vbgl::depthPyramidSize(height0_, level);
-                       p.srcWidth = level == 0 ? settings_.width : vbgl::depthPyramidSize(width0_, level - 1);
-                       p.srcHeight = level == 0 ? settings_.height : vbgl::depthPyramidSize(height0_, level - 1);
-                       p.srcOffset = level == 0 ? 0 : vbgl::depthPyramidOffset(width0_, height0_, level - 1);
-                       p.dstOffset = vbgl::depthPyramidOffset(width0_, height0_, level);
+                       p.width = width0_;
+                       p.height = height0_;
+                       p.frameWidth = settings_.width;
+                       p.frameHeight = settings_.height;
+                       p.levels = levels_;
+                       p.firstLevel = vbgl::kDepthPyramidTileLevels;
                        p.samples = settings_.samples;
-                       p.fromDepth = level == 0 ? 1 : 0;
+                       p.fromDepth = step == 0 ? 1 : 0;
                        bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
                        pushConstants(cmd, pipeline_, p);
                        const uint32_t n = vbgl::kDepthPyramidGroup;
-                       vkCmdDispatch(cmd, (p.width + n - 1) / n, (p.height + n - 1) / n, 1);
+                       const uint32_t w1 = vbgl::depthPyramidSize(width0_, 1), h1 = vbgl::depthPyramidSize(height0_, 1);
+                       if (step == 0) vkCmdDispatch(cmd, (w1 + n - 1) / n, (h1 + n - 1) / n, 1);
+                       else vkCmdDispatch(cmd, 1, 1, 1);
                    }});
     }
 }

@@ -132,7 +132,8 @@ struct ComputeRasterPush {
 // out), down to 1x1. Level l is ceil(w0 / 2^l) x ceil(h0 / 2^l) texels from
 // depthPyramidOffset(l); a texel at level l covers 2^(l+1) pixels square.
 VB_CONST uint kDepthPyramidMaxLevels = 16u;
-VB_CONST uint kDepthPyramidGroup = 8u;  // texels a workgroup, each way
+VB_CONST uint kDepthPyramidGroup = 16u;  // invocations a workgroup, each way
+VB_CONST uint kDepthPyramidTileLevels = 2u;  // levels the first dispatch makes (0 and 1)
 VB_INLINE uint depthPyramidSize(uint w0, uint level) { return (w0 + (1u << level) - 1u) >> level; }
 VB_INLINE uint depthPyramidOffset(uint w0, uint h0, uint level) {
     uint offset = 0u;
@@ -148,14 +149,14 @@ VB_INLINE uint depthPyramidLevels(uint w0, uint h0) {
 }
 
 struct DepthPyramidPush {
-    uint width;   // this level's texels
+    uint width;        // level 0's texels
     uint height;
-    uint srcWidth;   // the level it reduces (the frame's pixels for level 0)
-    uint srcHeight;
-    uint srcOffset;  // into the pyramid buffer (level > 0)
-    uint dstOffset;
-    uint samples;    // level 0: the depth buffer's
-    uint fromDepth;  // 1: level 0, from the depth buffer
+    uint frameWidth;   // the frame's pixels
+    uint frameHeight;
+    uint levels;
+    uint firstLevel;   // the second dispatch's first level
+    uint samples;      // the depth buffer's
+    uint fromDepth;    // 1: the first dispatch (levels 0 and 1 from the depth buffer)
 };
 
 VB_NAMESPACE_END
