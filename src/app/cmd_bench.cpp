@@ -20,6 +20,7 @@
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
 #include "scene/load.h"
+#include "scene/procgen.h"
 #include "scene/procedural.h"
 
 namespace vb::app {
@@ -139,9 +140,16 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         o.scenes = materialSweepSceneNames();
         o.samples = {o.samples.front()};
     }
-    for (auto& name : o.scenes) loadScene(common, name), (void)0;  // fail on a bad name before any GPU work
+    // The triangle-size sweep's grids are made at the bench's height, not loaded by name.
+    const bool sweep = !o.triangleSweep.empty();
+    if (sweep) {
+        o.scenes.clear();
+        for (float a : o.triangleSweep) o.scenes.push_back(fmt::format("triangles-{:g}px", a));  // makeTriangleGrid's names
+    }
+    if (!sweep)
+        for (auto& name : o.scenes) loadScene(common, name), (void)0;  // fail on a bad name before any GPU work
 
-    Context ctx(contextOptions(common, o.scenes));
+    Context ctx(contextOptions(common, sweep ? std::vector<std::string>{} : o.scenes));
     const DeviceInfo& dev = ctx.info();
     if (defaultMode && defaultCulling(dev) == Culling::Off) {
         std::fill(cullings.begin(), cullings.end(), Culling::Off);
@@ -177,6 +185,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["culling"] = o.culling;
     j["raster"] = o.raster;
     j["compute_raster_area"] = o.computeRasterArea;
+    j["triangle_sweep"] = o.triangleSweep;
     j["material_sweep"] = o.materialSweep;
     j["mesh_processing"] = common.meshProcessing;
     j["command_line"] = common.commandLine;
@@ -190,8 +199,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     csv << "scene,samples,pipeline,frame,pass,ms\n";
     Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
     nlohmann::json scenes = nlohmann::json::array();
-    for (const std::string& name : o.scenes) {
-        Scene scene = loadScene(common, name);
+    for (size_t si = 0; si < o.scenes.size(); ++si) {
+        Scene scene = sweep ? procgen::makeTriangleGrid(o.triangleSweep[si], o.height) : loadScene(common, o.scenes[si]);
         Camera camera = cameraFor(scene, o.camera);
         GpuScene gpuScene(ctx, scene);
         const SceneStats& st = gpuScene.stats();

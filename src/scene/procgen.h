@@ -113,5 +113,8 @@ Scene makeGlass();
 // Patches (paper §5.1): displaced terrain and rocks, and the spheres scene's
 // cloud as Phong-tessellated patch spheres, under the spheres' lights.
 Scene makeTessellated();
+// The triangle-size sweep: a camera-facing grid of equal triangles of
+// `pixelArea` pixels each at a frame `frameHeight` pixels tall, clustered.
+Scene makeTriangleGrid(float pixelArea, uint32_t frameHeight);
 
 }  // namespace vb::procgen
