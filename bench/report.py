@@ -433,7 +433,7 @@ def culling(data):
         for run in sc["runs"]:
             groups = {}
             for pipe in run["pipelines"]:
-                groups.setdefault(pipe["pipeline"].split("@", 1)[0], []).append(pipe)
+                groups.setdefault(pipe["pipeline"].split("@", 1)[0].split("~", 1)[0], []).append(pipe)
             for base, pipes in groups.items():
                 off = next((q for q in pipes if q.get("culling", {}).get("mode") == "off"), None)
                 if off is None:
@@ -448,6 +448,8 @@ def culling(data):
                     tris = cu.get("triangles", 0)
                     drawn = f"{cu.get('drawn_triangles', 0):,} of {tris:,} ({100 * cu.get('drawn_triangles', 0) / tris:.0f}%)" if tris else ""
                     occ = f"{cu['occlusion_culled_triangles']:,}" if "occlusion_culled_triangles" in cu else "–"
+                    if cu.get("raster", "hardware") != "hardware":
+                        mode += f", {cu['raster']} raster"
                     lines.append(f"| {sc['name']} | {run['samples']} | {base} | {mode} | {off['frame_median_ms']:.1f} | "
                                  f"{pipe['frame_median_ms']:.1f} | {pipe['frame_median_ms'] / off['frame_median_ms']:.2f} | "
                                  f"{rp} {'' if a is None else f'{a:.1f}'} → {'' if b is None else f'{b:.1f}'} "
@@ -459,6 +461,60 @@ def culling(data):
     return ["| scene | spp | pipeline | culling | frame ms off | frame ms on | on / off | raster pass ms off → on (ratio) | "
             "triangles drawn | culled by frustum / cone / occlusion | culling pass ms |",
             "|---|---|---|---|---|---|---|---|---|---|---|"] + lines
+
+
+def sweep_area(name):
+    """The triangle area of a triangle-sweep scene ("triangles-<A>px"), else None."""
+    if not name.startswith("triangles-") or not name.endswith("px"):
+        return None
+    try:
+        return float(name[len("triangles-"):-2])
+    except ValueError:
+        return None
+
+
+def raster_sweep(data, out):
+    """The visibility pass (its hardware draws and the compute rasterizer
+    together) per raster mode against triangle area: a table and a plot."""
+    runs = {}  # (area, spp) -> raster -> (ms, drawn triangles, compute triangles)
+    for sc in data["scenes"]:
+        area = sweep_area(sc["name"])
+        if area is None:
+            continue
+        for run in sc["runs"]:
+            for pipe in run["pipelines"]:
+                if pipe["pipeline"].split(":")[0].split("@")[0].split("~")[0] != "visibility":
+                    continue
+                cu = pipe.get("culling", {})
+                ms = passes(pipe).get("visibility")
+                if ms is not None:
+                    runs.setdefault((area, run["samples"]), {})[cu.get("raster", "hardware")] = (
+                        ms, cu.get("drawn_triangles", 0), cu.get("compute_rasterized_triangles", 0))
+    if not runs:
+        return []
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for spp in sorted({sp for _, sp in runs}):
+        for raster in sorted({r for v in runs.values() for r in v}):
+            pts = sorted((a, v[raster][0]) for (a, sp), v in runs.items() if sp == spp and raster in v)
+            ax.plot([a for a, _ in pts], [m for _, m in pts], "o-" if raster == "hardware" else "s--",
+                    label=f"{raster}, {spp} spp")
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("triangle area (pixels)")
+    ax.set_ylabel("visibility pass (ms)")
+    ax.set_title("Visibility pass against triangle size")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "raster_sweep.png", dpi=110)
+    plt.close(fig)
+    lines = ["| triangle px | spp | raster | visibility ms | / hardware | triangles drawn | of them in compute |",
+             "|---|---|---|---|---|---|---|"]
+    for (a, sp), v in sorted(runs.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        hw = v.get("hardware", (None,))[0]
+        for r, (ms, drawn, comp) in sorted(v.items(), key=lambda kv: (kv[0] != "hardware", kv[0])):
+            ratio = f"{ms / hw:.2f}" if hw else ""
+            lines.append(f"| {a:g} | {sp} | {r} | {ms:.1f} | {ratio} | {drawn:,} | {comp:,} |")
+    return lines
 
 
 def table(data):
@@ -519,6 +575,13 @@ def main(folder):
                "occlusion culling those behind the depth pyramid of what the frame before saw, are not drawn by any "
                "raster pass (`render/common/cluster_cull_pass`). Raster pass times of occlusion culling are both "
                "phases together; the culling pass's time includes the depth pyramid.", ""] + cull
+    rsweep = raster_sweep(data, folder)
+    if rsweep:
+        md += ["", "## Rasterizers against triangle size", "",
+               "The visibility pass (hardware draws plus the compute rasterizer and its merge) on screen-filling "
+               "grids of equal triangles (`--triangle-sweep`), per `--raster` mode: `compute` takes every cluster "
+               "at most 64 pixels across, `hybrid` those whose screen rectangle per triangle is at most "
+               f"{data.get('compute_raster_area', 4):g} pixels.", "", "![raster sweep](raster_sweep.png)", ""] + rsweep
     trans = transparency(data)
     if trans:
         md += ["", "## Transparency", "",

@@ -115,20 +115,24 @@ void addToComputeList(uint slot, uint phase, Cluster c) {
 // rasterizer's interpolation (a few ulp near 1).
 const float kDepthMargin = 1e-6;
 
-// The largest depth in the pyramid over pixels a..b (inclusive): the
-// smallest level where they span at most 2x2 texels.
+// The largest depth in the pyramid over pixels a..b (inclusive): at the
+// finest level where they span at most 4x4 texels, every one of those (a
+// coarser level's texel reaches past the rectangle, where the background
+// behind a gap is far).
 float pyramidDepth(ivec2 a, ivec2 b) {
     uint level = 0u;
     ivec2 ta, tb;
     for (;; ++level) {
         ta = a >> int(level + 1u);
         tb = b >> int(level + 1u);
-        if ((tb.x - ta.x <= 1 && tb.y - ta.y <= 1) || level + 1u >= p.pyramidLevels) break;
+        if ((tb.x - ta.x <= 3 && tb.y - ta.y <= 3) || level + 1u >= p.pyramidLevels) break;
     }
     uint w = depthPyramidSize(p.pyramidWidth, level);
     uint base = depthPyramidOffset(p.pyramidWidth, p.pyramidHeight, level);
-    float d = max(pyramid[base + ta.y * w + ta.x], pyramid[base + ta.y * w + tb.x]);
-    return max(d, max(pyramid[base + tb.y * w + ta.x], pyramid[base + tb.y * w + tb.x]));
+    float d = 0.0;
+    for (int y = ta.y; y <= tb.y; ++y)
+        for (int x = ta.x; x <= tb.x; ++x) d = max(d, pyramid[base + uint(y) * w + uint(x)]);
+    return d;
 }
 
 // Behind the pyramid: the nearest depth of the cluster's screen rectangle
