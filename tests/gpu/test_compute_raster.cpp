@@ -21,6 +21,7 @@
 
 #include "gpu_test.h"
 #include "raycast.h"
+#include "scene/procgen.h"
 #include "shared/cluster.h"
 
 namespace vb::test {
@@ -109,6 +110,29 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ComputeRasterTest,
                          ::testing::Values(SceneCase{"warehouse", 1}, SceneCase{"warehouse", 4}, SceneCase{"ecosystem", 1},
                                            SceneCase{"ecosystem", 4}, SceneCase{"spheres", 1}, SceneCase{"spheres", 4}),
                          caseName<SceneCase>);
+
+// A grid whose quads are 2 pixels square with corners on pixel corners: a
+// quad's diagonal runs through pixel centres, so at 1 spp every other
+// sample on it lies exactly on the edge the quad's two triangles share, and
+// the fill rule alone decides which covers it (at 4 spp, the sample
+// locations on the lines). The compute rasterizer's top-left rule must give
+// each such sample to the triangle the hardware gives it to.
+TEST_F(GpuTest, ComputeRasterFillsSharedEdgesAsTheHardware) {
+    const Scene scene = procgen::makeTriangleGrid(2.0f, 180);
+    GpuScene gs(gpu(), scene);
+    for (uint32_t spp : {1u, 4u}) {
+        if (!gpu().info().supportsSamples(spp)) continue;
+        FrameSettings s = smallFrame(scene, spp);
+        s.culling = Culling::Frustum;
+        vbgl::CullStats st{};
+        const Differences d = compareRasters(scene, gs, s, Raster::Compute, 1, &st);
+        std::printf("[compute raster] 2 px^2 grid %u spp: %u triangles in compute; %llu of %llu samples differ\n", spp,
+                    st.computeTriangles, (unsigned long long)d.differ, (unsigned long long)d.samples);
+        EXPECT_GT(st.computeTriangles, st.drawnTriangles * 9 / 10);  // clusters at the frame's edge may not fit
+        EXPECT_GT(d.covered, d.samples / 2);
+        EXPECT_EQ(d.differ, 0u) << spp << " spp";
+    }
+}
 
 // The pictures: the visibility pipeline rasterizing in compute against
 // the G-buffer and forward pipelines (hardware), with the bound
