@@ -18,7 +18,7 @@ void DepthPyramidPass::declare(FrameGraph& g) {
                    uint64_t(vbgl::depthPyramidOffset(width0_, height0_, levels_)) * sizeof(float));
     // Levels 0 and 1 from the depth, then the rest in one workgroup (depth_pyramid.comp.glsl).
     for (uint32_t step = 0; step < 2; ++step) {
-        if (step == 1 && levels_ <= vbgl::kDepthPyramidTileLevels) break;
+        if (step == 1 && levels_ <= vbgl::kDepthPyramidFirstLevels) break;
         std::vector<Access> accesses = {{res::kDepthPyramid, step == 0 ? Use::StorageWrite : Use::StorageReadWrite}};
         if (step == 0) accesses.push_back({res::kDepth, Use::Sampled});
         g.addStep({step == 0 ? "depth pyramid" : "depth pyramid: top levels", StepKind::Compute, accesses,
@@ -29,7 +29,7 @@ void DepthPyramidPass::declare(FrameGraph& g) {
                        p.frameWidth = settings_.width;
                        p.frameHeight = settings_.height;
                        p.levels = levels_;
-                       p.firstLevel = vbgl::kDepthPyramidTileLevels;
+                       p.firstLevel = vbgl::kDepthPyramidFirstLevels;
                        p.samples = settings_.samples;
                        p.fromDepth = step == 0 ? 1 : 0;
                        bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});

@@ -5,6 +5,8 @@
 
 namespace vb {
 
+static_assert(vbgl::kComputeRasterGroup >= vbgl::kClusterTriangles, "an invocation per triangle of a cluster");
+
 ComputeRasterPass::ComputeRasterPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
     : RasterScenePass(ctx, scene, s) {}
 

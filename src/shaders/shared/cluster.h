@@ -131,9 +131,8 @@ struct ComputeRasterPush {
 // largest of 2x2 texels of the one before (a texel past the edge is left
 // out), down to 1x1. Level l is ceil(w0 / 2^l) x ceil(h0 / 2^l) texels from
 // depthPyramidOffset(l); a texel at level l covers 2^(l+1) pixels square.
-VB_CONST uint kDepthPyramidMaxLevels = 16u;
 VB_CONST uint kDepthPyramidGroup = 16u;  // invocations a workgroup, each way
-VB_CONST uint kDepthPyramidTileLevels = 2u;  // levels the first dispatch makes (0 and 1)
+VB_CONST uint kDepthPyramidFirstLevels = 2u;  // levels the first dispatch makes (0 and 1)
 VB_INLINE uint depthPyramidSize(uint w0, uint level) { return (w0 + (1u << level) - 1u) >> level; }
 VB_INLINE uint depthPyramidOffset(uint w0, uint h0, uint level) {
     uint offset = 0u;
