@@ -144,7 +144,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     const bool sweep = !o.triangleSweep.empty();
     if (sweep) {
         o.scenes.clear();
-        for (float a : o.triangleSweep) o.scenes.push_back(fmt::format("triangles-{:g}px", a));  // makeTriangleGrid's names
+        for (float a : o.triangleSweep) o.scenes.push_back(procgen::triangleGridName(a));
     }
     if (!sweep)
         for (auto& name : o.scenes) loadScene(common, name), (void)0;  // fail on a bad name before any GPU work

@@ -14,6 +14,16 @@ std::pair<const char*, const char*> clusterDrawNames(Culling c, ClusterPhase pha
     return {res::kClusterDraws, res::kClusterDrawCounts};  // the early phase, or frustum culling's one
 }
 
+namespace {
+// The enum value whose name (at its index in `names`) is `name`; throws naming `what` and the names.
+template <class E>
+E parseName(const std::vector<std::string>& names, const std::string& name, const char* what) {
+    for (size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return E(i);
+    throw Error(fmt::format("unknown {} '{}' (known: {})", what, name, fmt::join(names, ", ")));
+}
+}  // namespace
+
 const std::vector<std::string>& cullingNames() {
     static const std::vector<std::string> names{"off", "frustum", "occlusion"};
     return names;
@@ -21,11 +31,7 @@ const std::vector<std::string>& cullingNames() {
 
 std::string cullingName(Culling c) { return cullingNames()[size_t(c)]; }
 
-Culling parseCulling(const std::string& name) {
-    for (size_t i = 0; i < cullingNames().size(); ++i)
-        if (cullingNames()[i] == name) return Culling(i);
-    throw Error(fmt::format("unknown culling '{}' (known: {})", name, fmt::join(cullingNames(), ", ")));
-}
+Culling parseCulling(const std::string& name) { return parseName<Culling>(cullingNames(), name, "culling"); }
 
 const std::vector<std::string>& rasterNames() {
     static const std::vector<std::string> names{"hardware", "compute", "hybrid"};
@@ -34,11 +40,7 @@ const std::vector<std::string>& rasterNames() {
 
 std::string rasterName(Raster r) { return rasterNames()[size_t(r)]; }
 
-Raster parseRaster(const std::string& name) {
-    for (size_t i = 0; i < rasterNames().size(); ++i)
-        if (rasterNames()[i] == name) return Raster(i);
-    throw Error(fmt::format("unknown raster mode '{}' (known: {})", name, fmt::join(rasterNames(), ", ")));
-}
+Raster parseRaster(const std::string& name) { return parseName<Raster>(rasterNames(), name, "raster mode"); }
 
 void checkRaster(const DeviceInfo& device, Raster r, Culling c, uint32_t samples, bool narrowIds) {
     if (r == Raster::Hardware) return;

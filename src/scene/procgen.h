@@ -116,5 +116,6 @@ Scene makeTessellated();
 // The triangle-size sweep: a camera-facing grid of equal triangles of
 // `pixelArea` pixels each at a frame `frameHeight` pixels tall, clustered.
 Scene makeTriangleGrid(float pixelArea, uint32_t frameHeight);
+std::string triangleGridName(float pixelArea);  // "triangles-<A>px"
 
 }  // namespace vb::procgen

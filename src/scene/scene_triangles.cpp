@@ -12,9 +12,11 @@
 
 namespace vb::procgen {
 
+std::string triangleGridName(float pixelArea) { return fmt::format("triangles-{:g}px", pixelArea); }
+
 Scene makeTriangleGrid(float pixelArea, uint32_t frameHeight) {
     Scene scene;
-    scene.name = fmt::format("triangles-{:g}px", pixelArea);
+    scene.name = triangleGridName(pixelArea);
     scene.camera.position = {0.0f, 0.0f, 10.0f};
     scene.camera.target = {0.0f, 0.0f, 0.0f};
     scene.camera.fovYDegrees = 60.0f;

@@ -160,6 +160,7 @@ void main() {
         float sway = max(c.center.y + c.radius, 0.0);
         radius += abs(mat.vertexParams.x) * sway * sway * 1.17;  // |(1, 0.6)| < 1.17
     }
+#if !LATE  // the late phase reads the early one's tests from the slot's word
     bool frustum = outsideFrustum(centre, radius);
     // The cone in object space, with the camera taken there: a triangle's
     // facing is the sign of a triple product, which an invertible linear map
@@ -168,6 +169,7 @@ void main() {
     bool cone = !frustum && (s.flags & kSlotConeTest) != 0u && c.coneCutoff < 1.0 &&
                 dot(normalize(c.coneApex - eye), c.coneAxis) >= c.coneCutoff + kConeMargin;
     bool inView = !frustum && !cone;
+#endif
     // The box the screen rectangle comes from: the vertices' box for a static
     // instance, the sphere's cube grown by the sway for foliage.
     vec3 boxCentre = centre;
@@ -177,7 +179,7 @@ void main() {
         vec3 extent = 0.5 * (c.boxMax - c.boxMin);
         boxAxes = mat3(linear[0] * extent.x, linear[1] * extent.y, linear[2] * extent.z);
     }
-#if LATE  // the early phase's tests stand in the slot's word
+#if LATE
     uint v = visible[slot];
     if ((v & kSlotInView) == 0u) {
         history[slot] = 0u;

@@ -47,21 +47,21 @@ void main() {
     uint end = range.x + range.y;
     uint repeatFrom = repeat != 0u ? slotCount - stats.lateRankBound : 0xFFFFFFFFu;
     for (uint s = range.x; s <= end; ++s) {
-        bool kept = false;
+        bool kept = false, repeated = false;
         if (s < end) {
             uint v = visible[s];
             // The compute rasterizer draws its clusters itself (compute_raster.comp.glsl).
             bool hardware = (v & kSlotCompute) == 0u;
             kept = hardware && (v & mask) != 0u;
-            if (!kept && hardware && (v & kSlotDrawnEarly) != 0u && slots[s].rank >= repeatFrom) {
-                kept = true;
-                Cluster c = clusters[slots[s].cluster];
-                atomicAdd(stats.redrawnClusters, 1u);
-                atomicAdd(stats.redrawnTriangles, c.triangleCount);
-            }
+            repeated = !kept && hardware && (v & kSlotDrawnEarly) != 0u && slots[s].rank >= repeatFrom;
+            kept = kept || repeated;
         }
         if (kept) {
             Cluster c = clusters[slots[s].cluster];
+            if (repeated) {
+                atomicAdd(stats.redrawnClusters, 1u);
+                atomicAdd(stats.redrawnTriangles, c.triangleCount);
+            }
             if (count == 0u) first = c.firstTriangle;
             count += c.triangleCount;
         } else if (count > 0u) {  // the run ends: one draw

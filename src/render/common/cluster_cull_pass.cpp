@@ -90,8 +90,8 @@ void ClusterCullPass::declare(FrameGraph& g) {
                    vbgl::ClusterCullPush push{};
                    push.slotCount = slots;
                    push.phase = phase();
-                   push.pyramidWidth = (settings_.width + 1) / 2;
-                   push.pyramidHeight = (settings_.height + 1) / 2;
+                   push.pyramidWidth = vbgl::depthPyramidBase(settings_.width);
+                   push.pyramidHeight = vbgl::depthPyramidBase(settings_.height);
                    push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
                    push.raster = uint32_t(settings_.raster);
                    push.computeArea = settings_.computeRasterArea;

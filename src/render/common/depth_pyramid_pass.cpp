@@ -9,8 +9,8 @@ namespace vb {
 
 DepthPyramidPass::DepthPyramidPass(const Context& ctx, const GpuScene& scene, const FrameSettings& s)
     : ScenePass(ctx, scene, s),
-      width0_((s.width + 1) / 2),
-      height0_((s.height + 1) / 2),
+      width0_(vbgl::depthPyramidBase(s.width)),
+      height0_(vbgl::depthPyramidBase(s.height)),
       levels_(vbgl::depthPyramidLevels(width0_, height0_)) {}
 
 void DepthPyramidPass::declare(FrameGraph& g) {
