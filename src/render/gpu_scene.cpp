@@ -297,8 +297,9 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     for (auto& t : scene.textures) textures_.push_back(uploadTexture(ctx, t));
     Texture white{"white", 1, 1, {{255, 255, 255, 255}}};
     white_ = uploadTexture(ctx, white);
-    Texture point;  // texelFetch of the visibility and G-buffer targets
+    Texture point;  // texelFetch of the visibility and G-buffer targets; the depth pyramid's gathers clamp
     point.magNearest = point.minNearest = point.mipNearest = true;
+    point.wrapU = point.wrapV = Texture::Wrap::ClampToEdge;
     point.useMips = false;
     nearest_ = makeSampler(ctx.device(), point);
 

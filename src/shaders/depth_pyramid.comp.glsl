@@ -20,6 +20,8 @@ layout(local_size_x = kDepthPyramidGroup, local_size_y = kDepthPyramidGroup) in;
 layout(set = kSetPass, binding = kBindPyramidDepth) uniform VB_SAMPLER depthTex;
 layout(set = kSetPass, binding = kBindPyramidTexels, scalar) buffer Pyramid { float texels[]; };
 layout(push_constant, scalar) uniform Push { DepthPyramidPush p; };
+// A constant sample count: the loop over samples unrolls.
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
 
 uint levelWidth(uint l) { return depthPyramidSize(p.width, l); }
 uint levelHeight(uint l) { return depthPyramidSize(p.height, l); }
@@ -44,22 +46,33 @@ void store(uint l, uvec2 t, float d) {
 void main() {
     uvec2 local = gl_LocalInvocationID.xy;
     if (p.fromDepth != 0u) {
-        // Level 1's texel t: its four level-0 texels, each of 2x2 pixels' every sample.
+        // Level 1's texel t: its four level-0 texels, each of 2x2 pixels' every
+        // sample. A pixel past the frame's edge reads the edge's (clamped):
+        // it is inside the texel's square, so the farthest is unchanged, and
+        // the loops need no branch and unroll.
         uvec2 t = gl_GlobalInvocationID.xy;
+        uint w0 = p.width, h0 = p.height;
+        if (2u * t.x >= w0 || 2u * t.y >= h0) return;
+        ivec2 last = ivec2(p.frameWidth - 1u, p.frameHeight - 1u);
         float far1 = 0.0;
         for (uint q = 0u; q < 4u; ++q) {
             uvec2 t0 = 2u * t + uvec2(q & 1u, q >> 1u);
+#if MS
             float d = 0.0;
-            for (uint j = 0u; j < 2u; ++j)
-                for (uint i = 0u; i < 2u; ++i) {
-                    uvec2 s = 2u * t0 + uvec2(i, j);
-                    if (s.x < p.frameWidth && s.y < p.frameHeight)
-                        for (uint k = 0u; k < p.samples; ++k) d = max(d, VB_FETCH(depthTex, ivec2(s), k).r);
-                }
-            store(0u, t0, d);
+            for (uint c = 0u; c < 4u; ++c) {
+                ivec2 s = min(ivec2(2u * t0 + uvec2(c & 1u, c >> 1u)), last);
+                for (uint k = 0u; k < SAMPLES; ++k) d = max(d, VB_FETCH(depthTex, s, k).r);
+            }
+#else
+            // One gather at the pixels' shared corner reads the four (the
+            // sampler clamps to the edge).
+            vec4 g = textureGather(depthTex, vec2(2u * t0 + 1u) / vec2(p.frameWidth, p.frameHeight));
+            float d = max(max(g.x, g.y), max(g.z, g.w));
+#endif
+            if (t0.x < w0 && t0.y < h0) texels[t0.y * w0 + t0.x] = d;
             far1 = max(far1, d);
         }
-        if (p.levels > 1u) store(1u, t, far1);
+        if (p.levels > 1u) texels[w0 * h0 + t.y * levelWidth(1u) + t.x] = far1;  // level 1 follows level 0
         return;
     }
     // The levels from p.firstLevel on, from the buffer, one at a time.

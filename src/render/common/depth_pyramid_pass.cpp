@@ -30,7 +30,6 @@ void DepthPyramidPass::declare(FrameGraph& g) {
                        p.frameHeight = settings_.height;
                        p.levels = levels_;
                        p.firstLevel = vbgl::kDepthPyramidFirstLevels;
-                       p.samples = settings_.samples;
                        p.fromDepth = step == 0 ? 1 : 0;
                        bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
                        pushConstants(cmd, pipeline_, p);
@@ -48,7 +47,8 @@ void DepthPyramidPass::build(const FrameGraph& g) {
                           {{vbgl::kBindPyramidDepth, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
                            {vbgl::kBindPyramidTexels, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}}},
                          sizeof(vbgl::DepthPyramidPush));
-    pipeline_.createCompute(settings_.samples > 1 ? spv::depth_pyramid_comp_ms1 : spv::depth_pyramid_comp_ms0);
+    pipeline_.createCompute(settings_.samples > 1 ? spv::depth_pyramid_comp_ms1 : spv::depth_pyramid_comp_ms0,
+                            SpecConstants().set(vbgl::kSpecSamples, settings_.samples));
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(vbgl::kSetPass));
     DescriptorWriter(set_)

@@ -156,8 +156,8 @@ struct DepthPyramidPush {
     uint frameHeight;
     uint levels;
     uint firstLevel;   // the second dispatch's first level
-    uint samples;      // the depth buffer's
     uint fromDepth;    // 1: the first dispatch (levels 0 and 1 from the depth buffer)
+    uint pad0;
 };
 
 VB_NAMESPACE_END
