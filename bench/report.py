@@ -571,7 +571,7 @@ def main(folder):
     if cull:
         md += ["", "## Cluster culling", "",
                "Each pipeline with a culling mode beside itself with `--culling off`, interleaved in the same run: "
-               "clusters (meshoptimizer meshlets, at most 124 triangles) outside the frustum or facing away, and with "
+               "clusters (meshoptimizer meshlets) outside the frustum or facing away, and with "
                "occlusion culling those behind the depth pyramid of what the frame before saw, are not drawn by any "
                "raster pass (`render/common/cluster_cull_pass`). Raster pass times of occlusion culling are both "
                "phases together; the culling pass's time includes the depth pyramid.", ""] + cull

@@ -292,7 +292,7 @@ TEST(Cli, CullingModes) {
     ASSERT_EQ(r.status, 0) << r.err;
     std::ifstream f(stats);
     std::string json((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    for (const char* key : {"\"mode\": \"frustum\"", "\"clusters\": 22642", "\"triangles\": 559604", "\"drawn_triangles\"",
+    for (const char* key : {"\"mode\": \"frustum\"", "\"clusters\": 46449", "\"triangles\": 559604", "\"drawn_triangles\"",
                             "\"frustum_culled_triangles\"", "\"cone_culled_clusters\"", "\"visibility@frustum\""})
         EXPECT_NE(json.find(key), std::string::npos) << key;
     r = visbuf("bench --scenes spheres --pipelines visibility,depth --shading bins --samples 1 --culling off,frustum --quick --out " +

@@ -1,5 +1,6 @@
-// Clusters (scene/clusters.h): every mesh's triangles in runs of at most 124
-// triangles and 64 vertices, regrouped without losing or turning a triangle,
+// Clusters (scene/clusters.h): every mesh's triangles in runs of at most
+// kClusterTriangles triangles and kClusterVertices vertices, regrouped
+// without losing or turning a triangle,
 // with bounds that hold their vertices and normal cones that cull only
 // triangles facing away.
 #include <algorithm>

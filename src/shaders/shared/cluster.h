@@ -9,10 +9,13 @@
 
 VB_NAMESPACE_BEGIN
 
-// meshoptimizer's advice for GPU culling: 64 vertices, 124 triangles (a
-// multiple of 4 below 128).
-VB_CONST uint kClusterVertices = 64u;
-VB_CONST uint kClusterTriangles = 124u;
+// Chosen by measurement (docs/results/llvmpipe-2core/culling/README.md):
+// 32 vertices and 32 triangles, half meshoptimizer's 64 and 124 for mesh
+// shaders. The culling is finer (a drawn cluster's hidden triangles are
+// what the raster passes pay for), which saved more than the culling pass's
+// extra slots cost on every paper scene.
+VB_CONST uint kClusterVertices = 32u;
+VB_CONST uint kClusterTriangles = 32u;
 
 struct Cluster {
     vec3 center;     // bounding sphere of the cluster's vertices
@@ -114,7 +117,7 @@ struct ClusterCullPush {
 // rectangle at most this many pixels each way, so its triangles' edge
 // functions fit 32-bit integers at 8 subpixel bits.
 VB_CONST uint kComputeRasterMaxExtent = 64u;
-VB_CONST uint kComputeRasterGroup = 128u;  // >= kClusterTriangles
+VB_CONST uint kComputeRasterGroup = kClusterTriangles;  // an invocation per triangle
 // "compute raster arguments": a VkDispatchIndirectCommand per phase (early
 // or frustum, late), kComputeRasterArgsStride uints apart; x counts the
 // phase's clusters in "compute raster list" (slotCount entries per phase).
