@@ -173,7 +173,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         clusterCount.push_back(uint32_t(clusters.size()) - clusterBase.back());
     }
     std::vector<vbgl::ClusterSlot> slots;
-    std::vector<glm::uvec2> slotRanges;  // per instance
+    std::vector<vbgl::ClusterSpan> spans;
 
     std::vector<GpuInstance> instances;
     std::set<uint32_t> used, transparentUsed;
@@ -212,10 +212,12 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
             if (mirrored) flags |= vbgl::kSlotMirrored;
             d.firstSlot = uint32_t(slots.size());
             d.slotCount = clusterCount[in.mesh];
+            d.firstSpan = uint32_t(spans.size());
             for (uint32_t c = 0; c < d.slotCount; ++c) slots.push_back({i, clusterBase[in.mesh] + c, flags, 0});
+            for (uint32_t c = 0; c < d.slotCount; c += vbgl::kClusterSpanSlots)
+                spans.push_back({i, d.firstSlot + c, std::min(d.slotCount - c, vbgl::kClusterSpanSlots)});
         }
         draws_.push_back(d);
-        slotRanges.push_back({d.firstSlot, d.slotCount});
     }
     for (uint32_t i = 0; i < scene.instances.size(); ++i)
         if (!scene.materials[scene.instances[i].material].blend) drawOrder_.push_back(i);
@@ -234,8 +236,9 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     if (slots.empty()) slots.push_back({});
     clusters_ = uploadVector(ctx, clusters, storage, "clusters");
     clusterSlots_ = uploadVector(ctx, slots, storage, "cluster slots");
-    if (slotRanges.empty()) slotRanges.push_back({0, 0});
-    clusterInstances_ = uploadVector(ctx, slotRanges, storage, "cluster slot ranges");
+    spanCount_ = uint32_t(spans.size());
+    if (spans.empty()) spans.push_back({});
+    clusterSpans_ = uploadVector(ctx, spans, storage, "cluster slot spans");
     usedMaterials_.assign(used.begin(), used.end());
     transparentMaterials_.assign(transparentUsed.begin(), transparentUsed.end());
     for (uint32_t m : usedMaterials_) hasEmissiveTextures_ = hasEmissiveTextures_ || scene.materials[m].emissiveTexture >= 0;
@@ -444,7 +447,7 @@ std::vector<uint32_t> GpuScene::backToFront(glm::vec3 eye) const {
 
 std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
     std::vector<std::pair<std::string, uint64_t>> out;
-    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_, &clusters_, &clusterSlots_, &clusterInstances_})
+    for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_, &clusters_, &clusterSlots_, &clusterSpans_})
         out.push_back({b->name(), b->size()});
     if (vertexExtras_) out.push_back({vertexExtras_.name(), vertexExtras_.size()});
     uint64_t tex = 0;

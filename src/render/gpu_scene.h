@@ -139,8 +139,8 @@ public:
         VkFrontFace frontFace; // clockwise where the instance transform mirrors
         // Its clusters' draw slots (clusterSlots), [firstSlot, firstSlot +
         // slotCount); none for patches and transparent instances, which are
-        // drawn whole.
-        uint32_t firstSlot = 0, slotCount = 0;
+        // drawn whole. They are the spans (clusterSpans) from firstSpan on.
+        uint32_t firstSlot = 0, slotCount = 0, firstSpan = 0;
     };
     const std::vector<Draw>& draws() const { return draws_; }
     // The one order every opaque raster pass draws instances in: opaque ones,
@@ -152,8 +152,9 @@ public:
     // made of patches (vbgl::ClusterSlot), instance by instance.
     const Buffer& clusters() const { return clusters_; }
     const Buffer& clusterSlots() const { return clusterSlots_; }
-    const Buffer& clusterInstances() const { return clusterInstances_; }  // uvec2 per instance: Draw's firstSlot, slotCount
+    const Buffer& clusterSpans() const { return clusterSpans_; }  // vbgl::ClusterSpan, instance by instance
     uint32_t slotCount() const { return slotCount_; }
+    uint32_t spanCount() const { return spanCount_; }
     // Bytes of every scene buffer and texture, by name.
     std::vector<std::pair<std::string, uint64_t>> resourceBytes() const;
 
@@ -168,8 +169,8 @@ private:
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
-    Buffer clusters_, clusterSlots_, clusterInstances_;
-    uint32_t slotCount_ = 0;
+    Buffer clusters_, clusterSlots_, clusterSpans_;
+    uint32_t slotCount_ = 0, spanCount_ = 0;
     bool geometryByAddress_ = false;
     uint32_t lightTypes_ = 0;  // bit 1 << kLight* for each light type the scene has (kSpecLightTypes)
     Buffer geometryPlaceholder_;  // bound in place of vertices and indices read by address
@@ -212,9 +213,13 @@ inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patc
         for (uint32_t first = 0; first < d.indexCount; first += 3 * perDraw)
             vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * perDraw), 1, d.firstIndex + first, 0);
     } else if (cluster.draws != VK_NULL_HANDLE && d.slotCount > 0) {
-        vkCmdDrawIndexedIndirectCount(cmd, cluster.draws, VkDeviceSize(d.firstSlot) * sizeof(vbgl::ClusterDrawArgs),
-                                      cluster.counts, VkDeviceSize(d.instance) * sizeof(uint32_t), d.slotCount,
-                                      sizeof(vbgl::ClusterDrawArgs));
+        // A span's draws from its first slot on (cluster_runs.comp.glsl).
+        for (uint32_t k = 0, slot = 0; slot < d.slotCount; ++k, slot += vbgl::kClusterSpanSlots)
+            vkCmdDrawIndexedIndirectCount(cmd, cluster.draws,
+                                          VkDeviceSize(d.firstSlot + slot) * sizeof(vbgl::ClusterDrawArgs), cluster.counts,
+                                          VkDeviceSize(d.firstSpan + k) * sizeof(uint32_t),
+                                          std::min(d.slotCount - slot, vbgl::kClusterSpanSlots),
+                                          sizeof(vbgl::ClusterDrawArgs));
     } else {
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }

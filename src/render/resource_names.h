@@ -20,7 +20,7 @@ inline constexpr const char* kGbufferEmissive = "gbuffer emissive";
 // Buffers.
 // Cluster culling (common/cluster_cull_pass): every raster pass draws from them.
 inline constexpr const char* kClusterDraws = "cluster draws";  // ClusterDrawArgs, room for one per draw slot
-inline constexpr const char* kClusterDrawCounts = "cluster draw counts";  // uint per instance
+inline constexpr const char* kClusterDrawCounts = "cluster draw counts";  // uint per span (ClusterSpan)
 inline constexpr const char* kClusterVisible = "cluster visibility";      // uint per draw slot: kSlot* bits
 // Occlusion culling's late phase, and both phases' draws together (forward's colour pass).
 inline constexpr const char* kClusterLateDraws = "late cluster draws";

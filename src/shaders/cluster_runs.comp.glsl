@@ -1,9 +1,10 @@
 #version 460
 // Cluster culling's second step (cluster_cull.comp.glsl decided which
-// clusters are drawn): one invocation per instance walks its draw slots in
-// order and writes one indexed draw per run of consecutive kept clusters,
-// which are consecutive triangles of its mesh, packed from its first slot,
-// and the number of draws. The raster passes draw them with an indirect
+// clusters are drawn): one invocation per span of an instance's draw slots
+// (ClusterSpan, at most kClusterSpanSlots) walks them in order and writes
+// one indexed draw per run of consecutive kept clusters, which are
+// consecutive triangles of its mesh, packed from the span's first slot, and
+// the number of draws. The raster passes draw them with an indirect
 // count, so a frame pays per run, not per cluster, and the kept triangles
 // draw in the mesh's order: the depth test resolves ties as without culling.
 //
@@ -23,14 +24,14 @@ layout(set = kSetPass, binding = kBindClusterClusters, scalar) readonly buffer C
 layout(set = kSetPass, binding = kBindClusterSlots, scalar) readonly buffer Slots { ClusterSlot slots[]; };
 layout(set = kSetPass, binding = kBindClusterDraws, scalar) writeonly buffer Draws { ClusterDrawArgs draws[]; };
 layout(set = kSetPass, binding = kBindClusterVisible, scalar) readonly buffer Visible { uint visible[]; };
-layout(set = kSetPass, binding = kBindClusterInstances, scalar) readonly buffer Ranges { uvec2 ranges[]; };
+layout(set = kSetPass, binding = kBindClusterSpans, scalar) readonly buffer Spans { ClusterSpan spans[]; };
 layout(set = kSetPass, binding = kBindClusterCounts, scalar) writeonly buffer Counts { uint counts[]; };
 layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullStats stats; };
 // Which slots to draw: those with a bit of `mask` (kSlotDrawn*): one phase's
 // or both; with `repeat` (the late draws), also the early ones from the late
 // phase's least rank on.
 layout(push_constant, scalar) uniform Push {
-    uint instanceCount;
+    uint spanCount;
     uint mask;
     uint repeat;
     uint slotCount;
@@ -38,15 +39,15 @@ layout(push_constant, scalar) uniform Push {
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    if (i >= instanceCount) return;
-    uvec2 range = ranges[i];  // first slot, slot count (0: drawn whole, without slots)
-    GpuInstance inst = instances[i];
+    if (i >= spanCount) return;
+    ClusterSpan span = spans[i];
+    GpuInstance inst = instances[span.instance];
     // An instance's slots are its mesh's clusters in order, each cluster's
     // triangles following the one before's: a run is [first, first + count).
     uint n = 0u, first = 0u, count = 0u;
-    uint end = range.x + range.y;
+    uint end = span.firstSlot + span.slotCount;
     uint repeatFrom = repeat != 0u ? slotCount - stats.lateRankBound : 0xFFFFFFFFu;
-    for (uint s = range.x; s <= end; ++s) {
+    for (uint s = span.firstSlot; s <= end; ++s) {
         bool kept = false, repeated = false;
         if (s < end) {
             uint v = visible[s];
@@ -65,7 +66,7 @@ void main() {
             if (count == 0u) first = c.firstTriangle;
             count += c.triangleCount;
         } else if (count > 0u) {  // the run ends: one draw
-            draws[range.x + n] = ClusterDrawArgs(3u * count, 1u, inst.indexBase + 3u * first, int(inst.vertexBase), first);
+            draws[span.firstSlot + n] = ClusterDrawArgs(3u * count, 1u, inst.indexBase + 3u * first, int(inst.vertexBase), first);
             n++;
             count = 0u;
         }

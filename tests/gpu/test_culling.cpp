@@ -22,6 +22,7 @@
 
 #include "gpu_test.h"
 #include "scene/load.h"
+#include "scene/procgen.h"
 #include "shared/cluster.h"
 
 namespace vb::test {
@@ -158,6 +159,19 @@ TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
 // (the third, the camera still): level 0 is the farthest depth of each 2x2
 // pixels, each next level the farthest of the 2x2 texels below it, at an
 // odd frame size.
+// An instance of more slots than a shader loop may walk on llvmpipe (65535
+// iterations): the 0.25 px^2 triangle grid of a 1080-line frame, 2^21
+// triangles in one instance. Its runs come from spans of slots
+// (kClusterSpanSlots), one draw count each; walked whole, it drew nothing.
+TEST_F(GpuTest, CullingDrawsAnInstanceOfManySlots) {
+    const Scene scene = procgen::makeTriangleGrid(0.25f, 1080);
+    GpuScene gs(gpu(), scene);
+    ASSERT_GT(gs.slotCount(), 65535u);
+    ASSERT_GT(gs.spanCount(), 64u);
+    for (Culling mode : {Culling::Frustum, Culling::Occlusion})
+        EXPECT_EQ(differingSamples(gs, smallFrame(scene, 1), mode), 0u) << cullingName(mode);
+}
+
 TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     const Scene& scene = paperScene("warehouse");
     GpuScene gs(gpu(), scene);

@@ -15,10 +15,10 @@ uint32_t ClusterCullPass::phase() const {
 }
 
 void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phase, uint32_t mask) {
-    const uint64_t slots = std::max(scene_.slotCount(), 1u), instances = std::max<size_t>(scene_.draws().size(), 1);
+    const uint64_t slots = std::max(scene_.slotCount(), 1u), spans = std::max(scene_.spanCount(), 1u);
     auto [draws, counts] = clusterDrawNames(settings_.culling, phase);
     g.createBuffer(draws, slots * sizeof(vbgl::ClusterDrawArgs));
-    g.createBuffer(counts, instances * sizeof(uint32_t));
+    g.createBuffer(counts, spans * sizeof(uint32_t));
     const size_t k = runSteps_.size();
     runSteps_.push_back({phase, mask});
     g.addStep({name, StepKind::Compute,
@@ -28,7 +28,7 @@ void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phas
                 {res::kCullStats, Use::StorageReadWrite}},
                {"culling"},
                [this, k](VkCommandBuffer cmd) {
-                   const uint32_t push[4] = {uint32_t(scene_.draws().size()), runSteps_[k].mask,
+                   const uint32_t push[4] = {scene_.spanCount(), runSteps_[k].mask,
                                              runSteps_[k].phase == ClusterPhase::Late ? 1u : 0u, scene_.slotCount()};
                    bindSets(cmd, runs_, {scene_.sceneSet(), runSteps_[k].set});
                    pushConstants(cmd, runs_, push);
@@ -122,7 +122,7 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
         .storage(vbgl::kBindClusterDraws, g.buffer(draws))
         .storage(vbgl::kBindClusterStats, g.buffer(res::kCullStats))
         .storage(vbgl::kBindClusterVisible, visible)
-        .storage(vbgl::kBindClusterInstances, scene_.clusterInstances())
+        .storage(vbgl::kBindClusterSpans, scene_.clusterSpans())
         .storage(vbgl::kBindClusterCounts, g.buffer(counts))
         .storage(vbgl::kBindClusterPyramid, pyramid ? *pyramid : visible)
         .storage(vbgl::kBindClusterHistory, history ? *history : visible)
@@ -134,7 +134,7 @@ void ClusterCullPass::build(const FrameGraph& g) {
     const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     std::vector<BindingDesc> pass;
     for (uint32_t b : {vbgl::kBindClusterClusters, vbgl::kBindClusterSlots, vbgl::kBindClusterDraws,
-                       vbgl::kBindClusterStats, vbgl::kBindClusterVisible, vbgl::kBindClusterInstances,
+                       vbgl::kBindClusterStats, vbgl::kBindClusterVisible, vbgl::kBindClusterSpans,
                        vbgl::kBindClusterCounts, vbgl::kBindClusterPyramid, vbgl::kBindClusterHistory,
                        vbgl::kBindClusterComputeList, vbgl::kBindClusterComputeArgs})
         pass.push_back({b, storage});

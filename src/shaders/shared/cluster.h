@@ -51,6 +51,18 @@ struct ClusterDrawArgs {
     uint firstInstance;
 };
 
+// The runs step (cluster_runs.comp.glsl) walks an instance's slots in spans
+// of at most kClusterSpanSlots, an invocation and a draw count each: llvmpipe
+// ends a shader's loop after 65535 iterations (an instance of the 0.25 px^2
+// triangle grid has 65,643 slots), and one invocation walking thousands of
+// slots would leave a GPU idle.
+VB_CONST uint kClusterSpanSlots = 1024u;
+struct ClusterSpan {
+    uint instance;
+    uint firstSlot;
+    uint slotCount;
+};
+
 // A draw slot: one cluster of one instance (GpuScene numbers them instance
 // by instance, clusters in order, so the culled draws keep the draw order).
 VB_CONST uint kSlotConeTest = 1u;  // single-sided and static: the normal cone may cull it
