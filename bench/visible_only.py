@@ -89,7 +89,7 @@ def main():
     meshes, triangles = [], 0
     for instance, positions, faces in read_obj(obj):
         if keep is not None:
-            faces = faces[sorted(keep.get(instance, []))] if instance in keep else faces[:0]
+            faces = faces[sorted(keep[instance])] if instance in keep else faces[:0]
         if len(faces) == 0:
             continue
         used, remap = np.unique(faces.ravel(), return_inverse=True)  # only the vertices the kept faces use

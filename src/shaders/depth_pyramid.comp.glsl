@@ -51,8 +51,7 @@ void main() {
         // it is inside the texel's square, so the farthest is unchanged, and
         // the loops need no branch and unroll.
         uvec2 t = gl_GlobalInvocationID.xy;
-        uint w0 = p.width, h0 = p.height;
-        if (2u * t.x >= w0 || 2u * t.y >= h0) return;
+        if (t.x >= levelWidth(1u) || t.y >= levelHeight(1u)) return;
         ivec2 last = ivec2(p.frameWidth - 1u, p.frameHeight - 1u);
         float far1 = 0.0;
         for (uint q = 0u; q < 4u; ++q) {
@@ -69,10 +68,10 @@ void main() {
             vec4 g = textureGather(depthTex, vec2(2u * t0 + 1u) / vec2(p.frameWidth, p.frameHeight));
             float d = max(max(g.x, g.y), max(g.z, g.w));
 #endif
-            if (t0.x < w0 && t0.y < h0) texels[t0.y * w0 + t0.x] = d;
+            store(0u, t0, d);
             far1 = max(far1, d);
         }
-        if (p.levels > 1u) texels[w0 * h0 + t.y * levelWidth(1u) + t.x] = far1;  // level 1 follows level 0
+        if (p.levels > 1u) store(1u, t, far1);
         return;
     }
     // The levels from p.firstLevel on, from the buffer, one at a time.

@@ -172,7 +172,6 @@ struct DepthPyramidPush {
     uint levels;
     uint firstLevel;   // the second dispatch's first level
     uint fromDepth;    // 1: the first dispatch (levels 0 and 1 from the depth buffer)
-    uint pad0;
 };
 
 VB_NAMESPACE_END
