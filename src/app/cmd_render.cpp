@@ -79,6 +79,8 @@ nlohmann::json cullingJson(const Context& ctx, const Renderer& r) {
     if (r.settings().culling == Culling::Occlusion) {
         j["occlusion_culled_clusters"] = s.occlusionClusters;
         j["occlusion_culled_triangles"] = s.occlusionTriangles;
+        // Of the drawn clusters' triangles, those the triangle steps left out (hidden behind the pyramid).
+        j["triangle_culled_triangles"] = s.hiddenTriangles;
         j["late_drawn_clusters"] = s.lateClusters;
         j["late_drawn_triangles"] = s.lateTriangles;
         j["redrawn_clusters"] = s.redrawnClusters;  // drawn early and again late (the draw order's ties)

@@ -21,7 +21,7 @@ bool isTransferUse(Use u) { return u == Use::TransferDst || u == Use::TransferSr
 
 bool reads(Use u) {
     return u == Use::DepthTarget || u == Use::ColorTargetLoad || u == Use::DepthTargetLoad || u == Use::DepthTest || u == Use::Sampled || u == Use::StorageRead ||
-           u == Use::StorageReadWrite || u == Use::IndirectArgs || u == Use::TransferSrc;
+           u == Use::StorageReadWrite || u == Use::IndirectArgs || u == Use::IndexRead || u == Use::TransferSrc;
 }
 bool writes(Use u) {
     return u == Use::ColorTarget || u == Use::DepthTarget || u == Use::ColorTargetLoad || u == Use::DepthTargetLoad ||
@@ -43,6 +43,7 @@ const char* useName(Use u) {
         case Use::StorageWrite: return "storage write";
         case Use::StorageReadWrite: return "storage read-write";
         case Use::IndirectArgs: return "indirect arguments";
+        case Use::IndexRead: return "index read";
         case Use::TransferDst: return "transfer destination";
         case Use::TransferSrc: return "transfer source";
     }
@@ -58,6 +59,7 @@ VkPipelineStageFlags2 stages(Use u, StepKind kind) {
         case Use::DepthTest:
             return VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
         case Use::IndirectArgs: return VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT;
+        case Use::IndexRead: return VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT;
         case Use::TransferDst:
         case Use::TransferSrc: return VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
         default:
@@ -79,6 +81,7 @@ VkAccessFlags2 access(Use u) {
         case Use::StorageWrite: return VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
         case Use::StorageReadWrite: return VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
         case Use::IndirectArgs: return VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT;
+        case Use::IndexRead: return VK_ACCESS_2_INDEX_READ_BIT;
         case Use::TransferDst: return VK_ACCESS_2_TRANSFER_WRITE_BIT;
         case Use::TransferSrc: return VK_ACCESS_2_TRANSFER_READ_BIT;
     }
@@ -107,6 +110,7 @@ VkImageUsageFlags imageUsage(Use u) {
 VkBufferUsageFlags bufferUsage(Use u) {
     switch (u) {
         case Use::IndirectArgs: return VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+        case Use::IndexRead: return VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
         case Use::TransferDst: return VK_BUFFER_USAGE_TRANSFER_DST_BIT;
         case Use::TransferSrc: return VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
         default: return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -262,7 +266,7 @@ void FrameGraph::compile() {
             Resource& r = resource(a.resource);
             if (!seen.insert(a.resource).second)
                 throw Error(fmt::format("frame graph: step '{}' declares '{}' twice", step.name, a.resource), 1);
-            bool ok = r.isImage ? a.use != Use::IndirectArgs : !isAttachmentUse(a.use) && a.use != Use::Sampled;
+            bool ok = r.isImage ? a.use != Use::IndirectArgs && a.use != Use::IndexRead : !isAttachmentUse(a.use) && a.use != Use::Sampled;
             ok = ok && (!isShaderUse(a.use) || step.kind != StepKind::Transfer);
             ok = ok && (!isAttachmentUse(a.use) || step.kind == StepKind::Graphics);
             ok = ok && (!isTransferUse(a.use) || step.kind == StepKind::Transfer);

@@ -36,6 +36,7 @@ enum class Use {
     StorageWrite,      // storage buffer or image, written (not read)
     StorageReadWrite,  // storage buffer or image, read and written (atomics, blending)
     IndirectArgs,      // indirect dispatch or draw arguments
+    IndexRead,         // index buffer of draws
     TransferDst,       // clear, fill or copy destination; previous contents are replaced
     TransferSrc,       // copy source
 };

@@ -213,7 +213,11 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
             d.firstSlot = uint32_t(slots.size());
             d.slotCount = clusterCount[in.mesh];
             d.firstSpan = uint32_t(spans.size());
-            for (uint32_t c = 0; c < d.slotCount; ++c) slots.push_back({i, clusterBase[in.mesh] + c, flags, 0});
+            for (uint32_t c = 0; c < d.slotCount; ++c) {
+                const vbgl::Cluster& cl = clusters[clusterBase[in.mesh] + c];
+                slots.push_back({i, clusterBase[in.mesh] + c, flags, 0, uint32_t(culledIndexCount_ + 3 * cl.firstTriangle)});
+            }
+            culledIndexCount_ += 3ull * g.triangleCount;
             for (uint32_t c = 0; c < d.slotCount; c += vbgl::kClusterSpanSlots)
                 spans.push_back({i, d.firstSlot + c, std::min(d.slotCount - c, vbgl::kClusterSpanSlots)});
         }

@@ -154,6 +154,9 @@ public:
     const Buffer& clusterSlots() const { return clusterSlots_; }
     const Buffer& clusterSpans() const { return clusterSpans_; }  // vbgl::ClusterSpan, instance by instance
     uint32_t slotCount() const { return slotCount_; }
+    // Occlusion culling's culled index buffer: every slotted instance's
+    // triangles, instance after instance (ClusterSlot::indexBase).
+    uint64_t culledIndexCount() const { return culledIndexCount_; }
     uint32_t spanCount() const { return spanCount_; }
     // Bytes of every scene buffer and texture, by name.
     std::vector<std::pair<std::string, uint64_t>> resourceBytes() const;
@@ -171,6 +174,7 @@ private:
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
     Buffer clusters_, clusterSlots_, clusterSpans_;
     uint32_t slotCount_ = 0, spanCount_ = 0;
+    uint64_t culledIndexCount_ = 0;
     bool geometryByAddress_ = false;
     uint32_t lightTypes_ = 0;  // bit 1 << kLight* for each light type the scene has (kSpecLightTypes)
     Buffer geometryPlaceholder_;  // bound in place of vertices and indices read by address
@@ -201,18 +205,37 @@ uint32_t patchesPerDraw(const FrameConstants& frame);
 // instance with draw slots, its draws from its first slot on, and their count.
 struct ClusterDraws {
     VkBuffer draws = VK_NULL_HANDLE, counts = VK_NULL_HANDLE;
+    // Occlusion culling: the culled index buffer its draws index (the mesh's
+    // triangles with the hidden ones made degenerate); null: the scene's.
+    VkBuffer indices = VK_NULL_HANDLE;
     bool late = false;  // occlusion culling's late phase: instances without draw slots were drawn whole early
+};
+
+// The index buffer a raster pass's draws read: the scene's, or for culled
+// draws the culled one; bound where it changes.
+class IndexBinding {
+public:
+    explicit IndexBinding(const GpuScene& scene) : scene_(scene.indexBuffer().handle()) {}
+    void bind(VkCommandBuffer cmd, VkBuffer buffer) {
+        if (buffer == VK_NULL_HANDLE) buffer = scene_;
+        if (buffer != bound_) vkCmdBindIndexBuffer(cmd, buffer, 0, VK_INDEX_TYPE_UINT32);
+        bound_ = buffer;
+    }
+
+private:
+    VkBuffer scene_, bound_ = VK_NULL_HANDLE;
 };
 
 // With `cluster` draws, an instance with draw slots draws what culling kept
 // of it: one indirect draw per run of kept clusters, counted on the GPU.
-inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw = 1,
-                         ClusterDraws cluster = {}) {
+inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patches, uint32_t perDraw,
+                         ClusterDraws cluster, IndexBinding& indices) {
     if (cluster.late && (patches || d.slotCount == 0)) return;
     if (patches) {
         for (uint32_t first = 0; first < d.indexCount; first += 3 * perDraw)
             vkCmdDraw(cmd, std::min(d.indexCount - first, 3 * perDraw), 1, d.firstIndex + first, 0);
     } else if (cluster.draws != VK_NULL_HANDLE && d.slotCount > 0) {
+        indices.bind(cmd, cluster.indices);
         // A span's draws from its first slot on (cluster_runs.comp.glsl).
         for (uint32_t k = 0, slot = 0; slot < d.slotCount; ++k, slot += vbgl::kClusterSpanSlots)
             vkCmdDrawIndexedIndirectCount(cmd, cluster.draws,
@@ -221,6 +244,7 @@ inline void drawInstance(VkCommandBuffer cmd, const GpuScene::Draw& d, bool patc
                                           std::min(d.slotCount - slot, vbgl::kClusterSpanSlots),
                                           sizeof(vbgl::ClusterDrawArgs));
     } else {
+        indices.bind(cmd, VK_NULL_HANDLE);
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }
 }

@@ -27,7 +27,11 @@ inline constexpr const char* kClusterLateDraws = "late cluster draws";
 inline constexpr const char* kClusterLateDrawCounts = "late cluster draw counts";
 inline constexpr const char* kClusterAllDraws = "all cluster draws";
 inline constexpr const char* kClusterAllDrawCounts = "all cluster draw counts";
-inline constexpr const char* kClusterHistory = "cluster history";  // uint per draw slot: visible the frame before
+inline constexpr const char* kClusterHistory = "cluster history";  // uint per draw slot: its triangles visible the frame before
+// Occlusion culling's triangle steps (common/cluster_cull_pass.h).
+inline constexpr const char* kCulledIndices = "culled indices";  // uint32 indices, ClusterSlot::indexBase
+inline constexpr const char* kClusterMasks = "cluster triangle masks";  // uint per draw slot: what its culled indices draw
+inline constexpr const char* kTriangleCullList = "triangle cull list";  // slots per phase (slotCount each)
 inline constexpr const char* kDepthPyramid = "depth pyramid";      // float levels (shared/cluster.h)
 // The compute rasterizer (visibility/compute_raster_pass): the clusters it draws per phase, its dispatches, its samples.
 inline constexpr const char* kComputeRasterList = "compute raster list";

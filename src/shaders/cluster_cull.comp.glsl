@@ -15,30 +15,18 @@
 // phase did not draw, and keeps which are visible for the next frame. What
 // the early phase drew is nearer than or as near as the frame's final depth
 // everywhere, so a cluster behind the pyramid is behind the final depth:
-// culling never removes a visible triangle. The late phase also records
-// the least draw-order rank it draws (CullStats::lateRankBound), from which
-// its draws repeat the early ones (cluster_runs.comp.glsl).
-#include "common.glsl"
-#include "shared/cluster.h"
+// culling never removes a visible triangle.
+//
+// Occlusion culling goes on to the triangles of the clusters it keeps
+// (triangle_cull.comp.glsl): the history holds a bit per triangle, the
+// early phase lists its drawn clusters for the early triangle step, which
+// draws only the triangles visible the frame before, and the late phase
+// lists every cluster in view that is not behind the pyramid as a whole for
+// the late triangle step, which tests each triangle against the pyramid.
+#include "cluster_cull.glsl"
 #include "shared/foliage.h"
 
 layout(local_size_x = kClusterCullGroup) in;
-layout(set = kSetPass, binding = kBindClusterClusters, scalar) readonly buffer Clusters { Cluster clusters[]; };
-layout(set = kSetPass, binding = kBindClusterSlots, scalar) readonly buffer Slots { ClusterSlot slots[]; };
-layout(set = kSetPass, binding = kBindClusterVisible, scalar) buffer Visible { uint visible[]; };
-layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullStats stats; };
-// Two variants: LATE=1 the late phase, which reads the pyramid and writes
-// the history; LATE=0 frustum culling and the early phase, which touch
-// neither but the early phase's read of the history.
-#if LATE
-layout(set = kSetPass, binding = kBindClusterPyramid, scalar) readonly buffer Pyramid { float pyramid[]; };
-layout(set = kSetPass, binding = kBindClusterHistory, scalar) buffer History { uint history[]; };
-#else
-layout(set = kSetPass, binding = kBindClusterHistory, scalar) readonly buffer History { uint history[]; };
-#endif
-layout(set = kSetPass, binding = kBindClusterComputeList, scalar) writeonly buffer ComputeList { uint computeList[]; };
-layout(set = kSetPass, binding = kBindClusterComputeArgs, scalar) buffer ComputeArgs { uint computeArgs[]; };
-layout(push_constant, scalar) uniform Push { ClusterCullPush p; };
 
 // A cosine margin on the cone test: a triangle almost edge-on to the camera
 // may still come out front-facing once the rasterizer snaps its vertices.
@@ -55,93 +43,13 @@ bool outsideFrustum(vec3 centre, float radius) {
     return outside;
 }
 
-// Where a world-space box (centre + the sum of +-axes[i]) holding the
-// cluster lands on screen: the pixels a..b (clamped to the frame, a pixel's
-// margin each side for the rasterizer's vertex snapping), and the box's
-// nearest and farthest depth. The corners bound it: depth (z/w) is
-// linear-fractional, so its least and greatest over the box are at corners.
-// Not valid where a corner lies in front of the near plane (or behind the eye).
-struct ScreenRect {
-    bool valid;
-    ivec2 a, b;
-    vec2 extent;  // the unclamped rectangle's size in pixels
-    float nearest, farthest;
-};
-ScreenRect screenRect(vec3 centre, mat3 axes) {
-    ScreenRect r;
-    r.valid = true;
-    vec2 lo = vec2(1e30), hi = vec2(-1e30);
-    r.nearest = 1.0;
-    r.farthest = 0.0;
-    for (uint i = 0u; i < 8u; ++i) {
-        vec3 corner = centre + axes * vec3((i & 1u) != 0u ? 1.0 : -1.0, (i & 2u) != 0u ? 1.0 : -1.0,
-                                           (i & 4u) != 0u ? 1.0 : -1.0);
-        vec4 c = frame.viewProj * vec4(corner, 1.0);
-        r.valid = r.valid && c.z > 0.0 && c.w > 0.0;
-        vec3 ndc = c.xyz / c.w;
-        lo = min(lo, ndc.xy);
-        hi = max(hi, ndc.xy);
-        r.nearest = min(r.nearest, ndc.z);
-        r.farthest = max(r.farthest, ndc.z);
-    }
-    vec2 size = vec2(frame.width, frame.height);
-    ivec2 last = ivec2(frame.width, frame.height) - 1;
-    r.extent = (hi - lo) * 0.5 * size + 2.0;
-    r.a = clamp(ivec2(floor((lo * 0.5 + 0.5) * size)) - 1, ivec2(0), last);
-    r.b = clamp(ivec2(floor((hi * 0.5 + 0.5) * size)) + 1, ivec2(0), last);
-    return r;
-}
-
-// The compute rasterizer takes a drawn cluster (compute_raster.comp.glsl)
-// that is opaque and untextured, lies between the near and far planes, and
-// spans at most kComputeRasterMaxExtent pixels each way; in hybrid mode,
-// only where its rectangle per triangle is at most computeArea pixels.
-bool computeRaster(ClusterSlot s, Cluster c, ScreenRect r) {
-    if (p.raster == 0u || (s.flags & kSlotComputeRaster) == 0u || !r.valid || r.farthest > 1.0) return false;
-    if (r.extent.x > float(kComputeRasterMaxExtent) || r.extent.y > float(kComputeRasterMaxExtent)) return false;
-    return p.raster == 1u || r.extent.x * r.extent.y <= p.computeArea * float(c.triangleCount);
-}
-
-// Adds a drawn cluster to the compute rasterizer's list of this phase.
-void addToComputeList(uint slot, uint phase, Cluster c) {
-    uint k = atomicAdd(computeArgs[phase * kComputeRasterArgsStride], 1u);
-    computeList[phase * p.slotCount + k] = slot;
-    atomicAdd(stats.computeClusters, 1u);
-    atomicAdd(stats.computeTriangles, c.triangleCount);
-}
-
 #if LATE
-// Depth a triangle may come out nearer than its vertices after the
-// rasterizer's interpolation (a few ulp near 1).
-const float kDepthMargin = 1e-6;
-
-// The largest depth in the pyramid over pixels a..b (inclusive): at the
-// finest level where they span at most 4x4 texels, every one of those (a
-// coarser level's texel reaches past the rectangle, where the background
-// behind a gap is far).
-float pyramidDepth(ivec2 a, ivec2 b) {
-    uint level = 0u;
-    ivec2 ta, tb;
-    for (;; ++level) {
-        ta = a >> int(level + 1u);
-        tb = b >> int(level + 1u);
-        if ((tb.x - ta.x <= 3 && tb.y - ta.y <= 3) || level + 1u >= p.pyramidLevels) break;
-    }
-    uint w = depthPyramidSize(p.pyramidWidth, level);
-    uint base = depthPyramidOffset(p.pyramidWidth, p.pyramidHeight, level);
-    float d = 0.0;
-    for (int y = ta.y; y <= tb.y; ++y)
-        for (int x = ta.x; x <= tb.x; ++x) d = max(d, pyramid[base + uint(y) * w + uint(x)]);
-    return d;
-}
-
 // Behind the pyramid: the nearest depth of the cluster's screen rectangle
 // is farther than the pyramid's farthest over it. A cube crossing the near
 // plane is never occluded.
 bool behindPyramid(ScreenRect r) {
     return r.valid && r.nearest > pyramidDepth(r.a, r.b) + kDepthMargin;
 }
-
 #endif
 
 void main() {
@@ -186,28 +94,33 @@ void main() {
         return;
     }
     ScreenRect rect = screenRect(boxCentre, boxAxes);
-    bool occluded = behindPyramid(rect);
-    history[slot] = occluded ? 0u : 1u;
-    if ((v & kSlotDrawnEarly) != 0u) return;  // drawn and counted
-    if (occluded) {
-        atomicAdd(stats.occlusionClusters, 1u);
-        atomicAdd(stats.occlusionTriangles, c.triangleCount);
+    if (behindPyramid(rect)) {
+        history[slot] = 0u;
+        if ((v & kSlotDrawnEarly) == 0u) {
+            atomicAdd(stats.occlusionClusters, 1u);
+            atomicAdd(stats.occlusionTriangles, c.triangleCount);
+        }
         return;
     }
-    bool compute = computeRaster(s, c, rect);
-    if (compute) addToComputeList(slot, 1u, c);
-    visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
-    atomicMax(stats.lateRankBound, p.slotCount - s.rank);
-    atomicAdd(stats.drawnClusters, 1u);
-    atomicAdd(stats.drawnTriangles, c.triangleCount);
-    atomicAdd(stats.lateClusters, 1u);
-    atomicAdd(stats.lateTriangles, c.triangleCount);
+    // Not behind it as a whole: the late triangle step tests its triangles,
+    // draws those found visible that the early phase did not draw, and
+    // keeps which are visible (triangle_cull.comp.glsl).
+    if ((v & kSlotDrawnEarly) == 0u && computeRaster(s, c, rect)) visible[slot] = v | kSlotComputeLate;
+    triangleList[p.slotCount + atomicAdd(stats.listedClusters[1], 1u)] = slot;
 #else
-    // The frustum phase draws all in view, the early phase those visible the frame before.
-    bool drawn = inView && (p.phase == kCullPhaseFrustum || history[slot] != 0u);
+    // The frustum phase draws all in view, the early phase those with a
+    // triangle visible the frame before: only those triangles, unless the
+    // compute rasterizer draws the cluster (all of its triangles).
+    uint triangles = p.phase == kCullPhaseFrustum ? allTriangles(c) : history[slot] & allTriangles(c);
+    bool drawn = inView && triangles != 0u;
     bool compute = false;
     if (drawn && p.raster != 0u) compute = computeRaster(s, c, screenRect(boxCentre, boxAxes));
-    if (compute) addToComputeList(slot, 0u, c);
+    if (compute) {
+        addToComputeList(slot, 0u, c);
+        triangles = allTriangles(c);
+    }
+    if (drawn && !compute && p.phase == kCullPhaseEarly)
+        triangleList[atomicAdd(stats.listedClusters[0], 1u)] = slot;
     visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u);
     atomicAdd(stats.clusters, 1u);
     atomicAdd(stats.triangles, c.triangleCount);
@@ -219,7 +132,9 @@ void main() {
         atomicAdd(stats.coneTriangles, c.triangleCount);
     } else if (drawn) {
         atomicAdd(stats.drawnClusters, 1u);
-        atomicAdd(stats.drawnTriangles, c.triangleCount);
+        atomicAdd(stats.drawnTriangles, bitCount(triangles));
+        if (c.triangleCount > uint(bitCount(triangles)))
+            atomicAdd(stats.hiddenTriangles, c.triangleCount - uint(bitCount(triangles)));
     }
 #endif
 }

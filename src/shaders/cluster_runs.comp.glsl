@@ -16,6 +16,11 @@
 // triangles tied nearest at a sample, the last in the draw order is then
 // drawn last (a repeated one changes only samples where it is tied nearest).
 // A frame that finds nothing new (a still camera) repeats nothing.
+//
+// Under occlusion culling the draws index the culled index buffer
+// (triangle_cull.comp.glsl), whose regions hold each slot's triangles in
+// mesh order with the hidden ones degenerate: a run's indices are
+// consecutive there as in the mesh.
 #include "common.glsl"
 #include "shared/cluster.h"
 
@@ -27,6 +32,7 @@ layout(set = kSetPass, binding = kBindClusterVisible, scalar) readonly buffer Vi
 layout(set = kSetPass, binding = kBindClusterSpans, scalar) readonly buffer Spans { ClusterSpan spans[]; };
 layout(set = kSetPass, binding = kBindClusterCounts, scalar) writeonly buffer Counts { uint counts[]; };
 layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullStats stats; };
+layout(set = kSetPass, binding = kBindClusterMasks, scalar) readonly buffer Masks { uint masks[]; };
 // Which slots to draw: those with a bit of `mask` (kSlotDrawn*): one phase's
 // or both; with `repeat` (the late draws), also the early ones from the late
 // phase's least rank on.
@@ -35,6 +41,7 @@ layout(push_constant, scalar) uniform Push {
     uint mask;
     uint repeat;
     uint slotCount;
+    uint culledIndices;  // 1: occlusion culling's culled index buffer (ClusterSlot::indexBase)
 };
 
 void main() {
@@ -44,7 +51,7 @@ void main() {
     GpuInstance inst = instances[span.instance];
     // An instance's slots are its mesh's clusters in order, each cluster's
     // triangles following the one before's: a run is [first, first + count).
-    uint n = 0u, first = 0u, count = 0u;
+    uint n = 0u, first = 0u, firstIndex = 0u, count = 0u;
     uint end = span.firstSlot + span.slotCount;
     uint repeatFrom = repeat != 0u ? slotCount - stats.lateRankBound : 0xFFFFFFFFu;
     for (uint s = span.firstSlot; s <= end; ++s) {
@@ -61,12 +68,15 @@ void main() {
             Cluster c = clusters[slots[s].cluster];
             if (repeated) {
                 atomicAdd(stats.redrawnClusters, 1u);
-                atomicAdd(stats.redrawnTriangles, c.triangleCount);
+                atomicAdd(stats.redrawnTriangles, culledIndices != 0u ? uint(bitCount(masks[s])) : c.triangleCount);
             }
-            if (count == 0u) first = c.firstTriangle;
+            if (count == 0u) {
+                first = c.firstTriangle;
+                firstIndex = culledIndices != 0u ? slots[s].indexBase : inst.indexBase + 3u * first;
+            }
             count += c.triangleCount;
         } else if (count > 0u) {  // the run ends: one draw
-            draws[span.firstSlot + n] = ClusterDrawArgs(3u * count, 1u, inst.indexBase + 3u * first, int(inst.vertexBase), first);
+            draws[span.firstSlot + n] = ClusterDrawArgs(3u * count, 1u, firstIndex, int(inst.vertexBase), first);
             n++;
             count = 0u;
         }

@@ -85,14 +85,15 @@ TEST_P(CullingTest, NeverRemovesAVisibleTriangle) {
         // Every slot counted once, as culled by one test or drawn.
         EXPECT_EQ(st.clusters, gs.slotCount()) << m;
         EXPECT_EQ(st.frustumClusters + st.coneClusters + st.occlusionClusters + st.drawnClusters, st.clusters) << m;
-        EXPECT_EQ(st.frustumTriangles + st.coneTriangles + st.occlusionTriangles + st.drawnTriangles, st.triangles) << m;
+        EXPECT_EQ(st.frustumTriangles + st.coneTriangles + st.occlusionTriangles + st.drawnTriangles + st.hiddenTriangles,
+                  st.triangles) << m;
         EXPECT_LE(st.lateClusters, st.drawnClusters) << m;
         std::printf("[culling] %s %u spp %s: %u clusters, %u triangles; frustum culled %u (%u triangles), cone %u (%u), "
-                    "occlusion %u (%u), drawn %u (%u; late %u)\n",
+                    "occlusion %u (%u), drawn %u (%u; late %u), hidden triangles of drawn clusters %u\n",
                     c.scene.c_str(), c.samples, m.c_str(), st.clusters, st.triangles, st.frustumClusters,
                     st.frustumTriangles, st.coneClusters, st.coneTriangles, st.occlusionClusters, st.occlusionTriangles,
-                    st.drawnClusters, st.drawnTriangles, st.lateClusters);
-        if (mode == Culling::Frustum) EXPECT_EQ(st.occlusionClusters + st.lateClusters, 0u);
+                    st.drawnClusters, st.drawnTriangles, st.lateClusters, st.hiddenTriangles);
+        if (mode == Culling::Frustum) EXPECT_EQ(st.occlusionClusters + st.lateClusters + st.hiddenTriangles, 0u);
         // The procedural scenes' materials are double-sided: no cone test there.
         if (c.scene == "warehouse" || c.scene == "ecosystem") {
             EXPECT_GT(st.frustumClusters, 0u) << c.scene;

@@ -1,5 +1,8 @@
 #include "render/common/cluster_cull_pass.h"
 
+#include <fmt/format.h>
+
+#include "core/error.h"
 #include "render/resource_names.h"
 #include "shared/cluster.h"
 
@@ -21,15 +24,17 @@ void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phas
     g.createBuffer(counts, spans * sizeof(uint32_t));
     const size_t k = runSteps_.size();
     runSteps_.push_back({phase, mask});
-    g.addStep({name, StepKind::Compute,
-               {{res::kClusterVisible, Use::StorageRead},
-                {draws, Use::StorageWrite},
-                {counts, Use::StorageWrite},
-                {res::kCullStats, Use::StorageReadWrite}},
-               {"culling"},
-               [this, k](VkCommandBuffer cmd) {
-                   const uint32_t push[4] = {scene_.spanCount(), runSteps_[k].mask,
-                                             runSteps_[k].phase == ClusterPhase::Late ? 1u : 0u, scene_.slotCount()};
+    const bool occlusion = settings_.culling == Culling::Occlusion;
+    std::vector<Access> accesses = {{res::kClusterVisible, Use::StorageRead},
+                                    {draws, Use::StorageWrite},
+                                    {counts, Use::StorageWrite},
+                                    {res::kCullStats, Use::StorageReadWrite}};
+    if (occlusion) accesses.push_back({res::kClusterMasks, Use::StorageRead});
+    g.addStep({name, StepKind::Compute, accesses, {"culling"},
+               [this, k, occlusion](VkCommandBuffer cmd) {
+                   const uint32_t push[5] = {scene_.spanCount(), runSteps_[k].mask,
+                                             runSteps_[k].phase == ClusterPhase::Late ? 1u : 0u, scene_.slotCount(),
+                                             occlusion ? 1u : 0u};
                    bindSets(cmd, runs_, {scene_.sceneSet(), runSteps_[k].set});
                    pushConstants(cmd, runs_, push);
                    vkCmdDispatch(cmd, (push[0] + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
@@ -71,12 +76,23 @@ void ClusterCullPass::declare(FrameGraph& g) {
                            historyCleared_ = true;
                        }});
             cull.push_back({res::kClusterHistory, Use::StorageRead});
+            // The triangle steps' buffers; the culled index buffer is bound whole as storage.
+            const uint64_t indexBytes = std::max<uint64_t>(scene_.culledIndexCount(), 1) * sizeof(uint32_t);
+            if (indexBytes > ctx_.info().maxStorageBufferRange)
+                throw Error(fmt::format("occlusion culling: the scene's culled index buffer ({} bytes) exceeds the "
+                                        "device's maxStorageBufferRange ({} bytes); use --culling frustum or off",
+                                        indexBytes, ctx_.info().maxStorageBufferRange));
+            g.createBuffer(res::kCulledIndices, indexBytes);
+            g.createBuffer(res::kClusterMasks, slots * sizeof(uint32_t));
+            g.createBuffer(res::kTriangleCullList, 2 * slots * sizeof(uint32_t));
+            cull.push_back({res::kTriangleCullList, Use::StorageWrite});
         }
     } else {
         cull = {{res::kClusterVisible, Use::StorageReadWrite},
                 {res::kCullStats, Use::StorageReadWrite},
                 {res::kClusterHistory, Use::StorageReadWrite},
-                {res::kDepthPyramid, Use::StorageRead}};
+                {res::kDepthPyramid, Use::StorageRead},
+                {res::kTriangleCullList, Use::StorageReadWrite}};
         if (settings_.raster != Raster::Hardware) {
             cull.push_back({res::kComputeRasterList, Use::StorageReadWrite});
             cull.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
@@ -87,18 +103,12 @@ void ClusterCullPass::declare(FrameGraph& g) {
                StepKind::Compute, cull, {"culling"}, [this](VkCommandBuffer cmd) {
                    const uint32_t slots = scene_.slotCount();
                    if (slots == 0) return;
-                   vbgl::ClusterCullPush push{};
-                   push.slotCount = slots;
-                   push.phase = phase();
-                   push.pyramidWidth = vbgl::depthPyramidBase(settings_.width);
-                   push.pyramidHeight = vbgl::depthPyramidBase(settings_.height);
-                   push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
-                   push.raster = uint32_t(settings_.raster);
-                   push.computeArea = settings_.computeRasterArea;
+                   const vbgl::ClusterCullPush push = cullPush();
                    bindSets(cmd, cull_, {scene_.sceneSet(), set_});
                    pushConstants(cmd, cull_, push);
                    vkCmdDispatch(cmd, (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
                }});
+    if (occlusion) addTriangleStep(g);
     if (!late) {
         addRuns(g, occlusion ? "cluster runs: early" : "cluster runs", occlusion ? ClusterPhase::Early : ClusterPhase::All,
                 vbgl::kSlotDrawnEarly);
@@ -106,6 +116,50 @@ void ClusterCullPass::declare(FrameGraph& g) {
     }
     addRuns(g, "cluster runs: late", ClusterPhase::Late, vbgl::kSlotDrawnLate);
     if (allDraws_) addRuns(g, "cluster runs: all", ClusterPhase::All, vbgl::kSlotDrawnEarly | vbgl::kSlotDrawnLate);
+}
+
+// The triangle step of the phase (triangle_cull.comp.glsl): it reads the
+// cluster step's list and writes the culled indices the draws read.
+void ClusterCullPass::addTriangleStep(FrameGraph& g) {
+    const bool late = step_ == CullStep::Late;
+    std::vector<Access> accesses = {{res::kTriangleCullList, Use::StorageRead},
+                                    {res::kCullStats, Use::StorageReadWrite},
+                                    {res::kCulledIndices, Use::StorageReadWrite},
+                                    {res::kClusterMasks, Use::StorageReadWrite}};
+    if (late) {
+        accesses.push_back({res::kClusterVisible, Use::StorageReadWrite});
+        accesses.push_back({res::kClusterHistory, Use::StorageReadWrite});
+        accesses.push_back({res::kDepthPyramid, Use::StorageRead});
+        if (settings_.raster != Raster::Hardware) {
+            accesses.push_back({res::kComputeRasterList, Use::StorageReadWrite});
+            accesses.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
+        }
+    } else {
+        accesses.push_back({res::kClusterVisible, Use::StorageRead});
+        accesses.push_back({res::kClusterHistory, Use::StorageRead});
+    }
+    g.addStep({late ? "triangle culling: late" : "triangle culling: early", StepKind::Compute, accesses, {"culling"},
+               [this](VkCommandBuffer cmd) {
+                   const uint32_t slots = scene_.slotCount();
+                   if (slots == 0) return;
+                   bindSets(cmd, triangles_, {scene_.sceneSet(), set_});
+                   pushConstants(cmd, triangles_, cullPush());
+                   // A fixed number of workgroups walk the list, whose length only the GPU knows.
+                   vkCmdDispatch(cmd, std::min({slots, vbgl::kTriangleCullGroups, ctx_.info().maxComputeWorkGroupCountX}),
+                                 1, 1);
+               }});
+}
+
+vbgl::ClusterCullPush ClusterCullPass::cullPush() const {
+    vbgl::ClusterCullPush push{};
+    push.slotCount = scene_.slotCount();
+    push.phase = phase();
+    push.pyramidWidth = vbgl::depthPyramidBase(settings_.width);
+    push.pyramidHeight = vbgl::depthPyramidBase(settings_.height);
+    push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
+    push.raster = uint32_t(settings_.raster);
+    push.computeArea = settings_.computeRasterArea;
+    return push;
 }
 
 // The set both pipelines share; `phase`'s draws. Occlusion's buffers stand in
@@ -117,6 +171,9 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
     const Buffer* history = g.findBuffer(res::kClusterHistory);
     const Buffer* computeList = g.findBuffer(res::kComputeRasterList);
     const Buffer* computeArgs = g.findBuffer(res::kComputeRasterArgs);
+    const Buffer* list = g.findBuffer(res::kTriangleCullList);
+    const Buffer* indices = g.findBuffer(res::kCulledIndices);
+    const Buffer* masks = g.findBuffer(res::kClusterMasks);
     w.storage(vbgl::kBindClusterClusters, scene_.clusters())
         .storage(vbgl::kBindClusterSlots, scene_.clusterSlots())
         .storage(vbgl::kBindClusterDraws, g.buffer(draws))
@@ -127,7 +184,10 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
         .storage(vbgl::kBindClusterPyramid, pyramid ? *pyramid : visible)
         .storage(vbgl::kBindClusterHistory, history ? *history : visible)
         .storage(vbgl::kBindClusterComputeList, computeList ? *computeList : visible)
-        .storage(vbgl::kBindClusterComputeArgs, computeArgs ? *computeArgs : visible);
+        .storage(vbgl::kBindClusterComputeArgs, computeArgs ? *computeArgs : visible)
+        .storage(vbgl::kBindClusterTriangleList, list ? *list : visible)
+        .storage(vbgl::kBindClusterIndices, indices ? *indices : visible)
+        .storage(vbgl::kBindClusterMasks, masks ? *masks : visible);
 }
 
 void ClusterCullPass::build(const FrameGraph& g) {
@@ -136,12 +196,18 @@ void ClusterCullPass::build(const FrameGraph& g) {
     for (uint32_t b : {vbgl::kBindClusterClusters, vbgl::kBindClusterSlots, vbgl::kBindClusterDraws,
                        vbgl::kBindClusterStats, vbgl::kBindClusterVisible, vbgl::kBindClusterSpans,
                        vbgl::kBindClusterCounts, vbgl::kBindClusterPyramid, vbgl::kBindClusterHistory,
-                       vbgl::kBindClusterComputeList, vbgl::kBindClusterComputeArgs})
+                       vbgl::kBindClusterComputeList, vbgl::kBindClusterComputeArgs, vbgl::kBindClusterTriangleList,
+                       vbgl::kBindClusterIndices, vbgl::kBindClusterMasks})
         pass.push_back({b, storage});
     const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
     cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
     cull_.createCompute(step_ == CullStep::Late ? spv::cluster_cull_comp_late : spv::cluster_cull_comp_first);
-    runs_ = Pipeline(ctx_.device(), sets, 4 * sizeof(uint32_t));
+    if (settings_.culling == Culling::Occlusion) {
+        triangles_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
+        triangles_.createCompute(step_ == CullStep::Late ? spv::triangle_cull_comp_late : spv::triangle_cull_comp_early,
+                                 SpecConstants().set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u));
+    }
+    runs_ = Pipeline(ctx_.device(), sets, 5 * sizeof(uint32_t));
     runs_.createCompute(spv::cluster_runs_comp);
     pool_ = DescriptorPool(ctx_.device(), uint32_t(1 + runSteps_.size()));
     set_ = pool_.allocate(cull_.setLayout(vbgl::kSetPass));

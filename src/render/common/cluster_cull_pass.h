@@ -9,6 +9,10 @@
 // draws each opaque instance's clusters from them (drawInstance), so all of
 // them see the same triangles and the comparison stays fair.
 //
+// Occlusion culling then culls triangle by triangle within the kept
+// clusters (triangle_cull.comp.glsl): each phase's triangle step writes the
+// culled index buffer the draws index, the hidden triangles degenerate.
+//
 // Occlusion culling runs two phases (niagara, Bevy): this pass's Early
 // step before the first raster pass draws what was visible the frame
 // before; after it the depth pyramid (depth_pyramid_pass.h) and this pass's
@@ -19,6 +23,7 @@
 #pragma once
 
 #include "render/scene_pass.h"
+#include "shared/cluster.h"
 
 namespace vb {
 
@@ -37,13 +42,16 @@ public:
 
 private:
     void addRuns(FrameGraph& g, const char* name, ClusterPhase phase, uint32_t mask);
+    void addTriangleStep(FrameGraph& g);
     void bindPassSet(DescriptorWriter& w, const FrameGraph& g, ClusterPhase phase) const;
+    vbgl::ClusterCullPush cullPush() const;
     uint32_t phase() const;  // kCullPhase*
 
     CullStep step_;
     bool allDraws_;
     bool historyCleared_ = false;
     Pipeline cull_, runs_;  // cluster_cull.comp.glsl, cluster_runs.comp.glsl
+    Pipeline triangles_;    // occlusion: triangle_cull.comp.glsl
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
     struct Runs {

@@ -49,7 +49,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const st
     VkDeviceSize zero = 0;
     VkBuffer vb = scene_.vertexBuffer().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
+    IndexBinding indices(scene_);
     uint32_t boundMaterial = UINT32_MAX;
     const Pipeline* bound = nullptr;
     CullState cull;
@@ -75,7 +75,7 @@ void SurfaceDraws::record(VkCommandBuffer cmd, VkDescriptorSet passSet, const st
         pushConstants(cmd, *bound, push);
         const GpuScene::Draw& d = scene_.draws()[i];
         cull.apply(cmd, d.cull, d.frontFace);
-        drawInstance(cmd, d, mat.patches, perDraw, cluster);
+        drawInstance(cmd, d, mat.patches, perDraw, cluster, indices);
     }
 }
 

@@ -99,7 +99,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g, ClusterPha
     VkDeviceSize zero = 0;
     VkBuffer vb = scene_.vertexBuffer().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
+    IndexBinding indices(scene_);
     const Scene& scene = scene_.scene();
     // The scene's draw order (opaque, then alpha-tested, by material), the
     // same in every pipeline's raster passes.
@@ -133,7 +133,7 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g, ClusterPha
         cull.apply(cmd, d.cull, d.frontFace);
         vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
         pushConstants(cmd, p, push);
-        drawInstance(cmd, d, mat.patches, perDraw, draws);
+        drawInstance(cmd, d, mat.patches, perDraw, draws, indices);
     }
     vkCmdEndRendering(cmd);
 }

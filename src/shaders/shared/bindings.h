@@ -43,9 +43,12 @@ VB_CONST uint kBindClusterVisible = 4u;    // uint per slot: kSlotDrawn* bits
 VB_CONST uint kBindClusterSpans = 5u;      // ClusterSpan per span of an instance's slots
 VB_CONST uint kBindClusterCounts = 6u;     // uint per span: its draws
 VB_CONST uint kBindClusterPyramid = 7u;    // occlusion: the depth pyramid (float[], shared/cluster.h)
-VB_CONST uint kBindClusterHistory = 8u;    // occlusion: uint per slot, 1 where it was visible the frame before
+VB_CONST uint kBindClusterHistory = 8u;    // occlusion: uint per slot, the triangles visible the frame before (a bit each)
 VB_CONST uint kBindClusterComputeList = 9u;  // compute raster: slots per phase (shared/cluster.h)
 VB_CONST uint kBindClusterComputeArgs = 10u; // compute raster: dispatch arguments per phase
+VB_CONST uint kBindClusterTriangleList = 11u; // occlusion: the slots the triangle steps take, per phase
+VB_CONST uint kBindClusterIndices = 12u;      // occlusion: the culled index buffer (ClusterSlot::indexBase)
+VB_CONST uint kBindClusterMasks = 13u;        // occlusion: uint per slot, the triangles its culled indices draw
 
 // Set 1 of compute_raster.comp.glsl and compute_raster_merge.frag.glsl.
 VB_CONST uint kBindRasterClusters = 0u;

@@ -15,6 +15,7 @@ VB_NAMESPACE_BEGIN
 // what the raster passes pay for), which saved more than the culling pass's
 // extra slots cost on every paper scene.
 VB_CONST uint kClusterVertices = 32u;
+// At most 32: occlusion culling keeps a bit per triangle of a cluster in a uint.
 VB_CONST uint kClusterTriangles = 32u;
 
 struct Cluster {
@@ -74,6 +75,11 @@ struct ClusterSlot {
     uint cluster;  // into the scene's cluster array
     uint flags;
     uint rank;     // its place in the draw order (GpuScene::drawOrder, clusters in order)
+    // Occlusion culling: where its triangles' indices start in the culled
+    // index buffer, which holds every slotted instance's triangles in mesh
+    // order, instance after instance (so an instance's consecutive slots are
+    // consecutive there too, as in its mesh).
+    uint indexBase;
 };
 
 // What a frame's culling counted (cluster_cull.comp.glsl): clusters =
@@ -98,7 +104,11 @@ struct CullStats {
     // slotCount - the least rank the late phase drew (0: it drew none); the
     // late draws redraw what the early phase drew from that rank on.
     uint lateRankBound;
-    uint pad0;
+    // Occlusion: of the drawn clusters' triangles, those the triangle steps
+    // left out (triangle_cull.comp.glsl): clusters = frustum + cone +
+    // occlusion + drawn; triangles = frustum + cone + occlusion + drawn + hidden.
+    uint hiddenTriangles;
+    uint listedClusters[2];  // the triangle steps' lists per phase (early, late): their lengths
 };
 
 // A slot's word in "cluster visibility": which phase draws it this frame.
@@ -107,6 +117,11 @@ VB_CONST uint kSlotDrawnEarly = 1u;
 VB_CONST uint kSlotDrawnLate = 2u;
 VB_CONST uint kSlotInView = 4u;  // passed the frustum and cone tests (the late phase tests only these)
 VB_CONST uint kSlotCompute = 8u;  // drawn by the compute rasterizer, not by the raster passes' draws
+VB_CONST uint kSlotComputeLate = 16u;  // the late phase may draw it in compute (the late triangle step decides)
+// The triangle steps' workgroups, each walking the phase's list (a cluster
+// at a time, an invocation per triangle): a fixed number, as the list's
+// length is known only on the GPU and may pass maxComputeWorkGroupCount.
+VB_CONST uint kTriangleCullGroups = 1024u;
 
 // The culling step's phase (ClusterCullPush::phase).
 VB_CONST uint kCullPhaseFrustum = 0u;  // one phase: frustum and cone tests only

@@ -1,0 +1,144 @@
+#version 460
+// Occlusion culling's triangle steps: within the clusters the cluster step
+// (cluster_cull.comp.glsl) keeps, only the triangles that may be seen are
+// drawn. A cluster with one visible triangle would otherwise draw all of
+// them, and those hidden triangles are most of what a culled raster pass
+// pays for (docs/results/llvmpipe-2core/culling/README.md). Per-triangle
+// culling in compute before the draw, as in Wihlidal, "Optimizing the
+// Graphics Pipeline with Compute" (GDC 2016), and niagara's and Nanite's
+// visibility of the previous frame.
+//
+// Each slot owns a region of the culled index buffer holding its cluster's
+// triangles in mesh order (ClusterSlot::indexBase); a triangle left out is
+// written degenerate (its three indices alike), which no rasterizer draws.
+// gl_PrimitiveID still counts it, so the visibility ID stays (instance,
+// triangle) and the draw order stays the mesh's.
+//
+// LATE=0, the early step: for each cluster the early phase draws, its
+// region holds the triangles visible the frame before (the history's bits).
+// LATE=1, the late step: for each cluster in view not behind the depth
+// pyramid as a whole, every triangle is tested against the pyramid (with
+// the frustum), exactly as the cluster step tests a box; the visible ones
+// are the history for the next frame, and those the early phase did not
+// draw are drawn now: the region then holds both phases' triangles, which
+// the late draws and the forward colour pass's draws of both phases read.
+// The same argument as for clusters keeps every visible triangle.
+//
+// One workgroup per cluster of the phase's list, one invocation per triangle.
+#include "cluster_cull.glsl"
+#include "fragments/vertex.glsl"
+
+layout(local_size_x = kClusterTriangles) in;
+layout(set = kSetPass, binding = kBindClusterIndices, scalar) buffer Culled { uint culled[]; };
+layout(set = kSetPass, binding = kBindClusterMasks, scalar) buffer Masks { uint masks[]; };
+
+shared uint seenMask;
+
+// Writes triangle t of the slot's region: its indices if bit t of `keep`,
+// else degenerate on the cluster's first vertex (one vertex to shade).
+void writeTriangle(ClusterSlot s, Cluster c, GpuInstance inst, uint t, uint keep) {
+    uint src = inst.indexBase + 3u * (c.firstTriangle + t), dst = s.indexBase + 3u * t;
+    if (((keep >> t) & 1u) != 0u) {
+        for (uint k = 0u; k < 3u; ++k) culled[dst + k] = sceneIndex(src + k);
+    } else {
+        uint a = sceneIndex(inst.indexBase + 3u * c.firstTriangle);
+        for (uint k = 0u; k < 3u; ++k) culled[dst + k] = a;
+    }
+}
+
+#if LATE
+// Whether triangle t may own a sample: not when its three vertices lie
+// outside one clip plane, or when its nearest depth is behind the pyramid's
+// farthest over its pixels. A triangle crossing the near plane is not
+// tested. The vertices are placed as the raster passes' vertex stage
+// places them (the material's vertex shader: foliage moves).
+bool mayBeSeen(Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
+    uint base = inst.indexBase + 3u * (c.firstTriangle + t);
+    mat3 linear = mat3(inst.objectToWorld);
+    vec3 origin = inst.objectToWorld[3];
+    vec4 clip[3];
+    for (uint k = 0u; k < 3u; ++k) {
+        vec3 pos = sceneVertex(inst.vertexBase + sceneIndex(base + k)).position;
+        precise vec3 world = ShadeVertexLocal(mat.vertexShader, linear, origin, mat.vertexParams, pos) + origin;
+        precise vec4 cl = frame.viewProj * vec4(world, 1.0);
+        clip[k] = cl;
+    }
+    // Outside the clip volume (Vulkan: -w <= x, y <= w, 0 <= z <= w): clipped away.
+    bvec3 out0 = bvec3(false), out1 = bvec3(false);
+    for (uint k = 0u; k < 3u; ++k) {
+        vec4 q = clip[k];
+        bool l = q.x < -q.w, r = q.x > q.w, b = q.y < -q.w, u = q.y > q.w, n = q.z < 0.0, f = q.z > q.w;
+        out0 = k == 0u ? bvec3(l, r, b) : bvec3(out0.x && l, out0.y && r, out0.z && b);
+        out1 = k == 0u ? bvec3(u, n, f) : bvec3(out1.x && u, out1.y && n, out1.z && f);
+    }
+    if (any(out0) || any(out1)) return false;
+    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    float nearest = 1.0;
+    for (uint k = 0u; k < 3u; ++k) {
+        if (clip[k].w <= 0.0 || clip[k].z < 0.0) return true;
+        vec3 ndc = clip[k].xyz / clip[k].w;
+        lo = min(lo, ndc.xy);
+        hi = max(hi, ndc.xy);
+        nearest = min(nearest, ndc.z);
+    }
+    ivec2 a, b;
+    pixelRect(lo, hi, a, b);
+    return nearest <= pyramidDepth(a, b) + kDepthMargin;
+}
+#endif
+
+void main() {
+    const uint phase = LATE != 0 ? 1u : 0u;
+    uint count = stats.listedClusters[phase];
+    uint t = gl_LocalInvocationID.x;
+    for (uint k = gl_WorkGroupID.x; k < count; k += gl_NumWorkGroups.x) {
+        uint slot = triangleList[phase * p.slotCount + k];
+        ClusterSlot s = slots[slot];
+        Cluster c = clusters[s.cluster];
+        GpuInstance inst = instances[s.instance];
+        uint all = allTriangles(c);
+#if !LATE
+        uint keep = history[slot] & all;
+        if (t < c.triangleCount) writeTriangle(s, c, inst, t, keep);
+        if (t == 0u) masks[slot] = keep;
+#else
+        if (t == 0u) seenMask = 0u;
+        barrier();
+        if (t < c.triangleCount && mayBeSeen(c, inst, materials[inst.material], t)) atomicOr(seenMask, 1u << t);
+        barrier();
+        uint seen = seenMask;
+        uint v = visible[slot];
+        // What the early phase drew: the compute rasterizer draws whole clusters.
+        uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
+        uint fresh = seen & ~early;
+        barrier();  // every invocation has read the history before it is replaced
+        bool compute = early == 0u && (v & kSlotComputeLate) != 0u;
+        if (fresh != 0u && !compute && t < c.triangleCount) writeTriangle(s, c, inst, t, early | seen);
+        if (t == 0u) {
+            history[slot] = seen;
+            if (fresh == 0u) {
+                if (early == 0u) {  // behind the pyramid triangle by triangle
+                    atomicAdd(stats.occlusionClusters, 1u);
+                    atomicAdd(stats.occlusionTriangles, c.triangleCount);
+                }
+            } else {
+                if (compute) addToComputeList(slot, 1u, c);
+                visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
+                masks[slot] = compute ? all : early | seen;
+                atomicMax(stats.lateRankBound, p.slotCount - s.rank);
+                uint n = uint(bitCount(fresh));
+                if (early == 0u) {
+                    atomicAdd(stats.drawnClusters, 1u);
+                    atomicAdd(stats.drawnTriangles, compute ? c.triangleCount : n);
+                    if (!compute && c.triangleCount > n) atomicAdd(stats.hiddenTriangles, c.triangleCount - n);
+                } else {  // the early phase counted it, and its other triangles as hidden
+                    atomicAdd(stats.drawnTriangles, n);
+                    atomicAdd(stats.hiddenTriangles, uint(-int(n)));
+                }
+                atomicAdd(stats.lateClusters, 1u);
+                atomicAdd(stats.lateTriangles, compute ? c.triangleCount : n);
+            }
+        }
+#endif
+    }
+}
