@@ -185,6 +185,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     j["culling"] = o.culling;
     j["raster"] = o.raster;
     j["compute_raster_area"] = o.computeRasterArea;
+    j["triangle_culling"] = o.triangleCulling;
     j["triangle_sweep"] = o.triangleSweep;
     j["material_sweep"] = o.materialSweep;
     j["mesh_processing"] = common.meshProcessing;
@@ -256,6 +257,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     fs.culling = cullings[k];
                     fs.raster = rasters[k];
                     fs.computeRasterArea = o.computeRasterArea;
+                    fs.triangleCulling = o.triangleCulling == "on";
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
                     methods.push_back(TransparencyMethod::Sorted);
                 }

@@ -129,6 +129,7 @@ int runRender(const CommonOptions& common, const RenderOptions& o) {
     fs.culling = o.culling.empty() ? defaultCulling(ctx.info()) : parseCulling(o.culling);
     fs.raster = parseRaster(o.raster);
     fs.computeRasterArea = o.computeRasterArea;
+    fs.triangleCulling = o.triangleCulling == "on";
     std::vector<std::unique_ptr<Renderer>> renderers;
     for (PipelineKind k : kinds) renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
 

@@ -44,6 +44,7 @@ struct RenderOptions {
     std::string culling;  // FrameSettings::culling; empty: defaultCulling
     std::string raster = "hardware";  // FrameSettings::raster
     float computeRasterArea = kDefaultComputeRasterArea;  // FrameSettings::computeRasterArea
+    std::string triangleCulling = kDefaultTriangleCulling ? "on" : "off";  // FrameSettings::triangleCulling
 };
 
 struct BenchOptions {
@@ -64,6 +65,7 @@ struct BenchOptions {
     std::vector<std::string> culling;  // every pipeline once per mode; empty: defaultCulling
     std::vector<std::string> raster = {"hardware"};  // the visibility pipeline once per mode (with culling on)
     float computeRasterArea = kDefaultComputeRasterArea;
+    std::string triangleCulling = kDefaultTriangleCulling ? "on" : "off";
     // Triangle-size sweep: instead of --scenes, grids of equal triangles of these areas (pixels).
     std::vector<float> triangleSweep;
 };

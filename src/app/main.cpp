@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
                                    fmt::join(vb::rasterNames(), "|")))
         ->check(CLI::IsMember(vb::rasterNames()))
         ->capture_default_str();
+    render->add_option("--triangle-culling", ro.triangleCulling,
+                       "occlusion culling also culls triangle by triangle within the clusters it keeps: on|off")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
     render->add_option("--compute-raster-area", ro.computeRasterArea,
                        "hybrid raster: a cluster goes to compute where its screen rectangle per triangle is at most "
                        "this many pixels")
@@ -142,6 +146,10 @@ int main(int argc, char** argv) {
                                   fmt::join(vb::rasterNames(), "|")))
         ->delimiter(',')
         ->check(CLI::IsMember(vb::rasterNames()))
+        ->capture_default_str();
+    bench->add_option("--triangle-culling", bo.triangleCulling,
+                      "occlusion culling also culls triangle by triangle within the clusters it keeps: on|off")
+        ->check(CLI::IsMember({"on", "off"}))
         ->capture_default_str();
     bench->add_option("--compute-raster-area", bo.computeRasterArea,
                       "hybrid raster: largest screen rectangle per triangle (pixels) a cluster goes to compute with")

@@ -36,6 +36,8 @@ enum class Raster {
 };
 // Raster::Hybrid's default threshold, chosen by the bench's triangle-size sweep (docs/bench.md).
 inline constexpr float kDefaultComputeRasterArea = 4.0f;
+// FrameSettings::triangleCulling's default, chosen by measurement (docs/bench.md).
+inline constexpr bool kDefaultTriangleCulling = false;
 const std::vector<std::string>& rasterNames();
 std::string rasterName(Raster r);
 Raster parseRaster(const std::string& name);  // throws vb::Error listing the names

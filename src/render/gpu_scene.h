@@ -56,6 +56,9 @@ struct FrameSettings {
     // Raster::Hybrid: a cluster goes to compute where its screen rectangle
     // per triangle is at most this many pixels.
     float computeRasterArea = kDefaultComputeRasterArea;
+    // Occlusion culling also culls triangle by triangle within the clusters
+    // it keeps (triangle_cull.comp.glsl).
+    bool triangleCulling = kDefaultTriangleCulling;
 };
 // Throws vb::Error (exit 2) naming the problem when the scene has patches and
 // the device lacks tessellation shaders, or a level exceeds its maximum.

@@ -105,13 +105,29 @@ void main() {
     // Not behind it as a whole: the late triangle step tests its triangles,
     // draws those found visible that the early phase did not draw, and
     // keeps which are visible (triangle_cull.comp.glsl).
-    if ((v & kSlotDrawnEarly) == 0u && computeRaster(s, c, rect)) visible[slot] = v | kSlotComputeLate;
-    triangleList[p.slotCount + atomicAdd(stats.listedClusters[1], 1u)] = slot;
+    if (p.triangles != 0u) {
+        if ((v & kSlotDrawnEarly) == 0u && computeRaster(s, c, rect)) visible[slot] = v | kSlotComputeLate;
+        triangleList[p.slotCount + atomicAdd(stats.listedClusters[1], 1u)] = slot;
+        return;
+    }
+    // Without the triangle steps: the cluster is visible, all its triangles.
+    history[slot] = allTriangles(c);
+    if ((v & kSlotDrawnEarly) != 0u) return;  // drawn and counted
+    bool compute = computeRaster(s, c, rect);
+    if (compute) addToComputeList(slot, 1u, c);
+    visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
+    atomicMax(stats.lateRankBound, p.slotCount - s.rank);
+    atomicAdd(stats.drawnClusters, 1u);
+    atomicAdd(stats.drawnTriangles, c.triangleCount);
+    atomicAdd(stats.lateClusters, 1u);
+    atomicAdd(stats.lateTriangles, c.triangleCount);
 #else
     // The frustum phase draws all in view, the early phase those with a
-    // triangle visible the frame before: only those triangles, unless the
-    // compute rasterizer draws the cluster (all of its triangles).
+    // triangle visible the frame before: with the triangle steps only those
+    // triangles (the early triangle step), unless the compute rasterizer
+    // draws the cluster (all of its triangles).
     uint triangles = p.phase == kCullPhaseFrustum ? allTriangles(c) : history[slot] & allTriangles(c);
+    if (p.triangles == 0u && triangles != 0u) triangles = allTriangles(c);
     bool drawn = inView && triangles != 0u;
     bool compute = false;
     if (drawn && p.raster != 0u) compute = computeRaster(s, c, screenRect(boxCentre, boxAxes));
@@ -119,7 +135,7 @@ void main() {
         addToComputeList(slot, 0u, c);
         triangles = allTriangles(c);
     }
-    if (drawn && !compute && p.phase == kCullPhaseEarly)
+    if (drawn && !compute && p.phase == kCullPhaseEarly && p.triangles != 0u)
         triangleList[atomicAdd(stats.listedClusters[0], 1u)] = slot;
     visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u);
     atomicAdd(stats.clusters, 1u);

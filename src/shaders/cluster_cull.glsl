@@ -111,5 +111,6 @@ float pyramidDepth(ivec2 a, ivec2 b) {
         for (int x = ta.x; x <= tb.x; ++x) d = max(d, pyramid[base + uint(y) * w + uint(x)]);
     return d;
 }
+
 #endif
 #endif

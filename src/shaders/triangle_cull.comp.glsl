@@ -24,25 +24,30 @@
 // the late draws and the forward colour pass's draws of both phases read.
 // The same argument as for clusters keeps every visible triangle.
 //
-// One workgroup per cluster of the phase's list, one invocation per triangle.
+// One invocation per cluster of the phase's list, walking its triangles: a
+// CPU device runs an invocation per SIMD lane, and a workgroup per cluster
+// would load the cluster's records once per triangle and wait at barriers
+// (measured: 8x slower on lavapipe); a GPU has enough clusters in view to
+// stay busy.
 #include "cluster_cull.glsl"
 #include "fragments/vertex.glsl"
 
-layout(local_size_x = kClusterTriangles) in;
+layout(local_size_x = kClusterCullGroup) in;
 layout(set = kSetPass, binding = kBindClusterIndices, scalar) buffer Culled { uint culled[]; };
 layout(set = kSetPass, binding = kBindClusterMasks, scalar) buffer Masks { uint masks[]; };
 
-shared uint seenMask;
-
-// Writes triangle t of the slot's region: its indices if bit t of `keep`,
+// Writes the slot's region: triangle t's indices where bit t of `keep`,
 // else degenerate on the cluster's first vertex (one vertex to shade).
-void writeTriangle(ClusterSlot s, Cluster c, GpuInstance inst, uint t, uint keep) {
-    uint src = inst.indexBase + 3u * (c.firstTriangle + t), dst = s.indexBase + 3u * t;
-    if (((keep >> t) & 1u) != 0u) {
-        for (uint k = 0u; k < 3u; ++k) culled[dst + k] = sceneIndex(src + k);
-    } else {
-        uint a = sceneIndex(inst.indexBase + 3u * c.firstTriangle);
-        for (uint k = 0u; k < 3u; ++k) culled[dst + k] = a;
+// The region outlives the frame, and its mask says what it holds: a
+// cluster whose triangles stay the same is not written again.
+void writeTriangles(uint slot, ClusterSlot s, Cluster c, GpuInstance inst, uint keep) {
+    if (masks[slot] == keep) return;
+    masks[slot] = keep;
+    uint src = inst.indexBase + 3u * c.firstTriangle;
+    uint first = sceneIndex(src);
+    for (uint t = 0u; t < c.triangleCount; ++t) {
+        bool kept = ((keep >> t) & 1u) != 0u;
+        for (uint k = 0u; k < 3u; ++k) culled[s.indexBase + 3u * t + k] = kept ? sceneIndex(src + 3u * t + k) : first;
     }
 }
 
@@ -90,8 +95,7 @@ bool mayBeSeen(Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
 void main() {
     const uint phase = LATE != 0 ? 1u : 0u;
     uint count = stats.listedClusters[phase];
-    uint t = gl_LocalInvocationID.x;
-    for (uint k = gl_WorkGroupID.x; k < count; k += gl_NumWorkGroups.x) {
+    for (uint k = gl_GlobalInvocationID.x; k < count; k += gl_NumWorkGroups.x * gl_WorkGroupSize.x) {
         uint slot = triangleList[phase * p.slotCount + k];
         ClusterSlot s = slots[slot];
         Cluster c = clusters[s.cluster];
@@ -99,46 +103,42 @@ void main() {
         uint all = allTriangles(c);
 #if !LATE
         uint keep = history[slot] & all;
-        if (t < c.triangleCount) writeTriangle(s, c, inst, t, keep);
-        if (t == 0u) masks[slot] = keep;
+        writeTriangles(slot, s, c, inst, keep);
 #else
-        if (t == 0u) seenMask = 0u;
-        barrier();
-        if (t < c.triangleCount && mayBeSeen(c, inst, materials[inst.material], t)) atomicOr(seenMask, 1u << t);
-        barrier();
-        uint seen = seenMask;
+        GpuMaterial mat = materials[inst.material];
         uint v = visible[slot];
+        uint seen = 0u;
+        for (uint t = 0u; t < c.triangleCount; ++t)
+            if (mayBeSeen(c, inst, mat, t)) seen |= 1u << t;
         // What the early phase drew: the compute rasterizer draws whole clusters.
         uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
         uint fresh = seen & ~early;
-        barrier();  // every invocation has read the history before it is replaced
-        bool compute = early == 0u && (v & kSlotComputeLate) != 0u;
-        if (fresh != 0u && !compute && t < c.triangleCount) writeTriangle(s, c, inst, t, early | seen);
-        if (t == 0u) {
-            history[slot] = seen;
-            if (fresh == 0u) {
-                if (early == 0u) {  // behind the pyramid triangle by triangle
-                    atomicAdd(stats.occlusionClusters, 1u);
-                    atomicAdd(stats.occlusionTriangles, c.triangleCount);
-                }
-            } else {
-                if (compute) addToComputeList(slot, 1u, c);
-                visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
-                masks[slot] = compute ? all : early | seen;
-                atomicMax(stats.lateRankBound, p.slotCount - s.rank);
-                uint n = uint(bitCount(fresh));
-                if (early == 0u) {
-                    atomicAdd(stats.drawnClusters, 1u);
-                    atomicAdd(stats.drawnTriangles, compute ? c.triangleCount : n);
-                    if (!compute && c.triangleCount > n) atomicAdd(stats.hiddenTriangles, c.triangleCount - n);
-                } else {  // the early phase counted it, and its other triangles as hidden
-                    atomicAdd(stats.drawnTriangles, n);
-                    atomicAdd(stats.hiddenTriangles, uint(-int(n)));
-                }
-                atomicAdd(stats.lateClusters, 1u);
-                atomicAdd(stats.lateTriangles, compute ? c.triangleCount : n);
+        history[slot] = seen;
+        if (fresh == 0u) {
+            if (early == 0u) {  // behind the pyramid triangle by triangle
+                atomicAdd(stats.occlusionClusters, 1u);
+                atomicAdd(stats.occlusionTriangles, c.triangleCount);
             }
+            continue;
         }
+        bool compute = early == 0u && (v & kSlotComputeLate) != 0u;
+        if (compute) {
+            addToComputeList(slot, 1u, c);
+        } else {
+            writeTriangles(slot, s, c, inst, early | seen);
+        }
+        visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
+        atomicMax(stats.lateRankBound, p.slotCount - s.rank);
+        uint n = compute ? c.triangleCount : uint(bitCount(fresh));
+        if (early == 0u) {
+            atomicAdd(stats.drawnClusters, 1u);
+            if (c.triangleCount > n) atomicAdd(stats.hiddenTriangles, c.triangleCount - n);
+        } else {  // the early phase counted it, and its other triangles as hidden
+            atomicAdd(stats.hiddenTriangles, uint(-int(n)));
+        }
+        atomicAdd(stats.drawnTriangles, n);
+        atomicAdd(stats.lateClusters, 1u);
+        atomicAdd(stats.lateTriangles, n);
 #endif
     }
 }

@@ -83,13 +83,15 @@ TEST_P(ComputeRasterTest, IdsEqualTheHardwareRasterizers) {
     VB_REQUIRE_SAMPLES(c.samples);
     const Scene& scene = paperScene(c.scene);
     GpuScene gs(gpu(), scene);
-    for (Culling culling : {Culling::Frustum, Culling::Occlusion})
+    // Occlusion culling also with the triangle steps, whose late step hands clusters to the compute rasterizer.
+    for (auto [culling, triangles] : {std::pair{Culling::Frustum, false}, {Culling::Occlusion, false}, {Culling::Occlusion, true}})
         for (Raster raster : {Raster::Compute, Raster::Hybrid}) {
             FrameSettings s = smallFrame(scene, c.samples);
             s.culling = culling;
+            s.triangleCulling = triangles;
             vbgl::CullStats st{};
             const Differences d = compareRasters(scene, gs, s, raster, culling == Culling::Occlusion ? 3 : 1, &st);
-            const std::string what = cullingName(culling) + " " + rasterName(raster);
+            const std::string what = cullingName(culling) + (triangles ? " (triangles)" : "") + " " + rasterName(raster);
             std::printf("[compute raster] %s %u spp %s: %u of %u drawn clusters in compute (%u triangles); %llu of %llu "
                         "samples differ (%.4f%%): %llu on a shared edge, %llu where two surfaces meet (%llu depth ties)\n",
                         c.scene.c_str(), c.samples, what.c_str(), st.computeClusters, st.drawnClusters,

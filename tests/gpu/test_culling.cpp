@@ -78,10 +78,13 @@ TEST_P(CullingTest, NeverRemovesAVisibleTriangle) {
     if (c.scene == "tessellated" && !gpu().info().tessellation) GTEST_SKIP() << "no tessellation";
     const Scene& scene = paperScene(c.scene);
     GpuScene gs(gpu(), scene);
-    for (Culling mode : {Culling::Frustum, Culling::Occlusion}) {
-        const std::string m = cullingName(mode);
+    uint32_t clusterDrawn = 0;  // occlusion culling's drawn triangles without the triangle steps
+    for (auto [mode, triangles] : {std::pair{Culling::Frustum, false}, {Culling::Occlusion, false}, {Culling::Occlusion, true}}) {
+        const std::string m = cullingName(mode) + (triangles ? " with triangle culling" : "");
         vbgl::CullStats st{};
-        EXPECT_EQ(differingSamples(gs, smallFrame(scene, c.samples), mode, &st), 0u) << c.scene << " " << m;
+        FrameSettings s = smallFrame(scene, c.samples);
+        s.triangleCulling = triangles;
+        EXPECT_EQ(differingSamples(gs, s, mode, &st), 0u) << c.scene << " " << m;
         // Every slot counted once, as culled by one test or drawn.
         EXPECT_EQ(st.clusters, gs.slotCount()) << m;
         EXPECT_EQ(st.frustumClusters + st.coneClusters + st.occlusionClusters + st.drawnClusters, st.clusters) << m;
@@ -94,11 +97,16 @@ TEST_P(CullingTest, NeverRemovesAVisibleTriangle) {
                     st.frustumTriangles, st.coneClusters, st.coneTriangles, st.occlusionClusters, st.occlusionTriangles,
                     st.drawnClusters, st.drawnTriangles, st.lateClusters, st.hiddenTriangles);
         if (mode == Culling::Frustum) EXPECT_EQ(st.occlusionClusters + st.lateClusters + st.hiddenTriangles, 0u);
+        if (!triangles) EXPECT_EQ(st.hiddenTriangles, 0u) << m;
+        if (mode == Culling::Occlusion && !triangles) clusterDrawn = st.drawnTriangles;
         // The procedural scenes' materials are double-sided: no cone test there.
         if (c.scene == "warehouse" || c.scene == "ecosystem") {
             EXPECT_GT(st.frustumClusters, 0u) << c.scene;
             // The third frame's early phase drew what the second saw: the rest is hidden (the camera stands still).
             if (mode == Culling::Occlusion) EXPECT_GT(st.occlusionClusters, st.clusters / 20) << c.scene;
+            // The triangle steps leave out hidden triangles of the clusters they draw.
+            if (triangles) EXPECT_LT(st.drawnTriangles, clusterDrawn * 9 / 10) << c.scene;
+            if (triangles) EXPECT_GT(st.hiddenTriangles, 0u) << c.scene;
         }
     }
 }
@@ -119,8 +127,8 @@ TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
     for (const char* name : {"warehouse", "ecosystem"}) {
         const Scene& scene = paperScene(name);
         GpuScene gs(gpu(), scene);
-        std::map<std::pair<uint32_t, Culling>, std::unique_ptr<Renderer>> renderers;
-        uint64_t occluded = 0, late = 0, repeated = 0;
+        std::map<std::pair<uint32_t, int>, std::unique_ptr<Renderer>> renderers;
+        uint64_t occluded = 0, late = 0, repeated = 0, hidden = 0, lateTriangles = 0;
         for (int frame = 0; frame < kFrames; ++frame) {
             FrameSettings s = smallFrame(scene, frame % 2 ? 4 : 1, 160, 90);
             if (s.samples > 1 && !gpu().info().supportsSamples(s.samples)) s.samples = 1;
@@ -130,29 +138,36 @@ TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
             s.camera.position += 0.5f * t * dir;
             s.camera.target = s.camera.position + glm::vec3(turn * glm::vec4(dir, 0.0f));
             s.time = 0.7f * float(frame);
-            FrameReadback frames[3];
-            for (Culling mode : {Culling::Off, Culling::Frustum, Culling::Occlusion}) {
-                auto& r = renderers[{s.samples, mode}];
-                if (!r) s.culling = mode, r = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+            // Off, frustum, occlusion, and occlusion with the triangle steps.
+            FrameReadback frames[4];
+            for (int k = 0; k < 4; ++k) {
+                const Culling mode = k == 3 ? Culling::Occlusion : Culling(k);
+                auto& r = renderers[{s.samples, k}];
+                if (!r) s.culling = mode, s.triangleCulling = k == 3, r = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
                 r->setView(s.camera, s.time);
                 r->render();
-                frames[int(mode)] = readFrame(gpu(), *r);
+                frames[k] = readFrame(gpu(), *r);
                 if (mode == Culling::Occlusion) {
                     const auto st = readBufferAs<vbgl::CullStats>(gpu(), *r->cullStats()).at(0);
                     occluded += st.occlusionClusters, late += st.lateClusters, repeated += st.redrawnClusters;
+                    if (k == 3) hidden += st.hiddenTriangles, lateTriangles += st.lateTriangles;
                 }
             }
             EXPECT_GT(frames[0].coveredPixels(), 0u) << name << " frame " << frame;
             EXPECT_EQ(differing(frames[0], frames[1]), 0u) << name << " frustum, frame " << frame;
             EXPECT_EQ(differing(frames[0], frames[2]), 0u) << name << " occlusion, frame " << frame;
+            EXPECT_EQ(differing(frames[0], frames[3]), 0u) << name << " occlusion with triangle culling, frame " << frame;
         }
         // The path culls by occlusion and finds newly visible clusters late
         // (and repeats early ones after them: without that, a warehouse
         // sample two boxes share the depth of goes to the wrong one).
         std::printf("[culling] %s path: %llu clusters occlusion-culled, %llu drawn late, %llu repeated late\n", name,
                     (unsigned long long)occluded, (unsigned long long)late, (unsigned long long)repeated);
+        std::printf("[culling] %s path with triangle culling: %llu triangles hidden in drawn clusters, %llu drawn late\n",
+                    name, (unsigned long long)hidden, (unsigned long long)lateTriangles);
         EXPECT_GT(occluded, 0u) << name;
         EXPECT_GT(late, 0u) << name;
+        EXPECT_GT(hidden, 0u) << name;
     }
 }
 
@@ -171,6 +186,9 @@ TEST_F(GpuTest, CullingDrawsAnInstanceOfManySlots) {
     ASSERT_GT(gs.spanCount(), 64u);
     for (Culling mode : {Culling::Frustum, Culling::Occlusion})
         EXPECT_EQ(differingSamples(gs, smallFrame(scene, 1), mode), 0u) << cullingName(mode);
+    FrameSettings s = smallFrame(scene, 1);
+    s.triangleCulling = true;
+    EXPECT_EQ(differingSamples(gs, s, Culling::Occlusion), 0u) << "occlusion with triangle culling";
 }
 
 TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
@@ -217,14 +235,20 @@ TEST_F(GpuTest, CulledPicturesEqualUnculledInEveryPipeline) {
             s.culling = Culling::Frustum;
             PipelineImage on = renderWith(k, gs, s);
             EXPECT_TRUE(off.image.pixels == on.image.pixels) << name << " " << pipelineName(k);
-            // Occlusion: each frame of a renderer, both phases (the G-buffer's and the prepass's) in the last.
+            // Occlusion: each frame of a renderer, both phases (the G-buffer's and the prepass's) in the last;
+            // with the triangle steps, forward's colour pass draws both phases' triangles from the culled indices.
             s.culling = Culling::Occlusion;
-            auto r = makeRenderer(k, gpu(), gs, s);
-            for (int f = 0; f < kOcclusionFrames; ++f) {
-                r->render();
-                EXPECT_TRUE(readColorRGBA8(gpu(), r->color()) == off.image.pixels)
-                    << name << " " << pipelineName(k) << " occlusion, frame " << f;
+            for (bool triangles : {false, true}) {
+                s.triangleCulling = triangles;
+                auto r = makeRenderer(k, gpu(), gs, s);
+                for (int f = 0; f < kOcclusionFrames; ++f) {
+                    r->render();
+                    EXPECT_TRUE(readColorRGBA8(gpu(), r->color()) == off.image.pixels)
+                        << name << " " << pipelineName(k) << " occlusion" << (triangles ? " with triangle culling" : "")
+                        << ", frame " << f;
+                }
             }
+            s.triangleCulling = false;
         }
         for (Culling mode : {Culling::Frustum, Culling::Occlusion}) {
             s.culling = mode;
@@ -246,6 +270,9 @@ TEST_F(GpuTest, CullingKeepsEveryIdOfTheSceneFiles) {
             for (Culling mode : {Culling::Frustum, Culling::Occlusion})
                 EXPECT_EQ(differingSamples(scene, smallFrame(scene, spp), mode), 0u)
                     << f << ", " << spp << " spp, " << cullingName(mode);
+            FrameSettings s = smallFrame(scene, spp);
+            s.triangleCulling = true;
+            EXPECT_EQ(differingSamples(scene, s, Culling::Occlusion), 0u) << f << ", " << spp << " spp, triangle culling";
         }
     }
 }

@@ -24,17 +24,17 @@ void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phas
     g.createBuffer(counts, spans * sizeof(uint32_t));
     const size_t k = runSteps_.size();
     runSteps_.push_back({phase, mask});
-    const bool occlusion = settings_.culling == Culling::Occlusion;
+    const bool culled = triangleSteps();
     std::vector<Access> accesses = {{res::kClusterVisible, Use::StorageRead},
                                     {draws, Use::StorageWrite},
                                     {counts, Use::StorageWrite},
                                     {res::kCullStats, Use::StorageReadWrite}};
-    if (occlusion) accesses.push_back({res::kClusterMasks, Use::StorageRead});
+    if (culled) accesses.push_back({res::kClusterMasks, Use::StorageRead});
     g.addStep({name, StepKind::Compute, accesses, {"culling"},
-               [this, k, occlusion](VkCommandBuffer cmd) {
+               [this, k, culled](VkCommandBuffer cmd) {
                    const uint32_t push[5] = {scene_.spanCount(), runSteps_[k].mask,
                                              runSteps_[k].phase == ClusterPhase::Late ? 1u : 0u, scene_.slotCount(),
-                                             occlusion ? 1u : 0u};
+                                             culled ? 1u : 0u};
                    bindSets(cmd, runs_, {scene_.sceneSet(), runSteps_[k].set});
                    pushConstants(cmd, runs_, push);
                    vkCmdDispatch(cmd, (push[0] + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
@@ -76,6 +76,8 @@ void ClusterCullPass::declare(FrameGraph& g) {
                            historyCleared_ = true;
                        }});
             cull.push_back({res::kClusterHistory, Use::StorageRead});
+        }
+        if (triangleSteps()) {
             // The triangle steps' buffers; the culled index buffer is bound whole as storage.
             const uint64_t indexBytes = std::max<uint64_t>(scene_.culledIndexCount(), 1) * sizeof(uint32_t);
             if (indexBytes > ctx_.info().maxStorageBufferRange)
@@ -85,14 +87,21 @@ void ClusterCullPass::declare(FrameGraph& g) {
             g.createBuffer(res::kCulledIndices, indexBytes);
             g.createBuffer(res::kClusterMasks, slots * sizeof(uint32_t));
             g.createBuffer(res::kTriangleCullList, 2 * slots * sizeof(uint32_t));
+            // No culled index is written before a renderer's first frame; later frames keep what the steps wrote.
+            g.addStep({"culled index masks clear", StepKind::Transfer, {{res::kClusterMasks, Use::TransferDst}},
+                       {"culling"}, [this, &g](VkCommandBuffer cmd) {
+                           if (masksCleared_) return;
+                           vkCmdFillBuffer(cmd, g.buffer(res::kClusterMasks).handle(), 0, VK_WHOLE_SIZE, 0);
+                           masksCleared_ = true;
+                       }});
             cull.push_back({res::kTriangleCullList, Use::StorageWrite});
         }
     } else {
         cull = {{res::kClusterVisible, Use::StorageReadWrite},
                 {res::kCullStats, Use::StorageReadWrite},
                 {res::kClusterHistory, Use::StorageReadWrite},
-                {res::kDepthPyramid, Use::StorageRead},
-                {res::kTriangleCullList, Use::StorageReadWrite}};
+                {res::kDepthPyramid, Use::StorageRead}};
+        if (triangleSteps()) cull.push_back({res::kTriangleCullList, Use::StorageReadWrite});
         if (settings_.raster != Raster::Hardware) {
             cull.push_back({res::kComputeRasterList, Use::StorageReadWrite});
             cull.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
@@ -108,7 +117,7 @@ void ClusterCullPass::declare(FrameGraph& g) {
                    pushConstants(cmd, cull_, push);
                    vkCmdDispatch(cmd, (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
                }});
-    if (occlusion) addTriangleStep(g);
+    if (triangleSteps()) addTriangleStep(g);
     if (!late) {
         addRuns(g, occlusion ? "cluster runs: early" : "cluster runs", occlusion ? ClusterPhase::Early : ClusterPhase::All,
                 vbgl::kSlotDrawnEarly);
@@ -138,14 +147,15 @@ void ClusterCullPass::addTriangleStep(FrameGraph& g) {
         accesses.push_back({res::kClusterVisible, Use::StorageRead});
         accesses.push_back({res::kClusterHistory, Use::StorageRead});
     }
-    g.addStep({late ? "triangle culling: late" : "triangle culling: early", StepKind::Compute, accesses, {"culling"},
+    g.addStep({late ? "triangle culling: late" : "triangle culling: early", StepKind::Compute, accesses, {"culling", late ? "culling: triangles late" : "culling: triangles early"},
                [this](VkCommandBuffer cmd) {
                    const uint32_t slots = scene_.slotCount();
                    if (slots == 0) return;
                    bindSets(cmd, triangles_, {scene_.sceneSet(), set_});
                    pushConstants(cmd, triangles_, cullPush());
                    // A fixed number of workgroups walk the list, whose length only the GPU knows.
-                   vkCmdDispatch(cmd, std::min({slots, vbgl::kTriangleCullGroups, ctx_.info().maxComputeWorkGroupCountX}),
+                   const uint32_t groups = (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup;
+                   vkCmdDispatch(cmd, std::min({groups, vbgl::kTriangleCullGroups, ctx_.info().maxComputeWorkGroupCountX}),
                                  1, 1);
                }});
 }
@@ -159,6 +169,7 @@ vbgl::ClusterCullPush ClusterCullPass::cullPush() const {
     push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
     push.raster = uint32_t(settings_.raster);
     push.computeArea = settings_.computeRasterArea;
+    push.triangles = triangleSteps() ? 1u : 0u;
     return push;
 }
 
@@ -202,7 +213,7 @@ void ClusterCullPass::build(const FrameGraph& g) {
     const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
     cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
     cull_.createCompute(step_ == CullStep::Late ? spv::cluster_cull_comp_late : spv::cluster_cull_comp_first);
-    if (settings_.culling == Culling::Occlusion) {
+    if (triangleSteps()) {
         triangles_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
         triangles_.createCompute(step_ == CullStep::Late ? spv::triangle_cull_comp_late : spv::triangle_cull_comp_early,
                                  SpecConstants().set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u));

@@ -46,10 +46,11 @@ private:
     void bindPassSet(DescriptorWriter& w, const FrameGraph& g, ClusterPhase phase) const;
     vbgl::ClusterCullPush cullPush() const;
     uint32_t phase() const;  // kCullPhase*
+    bool triangleSteps() const { return settings_.culling == Culling::Occlusion && settings_.triangleCulling; }
 
     CullStep step_;
     bool allDraws_;
-    bool historyCleared_ = false;
+    bool historyCleared_ = false, masksCleared_ = false;
     Pipeline cull_, runs_;  // cluster_cull.comp.glsl, cluster_runs.comp.glsl
     Pipeline triangles_;    // occlusion: triangle_cull.comp.glsl
     DescriptorPool pool_;

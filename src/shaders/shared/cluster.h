@@ -118,9 +118,9 @@ VB_CONST uint kSlotDrawnLate = 2u;
 VB_CONST uint kSlotInView = 4u;  // passed the frustum and cone tests (the late phase tests only these)
 VB_CONST uint kSlotCompute = 8u;  // drawn by the compute rasterizer, not by the raster passes' draws
 VB_CONST uint kSlotComputeLate = 16u;  // the late phase may draw it in compute (the late triangle step decides)
-// The triangle steps' workgroups, each walking the phase's list (a cluster
-// at a time, an invocation per triangle): a fixed number, as the list's
-// length is known only on the GPU and may pass maxComputeWorkGroupCount.
+// The triangle steps' workgroups at most (of kClusterCullGroup invocations,
+// an invocation per cluster), walking the phase's list: a fixed number, as
+// the list's length is known only on the GPU.
 VB_CONST uint kTriangleCullGroups = 1024u;
 
 // The culling step's phase (ClusterCullPush::phase).
@@ -136,7 +136,7 @@ struct ClusterCullPush {
     uint pyramidLevels;
     uint raster;         // vb::Raster: 0 hardware, 1 compute, 2 hybrid
     float computeArea;   // hybrid: largest screen rectangle per triangle (pixels) drawn in compute
-    uint pad0;
+    uint triangles;      // occlusion: 1 where the triangle steps run (FrameSettings::triangleCulling)
 };
 
 // The compute rasterizer (compute_raster.comp.glsl): one workgroup per
