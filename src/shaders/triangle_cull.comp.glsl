@@ -19,10 +19,13 @@
 // LATE=1, the late step: for each cluster in view not behind the depth
 // pyramid as a whole, every triangle is tested against the pyramid (with
 // the frustum), exactly as the cluster step tests a box; the visible ones
-// are the history for the next frame, and those the early phase did not
-// draw are drawn now: the region then holds both phases' triangles, which
-// the late draws and the forward colour pass's draws of both phases read.
-// The same argument as for clusters keeps every visible triangle.
+// are the history for the next frame, and where some of them the early
+// phase did not draw, the cluster is drawn late with its region holding
+// them all, which the late draws and the forward colour pass's draws of
+// both phases read. The same argument as for clusters keeps every visible
+// triangle: one the early phase drew that the test leaves out is behind
+// the final depth (by the margin, so never tied nearest) and needs no
+// second draw.
 //
 // One invocation per cluster of the phase's list, walking its triangles: a
 // CPU device runs an invocation per SIMD lane, and a workgroup per cluster
@@ -125,7 +128,7 @@ void main() {
         if (compute) {
             addToComputeList(slot, 1u, c);
         } else {
-            writeTriangles(slot, s, c, inst, early | seen);
+            writeTriangles(slot, s, c, inst, seen);
         }
         visible[slot] = v | kSlotDrawnLate | (compute ? kSlotCompute : 0u);
         atomicMax(stats.lateRankBound, p.slotCount - s.rank);

@@ -81,9 +81,9 @@ void ClusterCullPass::declare(FrameGraph& g) {
             // The triangle steps' buffers; the culled index buffer is bound whole as storage.
             const uint64_t indexBytes = std::max<uint64_t>(scene_.culledIndexCount(), 1) * sizeof(uint32_t);
             if (indexBytes > ctx_.info().maxStorageBufferRange)
-                throw Error(fmt::format("occlusion culling: the scene's culled index buffer ({} bytes) exceeds the "
-                                        "device's maxStorageBufferRange ({} bytes); use --culling frustum or off",
-                                        indexBytes, ctx_.info().maxStorageBufferRange));
+                throw Error(fmt::format("triangle culling: the culled index buffer ({} bytes) exceeds the device's "
+                                        "maxStorageBufferRange ({} bytes); makeRenderer turns triangle culling off there",
+                                        indexBytes, ctx_.info().maxStorageBufferRange), 1);
             g.createBuffer(res::kCulledIndices, indexBytes);
             g.createBuffer(res::kClusterMasks, slots * sizeof(uint32_t));
             g.createBuffer(res::kTriangleCullList, 2 * slots * sizeof(uint32_t));
