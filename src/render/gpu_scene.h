@@ -59,6 +59,8 @@ struct FrameSettings {
     // Occlusion culling also culls triangle by triangle within the clusters
     // it keeps (triangle_cull.comp.glsl).
     bool triangleCulling = kDefaultTriangleCulling;
+    // The triangle steps run: occlusion culling with triangle culling.
+    bool cullsTriangles() const { return culling == Culling::Occlusion && triangleCulling; }
 };
 // Throws vb::Error (exit 2) naming the problem when the scene has patches and
 // the device lacks tessellation shaders, or a level exceeds its maximum.

@@ -143,8 +143,7 @@ std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, Gp
     FrameSettings s = settings;
     // The triangle steps bind the culled index buffer whole: a scene past
     // maxStorageBufferRange is culled cluster by cluster only.
-    if (s.culling == Culling::Occlusion && s.triangleCulling &&
-        scene.culledIndexCount() * sizeof(uint32_t) > ctx.info().maxStorageBufferRange) {
+    if (s.cullsTriangles() && scene.culledIndexCount() * sizeof(uint32_t) > ctx.info().maxStorageBufferRange) {
         fmt::print(stderr, "note: triangle culling off: the culled index buffer ({} bytes) exceeds maxStorageBufferRange\n",
                    scene.culledIndexCount() * sizeof(uint32_t));
         s.triangleCulling = false;

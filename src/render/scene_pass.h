@@ -22,14 +22,13 @@ protected:
         auto [draws, counts] = clusterDrawNames(settings_.culling, phase);
         accesses.push_back({draws, Use::IndirectArgs});
         accesses.push_back({counts, Use::IndirectArgs});
-        if (culledIndices()) accesses.push_back({res::kCulledIndices, Use::IndexRead});
+        if (settings_.cullsTriangles()) accesses.push_back({res::kCulledIndices, Use::IndexRead});
     }
-    // Occlusion culling's triangle steps: the draws index the culled index buffer.
-    bool culledIndices() const { return settings_.culling == Culling::Occlusion && settings_.triangleCulling; }
     ClusterDraws clusterDraws(const FrameGraph& g, ClusterPhase phase) const {
         if (settings_.culling == Culling::Off) return {};
         auto [draws, counts] = clusterDrawNames(settings_.culling, phase);
-        const VkBuffer indices = culledIndices() ? g.buffer(res::kCulledIndices).handle() : VK_NULL_HANDLE;
+        // The triangle steps' draws index the culled index buffer.
+        const VkBuffer indices = settings_.cullsTriangles() ? g.buffer(res::kCulledIndices).handle() : VK_NULL_HANDLE;
         return {g.buffer(draws).handle(), g.buffer(counts).handle(), indices, phase == ClusterPhase::Late};
     }
 

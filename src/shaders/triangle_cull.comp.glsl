@@ -30,8 +30,8 @@
 // One invocation per cluster of the phase's list, walking its triangles: a
 // CPU device runs an invocation per SIMD lane, and a workgroup per cluster
 // would load the cluster's records once per triangle and wait at barriers
-// (measured: 8x slower on lavapipe); a GPU has enough clusters in view to
-// stay busy.
+// (measured on lavapipe: the late step 2.4x slower on the ecosystem); a GPU
+// has enough clusters in view to stay busy.
 #include "cluster_cull.glsl"
 #include "fragments/vertex.glsl"
 
@@ -57,8 +57,9 @@ void writeTriangles(uint slot, ClusterSlot s, Cluster c, GpuInstance inst, uint 
 #if LATE
 // Whether triangle t may own a sample: not when its three vertices lie
 // outside one clip plane, or when its nearest depth is behind the pyramid's
-// farthest over its pixels. A triangle crossing the near plane is not
-// tested. The vertices are placed as the raster passes' vertex stage
+// farthest over its pixels. A triangle with a vertex behind the eye is not
+// tested (one in front of the near plane has a negative nearest depth,
+// which no pyramid hides). The vertices are placed as the raster passes' vertex stage
 // places them (the material's vertex shader: foliage moves).
 bool mayBeSeen(Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
     uint base = inst.indexBase + 3u * (c.firstTriangle + t);
@@ -71,19 +72,16 @@ bool mayBeSeen(Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
         precise vec4 cl = frame.viewProj * vec4(world, 1.0);
         clip[k] = cl;
     }
-    // Outside the clip volume (Vulkan: -w <= x, y <= w, 0 <= z <= w): clipped away.
-    bvec3 out0 = bvec3(false), out1 = bvec3(false);
-    for (uint k = 0u; k < 3u; ++k) {
-        vec4 q = clip[k];
-        bool l = q.x < -q.w, r = q.x > q.w, b = q.y < -q.w, u = q.y > q.w, n = q.z < 0.0, f = q.z > q.w;
-        out0 = k == 0u ? bvec3(l, r, b) : bvec3(out0.x && l, out0.y && r, out0.z && b);
-        out1 = k == 0u ? bvec3(u, n, f) : bvec3(out1.x && u, out1.y && n, out1.z && f);
-    }
-    if (any(out0) || any(out1)) return false;
+    // All three outside one plane of the clip volume (Vulkan: -w <= x, y <= w, 0 <= z <= w): clipped away.
+    vec3 x = vec3(clip[0].x, clip[1].x, clip[2].x), y = vec3(clip[0].y, clip[1].y, clip[2].y);
+    vec3 z = vec3(clip[0].z, clip[1].z, clip[2].z), w = vec3(clip[0].w, clip[1].w, clip[2].w);
+    if (all(lessThan(x, -w)) || all(greaterThan(x, w)) || all(lessThan(y, -w)) || all(greaterThan(y, w)) ||
+        all(lessThan(z, vec3(0.0))) || all(greaterThan(z, w)))
+        return false;
     vec2 lo = vec2(1e30), hi = vec2(-1e30);
     float nearest = 1.0;
     for (uint k = 0u; k < 3u; ++k) {
-        if (clip[k].w <= 0.0 || clip[k].z < 0.0) return true;
+        if (clip[k].w <= 0.0) return true;
         vec3 ndc = clip[k].xyz / clip[k].w;
         lo = min(lo, ndc.xy);
         hi = max(hi, ndc.xy);

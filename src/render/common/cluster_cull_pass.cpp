@@ -24,7 +24,7 @@ void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phas
     g.createBuffer(counts, spans * sizeof(uint32_t));
     const size_t k = runSteps_.size();
     runSteps_.push_back({phase, mask});
-    const bool culled = triangleSteps();
+    const bool culled = settings_.cullsTriangles();
     std::vector<Access> accesses = {{res::kClusterVisible, Use::StorageRead},
                                     {draws, Use::StorageWrite},
                                     {counts, Use::StorageWrite},
@@ -77,7 +77,7 @@ void ClusterCullPass::declare(FrameGraph& g) {
                        }});
             cull.push_back({res::kClusterHistory, Use::StorageRead});
         }
-        if (triangleSteps()) {
+        if (settings_.cullsTriangles()) {
             // The triangle steps' buffers; the culled index buffer is bound whole as storage.
             const uint64_t indexBytes = std::max<uint64_t>(scene_.culledIndexCount(), 1) * sizeof(uint32_t);
             if (indexBytes > ctx_.info().maxStorageBufferRange)
@@ -101,7 +101,7 @@ void ClusterCullPass::declare(FrameGraph& g) {
                 {res::kCullStats, Use::StorageReadWrite},
                 {res::kClusterHistory, Use::StorageReadWrite},
                 {res::kDepthPyramid, Use::StorageRead}};
-        if (triangleSteps()) cull.push_back({res::kTriangleCullList, Use::StorageReadWrite});
+        if (settings_.cullsTriangles()) cull.push_back({res::kTriangleCullList, Use::StorageReadWrite});
         if (settings_.raster != Raster::Hardware) {
             cull.push_back({res::kComputeRasterList, Use::StorageReadWrite});
             cull.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
@@ -117,7 +117,7 @@ void ClusterCullPass::declare(FrameGraph& g) {
                    pushConstants(cmd, cull_, push);
                    vkCmdDispatch(cmd, (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup, 1, 1);
                }});
-    if (triangleSteps()) addTriangleStep(g);
+    if (settings_.cullsTriangles()) addTriangleStep(g);
     if (!late) {
         addRuns(g, occlusion ? "cluster runs: early" : "cluster runs", occlusion ? ClusterPhase::Early : ClusterPhase::All,
                 vbgl::kSlotDrawnEarly);
@@ -147,8 +147,8 @@ void ClusterCullPass::addTriangleStep(FrameGraph& g) {
         accesses.push_back({res::kClusterVisible, Use::StorageRead});
         accesses.push_back({res::kClusterHistory, Use::StorageRead});
     }
-    g.addStep({late ? "triangle culling: late" : "triangle culling: early", StepKind::Compute, accesses, {"culling", late ? "culling: triangles late" : "culling: triangles early"},
-               [this](VkCommandBuffer cmd) {
+    g.addStep({late ? "triangle culling: late" : "triangle culling: early", StepKind::Compute, accesses,
+               {"culling", late ? "culling: triangles late" : "culling: triangles early"}, [this](VkCommandBuffer cmd) {
                    const uint32_t slots = scene_.slotCount();
                    if (slots == 0) return;
                    bindSets(cmd, triangles_, {scene_.sceneSet(), set_});
@@ -169,7 +169,7 @@ vbgl::ClusterCullPush ClusterCullPass::cullPush() const {
     push.pyramidLevels = vbgl::depthPyramidLevels(push.pyramidWidth, push.pyramidHeight);
     push.raster = uint32_t(settings_.raster);
     push.computeArea = settings_.computeRasterArea;
-    push.triangles = triangleSteps() ? 1u : 0u;
+    push.triangles = settings_.cullsTriangles() ? 1u : 0u;
     return push;
 }
 
@@ -213,7 +213,7 @@ void ClusterCullPass::build(const FrameGraph& g) {
     const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
     cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
     cull_.createCompute(step_ == CullStep::Late ? spv::cluster_cull_comp_late : spv::cluster_cull_comp_first);
-    if (triangleSteps()) {
+    if (settings_.cullsTriangles()) {
         triangles_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
         triangles_.createCompute(step_ == CullStep::Late ? spv::triangle_cull_comp_late : spv::triangle_cull_comp_early,
                                  SpecConstants().set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u));

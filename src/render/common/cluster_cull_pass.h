@@ -46,7 +46,6 @@ private:
     void bindPassSet(DescriptorWriter& w, const FrameGraph& g, ClusterPhase phase) const;
     vbgl::ClusterCullPush cullPush() const;
     uint32_t phase() const;  // kCullPhase*
-    bool triangleSteps() const { return settings_.culling == Culling::Occlusion && settings_.triangleCulling; }
 
     CullStep step_;
     bool allDraws_;
