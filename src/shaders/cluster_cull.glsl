@@ -27,13 +27,14 @@ layout(push_constant, scalar) uniform Push { ClusterCullPush p; };
 // A cluster's triangles as bits (bit i: its triangle i).
 uint allTriangles(Cluster c) { return c.triangleCount >= 32u ? 0xFFFFFFFFu : (1u << c.triangleCount) - 1u; }
 
-// The pixels a..b a screen-space box lo..hi (NDC) covers, clamped to the
-// frame, with a pixel's margin each side for the rasterizer's vertex snapping.
+// The pixels a..b whose samples a screen-space box lo..hi (NDC) may cover,
+// clamped to the frame: a sample lies in [0, 1) of its pixel, and the
+// rasterizer's vertex snapping moves an edge by up to the push's margin.
 void pixelRect(vec2 lo, vec2 hi, out ivec2 a, out ivec2 b) {
     vec2 size = vec2(frame.width, frame.height);
     ivec2 last = ivec2(frame.width, frame.height) - 1;
-    a = clamp(ivec2(floor((lo * 0.5 + 0.5) * size)) - 1, ivec2(0), last);
-    b = clamp(ivec2(floor((hi * 0.5 + 0.5) * size)) + 1, ivec2(0), last);
+    a = clamp(ivec2(floor(clamp((lo * 0.5 + 0.5) * size - p.snapMargin, vec2(-1.0), size))), ivec2(0), last);
+    b = clamp(ivec2(floor(clamp((hi * 0.5 + 0.5) * size + p.snapMargin, vec2(-1.0), size))), ivec2(0), last);
 }
 
 // Where a world-space box (centre + the sum of +-axes[i]) holding the

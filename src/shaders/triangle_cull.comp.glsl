@@ -34,6 +34,7 @@
 // has enough clusters in view to stay busy.
 #include "cluster_cull.glsl"
 #include "fragments/vertex.glsl"
+#include "shared/sample_locations.h"
 
 layout(local_size_x = kClusterCullGroup) in;
 layout(set = kSetPass, binding = kBindClusterIndices, scalar) buffer Culled { uint culled[]; };
@@ -55,13 +56,58 @@ void writeTriangles(uint slot, ClusterSlot s, Cluster c, GpuInstance inst, uint 
 }
 
 #if LATE
+// Whether a triangle whose vertices land at q[0..2] (pixels; twice its
+// signed area `area`, as compute_raster.comp.glsl computes it) may cover a
+// sample the draw would write: not a back face where the draw culls them,
+// and not one whose every sample location in reach lies outside it (most
+// of a far field's grass blades: Wihlidal's small-primitive culling, with
+// the frame's real sample locations). Every bound is widened by how far the
+// rasterizer's snapping may move a vertex (m: the push's margin), so
+// whatever the snapped triangle covers, this one keeps.
+bool mayCoverSample(vec2 q[3], float area, uint flags) {
+    float m = p.snapMargin;
+    // How far snapping may change the area: a vertex's move times its opposite edge.
+    float lengths = distance(q[0], q[1]) + distance(q[1], q[2]) + distance(q[2], q[0]);
+    float areaSlack = 2.0 * m * lengths + 8.0 * m * m;
+    bool front = (flags & kSlotMirrored) != 0u ? area > 0.0 : area < 0.0;
+    if ((flags & kSlotBackfaceCull) != 0u && !front && abs(area) > areaSlack) return false;
+    vec2 lo = min(min(q[0], q[1]), q[2]) - m, hi = max(max(q[0], q[1]), q[2]) + m;
+    // Larger triangles, or sample locations the device does not say: the pyramid decides.
+    if (any(greaterThan(hi - lo, vec2(kTriangleSampleTestExtent))) || (frame.flags & kFlagStandardSamples) == 0u)
+        return true;
+    // Wound so an edge function is positive inside; where the area is within
+    // snapping of zero the winding is not known, and the box decides.
+    bool wound = abs(area) > areaSlack;
+    float sign = area < 0.0 ? -1.0 : 1.0;
+    ivec2 last = ivec2(frame.width, frame.height) - 1;
+    for (uint k = 0u; k < frame.samples; ++k) {
+        vec2 at = standardSampleLocation(frame.samples, k);
+        ivec2 a = max(ivec2(ceil(lo - at)), ivec2(0)), b = min(ivec2(floor(hi - at)), last);
+        for (int y = a.y; y <= b.y; ++y)
+            for (int x = a.x; x <= b.x; ++x) {
+                if (!wound) return true;
+                vec2 s = vec2(x, y) + at;
+                bool inside = true;
+                for (uint e = 0u; e < 3u; ++e) {
+                    vec2 u = q[e], v = q[(e + 1u) % 3u];
+                    // Edge u -> v at s, and how far snapping u and v may move it.
+                    float f = sign * ((v.x - u.x) * (s.y - u.y) - (v.y - u.y) * (s.x - u.x));
+                    inside = inside && f >= -(2.0 * m * (distance(s, u) + distance(s, v)) + 8.0 * m * m);
+                }
+                if (inside) return true;
+            }
+    }
+    return false;
+}
+
 // Whether triangle t may own a sample: not when its three vertices lie
-// outside one clip plane, or when its nearest depth is behind the pyramid's
-// farthest over its pixels. A triangle with a vertex behind the eye is not
-// tested (one in front of the near plane has a negative nearest depth,
-// which no pyramid hides). The vertices are placed as the raster passes' vertex stage
-// places them (the material's vertex shader: foliage moves).
-bool mayBeSeen(Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
+// outside one clip plane, when it covers no sample (above), or when its
+// nearest depth is behind the pyramid's farthest over its pixels. A
+// triangle with a vertex behind the eye is not tested (one in front of the
+// near plane has a negative nearest depth, which no pyramid hides). The
+// vertices are placed as the raster passes' vertex stage places them (the
+// material's vertex shader: foliage moves).
+bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
     uint base = inst.indexBase + 3u * (c.firstTriangle + t);
     mat3 linear = mat3(inst.objectToWorld);
     vec3 origin = inst.objectToWorld[3];
@@ -78,15 +124,21 @@ bool mayBeSeen(Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
     if (all(lessThan(x, -w)) || all(greaterThan(x, w)) || all(lessThan(y, -w)) || all(greaterThan(y, w)) ||
         all(lessThan(z, vec3(0.0))) || all(greaterThan(z, w)))
         return false;
+    if (any(lessThanEqual(w, vec3(0.0)))) return true;
+    vec2 size = vec2(frame.width, frame.height);
+    vec2 q[3];
     vec2 lo = vec2(1e30), hi = vec2(-1e30);
     float nearest = 1.0;
     for (uint k = 0u; k < 3u; ++k) {
-        if (clip[k].w <= 0.0) return true;
         vec3 ndc = clip[k].xyz / clip[k].w;
+        // The viewport transform of the draws (the whole frame).
+        q[k] = ndc.xy * (0.5 * size) + 0.5 * size;
         lo = min(lo, ndc.xy);
         hi = max(hi, ndc.xy);
         nearest = min(nearest, ndc.z);
     }
+    vec2 d1 = q[1] - q[0], d2 = q[2] - q[0];
+    if (!mayCoverSample(q, d1.x * d2.y - d1.y * d2.x, s.flags)) return false;
     ivec2 a, b;
     pixelRect(lo, hi, a, b);
     return nearest <= pyramidDepth(a, b) + kDepthMargin;
@@ -110,7 +162,7 @@ void main() {
         uint v = visible[slot];
         uint seen = 0u;
         for (uint t = 0u; t < c.triangleCount; ++t)
-            if (mayBeSeen(c, inst, mat, t)) seen |= 1u << t;
+            if (mayBeSeen(s, c, inst, mat, t)) seen |= 1u << t;
         // What the early phase drew: the compute rasterizer draws whole clusters.
         uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
         uint fresh = seen & ~early;

@@ -1,5 +1,8 @@
 #include "render/common/cluster_cull_pass.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -170,6 +173,7 @@ vbgl::ClusterCullPush ClusterCullPass::cullPush() const {
     push.raster = uint32_t(settings_.raster);
     push.computeArea = settings_.computeRasterArea;
     push.triangles = settings_.cullsTriangles() ? 1u : 0u;
+    push.snapMargin = std::ldexp(1.0f, 1 - int(std::max(ctx_.info().subPixelPrecisionBits, 1u)));
     return push;
 }
 

@@ -137,6 +137,9 @@ struct ClusterCullPush {
     uint raster;         // vb::Raster: 0 hardware, 1 compute, 2 hybrid
     float computeArea;   // hybrid: largest screen rectangle per triangle (pixels) drawn in compute
     uint triangles;      // occlusion: 1 where the triangle steps run (FrameSettings::triangleCulling)
+    // How far (pixels) a vertex the rasterizer snaps may land from where the
+    // culling steps place it: two steps of the device's subpixel grid.
+    float snapMargin;
 };
 
 // The compute rasterizer (compute_raster.comp.glsl): one workgroup per
@@ -144,6 +147,10 @@ struct ClusterCullPush {
 // rectangle at most this many pixels each way, so its triangles' edge
 // functions fit 32-bit integers at 8 subpixel bits.
 VB_CONST uint kComputeRasterMaxExtent = 64u;
+// The late triangle step tests a triangle's samples one by one where its
+// box spans at most this many pixels each way (triangle_cull.comp.glsl);
+// a larger one, which almost always covers one, goes to the pyramid.
+VB_CONST float kTriangleSampleTestExtent = 2.0f;
 VB_CONST uint kComputeRasterGroup = kClusterTriangles;  // an invocation per triangle
 // "compute raster arguments": a VkDispatchIndirectCommand per phase (early
 // or frustum, late), kComputeRasterArgsStride uints apart; x counts the
