@@ -37,6 +37,8 @@
 #include "shared/sample_locations.h"
 
 layout(local_size_x = kClusterCullGroup) in;
+// The late step's samples per pixel: its loops over a pixel's samples unroll.
+layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
 layout(set = kSetPass, binding = kBindClusterIndices, scalar) buffer Culled { uint culled[]; };
 layout(set = kSetPass, binding = kBindClusterMasks, scalar) buffer Masks { uint masks[]; };
 
@@ -56,58 +58,81 @@ void writeTriangles(uint slot, ClusterSlot s, Cluster c, GpuInstance inst, uint 
 }
 
 #if LATE
+// What a triangle's samples say (sampleTest).
+const uint kSamplesHidden = 0u;    // none it may cover can show it: not drawn
+const uint kSamplesSeen = 1u;      // one it may cover may show it
+const uint kSamplesUntested = 2u;  // too large to test pixel by pixel: the pyramid decides
+
 // Whether a triangle whose vertices land at q[0..2] (pixels; twice its
-// signed area `area`, as compute_raster.comp.glsl computes it) may cover a
-// sample the draw would write: not a back face where the draw culls them,
-// and not one whose every sample location in reach lies outside it (most
-// of a far field's grass blades: Wihlidal's small-primitive culling, with
-// the frame's real sample locations). Every bound is widened by how far the
-// rasterizer's snapping may move a vertex (m: the push's margin), so
-// whatever the snapped triangle covers, this one keeps.
-bool mayCoverSample(vec2 q[3], float area, uint flags) {
+// signed area `area`, as compute_raster.comp.glsl computes it) may own a
+// sample: not a back face where the draw culls them; and for a small one,
+// not where every pixel whose samples it may cover has them all nearer
+// than its nearest depth (the pyramid's pixels: the early phase's depth,
+// which the late phase only brings nearer), or where it covers none of
+// the frame's sample locations (most of a far field's grass blades:
+// Wihlidal's small-primitive culling). A pixel counts where the triangle
+// reaches the box of its sample locations (atLo..atHi within the pixel).
+// Every bound is widened by how far the rasterizer's snapping may move a
+// vertex (m: the push's margin), so whatever the snapped triangle owns,
+// this one keeps.
+uint sampleTest(vec2 q[3], float area, float nearest, uint flags, vec2 atLo, vec2 atHi, uint pixels) {
     float m = p.snapMargin;
     // How far snapping may change the area: a vertex's move times its opposite edge.
     float lengths = distance(q[0], q[1]) + distance(q[1], q[2]) + distance(q[2], q[0]);
     float areaSlack = 2.0 * m * lengths + 8.0 * m * m;
     bool front = (flags & kSlotMirrored) != 0u ? area > 0.0 : area < 0.0;
-    if ((flags & kSlotBackfaceCull) != 0u && !front && abs(area) > areaSlack) return false;
+    if ((flags & kSlotBackfaceCull) != 0u && !front && abs(area) > areaSlack) return kSamplesHidden;
     vec2 lo = min(min(q[0], q[1]), q[2]) - m, hi = max(max(q[0], q[1]), q[2]) + m;
-    // Larger triangles, or sample locations the device does not say: the pyramid decides.
-    if (any(greaterThan(hi - lo, vec2(kTriangleSampleTestExtent))) || (frame.flags & kFlagStandardSamples) == 0u)
-        return true;
-    // Wound so an edge function is positive inside; where the area is within
+    if (any(greaterThan(hi - lo, vec2(kTriangleSampleTestExtent)))) return kSamplesUntested;
+    bool standard = (frame.flags & kFlagStandardSamples) != 0u;
+    // The edge functions, positive inside, relative to lo (small numbers,
+    // exact enough): e(s) = nx s.x + ny s.y + c. Where the area is within
     // snapping of zero the winding is not known, and the box decides.
     bool wound = abs(area) > areaSlack;
     float sign = area < 0.0 ? -1.0 : 1.0;
-    ivec2 last = ivec2(frame.width, frame.height) - 1;
-    for (uint k = 0u; k < frame.samples; ++k) {
-        vec2 at = standardSampleLocation(frame.samples, k);
-        ivec2 a = max(ivec2(ceil(lo - at)), ivec2(0)), b = min(ivec2(floor(hi - at)), last);
-        for (int y = a.y; y <= b.y; ++y)
-            for (int x = a.x; x <= b.x; ++x) {
-                if (!wound) return true;
-                vec2 s = vec2(x, y) + at;
-                bool inside = true;
-                for (uint e = 0u; e < 3u; ++e) {
-                    vec2 u = q[e], v = q[(e + 1u) % 3u];
-                    // Edge u -> v at s, and how far snapping u and v may move it.
-                    float f = sign * ((v.x - u.x) * (s.y - u.y) - (v.y - u.y) * (s.x - u.x));
-                    inside = inside && f >= -(2.0 * m * (distance(s, u) + distance(s, v)) + 8.0 * m * m);
-                }
-                if (inside) return true;
-            }
+    vec3 nx, ny, c;
+    for (uint e = 0u; e < 3u; ++e) {
+        vec2 u = q[e] - lo, v = q[(e + 1u) % 3u] - lo;
+        nx[e] = -sign * (v.y - u.y);
+        ny[e] = sign * (v.x - u.x);
+        c[e] = -(nx[e] * u.x + ny[e] * u.y);
     }
-    return false;
+    // Moving its vertices u, v by d moves the edge function at s by up to
+    // |d| (|s - u| + |s - v|) + |d|^2; s lies in the box grown by the span
+    // of the sample locations, and snapping moves a vertex by at most
+    // m / 4 each way, so 2m times the grown box's diagonal is ample.
+    float slack = 2.0 * m * (length(hi - lo) + 2.0 * length(atHi - atLo)) + 8.0 * m * m;
+    // Per edge, the corner of a pixel's sample box where its function is largest.
+    vec3 cornerX = mix(vec3(atLo.x), vec3(atHi.x), greaterThan(nx, vec3(0.0)));
+    vec3 cornerY = mix(vec3(atLo.y), vec3(atHi.y), greaterThan(ny, vec3(0.0)));
+    ivec2 a = max(ivec2(ceil(lo - atHi)), ivec2(0));
+    ivec2 b = min(ivec2(floor(hi - atLo)), ivec2(frame.width, frame.height) - 1);
+    for (int y = a.y; y <= b.y; ++y)
+        for (int x = a.x; x <= b.x; ++x) {
+            vec2 o = vec2(x, y) - lo;
+            vec3 f = nx * (o.x + cornerX) + ny * (o.y + cornerY) + c;
+            if (wound && any(lessThan(f, vec3(-slack)))) continue;
+            // Then the pixel's samples one by one (where the device says where they are).
+            uint first = pixels + (uint(y) * frame.width + uint(x)) * SAMPLES;
+            for (uint k = 0u; k < SAMPLES; ++k) {
+                vec2 at = standard ? standardSampleLocation(SAMPLES, k) : vec2(0.5);
+                f = nx * (o.x + at.x) + ny * (o.y + at.y) + c;
+                if ((!standard || !wound || all(greaterThanEqual(f, vec3(-slack)))) &&
+                    nearest <= pyramid[first + k] + kDepthMargin)
+                    return kSamplesSeen;
+            }
+        }
+    return kSamplesHidden;
 }
 
 // Whether triangle t may own a sample: not when its three vertices lie
-// outside one clip plane, when it covers no sample (above), or when its
+// outside one clip plane, when its samples say so (above), or when its
 // nearest depth is behind the pyramid's farthest over its pixels. A
 // triangle with a vertex behind the eye is not tested (one in front of the
 // near plane has a negative nearest depth, which no pyramid hides). The
 // vertices are placed as the raster passes' vertex stage places them (the
 // material's vertex shader: foliage moves).
-bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint t) {
+bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint t, vec2 atLo, vec2 atHi, uint pixels) {
     uint base = inst.indexBase + 3u * (c.firstTriangle + t);
     mat3 linear = mat3(inst.objectToWorld);
     vec3 origin = inst.objectToWorld[3];
@@ -138,7 +163,8 @@ bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint
         nearest = min(nearest, ndc.z);
     }
     vec2 d1 = q[1] - q[0], d2 = q[2] - q[0];
-    if (!mayCoverSample(q, d1.x * d2.y - d1.y * d2.x, s.flags)) return false;
+    uint samples = sampleTest(q, d1.x * d2.y - d1.y * d2.x, nearest, s.flags, atLo, atHi, pixels);
+    if (samples != kSamplesUntested) return samples == kSamplesSeen;
     ivec2 a, b;
     pixelRect(lo, hi, a, b);
     return nearest <= pyramidDepth(a, b) + kDepthMargin;
@@ -147,6 +173,20 @@ bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint
 
 void main() {
     const uint phase = LATE != 0 ? 1u : 0u;
+#if LATE
+    // The box of the frame's sample locations within a pixel (the whole
+    // pixel where the device does not say), and where the pyramid's pixels are.
+    vec2 atLo = vec2(0.0), atHi = vec2(1.0);
+    if ((frame.flags & kFlagStandardSamples) != 0u) {
+        atLo = vec2(1.0);
+        atHi = vec2(0.0);
+        for (uint k = 0u; k < SAMPLES; ++k) {
+            atLo = min(atLo, standardSampleLocation(SAMPLES, k));
+            atHi = max(atHi, standardSampleLocation(SAMPLES, k));
+        }
+    }
+    uint pixels = depthPyramidPixels(p.pyramidWidth, p.pyramidHeight);
+#endif
     uint count = stats.listedClusters[phase];
     for (uint k = gl_GlobalInvocationID.x; k < count; k += gl_NumWorkGroups.x * gl_WorkGroupSize.x) {
         uint slot = triangleList[phase * p.slotCount + k];
@@ -162,7 +202,7 @@ void main() {
         uint v = visible[slot];
         uint seen = 0u;
         for (uint t = 0u; t < c.triangleCount; ++t)
-            if (mayBeSeen(s, c, inst, mat, t)) seen |= 1u << t;
+            if (mayBeSeen(s, c, inst, mat, t, atLo, atHi, pixels)) seen |= 1u << t;
         // What the early phase drew: the compute rasterizer draws whole clusters.
         uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
         uint fresh = seen & ~early;

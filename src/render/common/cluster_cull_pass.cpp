@@ -220,7 +220,9 @@ void ClusterCullPass::build(const FrameGraph& g) {
     if (settings_.cullsTriangles()) {
         triangles_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
         triangles_.createCompute(step_ == CullStep::Late ? spv::triangle_cull_comp_late : spv::triangle_cull_comp_early,
-                                 SpecConstants().set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u));
+                                 SpecConstants()
+                                     .set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u)
+                                     .set(vbgl::kSpecSamples, settings_.samples));
     }
     runs_ = Pipeline(ctx_.device(), sets, 5 * sizeof(uint32_t));
     runs_.createCompute(spv::cluster_runs_comp);

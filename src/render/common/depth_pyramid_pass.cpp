@@ -14,8 +14,9 @@ DepthPyramidPass::DepthPyramidPass(const Context& ctx, const GpuScene& scene, co
       levels_(vbgl::depthPyramidLevels(width0_, height0_)) {}
 
 void DepthPyramidPass::declare(FrameGraph& g) {
-    g.createBuffer(res::kDepthPyramid,
-                   uint64_t(vbgl::depthPyramidOffset(width0_, height0_, levels_)) * sizeof(float));
+    g.createBuffer(res::kDepthPyramid, (uint64_t(vbgl::depthPyramidPixels(width0_, height0_)) +
+                                        uint64_t(settings_.width) * settings_.height * settings_.samples) *
+                                           sizeof(float));
     // Levels 0 and 1 from the depth, then the rest in one workgroup (depth_pyramid.comp.glsl).
     for (uint32_t step = 0; step < 2; ++step) {
         if (step == 1 && levels_ <= vbgl::kDepthPyramidFirstLevels) break;

@@ -150,7 +150,7 @@ VB_CONST uint kComputeRasterMaxExtent = 64u;
 // The late triangle step tests a triangle's samples one by one where its
 // box spans at most this many pixels each way (triangle_cull.comp.glsl);
 // a larger one, which almost always covers one, goes to the pyramid.
-VB_CONST float kTriangleSampleTestExtent = 2.0f;
+VB_CONST float kTriangleSampleTestExtent = 4.0f;
 VB_CONST uint kComputeRasterGroup = kClusterTriangles;  // an invocation per triangle
 // "compute raster arguments": a VkDispatchIndirectCommand per phase (early
 // or frustum, late), kComputeRasterArgsStride uints apart; x counts the
@@ -185,6 +185,10 @@ VB_INLINE uint depthPyramidLevels(uint w0, uint h0) {
     while (depthPyramidSize(w0, levels - 1u) > 1u || depthPyramidSize(h0, levels - 1u) > 1u) levels++;
     return levels;
 }
+// After the last level, the frame's samples (pixel by pixel, row by row,
+// each pixel's in order): the late triangle step tests a small triangle
+// against the samples it may cover (triangle_cull.comp.glsl).
+VB_INLINE uint depthPyramidPixels(uint w0, uint h0) { return depthPyramidOffset(w0, h0, depthPyramidLevels(w0, h0)); }
 
 struct DepthPyramidPush {
     uint width;        // level 0's texels
