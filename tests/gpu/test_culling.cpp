@@ -14,6 +14,7 @@
 //  - it culls: frustum and cone counts on the paper scenes, and the counts
 //    add up to the draw slots;
 //  - a device without the features it needs gets one error line.
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -171,10 +172,6 @@ TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
     }
 }
 
-// The depth pyramid, read back after a frame whose late phase drew nothing
-// (the third, the camera still): level 0 is the farthest depth of each 2x2
-// pixels, each next level the farthest of the 2x2 texels below it, at an
-// odd frame size.
 // An instance of more slots than a shader loop may walk on llvmpipe (65535
 // iterations): the 0.25 px^2 triangle grid of a 1080-line frame, 2^21
 // triangles in one instance. Its runs come from spans of slots
@@ -191,6 +188,11 @@ TEST_F(GpuTest, CullingDrawsAnInstanceOfManySlots) {
     EXPECT_EQ(differingSamples(gs, s, Culling::Occlusion), 0u) << "occlusion with triangle culling";
 }
 
+// The depth pyramid, read back after a frame whose late phase drew nothing
+// (the third, the camera still): level 0 is the farthest depth of each 2x2
+// pixels, each next level the farthest of the 2x2 texels below it, at an
+// odd frame size; after the levels, every sample's depth (at 1 spp the
+// read-back depth; at 4 spp, level 0 is the farthest of its pixels' samples there).
 TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     const Scene& scene = paperScene("warehouse");
     GpuScene gs(gpu(), scene);
@@ -204,7 +206,10 @@ TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     const std::vector<float> pyramid = readBufferAs<float>(gpu(), *r->graph().findBuffer(res::kDepthPyramid));
     const uint32_t w0 = (s.width + 1) / 2, h0 = (s.height + 1) / 2, levels = vbgl::depthPyramidLevels(w0, h0);
     EXPECT_EQ(levels, 8u);  // 79x45 ... 1x1
-    ASSERT_EQ(pyramid.size(), vbgl::depthPyramidOffset(w0, h0, levels));
+    const uint32_t samplesAt = vbgl::depthPyramidPixels(w0, h0);
+    ASSERT_EQ(samplesAt, vbgl::depthPyramidOffset(w0, h0, levels));
+    ASSERT_EQ(pyramid.size(), samplesAt + size_t(s.width) * s.height);
+    EXPECT_TRUE(std::equal(depth.begin(), depth.end(), pyramid.begin() + samplesAt)) << "the samples after the levels";
     uint64_t wrong = 0, partial = 0;
     for (uint32_t l = 0; l < levels; ++l) {
         const uint32_t w = vbgl::depthPyramidSize(w0, l), h = vbgl::depthPyramidSize(h0, l), span = 2u << l;
@@ -220,6 +225,25 @@ TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     }
     EXPECT_EQ(wrong, 0u);
     EXPECT_GT(partial, 0u) << "no texel is covered";
+
+    FrameSettings ms = smallFrame(scene, 4, 157, 89);
+    ms.culling = Culling::Occlusion;
+    auto r4 = makeRenderer(PipelineKind::Depth, gpu(), gs, ms);
+    for (int f = 0; f < kOcclusionFrames; ++f) r4->render();
+    const std::vector<float> p4 = readBufferAs<float>(gpu(), *r4->graph().findBuffer(res::kDepthPyramid));
+    ASSERT_EQ(p4.size(), samplesAt + size_t(ms.width) * ms.height * 4);
+    uint64_t wrong4 = 0, covered4 = 0;
+    for (uint32_t y = 0; y < h0; ++y)
+        for (uint32_t x = 0; x < w0; ++x) {
+            float far = 0.0f;
+            for (uint32_t py = 2 * y; py < std::min(2 * y + 2, ms.height); ++py)
+                for (uint32_t px = 2 * x; px < std::min(2 * x + 2, ms.width); ++px)
+                    for (uint32_t k = 0; k < 4; ++k) far = std::max(far, p4[samplesAt + (size_t(py) * ms.width + px) * 4 + k]);
+            wrong4 += p4[y * w0 + x] != far;
+            covered4 += far < 1.0f;
+        }
+    EXPECT_EQ(wrong4, 0u) << "4 spp: level 0 against the samples after the levels";
+    EXPECT_GT(covered4, 0u);
 }
 
 // Every pipeline draws from the one culling pass's draws: its picture is
