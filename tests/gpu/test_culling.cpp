@@ -333,6 +333,34 @@ TEST_F(GpuTest, ConesCullBackFacingClustersOfSingleSidedFiles) {
     EXPECT_GT(coneCulled, 0u);
 }
 
+// The same file mirrored about its centre: a mirrored instance's front faces
+// wind clockwise (kSlotMirrored), which the triangle step's back-face test
+// and the cluster step's cone follow; no ID changes.
+TEST_F(GpuTest, CullingKeepsEveryIdOfMirroredSingleSidedInstances) {
+    if (!std::filesystem::exists(assimpGltf2("2CylinderEngine-glTF-Binary/2CylinderEngine.glb")))
+        GTEST_SKIP() << "assimp-testmodels not installed";
+    Scene scene = loadScene(assimpGltf2("2CylinderEngine-glTF-Binary/2CylinderEngine.glb"));
+    Bounds bounds;
+    for (const Instance& inst : scene.instances) {
+        Bounds m = meshBounds(scene.meshes[inst.mesh]);
+        if (!m.empty()) m = m.transformed(inst.transform), bounds.add(m.lo), bounds.add(m.hi);
+    }
+    const glm::mat4 mirror = glm::translate(glm::mat4(1.0f), bounds.centre()) *
+                             glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f)) *
+                             glm::translate(glm::mat4(1.0f), -bounds.centre());
+    for (Instance& inst : scene.instances) inst.transform = mirror * inst.transform;
+    uint64_t hidden = 0;
+    for (uint32_t spp : {1u, 4u}) {
+        if (!gpu().info().supportsSamples(spp)) continue;
+        FrameSettings s = smallFrame(scene, spp);
+        s.triangleCulling = true;
+        vbgl::CullStats st{};
+        EXPECT_EQ(differingSamples(scene, s, Culling::Occlusion, &st), 0u) << spp << " spp";
+        hidden += st.hiddenTriangles;
+    }
+    EXPECT_GT(hidden, 0u);
+}
+
 TEST(Culling, DevicesWithoutIndirectFirstInstanceAreRefused) {
     DeviceInfo d;
     d.name = "test device";
