@@ -6,7 +6,8 @@
 // 2x2 pixels' every sample. A texel past the edge of the level below is
 // left out (0, which no depth is below), so a texel at level l covers
 // exactly its 2^(l+1) pixels square that are in the frame (shared/cluster.h).
-// After the levels, every sample's depth, for small triangles.
+// Above 1 spp, after the levels, every pixel's farthest sample, for small
+// triangles.
 //
 // Two dispatches, not one per level: p.fromDepth = 1: an invocation
 // reduces 4x4 pixels to its texels of levels 0 and 1 (no shared memory, no
@@ -44,11 +45,9 @@ void store(uint l, uvec2 t, float d) {
         texels[depthPyramidOffset(p.width, p.height, l) + t.y * levelWidth(l) + t.x] = d;
 }
 
-// Sample k of pixel s, past the levels.
-void storeSample(uint samples, ivec2 s, uint k, float d) {
-    if (s.x < int(p.frameWidth) && s.y < int(p.frameHeight))
-        texels[samples + (uint(s.y) * p.frameWidth + uint(s.x)) * SAMPLES + k] = d;
-}
+// Past the levels above 1 spp: pixel s's farthest sample.
+bool inFrame(ivec2 s) { return s.x < int(p.frameWidth) && s.y < int(p.frameHeight); }
+uint pixelIndex(ivec2 s) { return uint(s.y) * p.frameWidth + uint(s.x); }
 
 void main() {
     uvec2 local = gl_LocalInvocationID.xy;
@@ -60,7 +59,7 @@ void main() {
         uvec2 t = gl_GlobalInvocationID.xy;
         if (t.x >= levelWidth(1u) || t.y >= levelHeight(1u)) return;
         ivec2 last = ivec2(p.frameWidth - 1u, p.frameHeight - 1u);
-        uint samples = depthPyramidOffset(p.width, p.height, p.levels);
+        uint pixels = depthPyramidOffset(p.width, p.height, p.levels);
         float far1 = 0.0;
         for (uint q = 0u; q < 4u; ++q) {
             uvec2 t0 = 2u * t + uvec2(q & 1u, q >> 1u);
@@ -68,22 +67,16 @@ void main() {
             float d = 0.0;
             for (uint c = 0u; c < 4u; ++c) {
                 ivec2 s = ivec2(2u * t0 + uvec2(c & 1u, c >> 1u));
-                for (uint k = 0u; k < SAMPLES; ++k) {
-                    float depth = VB_FETCH(depthTex, min(s, last), k).r;
-                    storeSample(samples, s, k, depth);
-                    d = max(d, depth);
-                }
+                float pixel = 0.0;
+                for (uint k = 0u; k < SAMPLES; ++k) pixel = max(pixel, VB_FETCH(depthTex, min(s, last), k).r);
+                if (inFrame(s)) texels[pixels + pixelIndex(s)] = pixel;
+                d = max(d, pixel);
             }
 #else
             // One gather at the pixels' shared corner reads the four (the
-            // sampler clamps to the edge): x is the lower left, then counter-clockwise.
+            // sampler clamps to the edge).
             vec4 g = textureGather(depthTex, vec2(2u * t0 + 1u) / vec2(p.frameWidth, p.frameHeight));
             float d = max(max(g.x, g.y), max(g.z, g.w));
-            ivec2 s = ivec2(2u * t0);
-            storeSample(samples, s + ivec2(0, 1), 0u, g.x);
-            storeSample(samples, s + ivec2(1, 1), 0u, g.y);
-            storeSample(samples, s + ivec2(1, 0), 0u, g.z);
-            storeSample(samples, s, 0u, g.w);
 #endif
             store(0u, t0, d);
             far1 = max(far1, d);

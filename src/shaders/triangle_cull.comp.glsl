@@ -35,6 +35,7 @@
 #include "cluster_cull.glsl"
 #include "fragments/vertex.glsl"
 #include "shared/sample_locations.h"
+#include "vis_sampling.glsl"
 
 layout(local_size_x = kClusterCullGroup) in;
 // The late step's samples per pixel: its loops over a pixel's samples unroll.
@@ -58,6 +59,8 @@ void writeTriangles(uint slot, ClusterSlot s, Cluster c, GpuInstance inst, uint 
 }
 
 #if LATE
+layout(set = kSetPass, binding = kBindClusterDepth) uniform VB_SAMPLER depthTex;
+
 // What a triangle's samples say (sampleTest).
 const uint kSamplesHidden = 0u;    // none it may cover can show it: not drawn
 const uint kSamplesSeen = 1u;      // one it may cover may show it
@@ -112,13 +115,16 @@ uint sampleTest(vec2 q[3], float area, float nearest, uint flags, vec2 atLo, vec
             vec2 o = vec2(x, y) - lo;
             vec3 f = nx * (o.x + cornerX) + ny * (o.y + cornerY) + c;
             if (wound && any(lessThan(f, vec3(-slack)))) continue;
+            uint pixel = uint(y) * frame.width + uint(x);
+            float far = SAMPLES == 1u ? VB_FETCH(depthTex, ivec2(x, y), 0u).r : pyramid[pixels + pixel];
+            if (nearest > far + kDepthMargin) continue;  // every sample nearer
+            if (SAMPLES == 1u) return kSamplesSeen;
             // Then the pixel's samples one by one (where the device says where they are).
-            uint first = pixels + (uint(y) * frame.width + uint(x)) * SAMPLES;
             for (uint k = 0u; k < SAMPLES; ++k) {
                 vec2 at = standard ? standardSampleLocation(SAMPLES, k) : vec2(0.5);
                 f = nx * (o.x + at.x) + ny * (o.y + at.y) + c;
                 if ((!standard || !wound || all(greaterThanEqual(f, vec3(-slack)))) &&
-                    nearest <= pyramid[first + k] + kDepthMargin)
+                    nearest <= VB_FETCH(depthTex, ivec2(x, y), k).r + kDepthMargin)
                     return kSamplesSeen;
             }
         }

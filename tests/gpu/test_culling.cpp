@@ -191,8 +191,8 @@ TEST_F(GpuTest, CullingDrawsAnInstanceOfManySlots) {
 // The depth pyramid, read back after a frame whose late phase drew nothing
 // (the third, the camera still): level 0 is the farthest depth of each 2x2
 // pixels, each next level the farthest of the 2x2 texels below it, at an
-// odd frame size; after the levels, every sample's depth (at 1 spp the
-// read-back depth; at 4 spp, level 0 is the farthest of its pixels' samples there).
+// odd frame size; at 4 spp, after the levels, every pixel's farthest sample
+// (level 0 the farthest of its 2x2 pixels').
 TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     const Scene& scene = paperScene("warehouse");
     GpuScene gs(gpu(), scene);
@@ -206,10 +206,9 @@ TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     const std::vector<float> pyramid = readBufferAs<float>(gpu(), *r->graph().findBuffer(res::kDepthPyramid));
     const uint32_t w0 = (s.width + 1) / 2, h0 = (s.height + 1) / 2, levels = vbgl::depthPyramidLevels(w0, h0);
     EXPECT_EQ(levels, 8u);  // 79x45 ... 1x1
-    const uint32_t samplesAt = vbgl::depthPyramidPixels(w0, h0);
-    ASSERT_EQ(samplesAt, vbgl::depthPyramidOffset(w0, h0, levels));
-    ASSERT_EQ(pyramid.size(), samplesAt + size_t(s.width) * s.height);
-    EXPECT_TRUE(std::equal(depth.begin(), depth.end(), pyramid.begin() + samplesAt)) << "the samples after the levels";
+    const uint32_t pixelsAt = vbgl::depthPyramidPixels(w0, h0);
+    ASSERT_EQ(pixelsAt, vbgl::depthPyramidOffset(w0, h0, levels));
+    ASSERT_EQ(pyramid.size(), pixelsAt);
     uint64_t wrong = 0, partial = 0;
     for (uint32_t l = 0; l < levels; ++l) {
         const uint32_t w = vbgl::depthPyramidSize(w0, l), h = vbgl::depthPyramidSize(h0, l), span = 2u << l;
@@ -231,18 +230,18 @@ TEST_F(GpuTest, DepthPyramidHoldsTheFarthestDepthBelowEachTexel) {
     auto r4 = makeRenderer(PipelineKind::Depth, gpu(), gs, ms);
     for (int f = 0; f < kOcclusionFrames; ++f) r4->render();
     const std::vector<float> p4 = readBufferAs<float>(gpu(), *r4->graph().findBuffer(res::kDepthPyramid));
-    ASSERT_EQ(p4.size(), samplesAt + size_t(ms.width) * ms.height * 4);
+    ASSERT_EQ(p4.size(), pixelsAt + size_t(ms.width) * ms.height);
     uint64_t wrong4 = 0, covered4 = 0;
     for (uint32_t y = 0; y < h0; ++y)
         for (uint32_t x = 0; x < w0; ++x) {
             float far = 0.0f;
             for (uint32_t py = 2 * y; py < std::min(2 * y + 2, ms.height); ++py)
                 for (uint32_t px = 2 * x; px < std::min(2 * x + 2, ms.width); ++px)
-                    for (uint32_t k = 0; k < 4; ++k) far = std::max(far, p4[samplesAt + (size_t(py) * ms.width + px) * 4 + k]);
+                    far = std::max(far, p4[pixelsAt + size_t(py) * ms.width + px]);
             wrong4 += p4[y * w0 + x] != far;
             covered4 += far < 1.0f;
         }
-    EXPECT_EQ(wrong4, 0u) << "4 spp: level 0 against the samples after the levels";
+    EXPECT_EQ(wrong4, 0u) << "4 spp: level 0 against the pixels after the levels";
     EXPECT_GT(covered4, 0u);
 }
 

@@ -142,6 +142,7 @@ void ClusterCullPass::addTriangleStep(FrameGraph& g) {
         accesses.push_back({res::kClusterVisible, Use::StorageReadWrite});
         accesses.push_back({res::kClusterHistory, Use::StorageReadWrite});
         accesses.push_back({res::kDepthPyramid, Use::StorageRead});
+        accesses.push_back({res::kDepth, Use::Sampled});
         if (settings_.raster != Raster::Hardware) {
             accesses.push_back({res::kComputeRasterList, Use::StorageReadWrite});
             accesses.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
@@ -154,7 +155,7 @@ void ClusterCullPass::addTriangleStep(FrameGraph& g) {
                {"culling", late ? "culling: triangles late" : "culling: triangles early"}, [this](VkCommandBuffer cmd) {
                    const uint32_t slots = scene_.slotCount();
                    if (slots == 0) return;
-                   bindSets(cmd, triangles_, {scene_.sceneSet(), set_});
+                   bindSets(cmd, triangles_, {scene_.sceneSet(), triangleSet_});
                    pushConstants(cmd, triangles_, cullPush());
                    // A fixed number of workgroups walk the list, whose length only the GPU knows.
                    const uint32_t groups = (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup;
@@ -217,20 +218,35 @@ void ClusterCullPass::build(const FrameGraph& g) {
     const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
     cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
     cull_.createCompute(step_ == CullStep::Late ? spv::cluster_cull_comp_late : spv::cluster_cull_comp_first);
+    const bool late = step_ == CullStep::Late;
     if (settings_.cullsTriangles()) {
-        triangles_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
-        triangles_.createCompute(step_ == CullStep::Late ? spv::triangle_cull_comp_late : spv::triangle_cull_comp_early,
+        // The late step also reads the early phase's depth, sample by sample.
+        std::vector<BindingDesc> triangleSet = pass;
+        if (late) triangleSet.push_back({vbgl::kBindClusterDepth, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER});
+        triangles_ = Pipeline(ctx_.device(), {sceneSetBindings(), triangleSet}, sizeof(vbgl::ClusterCullPush));
+        triangles_.createCompute(!late                   ? spv::triangle_cull_comp_early
+                                 : settings_.samples > 1 ? spv::triangle_cull_comp_late_ms1
+                                                         : spv::triangle_cull_comp_late_ms0,
                                  SpecConstants()
                                      .set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u)
                                      .set(vbgl::kSpecSamples, settings_.samples));
     }
     runs_ = Pipeline(ctx_.device(), sets, 5 * sizeof(uint32_t));
     runs_.createCompute(spv::cluster_runs_comp);
-    pool_ = DescriptorPool(ctx_.device(), uint32_t(1 + runSteps_.size()));
+    pool_ = DescriptorPool(ctx_.device(), uint32_t(2 + runSteps_.size()));
     set_ = pool_.allocate(cull_.setLayout(vbgl::kSetPass));
     DescriptorWriter w(set_);
     bindPassSet(w, g, runSteps_.front().phase);
     w.update(ctx_.device());
+    if (settings_.cullsTriangles()) {
+        triangleSet_ = pool_.allocate(triangles_.setLayout(vbgl::kSetPass));
+        DescriptorWriter tw(triangleSet_);
+        bindPassSet(tw, g, runSteps_.front().phase);
+        if (late)
+            tw.sampled(vbgl::kBindClusterDepth, g.image(res::kDepth).view(), FrameGraph::layout(Use::Sampled),
+                       scene_.nearestSampler());
+        tw.update(ctx_.device());
+    }
     for (Runs& r : runSteps_) {
         r.set = pool_.allocate(runs_.setLayout(vbgl::kSetPass));
         DescriptorWriter rw(r.set);

@@ -54,6 +54,7 @@ private:
     Pipeline triangles_;    // occlusion: triangle_cull.comp.glsl
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
+    VkDescriptorSet triangleSet_ = VK_NULL_HANDLE;  // the triangle step's: set_'s, and late the depth
     struct Runs {
         ClusterPhase phase;
         uint32_t mask;  // kSlotDrawn* bits it draws

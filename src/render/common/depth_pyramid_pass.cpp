@@ -14,9 +14,8 @@ DepthPyramidPass::DepthPyramidPass(const Context& ctx, const GpuScene& scene, co
       levels_(vbgl::depthPyramidLevels(width0_, height0_)) {}
 
 void DepthPyramidPass::declare(FrameGraph& g) {
-    g.createBuffer(res::kDepthPyramid, (uint64_t(vbgl::depthPyramidPixels(width0_, height0_)) +
-                                        uint64_t(settings_.width) * settings_.height * settings_.samples) *
-                                           sizeof(float));
+    const uint64_t pixels = settings_.samples > 1 ? uint64_t(settings_.width) * settings_.height : 0;
+    g.createBuffer(res::kDepthPyramid, (vbgl::depthPyramidPixels(width0_, height0_) + pixels) * sizeof(float));
     // Levels 0 and 1 from the depth, then the rest in one workgroup (depth_pyramid.comp.glsl).
     for (uint32_t step = 0; step < 2; ++step) {
         if (step == 1 && levels_ <= vbgl::kDepthPyramidFirstLevels) break;

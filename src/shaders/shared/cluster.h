@@ -185,9 +185,10 @@ VB_INLINE uint depthPyramidLevels(uint w0, uint h0) {
     while (depthPyramidSize(w0, levels - 1u) > 1u || depthPyramidSize(h0, levels - 1u) > 1u) levels++;
     return levels;
 }
-// After the last level, the frame's samples (pixel by pixel, row by row,
-// each pixel's in order): the late triangle step tests a small triangle
-// against the samples it may cover (triangle_cull.comp.glsl).
+// Above 1 spp, after the last level, the frame's pixels row by row, each
+// its farthest sample: the late triangle step tests a small triangle
+// against the pixels it may cover, then their samples in the depth itself
+// (triangle_cull.comp.glsl; at 1 spp a pixel is its one sample).
 VB_INLINE uint depthPyramidPixels(uint w0, uint h0) { return depthPyramidOffset(w0, h0, depthPyramidLevels(w0, h0)); }
 
 struct DepthPyramidPush {
