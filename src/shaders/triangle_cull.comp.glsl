@@ -70,8 +70,9 @@ const uint kSamplesUntested = 2u;  // too large to test pixel by pixel: the pyra
 // signed area `area`, as compute_raster.comp.glsl computes it) may own a
 // sample: not a back face where the draw culls them; and for a small one,
 // not where every pixel whose samples it may cover has them all nearer
-// than its nearest depth (the pyramid's pixels: the early phase's depth,
-// which the late phase only brings nearer), or where it covers none of
+// than its nearest depth (each pixel's farthest sample after the
+// pyramid's levels, or at 1 spp the depth: the early phase's, which the
+// late phase only brings nearer; then each sample), or where it covers none of
 // the frame's sample locations (most of a far field's grass blades:
 // Wihlidal's small-primitive culling). A pixel counts where the triangle
 // reaches the box of its sample locations (atLo..atHi within the pixel).
