@@ -49,7 +49,7 @@ VB_CONST uint kBindClusterComputeArgs = 10u; // compute raster: dispatch argumen
 VB_CONST uint kBindClusterTriangleList = 11u; // occlusion: the slots the triangle steps take, per phase
 VB_CONST uint kBindClusterIndices = 12u;      // occlusion: the culled index buffer (ClusterSlot::indexBase)
 VB_CONST uint kBindClusterMasks = 13u;        // occlusion: uint per slot, the triangles its culled indices draw
-VB_CONST uint kBindClusterDepth = 14u;        // occlusion, the late triangle step above 1 spp: the early phase's depth
+VB_CONST uint kBindClusterDepth = 14u;        // occlusion, the late triangle step: the early phase's depth (sampled)
 
 // Set 1 of compute_raster.comp.glsl and compute_raster_merge.frag.glsl.
 VB_CONST uint kBindRasterClusters = 0u;

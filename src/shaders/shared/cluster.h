@@ -147,9 +147,9 @@ struct ClusterCullPush {
 // rectangle at most this many pixels each way, so its triangles' edge
 // functions fit 32-bit integers at 8 subpixel bits.
 VB_CONST uint kComputeRasterMaxExtent = 64u;
-// The late triangle step tests a triangle's samples one by one where its
-// box spans at most this many pixels each way (triangle_cull.comp.glsl);
-// a larger one, which almost always covers one, goes to the pyramid.
+// The late triangle step tests a triangle pixel by pixel, then sample by
+// sample, where its box spans at most this many pixels each way
+// (triangle_cull.comp.glsl); a larger one goes to the pyramid.
 VB_CONST float kTriangleSampleTestExtent = 4.0f;
 VB_CONST uint kComputeRasterGroup = kClusterTriangles;  // an invocation per triangle
 // "compute raster arguments": a VkDispatchIndirectCommand per phase (early
