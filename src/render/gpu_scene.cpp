@@ -15,7 +15,8 @@ std::vector<BindingDesc> sceneSetBindings() {
     using namespace vbgl;
     return {{kBindFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {kBindInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
             {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {kBindIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+            {kBindIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+            {kBindPositions, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
 }
 
 std::vector<BindingDesc> materialSetBindings() {
@@ -153,6 +154,9 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     const VkBufferUsageFlags geometry = VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | (geometryByAddress_ ? 0u : storage);
     vertices_ = uploadVector(ctx, vertices, geometry | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "vertices");
     indices_ = uploadVector(ctx, indices, geometry | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "indices");
+    std::vector<glm::vec3> positions(vertices.size());
+    std::transform(vertices.begin(), vertices.end(), positions.begin(), [](const Vertex& v) { return v.position; });
+    positions_ = uploadVector(ctx, positions, geometry, "positions");
     // The bindings need a buffer either way; read only where the geometry fits.
     if (geometryByAddress_) geometryPlaceholder_ = uploadVector(ctx, std::vector<Vertex>{}, storage, "geometry placeholder");
     if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT, "vertex extras");
@@ -318,6 +322,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         .uniform(vbgl::kBindFrame, frame_).storage(vbgl::kBindInstances, instances_).storage(vbgl::kBindMaterials, materials_)
         .storage(vbgl::kBindVertices, geometryByAddress_ ? geometryPlaceholder_ : vertices_)
         .storage(vbgl::kBindIndices, geometryByAddress_ ? geometryPlaceholder_ : indices_).storage(vbgl::kBindLights, lights_)
+        .storage(vbgl::kBindPositions, geometryByAddress_ ? geometryPlaceholder_ : positions_)
         .update(ctx.device());
     for (auto& m : scene.materials) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);
@@ -410,6 +415,7 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.vertexAddress = words(vertices_.address());
     f.indexAddress = words(indices_.address());
     f.vertexExtraAddress = words(vertexExtras_ ? vertexExtras_.address() : 0);
+    f.positionAddress = words(positions_.address());
     f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u) |
               (ctx_.info().standardSampleLocations ? vbgl::kFlagStandardSamples : 0u);
     f.transparencySeed = s.transparencySeed;

@@ -176,6 +176,7 @@ private:
     FrameConstants lastFrame_{};
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
+    Buffer positions_;  // the vertices' positions alone (kBindPositions)
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
     Buffer clusters_, clusterSlots_, clusterSpans_;
     uint32_t slotCount_ = 0, spanCount_ = 0;

@@ -22,8 +22,10 @@ layout(set = kSetScene, binding = kBindMaterials, scalar) readonly buffer Materi
 // vertex count on the CPU.
 layout(set = kSetScene, binding = kBindVertices, scalar) readonly buffer Vertices { Vertex vertices[]; };
 layout(set = kSetScene, binding = kBindIndices, scalar) readonly buffer Indices { uint indices[]; };
+layout(set = kSetScene, binding = kBindPositions, scalar) readonly buffer Positions { vec3 positions[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexArray { Vertex v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer IndexArray { uint i[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer PositionArray { vec3 p[]; };
 // The extra stream (frame.vertexExtraAddress), parallel to the vertices: read
 // only under a material's kMapUv1 or kMapTangents, whose meshes have it.
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexExtraArray { VertexExtra v[]; };
@@ -41,6 +43,11 @@ uint sceneIndex(uint i) {
 Vertex sceneVertex(uint i) {
     if (GEOMETRY_BY_ADDRESS) return VertexArray(frame.vertexAddress).v[i];
     return vertices[i];
+}
+// Vertex i's position alone, from the compact stream (kBindPositions).
+vec3 scenePosition(uint i) {
+    if (GEOMETRY_BY_ADDRESS) return PositionArray(frame.positionAddress).p[i];
+    return positions[i];
 }
 
 // Decodes a raw visibility sample; out-of-range IDs (a corrupted buffer) are

@@ -56,8 +56,8 @@ void main() {
     ivec2 v[3];
     float z[3];
     for (uint k = 0u; k < 3u; ++k) {
-        Vertex vert = sceneVertex(inst.vertexBase + sceneIndex(inst.indexBase + 3u * triangle + k));
-        precise vec3 world = ShadeVertexLocal(mat.vertexShader, linear, origin, mat.vertexParams, vert.position) + origin;
+        vec3 pos = scenePosition(inst.vertexBase + sceneIndex(inst.indexBase + 3u * triangle + k));
+        precise vec3 world = ShadeVertexLocal(mat.vertexShader, linear, origin, mat.vertexParams, pos) + origin;
         precise vec4 clip = frame.viewProj * vec4(world, 1.0);
         vec3 ndc = clip.xyz / clip.w;
         // The viewport transform (the whole frame, depth 0 to 1), then the subpixel grid.

@@ -145,7 +145,7 @@ bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint
     vec3 origin = inst.objectToWorld[3];
     vec4 clip[3];
     for (uint k = 0u; k < 3u; ++k) {
-        vec3 pos = sceneVertex(inst.vertexBase + sceneIndex(base + k)).position;
+        vec3 pos = scenePosition(inst.vertexBase + sceneIndex(base + k));
         precise vec3 world = ShadeVertexLocal(mat.vertexShader, linear, origin, mat.vertexParams, pos) + origin;
         precise vec4 cl = frame.viewProj * vec4(world, 1.0);
         clip[k] = cl;

@@ -33,7 +33,7 @@ void ClusterCullPass::addRuns(FrameGraph& g, const char* name, ClusterPhase phas
                                     {counts, Use::StorageWrite},
                                     {res::kCullStats, Use::StorageReadWrite}};
     if (culled) accesses.push_back({res::kClusterMasks, Use::StorageRead});
-    g.addStep({name, StepKind::Compute, accesses, {"culling"},
+    g.addStep({name, StepKind::Compute, accesses, {"culling", "culling: runs"},
                [this, k, culled](VkCommandBuffer cmd) {
                    const uint32_t push[5] = {scene_.spanCount(), runSteps_[k].mask,
                                              runSteps_[k].phase == ClusterPhase::Late ? 1u : 0u, scene_.slotCount(),
@@ -112,7 +112,8 @@ void ClusterCullPass::declare(FrameGraph& g) {
     }
     const bool late = step_ == CullStep::Late;
     g.addStep({late ? "cluster culling: late" : occlusion ? "cluster culling: early" : "cluster culling",
-               StepKind::Compute, cull, {"culling"}, [this](VkCommandBuffer cmd) {
+               StepKind::Compute, cull, {"culling", late ? "culling: clusters late" : "culling: clusters early"},
+               [this](VkCommandBuffer cmd) {
                    const uint32_t slots = scene_.slotCount();
                    if (slots == 0) return;
                    const vbgl::ClusterCullPush push = cullPush();

@@ -20,6 +20,10 @@ VB_CONST uint kBindMaterials = 2u;  // GpuMaterial[]
 VB_CONST uint kBindVertices = 3u;   // Vertex[], where it fits maxStorageBufferRange (else FrameConstants' address)
 VB_CONST uint kBindIndices = 4u;    // uint[], likewise
 VB_CONST uint kBindLights = 5u;     // GpuLight[]
+// The vertices' positions alone (vec3[], parallel to Vertex[]; likewise by
+// address past the range): the culling and compute-raster steps read a
+// vertex's position only, and a third of the bytes is what their loads cost.
+VB_CONST uint kBindPositions = 6u;
 
 // Set 2 (fragments/surface.glsl): a 1x1 white texture where a material has none.
 VB_CONST uint kBindMaterialTexture = 0u;

@@ -157,6 +157,7 @@ struct FrameConstants {
     uvec2 vertexAddress;
     uvec2 indexAddress;
     uvec2 vertexExtraAddress;  // VertexExtra[], 0 when no mesh has one
+    uvec2 positionAddress;     // vec3[], the vertices' positions (kBindPositions)
     float tessEdgePixels;  // patches: > 0, adaptive levels aiming at edges this many pixels long
     float tessMaxLevel;    // the device's maxTessellationGenerationLevel
 };
@@ -279,7 +280,7 @@ static_assert(sizeof(vbgl::VertexExtra) == 24);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
 static_assert(sizeof(vbgl::GpuMaterial) == 248);
 static_assert(sizeof(vbgl::GpuLight) == 64);
-static_assert(sizeof(vbgl::FrameConstants) == 352);
+static_assert(sizeof(vbgl::FrameConstants) == 360);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
