@@ -48,7 +48,7 @@ bool outsideFrustum(vec3 centre, float radius) {
 // is farther than the pyramid's farthest over it. A cube crossing the near
 // plane is never occluded.
 bool behindPyramid(ScreenRect r) {
-    return r.valid && r.nearest > pyramidDepth(r.a, r.b) + kDepthMargin;
+    return r.valid && !pyramidShows(r.a, r.b, r.nearest);
 }
 #endif
 

@@ -93,11 +93,12 @@ void addToComputeList(uint slot, uint phase, Cluster c) {
 // rasterizer's interpolation (a few ulp near 1).
 const float kDepthMargin = 1e-6;
 
-// The largest depth in the pyramid over pixels a..b (inclusive): at the
-// finest level where they span at most 4x4 texels, every one of those (a
-// coarser level's texel reaches past the rectangle, where the background
-// behind a gap is far).
-float pyramidDepth(ivec2 a, ivec2 b) {
+// Whether the pyramid may show depth `nearest` somewhere over pixels a..b
+// (inclusive): whether some texel there is not nearer, at the finest level
+// where they span at most 4x4 texels (a coarser level's texel reaches past
+// the rectangle, where the background behind a gap is far). The first such
+// texel ends the search: most of what is tested is seen.
+bool pyramidShows(ivec2 a, ivec2 b, float nearest) {
     uint level = 0u;
     ivec2 ta, tb;
     for (;; ++level) {
@@ -107,10 +108,10 @@ float pyramidDepth(ivec2 a, ivec2 b) {
     }
     uint w = depthPyramidSize(p.pyramidWidth, level);
     uint base = depthPyramidOffset(p.pyramidWidth, p.pyramidHeight, level);
-    float d = 0.0;
     for (int y = ta.y; y <= tb.y; ++y)
-        for (int x = ta.x; x <= tb.x; ++x) d = max(d, pyramid[base + uint(y) * w + uint(x)]);
-    return d;
+        for (int x = ta.x; x <= tb.x; ++x)
+            if (nearest <= pyramid[base + uint(y) * w + uint(x)] + kDepthMargin) return true;
+    return false;
 }
 
 #endif

@@ -174,7 +174,7 @@ bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint
     if (samples != kSamplesUntested) return samples == kSamplesSeen;
     ivec2 a, b;
     pixelRect(lo, hi, a, b);
-    return nearest <= pyramidDepth(a, b) + kDepthMargin;
+    return pyramidShows(a, b, nearest);
 }
 #endif
 
