@@ -450,6 +450,8 @@ def culling(data):
                     occ = f"{cu['occlusion_culled_triangles']:,}" if "occlusion_culled_triangles" in cu else "–"
                     if cu.get("raster", "hardware") != "hardware":
                         mode += f", {cu['raster']} raster"
+                    if cu.get("triangle_culling") is False:
+                        mode += ", clusters only"
                     lines.append(f"| {sc['name']} | {run['samples']} | {base} | {mode} | {off['frame_median_ms']:.1f} | "
                                  f"{pipe['frame_median_ms']:.1f} | {pipe['frame_median_ms'] / off['frame_median_ms']:.2f} | "
                                  f"{rp} {'' if a is None else f'{a:.1f}'} → {'' if b is None else f'{b:.1f}'} "

@@ -99,26 +99,33 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     std::vector<ShadingStrategy> strategies;
     std::vector<Culling> cullings;
     std::vector<Raster> rasters;
+    std::vector<bool> triangleCullings;
     if (o.raster.empty()) throw Error("--raster: name at least one mode");
+    if (o.triangleCulling.empty()) throw Error("--triangle-culling: name on, off or both");
     if (o.shading.empty()) throw Error("--shading: name at least one strategy");
     // Without --culling: the default mode (occlusion, or off where the device cannot cull).
     const bool defaultMode = o.culling.empty();
     if (defaultMode) o.culling = {cullingName(Culling::Occlusion)};
     for (auto& name : o.culling) {
         const Culling c = parseCulling(name);
-        for (auto& p : o.pipelines) {
-            PipelineKind k = parsePipeline(p);
-            if (k != PipelineKind::Visibility) {
-                kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
-                cullings.push_back(c), rasters.push_back(Raster::Hardware);
-                continue;
-            }
-            // The compute rasterizer draws the clusters culling classifies: not with culling off.
-            for (auto& rn : o.raster) {
-                const Raster r = parseRaster(rn);
-                if (r != Raster::Hardware && c == Culling::Off) continue;
-                for (auto& s : o.shading)
-                    kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(c), rasters.push_back(r);
+        // Triangle culling is a step of occlusion culling: the other modes run once.
+        for (size_t t = 0; t < (c == Culling::Occlusion ? o.triangleCulling.size() : 1); ++t) {
+            const bool triangles = o.triangleCulling[t] == "on";
+            for (auto& p : o.pipelines) {
+                PipelineKind k = parsePipeline(p);
+                if (k != PipelineKind::Visibility) {
+                    kinds.push_back(k), strategies.push_back(ShadingStrategy::Paper);  // unused outside the visibility pipeline
+                    cullings.push_back(c), rasters.push_back(Raster::Hardware), triangleCullings.push_back(triangles);
+                    continue;
+                }
+                // The compute rasterizer draws the clusters culling classifies: not with culling off.
+                for (auto& rn : o.raster) {
+                    const Raster r = parseRaster(rn);
+                    if (r != Raster::Hardware && c == Culling::Off) continue;
+                    for (auto& s : o.shading)
+                        kinds.push_back(k), strategies.push_back(parseShading(s)), cullings.push_back(c),
+                            rasters.push_back(r), triangleCullings.push_back(triangles);
+                }
             }
         }
     }
@@ -257,11 +264,12 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     fs.culling = cullings[k];
                     fs.raster = rasters[k];
                     fs.computeRasterArea = o.computeRasterArea;
-                    fs.triangleCulling = o.triangleCulling == "on";
+                    fs.triangleCulling = triangleCullings[k];
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
                     methods.push_back(TransparencyMethod::Sorted);
                 }
                 fs.culling = cullings.front();  // the other transparency methods run at the first mode
+                fs.triangleCulling = triangleCullings.front();
                 // The other methods with the default shading strategy.
                 for (TransparencyMethod m : gpuScene.hasTransparency() ? extraMethods : std::vector<TransparencyMethod>{})
                     for (const std::string& name : o.pipelines)

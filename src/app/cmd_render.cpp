@@ -77,6 +77,7 @@ nlohmann::json cullingJson(const Context& ctx, const Renderer& r) {
         j["compute_rasterized_triangles"] = s.computeTriangles;
     }
     if (r.settings().culling == Culling::Occlusion) {
+        j["triangle_culling"] = r.settings().cullsTriangles();
         j["occlusion_culled_clusters"] = s.occlusionClusters;
         j["occlusion_culled_triangles"] = s.occlusionTriangles;
         // Of the drawn clusters' triangles, those the triangle steps left out (hidden behind the pyramid).

@@ -65,7 +65,8 @@ struct BenchOptions {
     std::vector<std::string> culling;  // every pipeline once per mode; empty: defaultCulling
     std::vector<std::string> raster = {"hardware"};  // the visibility pipeline once per mode (with culling on)
     float computeRasterArea = kDefaultComputeRasterArea;
-    std::string triangleCulling = kDefaultTriangleCulling ? "on" : "off";
+    // Occlusion culling once per value (on|off), interleaved; off is named <pipeline>@clusters.
+    std::vector<std::string> triangleCulling = {kDefaultTriangleCulling ? "on" : "off"};
     // Triangle-size sweep: instead of --scenes, grids of equal triangles of these areas (pixels).
     std::vector<float> triangleSweep;
 };

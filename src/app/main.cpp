@@ -148,7 +148,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(vb::rasterNames()))
         ->capture_default_str();
     bench->add_option("--triangle-culling", bo.triangleCulling,
-                      "occlusion culling also culls triangle by triangle within the clusters it keeps: on|off")
+                      "occlusion culling also culls triangle by triangle within the clusters it keeps: on|off, or "
+                      "on,off: every pipeline with occlusion culling once each, interleaved (off named "
+                      "<pipeline>@clusters)")
+        ->delimiter(',')
         ->check(CLI::IsMember({"on", "off"}))
         ->capture_default_str();
     bench->add_option("--compute-raster-area", bo.computeRasterArea,

@@ -55,6 +55,9 @@ PipelineDesc pipelineDesc(PipelineKind kind, const Context& ctx, GpuScene& scene
     // A culling mode other than the device's default is a pipeline of its own too.
     if (s.culling != defaultCulling(ctx.info())) d.name += "@" + cullingName(s.culling);
     if (s.raster != Raster::Hardware) d.name += "~" + rasterName(s.raster);
+    // So is occlusion culling without its triangle steps.
+    if (s.culling == Culling::Occlusion && s.triangleCulling != kDefaultTriangleCulling)
+        d.name += s.triangleCulling ? "@triangles" : "@clusters";
     // The G-buffer keeps its IDs for anti-aliasing only: a patch sample's UV word has no use there.
     const bool wide = scene.ids().wide && !(kind == PipelineKind::GBuffer && scene.ids().patchUv);
     d.targets = pipelineTargets(kind, s.samples, wide, scene.hasEmissiveTextures());

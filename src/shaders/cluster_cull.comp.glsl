@@ -138,8 +138,6 @@ void main() {
     if (drawn && !compute && p.phase == kCullPhaseEarly && p.triangles != 0u)
         triangleList[atomicAdd(stats.listedClusters[0], 1u)] = slot;
     visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u);
-    atomicAdd(stats.clusters, 1u);
-    atomicAdd(stats.triangles, c.triangleCount);
     if (frustum) {
         atomicAdd(stats.frustumClusters, 1u);
         atomicAdd(stats.frustumTriangles, c.triangleCount);

@@ -302,6 +302,15 @@ TEST(Cli, CullingModes) {
     std::string bj((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
     for (const char* key : {"\"visibility@frustum\"", "\"depth@frustum\"", "\"mode\": \"off\"", "\"drawn_clusters\""})
         EXPECT_NE(bj.find(key), std::string::npos) << key;
+    // Occlusion culling with and without its triangle steps, interleaved: the second under a name of its own.
+    r = visbuf("bench --scenes spheres --pipelines depth --samples 1 --triangle-culling on,off --quick --out " +
+               tmp("tri_bench"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream tb(tmp("tri_bench") + "/bench.json");
+    bj.assign(std::istreambuf_iterator<char>(tb), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"pipeline\": \"depth\"", "\"pipeline\": \"depth@clusters\"", "\"triangle_culling\": true",
+                            "\"triangle_culling\": false"})
+        EXPECT_NE(bj.find(key), std::string::npos) << key;
     // The default: occlusion culling, the pipeline under its own name; its
     // third frame (two warm-up frames) culls by occlusion.
     r = visbuf("render --validate --scene warehouse --width 160 --height 90 --warmup 2 --out " + tmp("occ.png") +

@@ -51,9 +51,15 @@ void ClusterCullPass::declare(FrameGraph& g) {
     if (step_ == CullStep::First) {
         g.createBuffer(res::kClusterVisible, slots * sizeof(uint32_t));
         g.createBuffer(res::kCullStats, sizeof(vbgl::CullStats));
+        // Every slot is tested: the totals are known here, and an atomic
+        // for each slot on the GPU is what they would cost (1.1 ms each on
+        // the ecosystem on lavapipe).
         g.addStep({"cull stats clear", StepKind::Transfer, {{res::kCullStats, Use::TransferDst}}, {"culling"},
                    [this, &g](VkCommandBuffer cmd) {
-                       vkCmdFillBuffer(cmd, g.buffer(res::kCullStats).handle(), 0, VK_WHOLE_SIZE, 0);
+                       vbgl::CullStats totals{};
+                       totals.clusters = scene_.slotCount();
+                       totals.triangles = uint32_t(scene_.culledIndexCount() / 3);
+                       vkCmdUpdateBuffer(cmd, g.buffer(res::kCullStats).handle(), 0, sizeof totals, &totals);
                    }});
         cull = {{res::kClusterVisible, Use::StorageWrite}, {res::kCullStats, Use::StorageReadWrite}};
         // (cluster_cull.comp.glsl's first variant reads the history, never the pyramid.)
