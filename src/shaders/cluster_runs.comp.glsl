@@ -53,6 +53,11 @@ void main() {
     // triangles following the one before's: a run is [first, first + count).
     uint n = 0u, first = 0u, firstIndex = 0u, count = 0u;
     uint end = span.firstSlot + span.slotCount;
+    // Nothing drawn late (a still camera): no late draw, none repeated either.
+    if (repeat != 0u && stats.lateRankBound == 0u) {
+        counts[i] = 0u;
+        return;
+    }
     uint repeatFrom = repeat != 0u ? slotCount - stats.lateRankBound : 0xFFFFFFFFu;
     for (uint s = span.firstSlot; s <= end; ++s) {
         bool kept = false, repeated = false;
