@@ -10,10 +10,10 @@
 // triangles.
 //
 // Two dispatches, not one per level: p.fromDepth = 1: an invocation
-// reduces 4x4 pixels to its texels of levels 0 and 1 (no shared memory, no
-// barrier: on a CPU device a workgroup barrier costs more than the loads);
-// 0: one workgroup makes the levels from 2 on, level by level, with a
-// barrier between.
+// reduces 8x8 pixels to its texels of levels 0, 1 and 2 (no shared memory,
+// no barrier: on a CPU device a workgroup barrier costs more than the
+// loads); 0: one workgroup makes the levels from 3 on, level by level, with
+// a barrier between.
 #include "common.glsl"
 #include "shared/cluster.h"
 #include "vis_sampling.glsl"
@@ -52,36 +52,42 @@ uint pixelIndex(ivec2 s) { return uint(s.y) * p.frameWidth + uint(s.x); }
 void main() {
     uvec2 local = gl_LocalInvocationID.xy;
     if (p.fromDepth != 0u) {
-        // Level 1's texel t: its four level-0 texels, each of 2x2 pixels' every
-        // sample. A pixel past the frame's edge reads the edge's (clamped):
-        // it is inside the texel's square, so the farthest is unchanged, and
-        // the loops need no branch and unroll.
-        uvec2 t = gl_GlobalInvocationID.xy;
-        if (t.x >= levelWidth(1u) || t.y >= levelHeight(1u)) return;
+        // Level 2's texel u: its four level-1 texels, each of four level-0
+        // texels, each of 2x2 pixels' every sample. A pixel past the frame's
+        // edge reads the edge's (clamped): it is inside the texel's square,
+        // so the farthest is unchanged, and the loops need no branch and unroll.
+        uvec2 u = gl_GlobalInvocationID.xy;
+        if (u.x >= levelWidth(2u) || u.y >= levelHeight(2u)) return;
         ivec2 last = ivec2(p.frameWidth - 1u, p.frameHeight - 1u);
         uint pixels = depthPyramidOffset(p.width, p.height, p.levels);
-        float far1 = 0.0;
-        for (uint q = 0u; q < 4u; ++q) {
-            uvec2 t0 = 2u * t + uvec2(q & 1u, q >> 1u);
+        float far2 = 0.0;
+        for (uint r = 0u; r < 4u; ++r) {
+            uvec2 t = 2u * u + uvec2(r & 1u, r >> 1u);
+            float far1 = 0.0;
+            for (uint q = 0u; q < 4u; ++q) {
+                uvec2 t0 = 2u * t + uvec2(q & 1u, q >> 1u);
 #if MS
-            float d = 0.0;
-            for (uint c = 0u; c < 4u; ++c) {
-                ivec2 s = ivec2(2u * t0 + uvec2(c & 1u, c >> 1u));
-                float pixel = 0.0;
-                for (uint k = 0u; k < SAMPLES; ++k) pixel = max(pixel, VB_FETCH(depthTex, min(s, last), k).r);
-                if (inFrame(s)) texels[pixels + pixelIndex(s)] = pixel;
-                d = max(d, pixel);
-            }
+                float d = 0.0;
+                for (uint c = 0u; c < 4u; ++c) {
+                    ivec2 s = ivec2(2u * t0 + uvec2(c & 1u, c >> 1u));
+                    float pixel = 0.0;
+                    for (uint k = 0u; k < SAMPLES; ++k) pixel = max(pixel, VB_FETCH(depthTex, min(s, last), k).r);
+                    if (inFrame(s)) texels[pixels + pixelIndex(s)] = pixel;
+                    d = max(d, pixel);
+                }
 #else
-            // One gather at the pixels' shared corner reads the four (the
-            // sampler clamps to the edge).
-            vec4 g = textureGather(depthTex, vec2(2u * t0 + 1u) / vec2(p.frameWidth, p.frameHeight));
-            float d = max(max(g.x, g.y), max(g.z, g.w));
+                // One gather at the pixels' shared corner reads the four (the
+                // sampler clamps to the edge).
+                vec4 g = textureGather(depthTex, vec2(2u * t0 + 1u) / vec2(p.frameWidth, p.frameHeight));
+                float d = max(max(g.x, g.y), max(g.z, g.w));
 #endif
-            store(0u, t0, d);
-            far1 = max(far1, d);
+                store(0u, t0, d);
+                far1 = max(far1, d);
+            }
+            if (p.levels > 1u) store(1u, t, far1);
+            far2 = max(far2, far1);
         }
-        if (p.levels > 1u) store(1u, t, far1);
+        if (p.levels > 2u) store(2u, u, far2);
         return;
     }
     // The levels from p.firstLevel on, from the buffer, one at a time.

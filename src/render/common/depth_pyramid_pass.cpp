@@ -16,7 +16,7 @@ DepthPyramidPass::DepthPyramidPass(const Context& ctx, const GpuScene& scene, co
 void DepthPyramidPass::declare(FrameGraph& g) {
     const uint64_t pixels = settings_.samples > 1 ? uint64_t(settings_.width) * settings_.height : 0;
     g.createBuffer(res::kDepthPyramid, (vbgl::depthPyramidPixels(width0_, height0_) + pixels) * sizeof(float));
-    // Levels 0 and 1 from the depth, then the rest in one workgroup (depth_pyramid.comp.glsl).
+    // Levels 0 to 2 from the depth, then the rest in one workgroup (depth_pyramid.comp.glsl).
     for (uint32_t step = 0; step < 2; ++step) {
         if (step == 1 && levels_ <= vbgl::kDepthPyramidFirstLevels) break;
         std::vector<Access> accesses = {{res::kDepthPyramid, step == 0 ? Use::StorageWrite : Use::StorageReadWrite}};
@@ -34,8 +34,8 @@ void DepthPyramidPass::declare(FrameGraph& g) {
                        bindSets(cmd, pipeline_, {scene_.sceneSet(), set_});
                        pushConstants(cmd, pipeline_, p);
                        const uint32_t n = vbgl::kDepthPyramidGroup;
-                       const uint32_t w1 = vbgl::depthPyramidSize(width0_, 1), h1 = vbgl::depthPyramidSize(height0_, 1);
-                       if (step == 0) vkCmdDispatch(cmd, (w1 + n - 1) / n, (h1 + n - 1) / n, 1);
+                       const uint32_t w2 = vbgl::depthPyramidSize(width0_, 2), h2 = vbgl::depthPyramidSize(height0_, 2);
+                       if (step == 0) vkCmdDispatch(cmd, (w2 + n - 1) / n, (h2 + n - 1) / n, 1);
                        else vkCmdDispatch(cmd, 1, 1, 1);
                    }});
     }

@@ -169,7 +169,7 @@ struct ComputeRasterPush {
 // out), down to 1x1. Level l is ceil(w0 / 2^l) x ceil(h0 / 2^l) texels from
 // depthPyramidOffset(l); a texel at level l covers 2^(l+1) pixels square.
 VB_CONST uint kDepthPyramidGroup = 16u;  // invocations a workgroup, each way
-VB_CONST uint kDepthPyramidFirstLevels = 2u;  // levels the first dispatch makes (0 and 1)
+VB_CONST uint kDepthPyramidFirstLevels = 3u;  // levels the first dispatch makes (0, 1 and 2)
 // Level 0's texels along a frame side of `pixels`.
 VB_INLINE uint depthPyramidBase(uint pixels) { return (pixels + 1u) / 2u; }
 VB_INLINE uint depthPyramidSize(uint w0, uint level) { return (w0 + (1u << level) - 1u) >> level; }
