@@ -1,7 +1,7 @@
 // The depth pyramid occlusion culling's late phase tests clusters against
 // (hierarchical Z, Greene, Kass and Miller 1993; layout in shared/cluster.h):
 // built by depth_pyramid.comp.glsl from the depth the early phase of the
-// first raster pass left, in two compute steps: levels 0 and 1 from the
+// first raster pass left, in two compute steps: levels 0 to 2 from the
 // depth buffer's samples, then the rest.
 #pragma once
 

@@ -198,7 +198,7 @@ struct DepthPyramidPush {
     uint frameHeight;
     uint levels;
     uint firstLevel;   // the second dispatch's first level
-    uint fromDepth;    // 1: the first dispatch (levels 0 and 1 from the depth buffer)
+    uint fromDepth;    // 1: the first dispatch (levels 0 to 2 from the depth buffer)
 };
 
 VB_NAMESPACE_END
