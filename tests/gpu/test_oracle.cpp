@@ -17,6 +17,7 @@
 #include "gpu_test.h"
 #include "gltf_writer.h"
 #include "raycast.h"
+#include "scene/clusters.h"
 #include "scene/load.h"
 
 namespace vb::test {
@@ -252,6 +253,8 @@ TEST_F(GpuTest, GeometryPastMaxStorageBufferRangeMatchesEmbree) {
             uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
             grid.indices.insert(grid.indices.end(), {a, b, d, a, d, c});
         }
+    // Compact clusters (a row of the grid would be too wide for the compute rasterizer).
+    buildClusters(grid, ClusterOrder::Reorder);
     scene.meshes = {pad, grid};
     scene.materials.resize(2);
     scene.materials[1].surface = SurfaceShader::Checker;
@@ -273,6 +276,20 @@ TEST_F(GpuTest, GeometryPastMaxStorageBufferRangeMatchesEmbree) {
     EXPECT_GE(r.agreement, 0.995);
     EXPECT_GT(r.hits, 320u * 180u * 3 / 4);
     EXPECT_LE(r.maxBaryError, 1e-3);
+    // The compute rasterizer places its triangles from the position stream,
+    // by address too: the IDs it writes match Embree's as well.
+    const OracleResult rc = compareWithEmbree(scene, scene.camera, 0.0f, 320, 180, Raster::Compute);
+    GpuScene gs(gpu(), scene);
+    FrameSettings cs = smallFrame(scene, 1);
+    cs.culling = Culling::Frustum;
+    cs.raster = Raster::Compute;
+    auto cr = makeRenderer(PipelineKind::Visibility, gpu(), gs, cs);
+    cr->render();
+    const vbgl::CullStats st = readBufferAs<vbgl::CullStats>(gpu(), *cr->cullStats()).at(0);
+    std::printf("[oracle] past the range, compute raster: %u of %u triangles, %.4f%% of pixels agree\n",
+                st.computeTriangles, st.drawnTriangles, 100.0 * rc.agreement);
+    EXPECT_GT(st.computeTriangles, st.drawnTriangles / 2);
+    EXPECT_GE(rc.agreement, 0.995);
     expectSamePictures(scene, 1, "geometry past maxStorageBufferRange");
 }
 
