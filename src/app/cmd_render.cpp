@@ -82,6 +82,8 @@ nlohmann::json cullingJson(const Context& ctx, const Renderer& r) {
         j["occlusion_culled_triangles"] = s.occlusionTriangles;
         // Of the drawn clusters' triangles, those the triangle steps left out (hidden behind the pyramid).
         j["triangle_culled_triangles"] = s.hiddenTriangles;
+        // With triangle culling: the triangles the late phase tested (kHistoryRefreshFrames).
+        if (r.settings().cullsTriangles()) j["late_tested_triangles"] = s.listedTriangles;
         j["late_drawn_clusters"] = s.lateClusters;
         j["late_drawn_triangles"] = s.lateTriangles;
         j["redrawn_clusters"] = s.redrawnClusters;  // drawn early and again late (the draw order's ties)

@@ -141,11 +141,17 @@ const Image& Renderer::color() const {
 
 std::unique_ptr<Renderer> makeRenderer(PipelineKind kind, const Context& ctx, GpuScene& scene, const FrameSettings& settings) {
     FrameSettings s = settings;
-    // The triangle steps bind the culled index buffer whole: a scene past
-    // maxStorageBufferRange is culled cluster by cluster only.
+    // The triangle steps bind the culled index buffer whole, and their test
+    // names a triangle by its slot in 32 bits: a scene past
+    // maxStorageBufferRange or with more slots is culled cluster by cluster only.
     if (s.cullsTriangles() && scene.culledIndexCount() * sizeof(uint32_t) > ctx.info().maxStorageBufferRange) {
         fmt::print(stderr, "note: triangle culling off: the culled index buffer ({} bytes) exceeds maxStorageBufferRange\n",
                    scene.culledIndexCount() * sizeof(uint32_t));
+        s.triangleCulling = false;
+    }
+    if (s.cullsTriangles() && scene.slotCount() > vbgl::kTriangleTestMaxSlots) {
+        fmt::print(stderr, "note: triangle culling off: {} cluster slots exceed the triangle test's {}\n", scene.slotCount(),
+                   vbgl::kTriangleTestMaxSlots);
         s.triangleCulling = false;
     }
     return std::make_unique<Renderer>(ctx, scene, s, pipelineDesc(kind, ctx, scene, s));

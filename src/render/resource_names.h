@@ -32,6 +32,8 @@ inline constexpr const char* kClusterHistory = "cluster history";  // uint per d
 inline constexpr const char* kCulledIndices = "culled indices";  // uint32 indices, ClusterSlot::indexBase
 inline constexpr const char* kClusterMasks = "cluster triangle masks";  // uint per draw slot: what its culled indices draw
 inline constexpr const char* kTriangleCullList = "triangle cull list";  // slots per phase (slotCount each)
+inline constexpr const char* kTriangleTestList = "triangle test list";  // the late test's triangles (slot, index)
+inline constexpr const char* kTriangleTestSeen = "triangle test seen";  // uint per draw slot: its triangles found visible
 inline constexpr const char* kDepthPyramid = "depth pyramid";      // float levels (shared/cluster.h)
 // The compute rasterizer (visibility/compute_raster_pass): the clusters it draws per phase, its dispatches, its samples.
 inline constexpr const char* kComputeRasterList = "compute raster list";

@@ -22,7 +22,8 @@
 // early phase lists its drawn clusters for the early triangle step, which
 // draws only the triangles visible the frame before, and the late phase
 // lists every cluster in view that is not behind the pyramid as a whole for
-// the late triangle step, which tests each triangle against the pyramid.
+// the late triangle steps, and its triangles for their test against the
+// early phase's depth.
 #include "cluster_cull.glsl"
 #include "shared/foliage.h"
 
@@ -108,6 +109,16 @@ void main() {
     if (p.triangles != 0u) {
         if ((v & kSlotDrawnEarly) == 0u && computeRaster(s, c, rect)) visible[slot] = v | kSlotComputeLate;
         triangleList[p.slotCount + atomicAdd(stats.listedClusters[1], 1u)] = slot;
+        // Its triangles go to the late test, but those the early phase drew
+        // stay visible untested save on the slot's refresh turn.
+        uint all = allTriangles(c);
+        uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
+        bool refresh = (v & kSlotRetest) != 0u || (slot + stats.frame) % kHistoryRefreshFrames == 0u;
+        uint untested = refresh ? 0u : early;
+        triangleSeen[slot] = untested;
+        uint todo = all & ~untested;
+        uint at = atomicAdd(stats.listedTriangles, uint(bitCount(todo)));
+        for (; todo != 0u; todo &= todo - 1u) triangleTests[at++] = slot * kClusterTriangles + uint(findLSB(todo));
         return;
     }
     // Without the triangle steps: the cluster is visible, all its triangles.
@@ -137,7 +148,10 @@ void main() {
     }
     if (drawn && !compute && p.phase == kCullPhaseEarly && p.triangles != 0u)
         triangleList[atomicAdd(stats.listedClusters[0], 1u)] = slot;
-    visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u);
+    // Drawn late the frame before: the late phase tests its triangles again.
+    bool retest = p.phase == kCullPhaseEarly && (visible[slot] & kSlotDrawnLate) != 0u;
+    visible[slot] = (inView ? kSlotInView : 0u) | (drawn ? kSlotDrawnEarly : 0u) | (compute ? kSlotCompute : 0u) |
+                    (retest ? kSlotRetest : 0u);
     if (frustum) {
         atomicAdd(stats.frustumClusters, 1u);
         atomicAdd(stats.frustumTriangles, c.triangleCount);

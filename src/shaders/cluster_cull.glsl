@@ -15,6 +15,10 @@ layout(set = kSetPass, binding = kBindClusterStats, scalar) buffer Stats { CullS
 #if LATE
 layout(set = kSetPass, binding = kBindClusterPyramid, scalar) readonly buffer Pyramid { float pyramid[]; };
 layout(set = kSetPass, binding = kBindClusterHistory, scalar) buffer History { uint history[]; };
+// The late triangle test's list: a triangle (slot * kClusterTriangles + its
+// index) an entry, stats.listedTriangles of them; per slot, what it found visible.
+layout(set = kSetPass, binding = kBindClusterTriangleItems, scalar) buffer TriangleTests { uint triangleTests[]; };
+layout(set = kSetPass, binding = kBindClusterTriangleSeen, scalar) buffer TriangleSeen { uint triangleSeen[]; };
 #else
 layout(set = kSetPass, binding = kBindClusterHistory, scalar) readonly buffer History { uint history[]; };
 #endif

@@ -11,7 +11,8 @@ vb_shader(patch.tesc.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1
 vb_shader(patch.tese.glsl VARIANT visibility SURFACE=0 VARIANT surface SURFACE=1)
 # Cluster culling for every raster pass.
 vb_shader(cluster_cull.comp.glsl VARIANT first LATE=0 VARIANT late LATE=1)
-vb_shader(triangle_cull.comp.glsl VARIANT early LATE=0 VARIANT late_ms0 LATE=1 MS=0 VARIANT late_ms1 LATE=1 MS=1)
+vb_shader(triangle_cull.comp.glsl VARIANT early LATE=0 VARIANT late LATE=1
+          VARIANT test_ms0 LATE=1 TEST=1 MS=0 VARIANT test_ms1 LATE=1 TEST=1 MS=1)
 vb_shader(cluster_runs.comp.glsl)
 vb_shader(depth_pyramid.comp.glsl VARIANT ms0 MS=0 VARIANT ms1 MS=1)
 # The compute rasterizer (visibility pass) and its merge into the depth and IDs.

@@ -16,22 +16,23 @@
 //
 // LATE=0, the early step: for each cluster the early phase draws, its
 // region holds the triangles visible the frame before (the history's bits).
-// LATE=1, the late step: for each cluster in view not behind the depth
-// pyramid as a whole, every triangle is tested against the pyramid (with
-// the frustum), exactly as the cluster step tests a box; the visible ones
-// are the history for the next frame, and where some of them the early
-// phase did not draw, the cluster is drawn late with its region holding
-// them all, which the late draws and the forward colour pass's draws of
-// both phases read. The same argument as for clusters keeps every visible
-// triangle: one the early phase drew that the test leaves out is behind
-// the final depth (by the margin, so never tied nearest) and needs no
-// second draw.
+// LATE=1, the late steps, for each cluster in view not behind the depth
+// pyramid as a whole: TEST=1, the test: an invocation per triangle of the
+// cluster step's list (every triangle of those clusters but those the early
+// phase drew that are not on their refresh turn, kHistoryRefreshFrames)
+// tests it against the early phase's depth, with the frustum, and marks it
+// seen; then TEST=0: the seen triangles are the history for the next frame,
+// and where some of them the early phase did not draw, the cluster is drawn
+// late with its region holding them all, which the late draws and the
+// forward colour pass's draws of both phases read. The same argument as for
+// clusters keeps every visible triangle: one the early phase drew that the
+// test leaves out is behind the final depth (by the margin, so never tied
+// nearest) and needs no second draw; one it leaves untested stays drawn.
 //
-// One invocation per cluster of the phase's list, walking its triangles: a
-// CPU device runs an invocation per SIMD lane, and a workgroup per cluster
-// would load the cluster's records once per triangle and wait at barriers
-// (measured on lavapipe: the late step 2.4x slower on the ecosystem); a GPU
-// has enough clusters in view to stay busy.
+// The test takes a triangle an invocation, not a cluster: walking a
+// cluster's triangles, a SIMD lane skipping one waits for those testing
+// theirs (measured on lavapipe, the ecosystem: the late step took 1.2x as
+// long with the refresh turns, which then saved nothing).
 #include "cluster_cull.glsl"
 #include "fragments/vertex.glsl"
 #include "shared/sample_locations.h"
@@ -58,41 +59,54 @@ void writeTriangles(uint slot, ClusterSlot s, Cluster c, GpuInstance inst, uint 
     }
 }
 
-#if LATE
+#if TEST
 layout(set = kSetPass, binding = kBindClusterDepth) uniform VB_SAMPLER depthTex;
-
-// What a triangle's samples say (sampleTest).
-const uint kSamplesHidden = 0u;    // none it may cover can show it: not drawn
-const uint kSamplesSeen = 1u;      // one it may cover may show it
-const uint kSamplesUntested = 2u;  // too large to test pixel by pixel: the pyramid decides
 
 // Whether a triangle whose vertices land at q[0..2] (pixels; twice its
 // signed area `area`, as compute_raster.comp.glsl computes it) may own a
-// sample: not a back face where the draw culls them; and for a small one,
-// not where every pixel whose samples it may cover has them all nearer
-// than its nearest depth (each pixel's farthest sample after the
-// pyramid's levels, or at 1 spp the depth: the early phase's, which the
-// late phase only brings nearer; then each sample), or where it covers none of
+// sample: not a back face where the draw culls them, nor where every texel
+// it may reach holds depth nearer than its nearest (the early phase's,
+// which the late phase only brings nearer), nor where it reaches none of
 // the frame's sample locations (most of a far field's grass blades:
-// Wihlidal's small-primitive culling). A pixel counts where the triangle
-// reaches the box of its sample locations (atLo..atHi within the pixel).
-// Every bound is widened by how far the rasterizer's snapping may move a
-// vertex (m: the push's margin), so whatever the snapped triangle owns,
-// this one keeps.
-uint sampleTest(vec2 q[3], float area, float nearest, uint flags, vec2 atLo, vec2 atHi, uint pixels) {
+// Wihlidal's small-primitive culling). The texels are those of the finest
+// of the pixels (each pixel's farthest sample) and the pyramid's levels
+// where the triangle's box spans at most kTriangleTestTexels each way; a
+// texel counts where the triangle reaches the box of its samples' locations
+// (atLo..atHi in each of its pixels); in a pixel, above 1 spp, then each
+// sample. Every bound is widened by how far the rasterizer's snapping may
+// move a vertex (m: the push's margin), so whatever the snapped triangle
+// owns, this one keeps.
+bool texelTest(vec2 q[3], float area, float nearest, uint flags, vec2 atLo, vec2 atHi, uint pixels) {
     float m = p.snapMargin;
     // How far snapping may change the area: a vertex's move times its opposite edge.
     float lengths = distance(q[0], q[1]) + distance(q[1], q[2]) + distance(q[2], q[0]);
     float areaSlack = 2.0 * m * lengths + 8.0 * m * m;
     bool front = (flags & kSlotMirrored) != 0u ? area > 0.0 : area < 0.0;
-    if ((flags & kSlotBackfaceCull) != 0u && !front && abs(area) > areaSlack) return kSamplesHidden;
+    if ((flags & kSlotBackfaceCull) != 0u && !front && abs(area) > areaSlack) return false;
     vec2 lo = min(min(q[0], q[1]), q[2]) - m, hi = max(max(q[0], q[1]), q[2]) + m;
-    if (any(greaterThan(hi - lo, vec2(kTriangleSampleTestExtent)))) return kSamplesUntested;
+    // Texel x of a level whose texels are s pixels wide holds the samples
+    // in [x s + atLo, x s + s - 1 + atHi]: those that reach lo..hi are a..b.
+    int level = -1;
+    float side = 1.0;
+    ivec2 a, b;
+    for (;;) {
+        a = ivec2(ceil((lo - atHi - (side - 1.0)) / side));
+        b = ivec2(floor((hi - atLo) / side));
+        if (all(lessThan(b - a, ivec2(kTriangleTestTexels))) || level + 1 >= int(p.pyramidLevels)) break;
+        ++level;
+        side *= 2.0;
+    }
+    uvec2 size = level < 0 ? uvec2(frame.width, frame.height)
+                           : uvec2(depthPyramidSize(p.pyramidWidth, uint(level)), depthPyramidSize(p.pyramidHeight, uint(level)));
+    a = max(a, ivec2(0));
+    b = min(b, ivec2(size) - 1);
+    uint base = level < 0 ? pixels : depthPyramidOffset(p.pyramidWidth, p.pyramidHeight, uint(level));
     bool standard = (frame.flags & kFlagStandardSamples) != 0u;
-    // The edge functions, positive inside, relative to lo (small numbers,
-    // exact enough): e(s) = nx s.x + ny s.y + c. Where the area is within
-    // snapping of zero the winding is not known, and the box decides.
-    bool wound = abs(area) > areaSlack;
+    // The edge functions, positive inside, relative to lo: e(s) = nx s.x +
+    // ny s.y + c. Where the area is within snapping of zero the winding is
+    // not known, and where the box is large the functions are not exact
+    // enough: the box decides.
+    bool wound = abs(area) > areaSlack && all(lessThan(hi - lo, vec2(kTriangleEdgeTestExtent)));
     float sign = area < 0.0 ? -1.0 : 1.0;
     vec3 nx, ny, c;
     for (uint e = 0u; e < 3u; ++e) {
@@ -102,41 +116,41 @@ uint sampleTest(vec2 q[3], float area, float nearest, uint flags, vec2 atLo, vec
         c[e] = -(nx[e] * u.x + ny[e] * u.y);
     }
     // Moving its vertices u, v by d moves the edge function at s by up to
-    // |d| (|s - u| + |s - v|) + |d|^2; s lies in the box grown by the span
-    // of the sample locations, and snapping moves a vertex by at most
+    // |d| (|s - u| + |s - v|) + |d|^2; s lies in the box grown by a texel's
+    // span of sample locations, and snapping moves a vertex by at most
     // m / 4 each way, so 2m times the grown box's diagonal is ample.
-    float slack = 2.0 * m * (length(hi - lo) + 2.0 * length(atHi - atLo)) + 8.0 * m * m;
-    // Per edge, the corner of a pixel's sample box where its function is largest.
-    vec3 cornerX = mix(vec3(atLo.x), vec3(atHi.x), greaterThan(nx, vec3(0.0)));
-    vec3 cornerY = mix(vec3(atLo.y), vec3(atHi.y), greaterThan(ny, vec3(0.0)));
-    ivec2 a = max(ivec2(ceil(lo - atHi)), ivec2(0));
-    ivec2 b = min(ivec2(floor(hi - atLo)), ivec2(frame.width, frame.height) - 1);
+    vec2 span = vec2(side - 1.0) + atHi - atLo;
+    float slack = 2.0 * m * (length(hi - lo) + 2.0 * length(span)) + 8.0 * m * m;
+    // Per edge, the corner of a texel's sample box where its function is largest.
+    vec3 cornerX = mix(vec3(atLo.x), vec3(atLo.x + span.x), greaterThan(nx, vec3(0.0)));
+    vec3 cornerY = mix(vec3(atLo.y), vec3(atLo.y + span.y), greaterThan(ny, vec3(0.0)));
     for (int y = a.y; y <= b.y; ++y)
         for (int x = a.x; x <= b.x; ++x) {
-            vec2 o = vec2(x, y) - lo;
+            vec2 o = vec2(x, y) * side - lo;
             vec3 f = nx * (o.x + cornerX) + ny * (o.y + cornerY) + c;
             if (wound && any(lessThan(f, vec3(-slack)))) continue;
-            uint pixel = uint(y) * frame.width + uint(x);
-            float far = SAMPLES == 1u ? VB_FETCH(depthTex, ivec2(x, y), 0u).r : pyramid[pixels + pixel];
+            // At 1 spp a pixel's farthest sample is the depth itself (not in the pyramid's buffer).
+            float far;
+            if (SAMPLES == 1u && level < 0) far = VB_FETCH(depthTex, ivec2(x, y), 0u).r;
+            else far = pyramid[base + uint(y) * size.x + uint(x)];
             if (nearest > far + kDepthMargin) continue;  // every sample nearer
-            if (SAMPLES == 1u) return kSamplesSeen;
+            if (SAMPLES == 1u || level >= 0) return true;
             // Then the pixel's samples one by one (where the device says where they are).
             for (uint k = 0u; k < SAMPLES; ++k) {
                 vec2 at = standard ? standardSampleLocation(SAMPLES, k) : vec2(0.5);
                 f = nx * (o.x + at.x) + ny * (o.y + at.y) + c;
                 if ((!standard || !wound || all(greaterThanEqual(f, vec3(-slack)))) &&
                     nearest <= VB_FETCH(depthTex, ivec2(x, y), k).r + kDepthMargin)
-                    return kSamplesSeen;
+                    return true;
             }
         }
-    return kSamplesHidden;
+    return false;
 }
 
 // Whether triangle t may own a sample: not when its three vertices lie
-// outside one clip plane, when its samples say so (above), or when its
-// nearest depth is behind the pyramid's farthest over its pixels. A
-// triangle with a vertex behind the eye is not tested (one in front of the
-// near plane has a negative nearest depth, which no pyramid hides). The
+// outside one clip plane, or when the texels it may reach say so (above).
+// A triangle with a vertex behind the eye is not tested (one in front of
+// the near plane has a negative nearest depth, which no depth hides). The
 // vertices are placed as the raster passes' vertex stage places them (the
 // material's vertex shader: foliage moves).
 bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint t, vec2 atLo, vec2 atHi, uint pixels) {
@@ -159,41 +173,48 @@ bool mayBeSeen(ClusterSlot s, Cluster c, GpuInstance inst, GpuMaterial mat, uint
     if (any(lessThanEqual(w, vec3(0.0)))) return true;
     vec2 size = vec2(frame.width, frame.height);
     vec2 q[3];
-    vec2 lo = vec2(1e30), hi = vec2(-1e30);
     float nearest = 1.0;
     for (uint k = 0u; k < 3u; ++k) {
         vec3 ndc = clip[k].xyz / clip[k].w;
         // The viewport transform of the draws (the whole frame).
         q[k] = ndc.xy * (0.5 * size) + 0.5 * size;
-        lo = min(lo, ndc.xy);
-        hi = max(hi, ndc.xy);
         nearest = min(nearest, ndc.z);
     }
     vec2 d1 = q[1] - q[0], d2 = q[2] - q[0];
-    uint samples = sampleTest(q, d1.x * d2.y - d1.y * d2.x, nearest, s.flags, atLo, atHi, pixels);
-    if (samples != kSamplesUntested) return samples == kSamplesSeen;
-    ivec2 a, b;
-    pixelRect(lo, hi, a, b);
-    return pyramidShows(a, b, nearest);
+    return texelTest(q, d1.x * d2.y - d1.y * d2.x, nearest, s.flags, atLo, atHi, pixels);
 }
-#endif
+
+// The box of the frame's sample locations within a pixel (the whole pixel
+// where the device does not say).
+void sampleBox(out vec2 atLo, out vec2 atHi) {
+    atLo = vec2(0.0);
+    atHi = vec2(1.0);
+    if ((frame.flags & kFlagStandardSamples) == 0u) return;
+    atLo = vec2(1.0);
+    atHi = vec2(0.0);
+    for (uint k = 0u; k < SAMPLES; ++k) {
+        atLo = min(atLo, standardSampleLocation(SAMPLES, k));
+        atHi = max(atHi, standardSampleLocation(SAMPLES, k));
+    }
+}
 
 void main() {
-    const uint phase = LATE != 0 ? 1u : 0u;
-#if LATE
-    // The box of the frame's sample locations within a pixel (the whole
-    // pixel where the device does not say), and where the pyramid's pixels are.
-    vec2 atLo = vec2(0.0), atHi = vec2(1.0);
-    if ((frame.flags & kFlagStandardSamples) != 0u) {
-        atLo = vec2(1.0);
-        atHi = vec2(0.0);
-        for (uint k = 0u; k < SAMPLES; ++k) {
-            atLo = min(atLo, standardSampleLocation(SAMPLES, k));
-            atHi = max(atHi, standardSampleLocation(SAMPLES, k));
-        }
-    }
+    vec2 atLo, atHi;
+    sampleBox(atLo, atHi);
     uint pixels = depthPyramidPixels(p.pyramidWidth, p.pyramidHeight);
-#endif
+    uint count = stats.listedTriangles;
+    for (uint k = gl_GlobalInvocationID.x; k < count; k += gl_NumWorkGroups.x * gl_WorkGroupSize.x) {
+        uint item = triangleTests[k];
+        uint slot = item / kClusterTriangles, t = item % kClusterTriangles;
+        ClusterSlot s = slots[slot];
+        Cluster c = clusters[s.cluster];
+        GpuInstance inst = instances[s.instance];
+        if (mayBeSeen(s, c, inst, materials[inst.material], t, atLo, atHi, pixels)) atomicOr(triangleSeen[slot], 1u << t);
+    }
+}
+#else
+void main() {
+    const uint phase = LATE != 0 ? 1u : 0u;
     uint count = stats.listedClusters[phase];
     for (uint k = gl_GlobalInvocationID.x; k < count; k += gl_NumWorkGroups.x * gl_WorkGroupSize.x) {
         uint slot = triangleList[phase * p.slotCount + k];
@@ -205,13 +226,10 @@ void main() {
         uint keep = history[slot] & all;
         writeTriangles(slot, s, c, inst, keep);
 #else
-        GpuMaterial mat = materials[inst.material];
         uint v = visible[slot];
-        uint seen = 0u;
-        for (uint t = 0u; t < c.triangleCount; ++t)
-            if (mayBeSeen(s, c, inst, mat, t, atLo, atHi, pixels)) seen |= 1u << t;
         // What the early phase drew: the compute rasterizer draws whole clusters.
         uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
+        uint seen = triangleSeen[slot];
         uint fresh = seen & ~early;
         history[slot] = seen;
         if (fresh == 0u) {
@@ -242,3 +260,4 @@ void main() {
 #endif
     }
 }
+#endif

@@ -8,6 +8,8 @@
 //    1 and 4 spp; occlusion culling in every frame of a renderer (the first
 //    without history, the next drawing all in view early, then what the
 //    frame before saw);
+//  - the history of triangle culling loses what the camera no longer sees
+//    within two rounds of refresh turns, to what a new renderer keeps;
 //  - the depth pyramid holds the farthest depth of the pixels each texel covers;
 //  - every pipeline draws from the same culled draws: each pipeline's
 //    picture with culling is its picture without, to the bit;
@@ -170,6 +172,43 @@ TEST_F(GpuTest, CullingAlongACameraPathKeepsEveryId) {
         EXPECT_GT(late, 0u) << name;
         EXPECT_GT(hidden, 0u) << name;
     }
+}
+
+// The late phase tests the triangles the early phase drew once in
+// kHistoryRefreshFrames frames a slot: a triangle hidden after the camera
+// moves stays drawn until its turn; after two rounds of turns (the first
+// may test against an early depth without what the late phase drew) the
+// history is what a renderer that only ever saw the new view keeps: both
+// converge on the triangles the final depth does not hide. The camera
+// steps sideways through the warehouse, so boxes seen before go behind
+// others.
+TEST_F(GpuTest, CullingPrunesTheHistoryByTheRefreshTurns) {
+    const Scene& scene = paperScene("warehouse");
+    GpuScene gs(gpu(), scene);
+    FrameSettings s = smallFrame(scene, 1, 160, 90);
+    s.culling = Culling::Occlusion;
+    s.triangleCulling = true;
+    const Camera before = s.camera;
+    const glm::vec3 dir = glm::normalize(before.target - before.position);
+    const glm::vec3 side = glm::normalize(glm::cross(dir, before.up));
+    Camera after = before;
+    after.position += 2.0f * side;
+    after.target += 2.0f * side;
+    auto drawn = [&](Renderer& r) { return readBufferAs<vbgl::CullStats>(gpu(), *r.cullStats()).at(0).drawnTriangles; };
+    auto moved = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    for (int frame = 0; frame < 3; ++frame) moved->render();
+    moved->setView(after, s.time);
+    moved->render();
+    const uint32_t stale = drawn(*moved);
+    for (uint32_t frame = 1; frame < 2 * vbgl::kHistoryRefreshFrames; ++frame) moved->render();
+    const uint32_t pruned = drawn(*moved);
+    s.camera = after;
+    auto fresh = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    for (uint32_t frame = 0; frame < 2 + vbgl::kHistoryRefreshFrames; ++frame) fresh->render();
+    std::printf("[culling] warehouse, a step aside: %u triangles drawn the frame after, %u after %u frames, %u fresh\n",
+                stale, pruned, 2 * vbgl::kHistoryRefreshFrames, drawn(*fresh));
+    EXPECT_GT(stale, pruned);
+    EXPECT_EQ(pruned, drawn(*fresh));
 }
 
 // An instance of more slots than a shader loop may walk on llvmpipe (65535

@@ -59,9 +59,12 @@ void ClusterCullPass::declare(FrameGraph& g) {
                        vbgl::CullStats totals{};
                        totals.clusters = scene_.slotCount();
                        totals.triangles = uint32_t(scene_.culledIndexCount() / 3);
+                       totals.frame = frame_++;
                        vkCmdUpdateBuffer(cmd, g.buffer(res::kCullStats).handle(), 0, sizeof totals, &totals);
                    }});
-        cull = {{res::kClusterVisible, Use::StorageWrite}, {res::kCullStats, Use::StorageReadWrite}};
+        // Occlusion: the early step reads what the late phase drew the frame before.
+        cull = {{res::kClusterVisible, occlusion ? Use::StorageReadWrite : Use::StorageWrite},
+                {res::kCullStats, Use::StorageReadWrite}};
         // (cluster_cull.comp.glsl's first variant reads the history, never the pyramid.)
         if (settings_.raster != Raster::Hardware) {
             // Each phase's clusters for the compute rasterizer, and its dispatch (x counted on the GPU).
@@ -78,10 +81,12 @@ void ClusterCullPass::declare(FrameGraph& g) {
         if (occlusion) {
             g.createBuffer(res::kClusterHistory, slots * sizeof(uint32_t));
             // Nothing was visible before a renderer's first frame; later frames keep what the late phase wrote.
-            g.addStep({"cluster history clear", StepKind::Transfer, {{res::kClusterHistory, Use::TransferDst}}, {"culling"},
+            g.addStep({"cluster history clear", StepKind::Transfer,
+                       {{res::kClusterHistory, Use::TransferDst}, {res::kClusterVisible, Use::TransferDst}}, {"culling"},
                        [this, &g](VkCommandBuffer cmd) {
                            if (historyCleared_) return;
                            vkCmdFillBuffer(cmd, g.buffer(res::kClusterHistory).handle(), 0, VK_WHOLE_SIZE, 0);
+                           vkCmdFillBuffer(cmd, g.buffer(res::kClusterVisible).handle(), 0, VK_WHOLE_SIZE, 0);
                            historyCleared_ = true;
                        }});
             cull.push_back({res::kClusterHistory, Use::StorageRead});
@@ -96,6 +101,9 @@ void ClusterCullPass::declare(FrameGraph& g) {
             g.createBuffer(res::kCulledIndices, indexBytes);
             g.createBuffer(res::kClusterMasks, slots * sizeof(uint32_t));
             g.createBuffer(res::kTriangleCullList, 2 * slots * sizeof(uint32_t));
+            // The late test's list: at most every triangle of the slots.
+            g.createBuffer(res::kTriangleTestList, std::max<uint64_t>(scene_.culledIndexCount() / 3, 1) * sizeof(uint32_t));
+            g.createBuffer(res::kTriangleTestSeen, slots * sizeof(uint32_t));
             // No culled index is written before a renderer's first frame; later frames keep what the steps wrote.
             g.addStep({"culled index masks clear", StepKind::Transfer, {{res::kClusterMasks, Use::TransferDst}},
                        {"culling"}, [this, &g](VkCommandBuffer cmd) {
@@ -110,7 +118,11 @@ void ClusterCullPass::declare(FrameGraph& g) {
                 {res::kCullStats, Use::StorageReadWrite},
                 {res::kClusterHistory, Use::StorageReadWrite},
                 {res::kDepthPyramid, Use::StorageRead}};
-        if (settings_.cullsTriangles()) cull.push_back({res::kTriangleCullList, Use::StorageReadWrite});
+        if (settings_.cullsTriangles()) {
+            cull.push_back({res::kTriangleCullList, Use::StorageReadWrite});
+            cull.push_back({res::kTriangleTestList, Use::StorageWrite});
+            cull.push_back({res::kTriangleTestSeen, Use::StorageWrite});
+        }
         if (settings_.raster != Raster::Hardware) {
             cull.push_back({res::kComputeRasterList, Use::StorageReadWrite});
             cull.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
@@ -137,10 +149,29 @@ void ClusterCullPass::declare(FrameGraph& g) {
     if (allDraws_) addRuns(g, "cluster runs: all", ClusterPhase::All, vbgl::kSlotDrawnEarly | vbgl::kSlotDrawnLate);
 }
 
-// The triangle step of the phase (triangle_cull.comp.glsl): it reads the
-// cluster step's list and writes the culled indices the draws read.
+// The triangle steps of the phase (triangle_cull.comp.glsl): they read the
+// cluster step's lists and write the culled indices the draws read. The
+// late phase's test comes first, its triangles an invocation each.
 void ClusterCullPass::addTriangleStep(FrameGraph& g) {
     const bool late = step_ == CullStep::Late;
+    // A fixed number of workgroups walk a list whose length only the GPU knows.
+    auto dispatch = [this](VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t entries) {
+        if (entries == 0) return;
+        bindSets(cmd, pipeline, {scene_.sceneSet(), triangleSet_});
+        pushConstants(cmd, pipeline, cullPush());
+        const uint32_t groups = (entries + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup;
+        vkCmdDispatch(cmd, std::min({groups, vbgl::kTriangleCullGroups, ctx_.info().maxComputeWorkGroupCountX}), 1, 1);
+    };
+    if (late)
+        g.addStep({"triangle culling: test", StepKind::Compute,
+                   {{res::kTriangleTestList, Use::StorageRead},
+                    {res::kTriangleTestSeen, Use::StorageReadWrite},
+                    {res::kCullStats, Use::StorageRead},
+                    {res::kDepthPyramid, Use::StorageRead},
+                    {res::kDepth, Use::Sampled}},
+                   {"culling", "culling: triangles test"}, [this, dispatch](VkCommandBuffer cmd) {
+                       dispatch(cmd, tests_, uint32_t(std::min<uint64_t>(scene_.culledIndexCount() / 3, 0xFFFFFFFFu)));
+                   }});
     std::vector<Access> accesses = {{res::kTriangleCullList, Use::StorageRead},
                                     {res::kCullStats, Use::StorageReadWrite},
                                     {res::kCulledIndices, Use::StorageReadWrite},
@@ -148,8 +179,7 @@ void ClusterCullPass::addTriangleStep(FrameGraph& g) {
     if (late) {
         accesses.push_back({res::kClusterVisible, Use::StorageReadWrite});
         accesses.push_back({res::kClusterHistory, Use::StorageReadWrite});
-        accesses.push_back({res::kDepthPyramid, Use::StorageRead});
-        accesses.push_back({res::kDepth, Use::Sampled});
+        accesses.push_back({res::kTriangleTestSeen, Use::StorageRead});
         if (settings_.raster != Raster::Hardware) {
             accesses.push_back({res::kComputeRasterList, Use::StorageReadWrite});
             accesses.push_back({res::kComputeRasterArgs, Use::StorageReadWrite});
@@ -159,16 +189,8 @@ void ClusterCullPass::addTriangleStep(FrameGraph& g) {
         accesses.push_back({res::kClusterHistory, Use::StorageRead});
     }
     g.addStep({late ? "triangle culling: late" : "triangle culling: early", StepKind::Compute, accesses,
-               {"culling", late ? "culling: triangles late" : "culling: triangles early"}, [this](VkCommandBuffer cmd) {
-                   const uint32_t slots = scene_.slotCount();
-                   if (slots == 0) return;
-                   bindSets(cmd, triangles_, {scene_.sceneSet(), triangleSet_});
-                   pushConstants(cmd, triangles_, cullPush());
-                   // A fixed number of workgroups walk the list, whose length only the GPU knows.
-                   const uint32_t groups = (slots + vbgl::kClusterCullGroup - 1) / vbgl::kClusterCullGroup;
-                   vkCmdDispatch(cmd, std::min({groups, vbgl::kTriangleCullGroups, ctx_.info().maxComputeWorkGroupCountX}),
-                                 1, 1);
-               }});
+               {"culling", late ? "culling: triangles late" : "culling: triangles early"},
+               [this, dispatch](VkCommandBuffer cmd) { dispatch(cmd, triangles_, scene_.slotCount()); }});
 }
 
 vbgl::ClusterCullPush ClusterCullPass::cullPush() const {
@@ -197,6 +219,8 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
     const Buffer* list = g.findBuffer(res::kTriangleCullList);
     const Buffer* indices = g.findBuffer(res::kCulledIndices);
     const Buffer* masks = g.findBuffer(res::kClusterMasks);
+    const Buffer* tests = g.findBuffer(res::kTriangleTestList);
+    const Buffer* seen = g.findBuffer(res::kTriangleTestSeen);
     w.storage(vbgl::kBindClusterClusters, scene_.clusters())
         .storage(vbgl::kBindClusterSlots, scene_.clusterSlots())
         .storage(vbgl::kBindClusterDraws, g.buffer(draws))
@@ -210,7 +234,9 @@ void ClusterCullPass::bindPassSet(DescriptorWriter& w, const FrameGraph& g, Clus
         .storage(vbgl::kBindClusterComputeArgs, computeArgs ? *computeArgs : visible)
         .storage(vbgl::kBindClusterTriangleList, list ? *list : visible)
         .storage(vbgl::kBindClusterIndices, indices ? *indices : visible)
-        .storage(vbgl::kBindClusterMasks, masks ? *masks : visible);
+        .storage(vbgl::kBindClusterMasks, masks ? *masks : visible)
+        .storage(vbgl::kBindClusterTriangleItems, tests ? *tests : visible)
+        .storage(vbgl::kBindClusterTriangleSeen, seen ? *seen : visible);
 }
 
 void ClusterCullPass::build(const FrameGraph& g) {
@@ -220,23 +246,27 @@ void ClusterCullPass::build(const FrameGraph& g) {
                        vbgl::kBindClusterStats, vbgl::kBindClusterVisible, vbgl::kBindClusterSpans,
                        vbgl::kBindClusterCounts, vbgl::kBindClusterPyramid, vbgl::kBindClusterHistory,
                        vbgl::kBindClusterComputeList, vbgl::kBindClusterComputeArgs, vbgl::kBindClusterTriangleList,
-                       vbgl::kBindClusterIndices, vbgl::kBindClusterMasks})
+                       vbgl::kBindClusterIndices, vbgl::kBindClusterMasks, vbgl::kBindClusterTriangleItems,
+                       vbgl::kBindClusterTriangleSeen})
         pass.push_back({b, storage});
     const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(), pass};
     cull_ = Pipeline(ctx_.device(), sets, sizeof(vbgl::ClusterCullPush));
     cull_.createCompute(step_ == CullStep::Late ? spv::cluster_cull_comp_late : spv::cluster_cull_comp_first);
     const bool late = step_ == CullStep::Late;
     if (settings_.cullsTriangles()) {
-        // The late step also reads the early phase's depth, sample by sample.
+        // The late test also reads the early phase's depth, sample by sample.
         std::vector<BindingDesc> triangleSet = pass;
         if (late) triangleSet.push_back({vbgl::kBindClusterDepth, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER});
+        const SpecConstants spec = SpecConstants()
+                                       .set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u)
+                                       .set(vbgl::kSpecSamples, settings_.samples);
         triangles_ = Pipeline(ctx_.device(), {sceneSetBindings(), triangleSet}, sizeof(vbgl::ClusterCullPush));
-        triangles_.createCompute(!late                   ? spv::triangle_cull_comp_early
-                                 : settings_.samples > 1 ? spv::triangle_cull_comp_late_ms1
-                                                         : spv::triangle_cull_comp_late_ms0,
-                                 SpecConstants()
-                                     .set(vbgl::kSpecGeometryByAddress, scene_.geometryByAddress() ? 1u : 0u)
-                                     .set(vbgl::kSpecSamples, settings_.samples));
+        triangles_.createCompute(late ? spv::triangle_cull_comp_late : spv::triangle_cull_comp_early, spec);
+        if (late) {
+            tests_ = Pipeline(ctx_.device(), {sceneSetBindings(), triangleSet}, sizeof(vbgl::ClusterCullPush));
+            tests_.createCompute(settings_.samples > 1 ? spv::triangle_cull_comp_test_ms1 : spv::triangle_cull_comp_test_ms0,
+                                 spec);
+        }
     }
     runs_ = Pipeline(ctx_.device(), sets, 5 * sizeof(uint32_t));
     runs_.createCompute(spv::cluster_runs_comp);

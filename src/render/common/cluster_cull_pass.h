@@ -50,8 +50,10 @@ private:
     CullStep step_;
     bool allDraws_;
     bool historyCleared_ = false, masksCleared_ = false;
+    uint32_t frame_ = 0;  // CullStats::frame
     Pipeline cull_, runs_;  // cluster_cull.comp.glsl, cluster_runs.comp.glsl
     Pipeline triangles_;    // occlusion: triangle_cull.comp.glsl
+    Pipeline tests_;        // occlusion, late: its test variant
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
     VkDescriptorSet triangleSet_ = VK_NULL_HANDLE;  // the triangle step's: set_'s, and late the depth

@@ -54,6 +54,8 @@ VB_CONST uint kBindClusterTriangleList = 11u; // occlusion: the slots the triang
 VB_CONST uint kBindClusterIndices = 12u;      // occlusion: the culled index buffer (ClusterSlot::indexBase)
 VB_CONST uint kBindClusterMasks = 13u;        // occlusion: uint per slot, the triangles its culled indices draw
 VB_CONST uint kBindClusterDepth = 14u;        // occlusion, the late triangle step: the early phase's depth (sampled)
+VB_CONST uint kBindClusterTriangleItems = 15u;  // occlusion: the late triangle test's list (shared/cluster.h)
+VB_CONST uint kBindClusterTriangleSeen = 16u;   // occlusion: uint per slot, its triangles the late test found visible
 
 // Set 1 of compute_raster.comp.glsl and compute_raster_merge.frag.glsl.
 VB_CONST uint kBindRasterClusters = 0u;

@@ -109,6 +109,8 @@ struct CullStats {
     // occlusion + drawn; triangles = frustum + cone + occlusion + drawn + hidden.
     uint hiddenTriangles;
     uint listedClusters[2];  // the triangle steps' lists per phase (early, late): their lengths
+    uint listedTriangles;    // the late triangle test's list: its length
+    uint frame;              // the renderer's frames before this one (written by the CPU): whose turn to refresh
 };
 
 // A slot's word in "cluster visibility": which phase draws it this frame.
@@ -118,9 +120,18 @@ VB_CONST uint kSlotDrawnLate = 2u;
 VB_CONST uint kSlotInView = 4u;  // passed the frustum and cone tests (the late phase tests only these)
 VB_CONST uint kSlotCompute = 8u;  // drawn by the compute rasterizer, not by the raster passes' draws
 VB_CONST uint kSlotComputeLate = 16u;  // the late phase may draw it in compute (the late triangle step decides)
-// The triangle steps' workgroups at most (of kClusterCullGroup invocations,
-// an invocation per cluster), walking the phase's list: a fixed number, as
-// the list's length is known only on the GPU.
+VB_CONST uint kSlotRetest = 32u;  // drawn late the frame before: its triangles drawn early are tested again
+// The late phase tests the triangles the early phase drew, which only
+// prunes the history, in one frame of kHistoryRefreshFrames for each slot
+// (and the frame after a late draw, which was tested against less than the
+// frame's depth); every other triangle of a slot it tests, every frame.
+VB_CONST uint kHistoryRefreshFrames = 4u;
+// The late triangle test's list holds a triangle as slot * kClusterTriangles
+// + its index in the cluster: occlusion culling takes at most this many slots.
+VB_CONST uint kTriangleTestMaxSlots = 1u << 27;
+// The triangle steps' workgroups at most (of kClusterCullGroup invocations),
+// walking the phase's list: a fixed number, as the list's length is known
+// only on the GPU.
 VB_CONST uint kTriangleCullGroups = 1024u;
 
 // The culling step's phase (ClusterCullPush::phase).
@@ -147,10 +158,13 @@ struct ClusterCullPush {
 // rectangle at most this many pixels each way, so its triangles' edge
 // functions fit 32-bit integers at 8 subpixel bits.
 VB_CONST uint kComputeRasterMaxExtent = 64u;
-// The late triangle step tests a triangle pixel by pixel, then sample by
-// sample, where its box spans at most this many pixels each way
-// (triangle_cull.comp.glsl); a larger one goes to the pyramid.
-VB_CONST float kTriangleSampleTestExtent = 4.0f;
+// The late triangle test (triangle_cull.comp.glsl) tests a triangle texel by
+// texel at the finest of the pixels and the pyramid's levels where its box
+// spans at most kTriangleTestTexels texels each way (chosen by measurement:
+// 4 drew 9% more of the ecosystem's triangles in the same time). Its edge
+// functions in float are exact enough within kTriangleEdgeTestExtent pixels.
+VB_CONST int kTriangleTestTexels = 5;
+VB_CONST float kTriangleEdgeTestExtent = 4096.0f;
 VB_CONST uint kComputeRasterGroup = kClusterTriangles;  // an invocation per triangle
 // "compute raster arguments": a VkDispatchIndirectCommand per phase (early
 // or frustum, late), kComputeRasterArgsStride uints apart; x counts the
