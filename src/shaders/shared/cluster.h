@@ -131,8 +131,11 @@ VB_CONST uint kHistoryRefreshFrames = 4u;
 VB_CONST uint kTriangleTestMaxSlots = 1u << 27;
 // The triangle steps' workgroups at most (of kClusterCullGroup invocations),
 // walking the phase's list: a fixed number, as the list's length is known
-// only on the GPU.
-VB_CONST uint kTriangleCullGroups = 1024u;
+// only on the GPU. Measured on lavapipe, where a workgroup costs some
+// microseconds whatever it does: 1024 made the late test of the spheres
+// (60,000 triangles) take 9.2 ms against 6.3, and the warehouse's 13.8
+// against 11.4, where the ecosystem's (780,000) took the same.
+VB_CONST uint kTriangleCullGroups = 256u;
 
 // The culling step's phase (ClusterCullPush::phase).
 VB_CONST uint kCullPhaseFrustum = 0u;  // one phase: frustum and cone tests only
