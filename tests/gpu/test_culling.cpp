@@ -202,13 +202,20 @@ TEST_F(GpuTest, CullingPrunesTheHistoryByTheRefreshTurns) {
     const uint32_t stale = drawn(*moved);
     for (uint32_t frame = 1; frame < 2 * vbgl::kHistoryRefreshFrames; ++frame) moved->render();
     const uint32_t pruned = drawn(*moved);
+    // A new renderer draws all in view late in its first frame, early in its
+    // second, which tests them all again (drawn late the frame before), so
+    // its third draws what the final depth shows, as later ones do.
     s.camera = after;
     auto fresh = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
-    for (uint32_t frame = 0; frame < 2 + vbgl::kHistoryRefreshFrames; ++frame) fresh->render();
-    std::printf("[culling] warehouse, a step aside: %u triangles drawn the frame after, %u after %u frames, %u fresh\n",
-                stale, pruned, 2 * vbgl::kHistoryRefreshFrames, drawn(*fresh));
+    for (int frame = 0; frame < 3; ++frame) fresh->render();
+    const uint32_t third = drawn(*fresh);
+    for (uint32_t frame = 3; frame < 2 + vbgl::kHistoryRefreshFrames; ++frame) fresh->render();
+    std::printf("[culling] warehouse, a step aside: %u triangles drawn the frame after, %u after %u frames; a new "
+                "renderer: %u in its third frame, %u in its %uth\n",
+                stale, pruned, 2 * vbgl::kHistoryRefreshFrames, third, drawn(*fresh), 2 + vbgl::kHistoryRefreshFrames);
     EXPECT_GT(stale, pruned);
     EXPECT_EQ(pruned, drawn(*fresh));
+    EXPECT_EQ(third, drawn(*fresh));
 }
 
 // An instance of more slots than a shader loop may walk on llvmpipe (65535
