@@ -112,7 +112,7 @@ void main() {
         // Its triangles go to the late test, but those the early phase drew
         // stay visible untested save on the slot's refresh turn.
         uint all = allTriangles(c);
-        uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
+        uint early = earlyTriangles(slot, v, c);
         bool refresh = (v & kSlotRetest) != 0u || (slot + stats.frame) % kHistoryRefreshFrames == 0u;
         uint untested = refresh ? 0u : early;
         triangleSeen[slot] = untested;

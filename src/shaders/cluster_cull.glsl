@@ -93,6 +93,13 @@ void addToComputeList(uint slot, uint phase, Cluster c) {
 }
 
 #if LATE
+// The triangles of a slot (its word v in "cluster visibility") the early
+// phase drew: the history's, or every one where the compute rasterizer drew it.
+uint earlyTriangles(uint slot, uint v, Cluster c) {
+    if ((v & kSlotDrawnEarly) == 0u) return 0u;
+    return (v & kSlotCompute) != 0u ? allTriangles(c) : history[slot] & allTriangles(c);
+}
+
 // Depth a triangle may come out nearer than its vertices after the
 // rasterizer's interpolation (a few ulp near 1).
 const float kDepthMargin = 1e-6;

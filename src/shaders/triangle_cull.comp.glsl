@@ -227,8 +227,7 @@ void main() {
         writeTriangles(slot, s, c, inst, keep);
 #else
         uint v = visible[slot];
-        // What the early phase drew: the compute rasterizer draws whole clusters.
-        uint early = (v & kSlotDrawnEarly) == 0u ? 0u : (v & kSlotCompute) != 0u ? all : history[slot] & all;
+        uint early = earlyTriangles(slot, v, c);
         uint seen = triangleSeen[slot];
         uint fresh = seen & ~early;
         history[slot] = seen;
