@@ -48,7 +48,7 @@ inline constexpr const char* kWorklistCounters = "worklist counters";  // Workli
 inline constexpr const char* kWorklistRecords = "worklist records";    // (tile, material) pairs
 inline constexpr const char* kTileList = "tile list";                  // tiles packed by material
 inline constexpr const char* kDispatchArgs = "dispatch arguments";     // DispatchArgs per material
-inline constexpr const char* kDrawArgs = "draw arguments";             // DrawArgs per material (material-depth shading)
+inline constexpr const char* kDrawArgs = "draw arguments";             // MaterialDraw per material (material-depth shading)
 // The bins shading strategy's (worklist_pass with bins, shading_pass).
 inline constexpr const char* kBinWork = "shading bins";                 // BinWork per (rank, material)
 inline constexpr const char* kBinRecords = "shading bin records";       // uint per record, packed by bin

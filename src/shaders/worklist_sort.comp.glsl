@@ -12,7 +12,7 @@ layout(set = kSetPass, binding = kBindWorklistWork, scalar) buffer Work { Workli
 layout(set = kSetPass, binding = kBindWorklistRecords, scalar) readonly buffer Records { uvec2 records[]; };
 layout(set = kSetPass, binding = kBindWorklistTileList, scalar) writeonly buffer TileList { uint tileList[]; };
 layout(set = kSetPass, binding = kBindWorklistDispatch, scalar) writeonly buffer Dispatch { DispatchArgs dispatchArgs[]; };
-layout(set = kSetPass, binding = kBindWorklistDraws, scalar) writeonly buffer Draws { DrawArgs drawArgs[]; };
+layout(set = kSetPass, binding = kBindWorklistDraws, scalar) writeonly buffer Draws { MaterialDraw draws[]; };
 layout(push_constant, scalar) uniform Push { WorklistPush pc; };
 #if BINS
 layout(set = kSetPass, binding = kBindWorklistBinWork, scalar) buffer Bins { BinWork bins[]; };
@@ -67,7 +67,8 @@ void main() {
         work[m].tileCount = count;
         work[m].tileOffset = running;
         dispatchArgs[m] = dispatchOf(count);
-        drawArgs[m] = DrawArgs(6u, count, 0u, running);  // a rectangle per tile; gl_InstanceIndex indexes the tile list
+        // A rectangle per tile; gl_InstanceIndex indexes the tile list.
+        draws[m] = MaterialDraw(DrawArgs(6u, count, 0u, running), count > 0u ? 1u : 0u);
         sCount[m] = running;  // becomes the material's scatter cursor
         running += count;
     }

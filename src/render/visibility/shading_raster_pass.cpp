@@ -3,6 +3,8 @@
 // depth, tested for equality against the material depth.
 #include "render/visibility/shading_raster_pass.h"
 
+#include <cstddef>
+
 #include <fmt/format.h>
 
 #include "render/resource_names.h"
@@ -97,8 +99,18 @@ void ShadingRasterPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
         const Pipeline& p = kernels_.at(materialKernel(mat));
         bindSets(cmd, p, {scene_.sceneSet(), set_, scene_.materialSet(m)});
         pushConstants(cmd, p, vbgl::ShadingPush{m});
-        vkCmdDrawIndirect(cmd, g.buffer(res::kDrawArgs).handle(), VkDeviceSize(m) * sizeof(vbgl::DrawArgs), 1,
-                          sizeof(vbgl::DrawArgs));
+        const VkBuffer draws = g.buffer(res::kDrawArgs).handle();
+        const VkDeviceSize at = VkDeviceSize(m) * sizeof(vbgl::MaterialDraw);
+        // A count draw where the device has them: a material without tiles
+        // draws nothing, and no driver state of an earlier count draw (the
+        // culled scene draws) is left for a plain indirect draw to pick up,
+        // which Mesa 22.3's lavapipe does (its vkCmdDrawIndirect keeps the
+        // last count buffer: every draw of the second frame on drew nothing).
+        if (ctx_.info().drawIndirectCount)
+            vkCmdDrawIndirectCount(cmd, draws, at, draws, at + offsetof(vbgl::MaterialDraw, drawCount), 1,
+                                   sizeof(vbgl::MaterialDraw));
+        else
+            vkCmdDrawIndirect(cmd, draws, at, 1, sizeof(vbgl::MaterialDraw));
     }
     vkCmdEndRendering(cmd);
 }

@@ -49,7 +49,7 @@ void WorklistPass::declare(FrameGraph& g) {
     g.createBuffer(n.records, uint64_t(push_.recordCapacity) * 8);
     g.createBuffer(n.tileList, uint64_t(push_.recordCapacity) * 4);
     g.createBuffer(n.dispatchArgs, uint64_t(materials) * sizeof(vbgl::DispatchArgs));
-    g.createBuffer(n.drawArgs, uint64_t(materials) * sizeof(vbgl::DrawArgs));
+    g.createBuffer(n.drawArgs, uint64_t(materials) * sizeof(vbgl::MaterialDraw));
     std::vector<Access> clears = {{n.counters, Use::TransferDst}};
     if (bins_) {
         // A bin per (rank, material); each sample starts at most one record.

@@ -210,6 +210,12 @@ struct DrawArgs {
     uint firstVertex;
     uint firstInstance;
 };
+// A material's draw and its draw count (1 where it has tiles, else 0), read
+// by vkCmdDrawIndirectCount: a material without tiles records no draw.
+struct MaterialDraw {
+    DrawArgs args;
+    uint drawCount;
+};
 
 // The "bins" shading strategy (Nanite's shading bins): the worklist pass also
 // sorts every shading record into a bin per (rank, material), rank the
@@ -286,6 +292,7 @@ static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
 static_assert(sizeof(vbgl::DispatchArgs) == 12);
 static_assert(sizeof(vbgl::DrawArgs) == 16);
+static_assert(sizeof(vbgl::MaterialDraw) == 20);
 static_assert(sizeof(vbgl::WorklistPush) == 8);
 static_assert(sizeof(vbgl::ShadingPush) == 8);
 static_assert(sizeof(vbgl::BinWork) == 16);
