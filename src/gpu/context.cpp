@@ -112,6 +112,12 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.timestampPeriodNs = lim.timestampPeriod;
     d.maxStorageBufferRange = lim.maxStorageBufferRange;
     d.maxBufferSize = std::min<uint64_t>(m4.maxBufferSize, m3.maxMemoryAllocationSize);
+    d.maxAllocationBytes = m3.maxMemoryAllocationSize;
+    VkPhysicalDeviceMemoryProperties mem;
+    vkGetPhysicalDeviceMemoryProperties(pd, &mem);
+    for (uint32_t h = 0; h < mem.memoryHeapCount; ++h)
+        if (mem.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+            d.deviceMemoryBytes = std::max<uint64_t>(d.deviceMemoryBytes, mem.memoryHeaps[h].size);
     d.maxComputeSharedMemory = lim.maxComputeSharedMemorySize;
     d.maxComputeWorkGroupInvocations = lim.maxComputeWorkGroupInvocations;
     d.maxComputeWorkGroupCountX = lim.maxComputeWorkGroupCount[0];

@@ -37,6 +37,8 @@ struct DeviceInfo {
     uint32_t maxComputeWorkGroupCountX = 0;
     uint64_t maxStorageBufferRange = 0;
     uint64_t maxBufferSize = 0;  // maintenance4's maxBufferSize and maxMemoryAllocationSize, the smaller
+    uint64_t maxAllocationBytes = 0;  // maxMemoryAllocationSize (images are one allocation each too)
+    uint64_t deviceMemoryBytes = 0;   // the largest device-local heap: what a frame's resources must fit
     uint32_t maxComputeSharedMemory = 0;
     uint32_t maxComputeWorkGroupInvocations = 0;
     uint32_t maxPerStageSampledImages = 0;

@@ -22,6 +22,13 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkM
     VK_CHECK(r);
     return memory;
 }
+
+// Some drivers (lavapipe) commit the memory only when it is bound.
+void bindFailed(VkResult r, const std::string& what, VkDeviceSize bytes) {
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw Error(fmt::format("out of memory binding {} ({} bytes)", what, bytes));
+    VK_CHECK(r);
+}
 }  // namespace
 
 Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, Memory memory, std::string name)
@@ -43,7 +50,7 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     memory_ = allocate(ctx, req, memory == Memory::Host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
                                              : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
                        "buffer '" + name_ + "'", deviceAddress);
-    VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
+    bindFailed(vkBindBufferMemory(device_, buffer_, memory_, 0), "buffer '" + name_ + "'", req.size);
     if (deviceAddress) {
         VkBufferDeviceAddressInfo ai{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO, nullptr, buffer_};
         address_ = vkGetBufferDeviceAddress(device_, &ai);
@@ -81,7 +88,8 @@ VkImageAspectFlags Image::aspect() const {
     return desc_.format == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
-Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()), desc_(desc) {
+namespace {
+VkImageCreateInfo imageInfo(const ImageDesc& desc) {
     VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ci.imageType = VK_IMAGE_TYPE_2D;
     ci.format = desc.format;
@@ -92,12 +100,37 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
     ci.tiling = VK_IMAGE_TILING_OPTIMAL;
     ci.usage = desc.usage;
     ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    return ci;
+}
+}  // namespace
+
+VkDeviceSize imageMemoryBytes(const Context& ctx, const ImageDesc& desc) {
+    const VkImageCreateInfo ci = imageInfo(desc);
+    VkDeviceImageMemoryRequirements q{VK_STRUCTURE_TYPE_DEVICE_IMAGE_MEMORY_REQUIREMENTS, nullptr, &ci};
+    VkMemoryRequirements2 req{VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2};
+    vkGetDeviceImageMemoryRequirements(ctx.device(), &q, &req);
+    return req.memoryRequirements.size;
+}
+
+VkDeviceSize bufferMemoryBytes(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) {
+    VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    ci.size = size;
+    ci.usage = usage;
+    ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    VkDeviceBufferMemoryRequirements q{VK_STRUCTURE_TYPE_DEVICE_BUFFER_MEMORY_REQUIREMENTS, nullptr, &ci};
+    VkMemoryRequirements2 req{VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2};
+    vkGetDeviceBufferMemoryRequirements(ctx.device(), &q, &req);
+    return req.memoryRequirements.size;
+}
+
+Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()), desc_(desc) {
+    const VkImageCreateInfo ci = imageInfo(desc);
     VK_CHECK(vkCreateImage(device_, &ci, nullptr, &image_));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(device_, image_, &req);
     memory_ = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "image '" + desc.name + "'");
     bytes_ = req.size;
-    VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
+    bindFailed(vkBindImageMemory(device_, image_, memory_, 0), "image '" + desc.name + "'", req.size);
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = image_;
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D;

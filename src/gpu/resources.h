@@ -48,6 +48,11 @@ struct ImageDesc {
     std::string name;
 };
 
+// The memory an image or buffer would take, asked of the device before
+// anything is created (maintenance4, core in Vulkan 1.3).
+VkDeviceSize imageMemoryBytes(const Context& ctx, const ImageDesc& desc);
+VkDeviceSize bufferMemoryBytes(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage);
+
 class Image {
 public:
     Image() = default;

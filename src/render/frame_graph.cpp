@@ -258,7 +258,34 @@ void FrameGraph::orderSteps() {
     }
 }
 
-void FrameGraph::compile() {
+void FrameGraph::checkMemory(const std::string& frame) const {
+    // Refused before anything is allocated: one line, not a driver's failure
+    // at whichever allocation comes first.
+    const DeviceInfo& d = ctx_.info();
+    uint64_t total = 0, largest = 0;
+    std::string largestName;
+    for (auto& r : resources_) {
+        // (A buffer past maxBufferSize cannot be asked about; Buffer refuses it by name.)
+        const VkDeviceSize size = std::max<VkDeviceSize>(r->bytes, 4);
+        const uint64_t bytes = r->isImage ? imageMemoryBytes(ctx_, r->desc)
+                               : size > d.maxBufferSize ? size
+                                                        : bufferMemoryBytes(ctx_, size, r->bufferUsage);
+        total += bytes;
+        if (bytes > largest) largest = bytes, largestName = r->name;
+    }
+    const uint64_t mib = 1 << 20;
+    if (d.deviceMemoryBytes && total > d.deviceMemoryBytes)
+        throw Error(fmt::format("{}'s targets and buffers need {} bytes ({} MiB; the largest, '{}', {} MiB), more "
+                                "than device '{}''s {} bytes ({} MiB) of device memory",
+                                frame, total, total / mib, largestName, largest / mib, d.name, d.deviceMemoryBytes,
+                                d.deviceMemoryBytes / mib));
+    if (d.maxAllocationBytes && largest > d.maxAllocationBytes)
+        throw Error(fmt::format("{}'s '{}' needs {} bytes ({} MiB), more than device '{}''s "
+                                "maxMemoryAllocationSize ({} bytes)",
+                                frame, largestName, largest, largest / mib, d.name, d.maxAllocationBytes));
+}
+
+void FrameGraph::compile(const std::string& frame) {
     if (compiled_) return;
     for (const Step& step : steps_) {
         std::set<std::string> seen;
@@ -278,6 +305,7 @@ void FrameGraph::compile() {
         }
     }
     orderSteps();
+    checkMemory(frame);
     for (auto& r : resources_) {
         if (r->isImage) r->image = Image(ctx_, r->desc);
         else r->buffer = Buffer(ctx_, std::max<VkDeviceSize>(r->bytes, 4), r->bufferUsage, Memory::Device, r->name);

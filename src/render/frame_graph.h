@@ -93,8 +93,10 @@ public:
 
     // Creates the resources, orders the steps and plans their barriers. Throws
     // vb::Error on a step that reads what no step writes, an unknown resource,
-    // a cycle, or a use the resource cannot have.
-    void compile();
+    // a cycle, a use the resource cannot have, or resources that together
+    // exceed the device's memory (checked before any is allocated).
+    // `frame` names the frame in that message.
+    void compile(const std::string& frame = "the frame");
 
     // After compile.
     const Image& image(const std::string& name) const;
@@ -120,6 +122,7 @@ private:
     Resource& resource(const std::string& name);
     const Resource& resource(const std::string& name) const;
     void orderSteps();
+    void checkMemory(const std::string& frame) const;
 
     const Context& ctx_;
     std::vector<std::unique_ptr<Resource>> resources_;

@@ -60,7 +60,7 @@ Renderer::Renderer(const Context& ctx, GpuScene& scene, const FrameSettings& s, 
         graph_.exportImage(res::kDepth, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
     if (graph_.has(res::kVisibilityIds))
         graph_.exportImage(res::kVisibilityIds, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_USAGE_SAMPLED_BIT);
-    graph_.compile();
+    graph_.compile(fmt::format("the {}x{} {}-spp frame", s.width, s.height, s.samples));
     for (auto& p : passes_) p->build(graph_);
     timer_ = std::make_unique<GpuTimer>(ctx, graph_.scopeCount() + 1);  // + the "frame" scope
 }

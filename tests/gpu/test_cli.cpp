@@ -195,6 +195,11 @@ TEST(Cli, BadInputGetsOneClearLine) {
                      "tessellation level 0");
     expectCleanError(visbuf("bench --scenes tessellated --tess-levels 4," + std::to_string(over) + " --quick --out " + tmp("b")),
                      2, "maxTessellationGenerationLevel");
+    // A frame larger than the device's memory is refused before anything is
+    // allocated (where the device has less than the 16k frame's ~7 GiB).
+    if (gpu().info().deviceMemoryBytes < (uint64_t(6) << 30))
+        expectCleanError(visbuf("render --scene spheres --width 16384 --height 16384 --out " + tmp("x.png")), 2,
+                         "of device memory");
 }
 
 // --mesh-processing off shows a file's meshes as stored: simple_skin's 24

@@ -265,6 +265,47 @@ TEST_F(FrameGraphTest, RefusesWhatItCannotOrder) {
               std::string::npos);
 }
 
+// Resources that together exceed the device's memory are refused in one
+// line naming the bytes, before any is allocated (no driver failure at
+// whichever allocation comes first); one past maxMemoryAllocationSize too.
+TEST_F(FrameGraphTest, RefusesResourcesPastTheDeviceMemoryBeforeAllocating) {
+    const DeviceInfo& d = gpu().info();
+    ASSERT_GT(d.deviceMemoryBytes, 0u);
+    // 16384x16384 RGBA32F images of 4 GiB each (never created: the check comes first).
+    const ImageDesc big{VK_FORMAT_R32G32B32A32_SFLOAT, 16384, 16384, 1, VK_SAMPLE_COUNT_1_BIT, 0, "big"};
+    const uint64_t each = uint64_t(16384) * 16384 * 16;
+    const uint32_t count = uint32_t(d.deviceMemoryBytes / each + 1);
+    FrameGraph g(gpu());
+    for (uint32_t i = 0; i < count; ++i) {
+        ImageDesc desc = big;
+        desc.name = "big " + std::to_string(i);
+        g.createImage(desc.name, desc);
+        g.addStep({"write " + desc.name, StepKind::Compute, {{desc.name, Use::StorageWrite}}, {}, [](VkCommandBuffer) {}});
+    }
+    try {
+        g.compile("the test frame");
+        FAIL() << "compiled " << count << " images of " << each << " bytes on a device of " << d.deviceMemoryBytes;
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(e.exitCode, 2);
+        EXPECT_NE(what.find("the test frame's targets and buffers need"), std::string::npos) << what;
+        EXPECT_NE(what.find(std::to_string(d.deviceMemoryBytes) + " bytes"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+    // One image past the largest allocation the device makes, where that is below 4 GiB.
+    if (d.maxAllocationBytes < each && each < d.deviceMemoryBytes) {
+        FrameGraph one(gpu());
+        one.createImage("big", big);
+        one.addStep({"write", StepKind::Compute, {{"big", Use::StorageWrite}}, {}, [](VkCommandBuffer) {}});
+        try {
+            one.compile();
+            FAIL() << "an image past maxMemoryAllocationSize compiled";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("maxMemoryAllocationSize"), std::string::npos) << e.what();
+        }
+    }
+}
+
 // The shader interface is checked against the pipeline layout: a binding of
 // the wrong type, a missing binding, a wrong push-constant size fail at creation.
 TEST_F(FrameGraphTest, ShaderInterfaceMismatchesFailAtPipelineCreation) {
