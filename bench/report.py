@@ -533,9 +533,22 @@ def table(data):
     return lines
 
 
+def set_failed_aside(data):
+    """Moves the configurations whose pictures failed the bench's check out of
+    the runs (they carry no time), and returns them as report lines."""
+    lines = []
+    for sc in data["scenes"]:
+        for run in sc["runs"]:
+            failed = [p for p in run["pipelines"] if "failed" in p]
+            run["pipelines"] = [p for p in run["pipelines"] if "failed" not in p]
+            lines += [f"| {sc['name']} | {run['samples']} | {p['pipeline']} | {p['failed']} |" for p in failed]
+    return lines
+
+
 def main(folder):
     folder = pathlib.Path(folder)
     data = json.loads((folder / "bench.json").read_text())
+    failed = set_failed_aside(data)
     sweep = data.get("material_sweep", False)
     if not sweep:
         fig5(data, folder)
@@ -553,6 +566,13 @@ def main(folder):
           f"`{data['command_line']}`", ""]
     if data.get("skipped_samples"):
         md += [f"Sample counts not supported by this device, skipped: {data['skipped_samples']}.", ""]
+    md += ["## Pictures checked", "",
+           "Every timed configuration's last frame was compared with its own first frame and with the run's "
+           "reference picture (the G-buffer's of its transparency method): at least 40 dB PSNR and at most 0.25% "
+           "of pixels more than 4/255 apart (`kSamePicture`, core/image_compare.h)."
+           + (" **These drew a wrong picture and are not timed:**" if failed else " All passed."), ""]
+    if failed:
+        md += ["| scene | spp | pipeline | check |", "|---|---|---|---|"] + failed + [""]
     if not sweep:
         md += ["## Speedup (paper Figure 5)", "", "![speedup](fig5_speedup.png)", "",
                "## Time per phase (paper Figure 6)", "", "![phases](fig6_phases.png)", ""]
@@ -634,6 +654,8 @@ def main(folder):
         "<body style='font-family:sans-serif;font-size:13px'>" + "\n".join(page) + "</body>\n")
     for name, ok, value, why in targets(data):
         print(f"{'met    ' if ok else 'MISSED '} {name}: {value}{'  -- ' + why if why else ''}")
+    for line in failed:
+        print(f"FAILED  {line.strip('|').strip()}")
     print(f"report: {folder / 'report.md'} and {folder / 'report.html'}")
 
 

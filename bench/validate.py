@@ -33,6 +33,11 @@ def main(path):
                 assert p["transparency"] == p["pipeline"].split("+")[1], p["pipeline"]
                 assert p["transparency"] != "oit" or "transparent_lists" in p, p["pipeline"]
             for p in run["pipelines"]:
+                # A wrong picture is reported as failed and carries no time; a timed one passed its check.
+                if "failed" in p:
+                    assert not p["check"]["ok"], p["pipeline"]
+                    continue
+                assert "image" not in p or p["check"]["ok"], f"{p['pipeline']}: timed, but its check failed"
                 stats = {x["name"]: x for x in p["passes"]}
                 assert "frame" in stats, f"{p['pipeline']}: no frame time"
                 for x in p["passes"]:

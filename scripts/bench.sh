@@ -10,5 +10,9 @@ cd "$(dirname "$0")/.."
 source scripts/env.sh
 build_visbuf
 OUT=${OUT:-out/bench}
-"$BUILD_DIR/visbuf" bench --out "$OUT" "$@"
+# Status 3: a configuration drew a wrong picture; it is reported, untimed, and the run fails.
+status=0
+"$BUILD_DIR/visbuf" bench --out "$OUT" "$@" || status=$?
+[ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
 "$PYTHON" bench/report.py "$OUT"
+exit "$status"

@@ -5,6 +5,7 @@
 // schema), bench.csv (one row per frame and pass) and the images.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -17,6 +18,7 @@
 
 #include "app/commands.h"
 #include "app/timings.h"
+#include "core/image_compare.h"
 #include "core/image_io.h"
 #include "render/visibility/readback.h"
 #include "scene/load.h"
@@ -75,6 +77,14 @@ private:
     std::chrono::steady_clock::time_point start_;
     bool tty_;
 };
+
+// What the bench requires of a picture it times (kSamePicture): its last
+// frame against its own first, and against the run's reference picture.
+nlohmann::json pictureCheck(const Rgba8Image& picture, const Rgba8Image& against, const PictureBound& bound) {
+    const ImageDifference d = compareImages(picture, against, kChannelThreshold);
+    return {{"psnr_db", std::isfinite(d.psnr) ? d.psnr : 999.0}, {"fraction_over", d.fractionOver},
+            {"max_channel_diff", d.maxChannelDiff}, {"ok", bound.holds(d)}};
+}
 
 nlohmann::json passStats(const Timings& t) {
     nlohmann::json out = nlohmann::json::array();
@@ -207,6 +217,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     csv << "scene,samples,pipeline,frame,pass,ms\n";
     Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
     nlohmann::json scenes = nlohmann::json::array();
+    std::vector<std::string> failures;  // configurations whose pictures are wrong
     for (size_t si = 0; si < o.scenes.size(); ++si) {
         Scene scene = sweep ? procgen::makeTriangleGrid(o.triangleSweep[si], o.height) : loadScene(common, o.scenes[si]);
         Camera camera = cameraFor(scene, o.camera);
@@ -265,7 +276,12 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     fs.raster = rasters[k];
                     fs.computeRasterArea = o.computeRasterArea;
                     fs.triangleCulling = triangleCullings[k];
+                    // Test hook (tests/bench_quick.sh): the visibility pipeline with
+                    // this strategy draws corrupted IDs, a wrong picture the check must catch.
+                    const char* corrupt = std::getenv("VISBUF_BENCH_CORRUPT_IDS");
+                    fs.corruptIds = corrupt && kinds[k] == PipelineKind::Visibility && shadingName(strategies[k]) == corrupt;
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
+                    fs.corruptIds = false;
                     methods.push_back(TransparencyMethod::Sorted);
                 }
                 fs.culling = cullings.front();  // the other transparency methods run at the first mode
@@ -282,12 +298,23 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                             fs.transparency = TransparencyMethod::Sorted;
                         }
                 std::string label = fmt::format("{} {} spp", tess.name, spp);
+                // Each renderer's first picture (its first frame: no culling
+                // history yet), to compare its last with.
+                std::vector<Rgba8Image> first(renderers.size());
+                auto picture = [&](size_t k) {
+                    return Rgba8Image{o.width, o.height, readColorRGBA8(ctx, renderers[k]->color())};
+                };
+                auto firstFrame = [&](size_t k, uint32_t frame) {
+                    if (frame == 0 && !(k < kinds.size() && kinds[k] == PipelineKind::Depth)) first[k] = picture(k);
+                };
                 for (uint32_t i = 0; i < o.warmup; ++i)
-                    for (auto& r : renderers) r->render(), progress.step(label + " warm-up");
+                    for (size_t k = 0; k < renderers.size(); ++k)
+                        renderers[k]->render(), firstFrame(k, i), progress.step(label + " warm-up");
                 std::vector<Timings> timings(renderers.size());
                 for (uint32_t f = 0; f < o.frames; ++f)
                     for (size_t k = 0; k < renderers.size(); ++k) {
                         FrameResult res = renderers[k]->render();
+                        firstFrame(k, o.warmup + f);
                         timings[k].add(res);
                         for (auto& p : res.passes)
                             csv << tess.name << ',' << spp << ',' << renderers[k]->name() << ',' << f << ",\"" << p.name
@@ -296,20 +323,69 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     }
                 nlohmann::json run;
                 run["samples"] = spp;
+                // The last pictures, and each one's reference: the first
+                // G-buffer's of its transparency method, else the first of
+                // that method. OIT, the visibility pipeline's alone, is held
+                // to the sorted reference too, as the OIT tests hold it to
+                // the reference renderer (40 dB: the layers past its lists differ).
+                std::vector<Rgba8Image> last(renderers.size());
+                std::vector<int> reference(renderers.size(), -1);
+                const PictureBound oitBound{40.0, 1.0};
+                for (size_t k = 0; k < renderers.size(); ++k) {
+                    if (first[k].pixels.empty()) continue;  // the depth pipeline draws no picture
+                    last[k] = picture(k);
+                    for (int gb = 1; gb >= 0 && reference[k] < 0; --gb)
+                        for (size_t q = 0; q < renderers.size() && reference[k] < 0; ++q)
+                            if (!first[q].pixels.empty() && methods[q] == methods[k] &&
+                                (!gb || renderers[q]->name().rfind("gbuffer", 0) == 0))
+                                reference[k] = int(q);
+                }
+                int sortedReference = -1;
+                for (size_t k = 0; k < renderers.size() && sortedReference < 0; ++k)
+                    if (methods[k] == TransparencyMethod::Sorted && reference[k] >= 0) sortedReference = reference[k];
                 nlohmann::json pj = nlohmann::json::array();
                 for (size_t k = 0; k < renderers.size(); ++k) {
                     Renderer& r = *renderers[k];
                     const bool depthOnly = k < kinds.size() && kinds[k] == PipelineKind::Depth;  // no image
                     nlohmann::json p;
                     p["pipeline"] = r.name();
+                    if (!depthOnly) {
+                        // A timing of a wrong picture is reported as a failure, never as a time.
+                        nlohmann::json check;
+                        check["first_frame"] = pictureCheck(last[k], first[k], kSamePicture);
+                        check["reference"] = pictureCheck(last[k], last[size_t(reference[k])], kSamePicture);
+                        check["reference"]["pipeline"] = renderers[size_t(reference[k])]->name();
+                        bool ok = check["first_frame"]["ok"] && check["reference"]["ok"];
+                        if (methods[k] == TransparencyMethod::Oit && sortedReference >= 0) {
+                            check["sorted_reference"] = pictureCheck(last[k], last[size_t(sortedReference)], oitBound);
+                            check["sorted_reference"]["pipeline"] = renderers[size_t(sortedReference)]->name();
+                            ok = ok && check["sorted_reference"]["ok"];
+                        }
+                        check["ok"] = ok;
+                        p["check"] = check;
+                        if (!ok) {
+                            std::string why;
+                            for (const char* what : {"first_frame", "reference", "sorted_reference"})
+                                if (check.contains(what) && !check[what]["ok"])
+                                    why += fmt::format("{}{} {:.1f} dB, {:.3f}% over {}/255", why.empty() ? "" : "; ",
+                                                       std::string(what) == "first_frame" ? "vs its first frame"
+                                                       : fmt::format("vs {}", check[what]["pipeline"].get<std::string>()),
+                                                       check[what]["psnr_db"].get<double>(),
+                                                       100.0 * check[what]["fraction_over"].get<double>(), kChannelThreshold);
+                            p["failed"] = why;
+                            failures.push_back(fmt::format("{} {} spp {}: wrong picture ({})", tess.name, spp, r.name(), why));
+                        }
+                    }
                     if (k < kinds.size() && kinds[k] == PipelineKind::Visibility) p["shading"] = shadingName(strategies[k]);
                     if (k >= kinds.size()) p["shading"] = shadingName(defaultShading(dev, spp, o.width, o.height));
                     if (gpuScene.hasTransparency() && !depthOnly) p["transparency"] = transparencyName(methods[k]);
                     if (auto oit = readOit(ctx, r, false))
                         p["transparent_lists"] = transparentListsJson(*oit);
                     p["culling"] = cullingJson(ctx, r);
-                    p["frame_median_ms"] = timings[k].frame();
-                    p["passes"] = passStats(timings[k]);
+                    if (!p.contains("failed")) {
+                        p["frame_median_ms"] = timings[k].frame();
+                        p["passes"] = passStats(timings[k]);
+                    }
                     nlohmann::json res = nlohmann::json::array();
                     uint64_t total = 0;
                     for (auto& ri : r.resources()) res.push_back({{"name", ri.name}, {"bytes", ri.bytes}}), total += ri.bytes;
@@ -322,8 +398,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     }
                     if (!depthOnly) {
                         std::string img = fmt::format("images/{}_{}_{}spp.png", tess.name, r.name(), spp);
-                        writePng((std::filesystem::path(o.out) / img).string(),
-                                 {o.width, o.height, readColorRGBA8(ctx, r.color())});
+                        writePng((std::filesystem::path(o.out) / img).string(), last[k]);
                         p["image"] = img;
                     }
                     if (k == firstVisibility) {  // light lists and coverage: the same for every strategy
@@ -357,7 +432,8 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
         fmt::print(stderr, "visbuf: error: {} Vulkan validation errors\n", ctx.validationErrors());
         return 1;
     }
-    return 0;
+    for (const std::string& f : failures) fmt::print(stderr, "visbuf: error: {}; not timed\n", f);
+    return failures.empty() ? 0 : kExitWrongPictures;
 }
 
 }  // namespace vb::app

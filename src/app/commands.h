@@ -71,6 +71,10 @@ struct BenchOptions {
     std::vector<float> triangleSweep;
 };
 
+// visbuf bench's status when a timed configuration drew a wrong picture
+// (bench.json and the report still written, that configuration untimed).
+inline constexpr int kExitWrongPictures = 3;
+
 int runInfo(const CommonOptions& common);
 int runBench(const CommonOptions& common, const BenchOptions& options);
 int runScenes(const CommonOptions& common, const std::vector<std::string>& names);

@@ -227,17 +227,8 @@ inline FrameSettings smallFrame(const Scene& scene, uint32_t samples, uint32_t w
     return s;
 }
 
-// Cross-pipeline tolerance: PSNR and the fraction of pixels over a channel
-// threshold (tests/gpu/test_pipelines.cpp: what it absorbs, what is measured).
-// 0.02% of 320x180 is 11 pixels. A case that cannot meet it passes its own,
-// measured PictureBound and says why beside it.
-constexpr double kMinPsnr = 50.0;
-constexpr int kChannelThreshold = 4;
-constexpr double kMaxFractionOver = 0.0002;
-struct PictureBound {
-    double minPsnr = kMinPsnr;
-    double maxFractionOver = kMaxFractionOver;
-};
+// Cross-pipeline tolerance: PictureBound (core/image_compare.h). A case that
+// cannot meet it passes its own, measured PictureBound and says why beside it.
 // BoxTextured seen from its own camera has its top face at a grazing angle:
 // in a strip of rows 39-43 (at 320x180) the texture LOD from quad differences
 // and from ray differentials differs, and the logo's adjacent mips (filtered
