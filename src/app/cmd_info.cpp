@@ -19,8 +19,8 @@ ContextOptions contextOptions(const CommonOptions& common, const std::vector<std
     return o;
 }
 
-Scene loadScene(const CommonOptions& common, const std::string& nameOrPath) {
-    return vb::loadScene(nameOrPath, {.meshProcessing = common.meshProcessing});
+Scene loadScene(const CommonOptions& common, const std::string& nameOrPath, bool reportWarnings) {
+    return vb::loadScene(nameOrPath, {.meshProcessing = common.meshProcessing, .reportWarnings = reportWarnings});
 }
 
 int runInfo(const CommonOptions&) {

@@ -19,7 +19,7 @@ std::string versus(uint64_t ours, std::optional<uint64_t> paper) {
 int runScenes(const CommonOptions& common, const std::vector<std::string>& names) {
     const std::vector<std::string>& list = names.empty() ? proceduralSceneNames() : names;
     for (const std::string& name : list) {
-        Scene scene = loadScene(common, name);
+        Scene scene = loadScene(common, name, /*reportWarnings=*/false);  // listed below, on stdout
         validateScene(scene);
         SceneStats s = computeStats(scene);
         auto paper = paperStats(scene.name);

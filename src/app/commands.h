@@ -86,7 +86,8 @@ ContextOptions contextOptions(const CommonOptions& common, const std::vector<std
 nlohmann::json transparentListsJson(const OitReadback& lists);
 // --stats and bench.json: the culling mode and, where on, what the last frame's culling counted.
 nlohmann::json cullingJson(const Context& ctx, const Renderer& renderer);
-// loadScene with the common options (--mesh-processing).
-Scene loadScene(const CommonOptions& common, const std::string& nameOrPath);
+// loadScene with the common options (--mesh-processing); what the file lost
+// goes to stderr (LoadOptions::reportWarnings) unless the command lists it itself.
+Scene loadScene(const CommonOptions& common, const std::string& nameOrPath, bool reportWarnings = true);
 
 }  // namespace vb::app

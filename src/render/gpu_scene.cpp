@@ -32,7 +32,7 @@ uint32_t materialMaps(const Material& m) {
     return (m.metalRoughTexture >= 0 ? vbgl::kMapMetalRough : 0u) | (m.occlusionTexture >= 0 ? vbgl::kMapOcclusion : 0u) |
            (m.normalTexture >= 0 ? vbgl::kMapNormal : 0u) | (m.emissiveTexture >= 0 ? vbgl::kMapEmissive : 0u) |
            (m.normalTexture >= 0 && m.vertexTangents ? vbgl::kMapTangents : 0u) | (m.patches ? vbgl::kMapPatches : 0u) |
-           (m.readsTexCoord1() ? vbgl::kMapUv1 : 0u);
+           (m.readsTexCoord1() ? vbgl::kMapUv1 : 0u) | (m.vertexColors ? vbgl::kMapVertexColors : 0u);
 }
 
 MaterialKernel materialKernel(const Material& m) { return {uint32_t(m.surface), uint32_t(m.vertex), materialMaps(m)}; }
@@ -135,6 +135,10 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     bool anyExtras = std::any_of(scene.meshes.begin(), scene.meshes.end(), [](const Mesh& m) { return !m.extras.empty(); });
     std::vector<VertexExtra> extras;
     if (anyExtras) extras.reserve(vcount);
+    // The color stream likewise; white where a mesh has none.
+    bool anyColors = std::any_of(scene.meshes.begin(), scene.meshes.end(), [](const Mesh& m) { return !m.colors.empty(); });
+    std::vector<glm::vec4> colors;
+    if (anyColors) colors.reserve(vcount);
     for (auto& m : scene.meshes) {
         vertexBase.push_back(uint32_t(vertices.size()));
         indexBase.push_back(uint32_t(indices.size()));
@@ -143,6 +147,10 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         if (anyExtras) {
             if (m.extras.empty()) extras.resize(extras.size() + m.vertices.size(), VertexExtra{});
             else extras.insert(extras.end(), m.extras.begin(), m.extras.end());
+        }
+        if (anyColors) {
+            if (m.colors.empty()) colors.resize(colors.size() + m.vertices.size(), glm::vec4(1.0f));
+            else colors.insert(colors.end(), m.colors.begin(), m.colors.end());
         }
     }
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -160,6 +168,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     // The bindings need a buffer either way; read only where the geometry fits.
     if (geometryByAddress_) geometryPlaceholder_ = uploadVector(ctx, std::vector<Vertex>{}, storage, "geometry placeholder");
     if (anyExtras) vertexExtras_ = uploadVector(ctx, extras, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT, "vertex extras");
+    if (anyColors) vertexColors_ = uploadVector(ctx, colors, VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT, "vertex colors");
 
     // Clusters: the mesh's own, or for a mesh made without them (by hand),
     // runs of its triangles as they are.
@@ -280,6 +289,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.normalUv = uv(m.normalUv);
         g.displacement = m.heightTexture >= 0 ? m.displacement : 0.0f;  // no map: the white stand-in would offset
         g.phongShape = m.phongShape;
+        g.vertexColors = m.vertexColors ? 1u : 0u;
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");
@@ -416,6 +426,7 @@ FrameConstants GpuScene::frameConstants(const FrameSettings& s) const {
     f.indexAddress = words(indices_.address());
     f.vertexExtraAddress = words(vertexExtras_ ? vertexExtras_.address() : 0);
     f.positionAddress = words(positions_.address());
+    f.vertexColorAddress = words(vertexColors_ ? vertexColors_.address() : 0);
     f.flags = (s.shadingStats ? vbgl::kFlagShadingStats : 0u) | (s.barycentrics ? vbgl::kFlagBarycentrics : 0u) |
               (ctx_.info().standardSampleLocations ? vbgl::kFlagStandardSamples : 0u);
     f.transparencySeed = s.transparencySeed;
@@ -460,6 +471,7 @@ std::vector<std::pair<std::string, uint64_t>> GpuScene::resourceBytes() const {
     for (const Buffer* b : {&vertices_, &indices_, &instances_, &materials_, &lights_, &clusters_, &clusterSlots_, &clusterSpans_})
         out.push_back({b->name(), b->size()});
     if (vertexExtras_) out.push_back({vertexExtras_.name(), vertexExtras_.size()});
+    if (vertexColors_) out.push_back({vertexColors_.name(), vertexColors_.size()});
     uint64_t tex = 0;
     for (auto& t : textures_) tex += t.bytes();
     out.push_back({"textures", tex});

@@ -178,6 +178,7 @@ private:
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
     Buffer positions_;  // the vertices' positions alone (kBindPositions)
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
+    Buffer vertexColors_;  // vec4[] (glTF COLOR_0), only where a mesh has colors
     Buffer clusters_, clusterSlots_, clusterSpans_;
     uint32_t slotCount_ = 0, spanCount_ = 0;
     uint64_t culledIndexCount_ = 0;

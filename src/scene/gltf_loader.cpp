@@ -215,9 +215,10 @@ private:
     std::vector<Bounds> meshBounds_;
     // (glTF material, the primitive has TANGENT) -> scene material: a
     // normal-mapped material gets one variant that reads the mesh's tangents.
-    std::map<std::pair<int, bool>, int32_t> materialCache_;
+    // COLOR_0 likewise: a variant that multiplies the base color by it.
+    std::map<std::tuple<int, bool, bool>, int32_t> materialCache_;
     std::vector<bool> meshTangents_;  // per scene mesh: its extras hold the file's TANGENT
-    int32_t defaultMaterial_ = -1;
+    int32_t defaultMaterial_[2] = {-1, -1};  // without, with vertex colors
     std::map<std::tuple<int, int, bool>, int32_t> textureCache_;  // (glTF image, sampler, sRGB) -> scene texture (-1: unusable)
     uint64_t skippedPrimitives_ = 0;
     int cameraNode_ = -1;
@@ -732,6 +733,54 @@ private:
         return result;
     }
 
+    // COLOR_0 (glTF 2.0, "Meshes"): VEC3 or VEC4 of FLOAT, or of normalized
+    // UNSIGNED_BYTE or UNSIGNED_SHORT (readComponent divides by 255 or 65535).
+    Decoded vertexColors(const tinygltf::Primitive& prim, const DracoPrimitive* draco, const std::string& who,
+                         uint64_t expectCount, bool& present) const {
+        present = false;
+        auto it = prim.attributes.find("COLOR_0");
+        if (it == prim.attributes.end()) return {};
+        std::string role = who + " attribute COLOR_0";
+        if (draco) {  // Draco's decoder normalizes integer colors itself
+            auto d = draco->attributes.find("COLOR_0");
+            if (d == draco->attributes.end()) return {};
+            if (d->second.comps != 3 && d->second.comps != 4)
+                fail(fmt::format("{}: compressed COLOR_0 has {} components; expected 3 or 4", who, d->second.comps));
+            present = true;
+            return d->second;
+        }
+        const tinygltf::Accessor& a = accessor(it->second, role);
+        if (a.type != TINYGLTF_TYPE_VEC3 && a.type != TINYGLTF_TYPE_VEC4)
+            fail(fmt::format("{} (accessor {}) has type {}; expected VEC3 or VEC4", role, it->second, typeName(a.type)));
+        bool normalizedInt = a.normalized && (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                              a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+        if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !normalizedInt)
+            fail(fmt::format("{} (accessor {}) has component type {}{}; expected FLOAT or normalized UNSIGNED_BYTE or "
+                             "UNSIGNED_SHORT", role, it->second, a.componentType, a.normalized ? " (normalized)" : ""));
+        Decoded d = readAccessor(it->second);
+        if (d.count != expectCount)
+            fail(fmt::format("{} has {} elements but POSITION has {}", role, d.count, expectCount));
+        present = true;
+        return d;
+    }
+
+    // Every attribute name the loader does not read draws one warning per kind.
+    void warnUnreadAttributes(const tinygltf::Primitive& prim) {
+        static const std::set<std::string> read = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD_0", "TEXCOORD_1", "COLOR_0"};
+        for (const auto& [name, accessorIndex] : prim.attributes) {
+            (void)accessorIndex;
+            if (read.count(name)) continue;
+            if (name.rfind("TEXCOORD_", 0) == 0)
+                warnOnce("attr-texcoord", "ignores TEXCOORD_2 and higher (visbuf reads TEXCOORD_0 and TEXCOORD_1)");
+            else if (name.rfind("COLOR_", 0) == 0)
+                warnOnce("attr-color", "ignores COLOR_1 and higher (COLOR_0 alone multiplies the base color)");
+            else if (name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0)
+                warnOnce("skin", "ignores skins (JOINTS_n and WEIGHTS_n; skinned meshes are shown in their bind pose)");
+            else
+                warnOnce("attr:" + name, fmt::format("ignores vertex attribute {}", name));
+        }
+    }
+
     int32_t convertPrimitive(int meshIndex, int primIndex) {
         const tinygltf::Mesh& gm = model_.meshes[size_t(meshIndex)];
         const tinygltf::Primitive& prim = gm.primitives[size_t(primIndex)];
@@ -766,6 +815,9 @@ private:
         bool hasTangent = false, hasUv1 = false;
         Decoded tangent = attribute("TANGENT", 4, n, hasTangent);
         Decoded uv1 = attribute("TEXCOORD_1", 2, n, hasUv1);
+        bool hasColor = false;
+        Decoded color = vertexColors(prim, draco ? &*draco : nullptr, who, n, hasColor);
+        warnUnreadAttributes(prim);
 
         Mesh mesh;
         mesh.name = (gm.name.empty() ? fmt::format("mesh{}", meshIndex) : gm.name) +
@@ -812,6 +864,17 @@ private:
                     if (!std::isfinite(e.uv1.x) || !std::isfinite(e.uv1.y))
                         fail(fmt::format("{}: vertex {} has a non-finite TEXCOORD_1", who, i));
                 }
+            }
+        }
+
+        // COLOR_0: linear RGBA, alpha 1 where the file gives RGB.
+        if (hasColor) {
+            mesh.colors.resize(n);
+            for (uint64_t i = 0; i < n; ++i) {
+                glm::vec4 c(float(color.at(i, 0)), float(color.at(i, 1)), float(color.at(i, 2)),
+                            color.comps == 4 ? float(color.at(i, 3)) : 1.0f);
+                if (!finite3(glm::vec3(c)) || !std::isfinite(c.a)) fail(fmt::format("{}: vertex {} has a non-finite COLOR_0", who, i));
+                mesh.colors[i] = c;
             }
         }
 
@@ -877,10 +940,13 @@ private:
             if (tris.size() > kMaxVertices) fail(fmt::format("{}: flat shading needs more than 2^32 vertices", who));
             std::vector<Vertex> flat;
             std::vector<VertexExtra> flatExtras;
+            std::vector<glm::vec4> flatColors;
             flat.reserve(tris.size());
             for (size_t t = 0; t < tris.size(); t += 3) {
                 if (!mesh.extras.empty())
                     for (int k = 0; k < 3; ++k) flatExtras.push_back(mesh.extras[tris[t + size_t(k)]]);
+                if (!mesh.colors.empty())
+                    for (int k = 0; k < 3; ++k) flatColors.push_back(mesh.colors[tris[t + size_t(k)]]);
                 Vertex v0 = mesh.vertices[tris[t]], v1 = mesh.vertices[tris[t + 1]], v2 = mesh.vertices[tris[t + 2]];
                 glm::vec3 fn = glm::cross(v1.position - v0.position, v2.position - v0.position);
                 float len = glm::length(fn);
@@ -892,6 +958,7 @@ private:
             }
             mesh.vertices = std::move(flat);
             mesh.extras = std::move(flatExtras);
+            mesh.colors = std::move(flatColors);
             for (size_t i = 0; i < tris.size(); ++i) tris[i] = uint32_t(i);
         }
         mesh.indices = std::move(tris);
@@ -1009,25 +1076,28 @@ private:
     }
 
     // `tangents`: the primitive has TANGENT, which a normal-mapped material then uses.
-    int32_t materialFor(int index, bool tangents) {
+    // `colors`: the primitive has COLOR_0, which multiplies the base color.
+    int32_t materialFor(int index, bool tangents, bool colors) {
         if (index < 0) {
-            if (defaultMaterial_ < 0) {
+            int32_t& defaultMaterial = defaultMaterial_[colors ? 1 : 0];
+            if (defaultMaterial < 0) {
                 Material m;
-                m.name = "glTF default";
+                m.name = colors ? "glTF default (vertex colors)" : "glTF default";
+                m.vertexColors = colors;
                 m.diffuse = glm::vec3(0.8f);
                 m.specular = glm::vec3(0.04f);
                 m.exponent = vbgl::exponentFromRoughness(0.5f);
                 m.doubleSided = false;  // the glTF default material is single-sided
                 scene_.materials.push_back(m);
-                defaultMaterial_ = int32_t(scene_.materials.size() - 1);
+                defaultMaterial = int32_t(scene_.materials.size() - 1);
             }
-            return defaultMaterial_;
+            return defaultMaterial;
         }
         if (size_t(index) >= model_.materials.size())
             fail(fmt::format("a primitive refers to material {}, which does not exist (the file has {})", index,
                              model_.materials.size()));
         tangents = tangents && model_.materials[size_t(index)].normalTexture.index >= 0;
-        if (auto it = materialCache_.find({index, tangents}); it != materialCache_.end()) return it->second;
+        if (auto it = materialCache_.find({index, tangents, colors}); it != materialCache_.end()) return it->second;
 
         // Mapping onto the paper's Blinn-Phong material (scene.h):
         //   diffuse  = baseColor.rgb * (1 - metallic)
@@ -1156,8 +1226,10 @@ private:
         }
         m.doubleSided = gm.doubleSided;
         m.vertexTangents = tangents && m.normalTexture >= 0;
+        m.vertexColors = colors;
+        if (colors) m.name += " (vertex colors)";
         scene_.materials.push_back(m);
-        return materialCache_[{index, tangents}] = int32_t(scene_.materials.size() - 1);
+        return materialCache_[{index, tangents, colors}] = int32_t(scene_.materials.size() - 1);
     }
 
     // A mesh keeps its extra stream (TANGENT, TEXCOORD_1) only where one of
@@ -1276,7 +1348,8 @@ private:
                 Instance inst;
                 inst.transform = world;
                 inst.mesh = uint32_t(mesh);
-                inst.material = uint32_t(materialFor(gm.primitives[p].material, meshTangents_[size_t(mesh)]));
+                inst.material = uint32_t(materialFor(gm.primitives[p].material, meshTangents_[size_t(mesh)],
+                                                     !scene_.meshes[size_t(mesh)].colors.empty()));
                 scene_.instances.push_back(inst);
             }
         }

@@ -6,31 +6,35 @@
 
 namespace vb {
 
-// Vertex and VertexExtra have no padding, so equal bytes mean equal attributes (meshoptimizer
+// Vertex, VertexExtra and the colors have no padding, so equal bytes mean equal attributes (meshoptimizer
 // compares vertices with memcmp).
 static_assert(sizeof(Vertex) == 8 * sizeof(float));
 static_assert(sizeof(VertexExtra) == 6 * sizeof(float));
+static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
 
 MeshProcessingStats processMesh(Mesh& mesh) {
     MeshProcessingStats stats;
     stats.verticesBefore = mesh.vertices.size();
     if (mesh.indices.empty() || mesh.vertices.empty()) return stats;
     const size_t indexCount = mesh.indices.size(), vertexCount = mesh.vertices.size();
-    const bool extras = !mesh.extras.empty();
+    const bool extras = !mesh.extras.empty(), colors = !mesh.colors.empty();
 
-    // Weld: one vertex per distinct value of every stream (the extra stream
-    // too, where there is one); unreferenced vertices get ~0 and are dropped.
+    // Weld: one vertex per distinct value of every stream (the extra and
+    // color streams too, where there are); unreferenced vertices get ~0 and are dropped.
     std::vector<unsigned int> remap(vertexCount);
-    meshopt_Stream streams[] = {{mesh.vertices.data(), sizeof(Vertex), sizeof(Vertex)},
-                                {mesh.extras.data(), sizeof(VertexExtra), sizeof(VertexExtra)}};
-    size_t unique = meshopt_generateVertexRemapMulti(remap.data(), mesh.indices.data(), indexCount, vertexCount, streams,
-                                                     extras ? 2 : 1);
+    std::vector<meshopt_Stream> streams = {{mesh.vertices.data(), sizeof(Vertex), sizeof(Vertex)}};
+    if (extras) streams.push_back({mesh.extras.data(), sizeof(VertexExtra), sizeof(VertexExtra)});
+    if (colors) streams.push_back({mesh.colors.data(), sizeof(glm::vec4), sizeof(glm::vec4)});
+    size_t unique = meshopt_generateVertexRemapMulti(remap.data(), mesh.indices.data(), indexCount, vertexCount,
+                                                     streams.data(), streams.size());
     std::vector<uint32_t> indices(indexCount);
     meshopt_remapIndexBuffer(indices.data(), mesh.indices.data(), indexCount, remap.data());
     std::vector<Vertex> vertices(unique);
     meshopt_remapVertexBuffer(vertices.data(), mesh.vertices.data(), vertexCount, sizeof(Vertex), remap.data());
     std::vector<VertexExtra> extra(extras ? unique : 0);
     if (extras) meshopt_remapVertexBuffer(extra.data(), mesh.extras.data(), vertexCount, sizeof(VertexExtra), remap.data());
+    std::vector<glm::vec4> color(colors ? unique : 0);
+    if (colors) meshopt_remapVertexBuffer(color.data(), mesh.colors.data(), vertexCount, sizeof(glm::vec4), remap.data());
 
     // Triangle order for the post-transform cache (Forsyth-style, meshoptimizer's
     // optimizeVertexCache), then vertices in the order the triangles first use them.
@@ -43,6 +47,10 @@ MeshProcessingStats processMesh(Mesh& mesh) {
     if (extras) {
         mesh.extras.resize(used);
         meshopt_remapVertexBuffer(mesh.extras.data(), extra.data(), unique, sizeof(VertexExtra), order.data());
+    }
+    if (colors) {
+        mesh.colors.resize(used);
+        meshopt_remapVertexBuffer(mesh.colors.data(), color.data(), unique, sizeof(glm::vec4), order.data());
     }
     stats.verticesAfter = used;
     return stats;

@@ -16,7 +16,8 @@ struct MeshProcessingStats {
     uint64_t verticesBefore = 0, verticesAfter = 0;
 };
 
-// Welds vertices equal in every byte of vb::Vertex (position, normal, uv),
+// Welds vertices equal in every byte of vb::Vertex (position, normal, uv) and
+// of the extra and color streams where the mesh has them,
 // drops vertices no triangle uses, reorders the triangles for the post-transform
 // vertex cache (meshopt_optimizeVertexCache) and the vertices for fetch locality
 // (meshopt_optimizeVertexFetch). Every triangle keeps its three vertex values and

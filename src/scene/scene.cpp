@@ -81,6 +81,11 @@ void validateMesh(const Mesh& mesh, size_t index) {
         if (!finite(glm::vec3(e.tangent)) || !std::isfinite(e.tangent.w) || !std::isfinite(e.uv1.x) || !std::isfinite(e.uv1.y))
             throw Error(fmt::format("{}: vertex {} has a non-finite tangent or TEXCOORD_1", who, i));
     }
+    if (!mesh.colors.empty() && mesh.colors.size() != mesh.vertices.size())
+        throw Error(fmt::format("{}: has {} vertex colors for {} vertices", who, mesh.colors.size(), mesh.vertices.size()));
+    for (size_t i = 0; i < mesh.colors.size(); ++i)
+        if (!finite(glm::vec3(mesh.colors[i])) || !std::isfinite(mesh.colors[i].a))
+            throw Error(fmt::format("{}: vertex {} has a non-finite color", who, i));
     for (size_t i = 0; i < mesh.indices.size(); ++i)
         if (mesh.indices[i] >= mesh.vertices.size())
             throw Error(fmt::format("{}: triangle {} uses vertex index {} but the mesh has {} vertices", who, i / 3,
@@ -138,8 +143,9 @@ void validateMaterial(const Material& mat, size_t index, size_t textureCount) {
     if (!mat.patches && mat.heightTexture >= 0) throw Error(fmt::format("{}: has a height map but no patches", who));
     // Patches are tessellated from the static mesh and shaded opaque: the
     // hull and domain stages run no vertex shader, alpha test or extra stream.
-    if (mat.patches && (mat.vertex != VertexShader::Static || mat.blend || mat.alphaMasked() || mat.usesVertexExtras()))
-        throw Error(fmt::format("{}: patches must be opaque, static and without TEXCOORD_1 or tangents", who));
+    if (mat.patches && (mat.vertex != VertexShader::Static || mat.blend || mat.alphaMasked() || mat.usesVertexExtras() ||
+                        mat.vertexColors))
+        throw Error(fmt::format("{}: patches must be opaque, static and without TEXCOORD_1, tangents or vertex colors", who));
 }
 
 }  // namespace
@@ -184,6 +190,9 @@ void validateScene(const Scene& scene) {
                                         inst.mesh, scene.meshes[inst.mesh].triangleCount(), kMaxPatchesPerMesh));
             if (scene.materials[inst.material].usesVertexExtras() && scene.meshes[inst.mesh].extras.empty())
                 throw Error(fmt::format("instance {}: material {} reads tangents or TEXCOORD_1, which mesh {} lacks", i,
+                                        inst.material, inst.mesh));
+            if (scene.materials[inst.material].vertexColors && scene.meshes[inst.mesh].colors.empty())
+                throw Error(fmt::format("instance {}: material {} reads vertex colors, which mesh {} lacks", i,
                                         inst.material, inst.mesh));
         }
         for (size_t l = 0; l < scene.lights.size(); ++l) {

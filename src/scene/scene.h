@@ -27,6 +27,9 @@ struct Mesh {
     std::vector<uint32_t> indices;  // triangle list; triangle i = indices[3i..3i+2]
     // Empty, or one per vertex: glTF TANGENT and TEXCOORD_1, for the materials that use them.
     std::vector<VertexExtra> extras;
+    // Empty, or one per vertex: glTF COLOR_0 as linear RGBA (alpha 1 for
+    // VEC3), for the materials with Material::vertexColors.
+    std::vector<glm::vec4> colors;
     // Its triangles in runs for culling (scene/clusters.h), built at load;
     // empty for a mesh made by hand.
     std::vector<vbgl::Cluster> clusters;
@@ -110,6 +113,10 @@ struct Material {
     // The normal map's frame from the mesh's tangents (glTF TANGENT, in
     // Mesh::extras) instead of the one derived per pixel from uv differences.
     bool vertexTangents = false;
+    // The base color times the mesh's COLOR_0 and the alpha times its alpha
+    // (glTF 2.0, "Metallic-Roughness Material"), in every surface shader.
+    // Its meshes must have colors; a material without it reads none.
+    bool vertexColors = false;
     // Whether a texture the material samples reads TEXCOORD_1 (VertexExtra::uv1).
     bool readsTexCoord1() const {
         auto reads = [](int32_t t, uint32_t texCoord) { return t >= 0 && texCoord == 1; };
@@ -125,7 +132,7 @@ struct Material {
     bool alphaMasked() const { return alphaCutoff >= 0.0f; }
     // Patches (paper §5.1; shared/patch.h): each triangle of the material's
     // meshes is a patch, its vertices the control points, tessellated in
-    // every raster pass. Opaque, static, no vertex extras (validateScene).
+    // every raster pass. Opaque, static, no vertex extras or colors (validateScene).
     bool patches = false;
     int32_t heightTexture = -1;  // linear; R is the height in [0, 1]; -1: none
     float displacement = 0.0f;   // object units at height 1

@@ -30,6 +30,10 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Pos
 // only under a material's kMapUv1 or kMapTangents, whose meshes have it.
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexExtraArray { VertexExtra v[]; };
 VertexExtra loadVertexExtra(uint vertex) { return VertexExtraArray(frame.vertexExtraAddress).v[vertex]; }
+// The color stream (frame.vertexColorAddress), parallel to the vertices:
+// read only for kMapVertexColors materials, whose meshes have it.
+layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexColorArray { vec4 c[]; };
+vec4 loadVertexColor(uint vertex) { return VertexColorArray(frame.vertexColorAddress).c[vertex]; }
 layout(set = kSetScene, binding = kBindLights, scalar) readonly buffer Lights { GpuLight lights[]; };
 
 // Storage buffers, or device addresses for geometry past

@@ -17,13 +17,14 @@ layout(constant_id = kSpecTriBits) const uint TRI_BITS = 0;
 layout(constant_id = kSpecOitCapacity) const uint CAPACITY = 1;
 layout(location = 0) flat in uint inInstance;
 layout(location = 1) in vec2 inUv;
+layout(location = 5) in float inAlpha;  // COLOR_0's (visibility_pass.vert.glsl)
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 layout(set = kSetPass, binding = kBindOitHeads, scalar) coherent buffer Heads { uint heads[]; };
 layout(set = kSetPass, binding = kBindOitNodes, scalar) writeonly buffer Nodes { OitNode nodes[]; };
 layout(set = kSetPass, binding = kBindOitCounters, scalar) buffer Counters { OitCounters counters; };
 
 void main() {
-    float alpha = clamp(surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv)), 0.0, 1.0);
+    float alpha = clamp(surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv)) * inAlpha, 0.0, 1.0);
     uint node = atomicAdd(counters.nodes, 1u);
     if (node >= CAPACITY) return;  // the pool is full: dropped
     uint pixel = uint(gl_FragCoord.y) * frame.width + uint(gl_FragCoord.x);

@@ -26,6 +26,7 @@ layout(location = 4) out vec2 outUv1;
 layout(location = 5) out vec4 outTangent;
 layout(location = 6) out float outPatch;  // the G-buffer's ID for anti-aliasing
 layout(location = 7) flat out uint outFirstTriangle;  // (surface_pass.vert.glsl) 0: patches are not culled
+layout(location = 8) out vec4 outColor;  // white: patches have no vertex colors (validateScene)
 #else
 layout(location = 0) flat out uint outInstance;
 layout(location = 2) out vec2 outPatchUv;
@@ -53,6 +54,7 @@ void main() {
     outUv = p.uv;
     outUv1 = vec2(0.0);
     outTangent = vec4(0.0);
+    outColor = vec4(1.0);
     outPatch = float(inPatch[0]);
     outFirstTriangle = 0u;
 #else

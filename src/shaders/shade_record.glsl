@@ -51,6 +51,7 @@ vec3 shadeTriangleAt(GpuInstance inst, GpuMaterial mat, ShadedVertex v0, ShadedV
     v.uv = b.x * v0.uv + b.y * v1.uv + b.z * v2.uv;
     v.uv1 = b.x * v0.uv1 + b.y * v1.uv1 + b.z * v2.uv1;
     v.tangent = b.x * v0.tangent + b.y * v1.tangent + b.z * v2.tangent;
+    v.color = b.x * v0.color + b.y * v1.color + b.z * v2.color;
     Footprint f;
     f.dUVdx = (bx.x * v0.uv + bx.y * v1.uv + bx.z * v2.uv) - v.uv;
     f.dUVdy = (by.x * v0.uv + by.y * v1.uv + by.z * v2.uv) - v.uv;
@@ -180,6 +181,11 @@ vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel, uint material) {
         ShadeVertexExtra(v0, linear, loadVertexExtra(i0));
         ShadeVertexExtra(v1, linear, loadVertexExtra(i1));
         ShadeVertexExtra(v2, linear, loadVertexExtra(i2));
+    }
+    if ((MATERIAL_MAPS & kMapVertexColors) != 0u) {
+        v0.color = loadVertexColor(i0);
+        v1.color = loadVertexColor(i1);
+        v2.color = loadVertexColor(i2);
     }
     // The pixel centre's ray meets the triangle's plane for the barycentrics,
     // the neighbouring centres' rays for the differentials.

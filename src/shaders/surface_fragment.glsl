@@ -16,6 +16,7 @@ layout(location = 2) in vec2 inUv;
 layout(location = 3) flat in uint inInstance;
 layout(location = 4) in vec2 inUv1;
 layout(location = 5) in vec4 inTangent;
+layout(location = 8) in vec4 inColor;
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
 Footprint fragmentFootprint() {
@@ -29,6 +30,7 @@ Surface fragmentSurface(out vec3 viewDir, out ShadedVertex v) {
     v.uv = inUv;
     v.uv1 = inUv1;
     v.tangent = inTangent;
+    v.color = inColor;
     viewDir = normalize(frame.cameraPos - inWorld);
     Footprint f = fragmentFootprint();
     if (ALPHA_TEST && alphaDiscarded(materials[draw.material], v, f)) discard;

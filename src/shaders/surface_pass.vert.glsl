@@ -19,6 +19,7 @@ layout(location = 6) out float outPatch;  // only patches have one (patch.tese.g
 // The draw's first triangle in its mesh: a culled cluster's draw carries it
 // in firstInstance (shared/cluster.h); gl_PrimitiveID counts from the draw.
 layout(location = 7) flat out uint outFirstTriangle;
+layout(location = 8) out vec4 outColor;  // glTF COLOR_0 (kMapVertexColors), else white
 layout(push_constant, scalar) uniform Push { SurfaceDraw draw; };
 
 
@@ -39,6 +40,8 @@ void main() {
     outFirstTriangle = uint(gl_InstanceIndex);
     outUv1 = vec2(0.0);
     outTangent = vec4(0.0);
+    outColor = vec4(1.0);
+    if ((MATERIAL_MAPS & kMapVertexColors) != 0u) outColor = loadVertexColor(uint(gl_VertexIndex));
     if ((MATERIAL_MAPS & (kMapUv1 | kMapTangents)) != 0u) {
         // gl_VertexIndex counts from the vertex buffer's start (the draw's vertexOffset included).
         VertexExtra e = loadVertexExtra(uint(gl_VertexIndex));

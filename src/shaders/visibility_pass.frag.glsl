@@ -35,6 +35,7 @@ vec2 patchUvAtFirstSample() {
 #include "fragments/vertex.glsl"
 #include "fragments/surface.glsl"
 layout(location = 1) in vec2 inUv;
+layout(location = 5) in float inAlpha;  // COLOR_0's (visibility_pass.vert.glsl)
 #endif
 #if STOCHASTIC
 #include "stochastic_coverage.glsl"
@@ -79,13 +80,13 @@ void main() {
     vec2 patchUv = patchUvAtFirstSample();  // before any discard: the quad's differences
 #endif
 #if STOCHASTIC
-    float alpha = surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv));
+    float alpha = surfaceAlphaAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv)) * inAlpha;
     uint cover = stochasticCoverage(alpha, frame.samples, uvec2(gl_FragCoord.xy), inInstance, TRIANGLE,
                                     frame.transparencySeed);
     if (cover == 0u) discard;
     gl_SampleMask[0] = int(cover);
 #elif MASKED
-    if (alphaDiscardedAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv))) discard;
+    if (alphaDiscardedAt(materials[draw.material], inUv, dFdx(inUv), dFdy(inUv), inAlpha)) discard;
 #endif
 #if !DEPTH_ONLY
 #if PATCH

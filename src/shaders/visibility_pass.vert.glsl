@@ -15,6 +15,8 @@ layout(location = 4) flat out uint outFirstTriangle;
 #if MASKED
 layout(location = kAttribUv) in vec2 inUv;
 layout(location = 1) out vec2 outUv;
+// COLOR_0's alpha, which multiplies the material's (1 without vertex colors).
+layout(location = 5) out float outAlpha;
 #endif
 layout(push_constant, scalar) uniform Push { VisibilityDraw draw; };
 
@@ -34,5 +36,8 @@ void main() {
     // the material says so (its meshes have one; gl_VertexIndex includes the
     // draw's vertexOffset).
     outUv = materials[draw.material].baseTexCoord == 1u ? loadVertexExtra(uint(gl_VertexIndex)).uv1 : inUv;
+    // One pipeline serves every alpha-tested material: the material's flag
+    // picks, per vertex; the fragment stage only multiplies.
+    outAlpha = materials[draw.material].vertexColors != 0u ? loadVertexColor(uint(gl_VertexIndex)).a : 1.0;
 #endif
 }

@@ -112,7 +112,7 @@ ContextOptions withWindow(ContextOptions o, Window& window) {
 Viewer::Viewer(ContextOptions base, const ViewerOptions& o, std::vector<ScriptEvent> script)
     : o_(o),
       script_(std::move(script)),
-      scene_(loadScene(o.scene, {.meshProcessing = o.meshProcessing})),
+      scene_(loadScene(o.scene, {.meshProcessing = o.meshProcessing, .reportWarnings = true})),
       window_(o.width, o.height, "visbuf view: " + o.scene),
       ctx_(withWindow(std::move(base), window_)),
       gpuScene_(ctx_, scene_),

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/image_io.h"
+#include "gltf_writer.h"
 #include "gpu_test.h"
 #include "scene/scene_io.h"
 
@@ -251,6 +252,41 @@ TEST(Cli, SceneFilesInEveryCommand) {
     EXPECT_TRUE(std::filesystem::exists(tmp("bench_box") + "/bench.json"));
     r = visbuf("export --scene " + box + " --out " + tmp("box.obj"));
     EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// What a file loses reaches every command's user on stderr: one line per
+// kind (visbuf scenes lists them on stdout), or past a few a count.
+TEST(Cli, LoadWarningsReachStderr) {
+    using namespace vb::test::gltf;
+    auto write = [](const std::string& name, const std::vector<std::string>& unread) {
+        Bin bin;
+        json d = triangleDoc(bin);
+        size_t off = bin.add(std::vector<float>(6, 0.5f));
+        int uv = addAccessor(d, addView(d, off, 24), kFloat, 3, "VEC2");
+        for (const std::string& attribute : unread) d["meshes"][0]["primitives"][0]["attributes"][attribute] = uv;
+        d["meshes"][0]["primitives"].push_back(d["meshes"][0]["primitives"][0]);  // the same losses twice
+        std::string path = tmp(name);
+        std::ofstream(path) << embedded(d, bin);
+        return path;
+    };
+    const std::string few = write("unread.gltf", {"TEXCOORD_2", "TEXCOORD_3"});
+    CliRun r = visbuf("render --validate --scene " + few + " --width 32 --height 32 --out " + tmp("unread.png"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("warning: " + few + ": ignores TEXCOORD_2 and higher"), std::string::npos) << r.err;
+    r = visbuf("export --scene " + few + " --out " + tmp("unread.obj"));
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("ignores TEXCOORD_2 and higher"), std::string::npos) << r.err;
+    r = visbuf("scenes " + few);  // lists them itself, on stdout
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("ignores TEXCOORD_2 and higher"), std::string::npos) << r.out;
+    EXPECT_EQ(r.err.find("ignores"), std::string::npos) << r.err;
+
+    const std::string many = write("many.gltf", {"_A", "_B", "_C", "_D", "_E", "_F"});
+    r = visbuf("render --validate --scene " + many + " --width 32 --height 32 --out " + tmp("many.png"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("6 load warnings; `visbuf scenes " + many + "` lists them"), std::string::npos) << r.err;
 }
 
 // --transparency oit: the visibility pipeline's per-pixel lists, their

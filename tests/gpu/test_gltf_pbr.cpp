@@ -6,7 +6,9 @@
 // the whole image against the CPU reference renderer. Each case also checks
 // that dropping its map would move those pixels, so it fails if the feature
 // is removed.
+#include <cmath>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <optional>
 
@@ -374,6 +376,139 @@ TEST_F(GpuTest, TexturesNamingTexCoord1ReadTheSecondCoordinates) {
         moved = std::max({moved, d.r, d.g, d.b});
     }
     EXPECT_GE(moved, 8) << "TEXCOORD_1 and TEXCOORD_0 would give the same picture";
+}
+
+// ---- vertex colors (glTF COLOR_0) ---------------------------------------------
+
+constexpr uint32_t kColorW = 96, kColorH = 48;
+
+// Three quads side by side at x = -1, 0, 1 (half size 0.45, facing +z), white
+// base color, COLOR_0 as normalized UNSIGNED_BYTE RGBA: opaque, red at the
+// bottom corners and green at the top; alpha-tested (cutoff 0.5), grey with
+// alpha 0 at the left corners and 1 at the right; blended, blue with alpha
+// 0.5. Without `colors` the same file has no COLOR_0.
+Scene vertexColorScene(bool colors) {
+    Bin bin;
+    json d = doc();
+    const float h = 0.45f;
+    size_t pos = bin.add(std::vector<float>{-h, -h, 0, h, -h, 0, h, h, 0, -h, h, 0});
+    size_t nrm = bin.add(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1});
+    size_t idx = bin.add(std::vector<uint32_t>{0, 1, 2, 0, 2, 3});
+    int pa = addAccessor(d, addView(d, pos, 48), kFloat, 4, "VEC3");
+    d["accessors"][pa]["min"] = {-h, -h, 0};
+    d["accessors"][pa]["max"] = {h, h, 0};
+    int na = addAccessor(d, addView(d, nrm, 48), kFloat, 4, "VEC3");
+    int ia = addAccessor(d, addView(d, idx, 24), kUInt, 6, "SCALAR");
+    // Corners in order (-,-), (+,-), (+,+), (-,+).
+    const std::vector<std::vector<uint8_t>> corners = {
+        {255, 0, 0, 255, 255, 0, 0, 255, 0, 255, 0, 255, 0, 255, 0, 255},
+        {200, 200, 200, 0, 200, 200, 200, 255, 200, 200, 200, 255, 200, 200, 200, 0},
+        {0, 0, 255, 128, 0, 0, 255, 128, 0, 0, 255, 128, 0, 0, 255, 128}};
+    json opaque = {{"name", "opaque"}, {"doubleSided", true},
+                   {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.0}}}};
+    json masked = opaque, blended = opaque;
+    masked["name"] = "masked", masked["alphaMode"] = "MASK", masked["alphaCutoff"] = 0.5;
+    blended["name"] = "blended", blended["alphaMode"] = "BLEND";
+    d["materials"] = json::array({opaque, masked, blended});
+    for (int q = 0; q < 3; ++q) {
+        json attributes = {{"POSITION", pa}, {"NORMAL", na}};
+        if (colors)
+            attributes["COLOR_0"] = addAccessor(d, addView(d, bin.add(corners[size_t(q)]), 16), kUByte, 4, "VEC4", 0, true);
+        d["meshes"].push_back({{"primitives", json::array({{{"attributes", attributes}, {"indices", ia}, {"material", q}}})}});
+        d["nodes"].push_back({{"mesh", q}, {"translation", {q - 1.0, 0, 0}}});
+    }
+    d["scenes"] = json::array({{{"nodes", {0, 1, 2}}}});
+    d["scene"] = 0;
+    fs::path p = fs::temp_directory_path() / fmt::format("visbuf_colors_{}_{}.gltf", ::getpid(), colors);
+    std::ofstream(p) << embedded(d, bin);
+    Scene s = loadGltf(p.string());
+    fs::remove(p);
+    s.lights = {frontLight({0, 0, 2}, 6.0f)};
+    s.camera.position = {0, 0, 2};
+    s.camera.target = {0, 0, 0};
+    s.camera.up = {0, 1, 0};
+    s.camera.fovYDegrees = 60;
+    s.camera.nearPlane = 0.1f;
+    s.camera.farPlane = 10.0f;
+    return s;
+}
+
+// The pixel over world point (x, y) at z = 0 (camera at z = 2, 60 degrees, 2:1).
+glm::ivec3 pixelAt(const Rgba8Image& img, double x, double y) {
+    const double halfH = 2.0 * std::tan(kPi / 6.0), halfW = halfH * kColorW / kColorH;
+    uint32_t px = uint32_t((x / halfW + 1.0) * 0.5 * kColorW), py = uint32_t((1.0 - y / halfH) * 0.5 * kColorH);
+    const uint8_t* p = &img.pixels[(py * kColorW + px) * 4];
+    return {p[0], p[1], p[2]};
+}
+
+// COLOR_0 multiplies the base color and alpha alike in every pipeline, every
+// shading strategy and the transparent passes, as the reference renderer
+// computes it; and the colors show: the opaque quad is red at the bottom and
+// green at the top (grey without COLOR_0), the masked quad's left half is cut
+// away by its vertex alpha, the blended quad is blue.
+TEST_F(GpuTest, VertexColorsMultiplyTheBaseColorInEveryPipeline) {
+    Scene scene = vertexColorScene(true);
+    ASSERT_EQ(scene.materials.size(), 3u);
+    for (const Material& m : scene.materials) EXPECT_TRUE(m.vertexColors) << m.name;
+    ref::Renderer reference(scene, 0.0f);
+    Rgba8Image plain;
+    {
+        Scene without = vertexColorScene(false);
+        for (const Material& m : without.materials) EXPECT_FALSE(m.vertexColors) << m.name;
+        GpuScene gs(gpu(), without);
+        plain = renderWith(PipelineKind::Visibility, gs, smallFrame(without, 1, kColorW, kColorH)).image;
+    }
+    const glm::ivec3 background = pixelAt(plain, -2.2, 1.1);
+    auto expectColorsShow = [&](const Rgba8Image& img, const std::string& label) {
+        glm::ivec3 bottom = pixelAt(img, -1.0, -0.3), top = pixelAt(img, -1.0, 0.3);
+        EXPECT_GT(bottom.r, 2 * bottom.g + 10) << label << ": the opaque quad's bottom is not red";
+        EXPECT_GT(top.g, 2 * top.r + 10) << label << ": the opaque quad's top is not green";
+        EXPECT_EQ(pixelAt(img, -0.3, 0.0), background) << label << ": the vertex alpha did not cut the masked quad";
+        EXPECT_NE(pixelAt(img, 0.3, 0.0), background) << label << ": the masked quad's opaque half is missing";
+        glm::ivec3 blue = pixelAt(img, 1.0, 0.0);
+        EXPECT_GT(blue.b, blue.r + 20) << label << ": the blended quad is not blue";
+        EXPECT_GT(blue.b, blue.g + 20) << label;
+    };
+    {  // without COLOR_0: grey, and the masked quad whole
+        glm::ivec3 grey = pixelAt(plain, -1.0, -0.3);
+        EXPECT_LE(std::abs(grey.r - grey.g), 2) << "the plain quad is not grey";
+        EXPECT_NE(pixelAt(plain, -0.3, 0.0), background) << "the plain masked quad is cut";
+    }
+    for (uint32_t samples : {1u, 4u}) {
+        if (!gpu().info().supportsSamples(samples)) continue;
+        FrameSettings s = smallFrame(scene, samples, kColorW, kColorH);
+        GpuScene gs(gpu(), scene);
+        Rgba8Image paper;
+        for (PipelineKind kind : {PipelineKind::Visibility, PipelineKind::GBuffer, PipelineKind::Forward}) {
+            const std::vector<ShadingStrategy> strategies =
+                kind == PipelineKind::Visibility ? allShadingStrategies() : std::vector<ShadingStrategy>{s.shading};
+            for (ShadingStrategy strategy : strategies) {
+                FrameSettings fset = s;
+                fset.shading = strategy;
+                const std::string label = fmt::format("colors {}spp {} {}", samples, pipelineName(kind),
+                                                      shadingName(strategy));
+                Rgba8Image img = renderWith(kind, gs, fset).image;
+                expectColorsShow(img, label);
+                expectNearReference(reference, img, fset, kind, label);
+                if (kind == PipelineKind::Visibility && strategy == ShadingStrategy::Paper) paper = img;
+                if (kind == PipelineKind::Visibility && strategy != ShadingStrategy::Paper) {
+                    ImageDifference d = compareImages(img, paper, kChannelThreshold);
+                    EXPECT_GE(d.psnr, kMinPsnr) << label << " vs paper";
+                    EXPECT_LE(d.fractionOver, kMaxFractionOver) << label << " vs paper";
+                }
+            }
+        }
+        {  // order-independent transparency reads the vertex alpha in its own visibility pass
+            FrameSettings fset = s;
+            fs.transparency = TransparencyMethod::Oit;
+            Rgba8Image img = renderWith(PipelineKind::Visibility, gs, fs).image;
+            const std::string label = fmt::format("colors {}spp visibility oit", samples);
+            expectColorsShow(img, label);
+            ImageDifference d = compareImages(img, paper, kChannelThreshold);
+            EXPECT_GE(d.psnr, kMinPsnr) << label << " vs sorted";
+        }
+        expectSamePictures(gs, s, fmt::format("colors {}spp", samples));
+    }
 }
 
 }  // namespace

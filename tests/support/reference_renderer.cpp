@@ -315,7 +315,7 @@ glm::uvec2 Renderer::cast(const CameraRays& rays, glm::dvec2 sample, std::vector
             TexCoords tc = texCoords(quad, rays, pixel, instance, tri);
             double a = m.opacity;
             if (m.texture >= 0) a *= sampleTextureGrad(scene_.textures[size_t(m.texture)], tc.uv, tc.dx, tc.dy).a;
-            kept = a >= m.alphaCutoff;
+            kept = a * tc.color.a >= m.alphaCutoff;
         }
         if (kept) return {instance, tri};
         tnear = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity());
@@ -348,6 +348,12 @@ Renderer::TexCoords Renderer::texCoords(const Settings& s, const CameraRays& ray
     TexCoords tc;
     tc.uv0 = uvAt(bary(centre));
     tc.uv1 = uv1At(bary(centre));
+    if (m.vertexColors) {  // glTF COLOR_0, linear, interpolated like the other attributes
+        const uint32_t* idx = &mesh.indices[3 * size_t(tri)];
+        glm::dvec3 b = bary(centre);
+        tc.color = b.x * glm::dvec4(mesh.colors[idx[0]]) + b.y * glm::dvec4(mesh.colors[idx[1]]) +
+                   b.z * glm::dvec4(mesh.colors[idx[2]]);
+    }
     // uv differentials: the neighbouring pixel centres' rays on the same
     // plane, or the differences across the pixel's 2x2 quad (helper pixels
     // outside the triangle extrapolate its plane, as attribute interpolation does).
@@ -452,7 +458,9 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
 
     // Surface: material constants, the affine uv transform then params.xy.
     glm::dvec3 normal = glm::dot(n, viewDir) < 0.0 ? -shading : shading;  // two-sided: a back face's normals reversed
-    glm::dvec3 diffuse = dvec(m.diffuse), specular = dvec(m.specular);
+    // The base color factor, times COLOR_0 where the material reads it.
+    const glm::dvec3 baseFactor = dvec(m.diffuse) * glm::dvec3(tc.color);
+    glm::dvec3 diffuse = baseFactor, specular = dvec(m.specular);
     double exponent = m.exponent;
     double occlusion = 1.0;
     if (m.occlusionTexture >= 0) occlusion = 1.0 + m.occlusionStrength * (mapSample(m.occlusionTexture, m.occlusionUv).r - 1.0);
@@ -468,7 +476,7 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
             // glTF 2.0 metallic-roughness onto Blinn-Phong: diffuse = base (1 - metallic),
             // specular = 0.04 + (base - 0.04) metallic, exponent 2 / roughness^4 - 2 in [1, 1024]
             // (roughness at least 0.03).
-            glm::dvec3 base = dvec(m.diffuse) * glm::dvec3(tex());
+            glm::dvec3 base = baseFactor * glm::dvec3(tex());
             double metallic = m.metallic, roughness = m.roughness;
             if (m.metalRoughTexture >= 0) {
                 glm::dvec4 mr = mapSample(m.metalRoughTexture, m.metalRoughUv);
@@ -487,12 +495,12 @@ glm::dvec3 Renderer::shadeRecord(const Settings& s, const CameraRays& rays, glm:
             p.x += 0.5 * step(1.0, mod(std::floor(p.y), 2.0));  // odd rows offset by half a brick
             double mortar = step(0.06, fract(p.x)) * step(0.1, fract(p.y));
             double tone = 0.8 + 0.4 * hash12(float(std::floor(p.x)), float(std::floor(p.y)));
-            diffuse = glm::mix(glm::dvec3(0.55), dvec(m.diffuse) * tone, mortar);
+            diffuse = glm::mix(glm::dvec3(0.55), baseFactor * tone, mortar);
             break;
         }
         case SurfaceShader::Stripes: {
             double stripe = smoothstep(0.4, 0.5, std::abs(fract(uv.x) - 0.5));
-            diffuse = glm::mix(dvec(m.diffuse), glm::dvec3(0.9, 0.75, 0.1), stripe);
+            diffuse = glm::mix(baseFactor, glm::dvec3(0.9, 0.75, 0.1), stripe);
             break;
         }
         case SurfaceShader::Rings: {
@@ -571,6 +579,7 @@ glm::dvec3 Renderer::compositeLayers(const Settings& s, const CameraRays& rays, 
         TexCoords tc = texCoords(quad, rays, pixel, id.x, id.y);
         double a = m.opacity;
         if (m.texture >= 0) a *= sampleTextureGrad(scene_.textures[size_t(m.texture)], tc.uv, tc.dx, tc.dy, s.lodShift).a;
+        a *= tc.color.a;
         shaded.push_back({id, glm::dvec4(c, std::clamp(a, 0.0, 1.0))});
         return shaded.back().second;
     };

@@ -115,6 +115,7 @@ private:
         glm::dvec2 uv1, dx1, dy1;  // TEXCOORD_1 (Mesh::extras) and its differentials, zero without extras
         glm::dvec2 uv, dx, dy;     // after the material's transform (the base color texture's)
         glm::dvec3 dpx, dpy;       // the surface point's differentials, by the same rule as uv's
+        glm::dvec4 color{1.0};     // COLOR_0 at the pixel centre (Material::vertexColors), else white
     };
     std::array<const Vertex*, 3> corners(uint32_t instance, uint32_t tri) const;  // the mesh's vertices
     TexCoords texCoords(const Settings& s, const CameraRays& rays, glm::uvec2 pixel, uint32_t instance, uint32_t tri) const;

@@ -4,6 +4,7 @@
 // the glTF2 models of Debian's assimp-testmodels when they are installed.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -662,6 +664,156 @@ TEST_F(GltfLoader, RefusesGltf1AndUnsupportedRequiredExtensions) {
     expectError(write("basisuglb", d, bin, Storage::Glb),
                 "requires extension KHR_texture_basisu, which visbuf does not support");
     expectError(writeText("notjson.gltf", "{\"asset\": "), "invalid JSON");
+}
+
+// ---- vertex colors and unread attributes --------------------------------------------
+
+// COLOR_0 in each format glTF 2.0 allows: VEC3 or VEC4 of FLOAT, normalized
+// UNSIGNED_BYTE (c / 255) or normalized UNSIGNED_SHORT (c / 65535); RGB gets
+// alpha 1. The primitive's material becomes a vertex-color variant.
+TEST_F(GltfLoader, VertexColorsInEveryAcceptedFormat) {
+    const std::vector<glm::vec4> expectRgba = {{1, 0, 0, 0.2f}, {0, 1, 0.4f, 0.6f}, {0.2f, 0.4f, 1, 1}};
+    struct Case {
+        int type;
+        const char* vec;
+    };
+    for (Case c : {Case{kFloat, "VEC4"}, Case{kFloat, "VEC3"}, Case{kUByte, "VEC4"}, Case{kUByte, "VEC3"},
+                   Case{kUShort, "VEC4"}, Case{kUShort, "VEC3"}}) {
+        SCOPED_TRACE(fmt::format("component type {} {}", c.type, c.vec));
+        const int comps = std::string(c.vec) == "VEC4" ? 4 : 3;
+        Bin bin;
+        json d = doc();
+        size_t pos = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
+        size_t nrm = bin.add(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1});
+        // Each element padded to 4 bytes, as glTF aligns vertex attributes (VEC3 of bytes or shorts).
+        const size_t cbytes = c.type == kFloat ? 4 : c.type == kUByte ? 1 : 2;
+        const size_t stride = (cbytes * comps + 3) / 4 * 4;
+        std::vector<uint8_t> raw(3 * stride, 0);
+        for (size_t i = 0; i < 3; ++i)
+            for (int k = 0; k < comps; ++k) {
+                uint8_t* at = raw.data() + i * stride + size_t(k) * cbytes;
+                double x = expectRgba[i][k];
+                if (c.type == kFloat) {
+                    float f = float(x);
+                    std::memcpy(at, &f, 4);
+                } else if (c.type == kUByte) {
+                    *at = uint8_t(std::lround(x * 255.0));
+                } else {
+                    uint16_t u = uint16_t(std::lround(x * 65535.0));
+                    std::memcpy(at, &u, 2);
+                }
+            }
+        size_t off = bin.add(raw);
+        int pa = addAccessor(d, addView(d, pos, 36), kFloat, 3, "VEC3");
+        int na = addAccessor(d, addView(d, nrm, 36), kFloat, 3, "VEC3");
+        int ca = addAccessor(d, addView(d, off, raw.size(), stride == cbytes * comps ? 0 : stride), c.type, 3, c.vec, 0,
+                             c.type != kFloat);
+        addSingleMesh(d, {{"attributes", {{"POSITION", pa}, {"NORMAL", na}, {"COLOR_0", ca}}}});
+        Scene s = loadGltf(write(fmt::format("color{}{}", c.type, comps), d, bin).string());
+        EXPECT_TRUE(s.loadWarnings.empty()) << s.loadWarnings.front();
+        const Mesh& m = s.meshes.at(0);
+        ASSERT_EQ(m.colors.size(), 3u);
+        const float eps = c.type == kUByte ? 0.5f / 255.0f : 1e-5f;
+        for (size_t i = 0; i < 3; ++i) {
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.colors[i][k], expectRgba[i][k], eps) << i;
+            EXPECT_NEAR(m.colors[i].a, comps == 4 ? expectRgba[i].a : 1.0f, eps) << i;
+        }
+        ASSERT_EQ(s.instances.size(), 1u);
+        EXPECT_TRUE(s.materials.at(s.instances[0].material).vertexColors);
+        EXPECT_NO_THROW(validateScene(s));
+    }
+}
+
+// One glTF material used with and without COLOR_0 becomes two scene
+// materials: only the colored primitive's reads the stream. Mesh processing
+// (loadScene) keeps each corner's color.
+TEST_F(GltfLoader, VertexColorsGetTheirOwnMaterialVariant) {
+    Bin bin;
+    json d = quadDoc(bin);
+    d["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}}}}});
+    size_t col = bin.add(std::vector<float>{1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1});
+    int ca = addAccessor(d, addView(d, col, 64), kFloat, 4, "VEC4");
+    json plain = d["meshes"][0]["primitives"][0];
+    json colored = plain;
+    colored["attributes"]["COLOR_0"] = ca;
+    d["meshes"][0]["primitives"] = json::array({plain, colored});
+    Scene s = loadScene(write("variants", d, bin).string());
+    ASSERT_EQ(s.instances.size(), 2u);
+    const Material &a = s.materials.at(s.instances[0].material), &b = s.materials.at(s.instances[1].material);
+    EXPECT_NE(s.instances[0].material, s.instances[1].material);
+    EXPECT_FALSE(a.vertexColors);
+    EXPECT_TRUE(b.vertexColors);
+    EXPECT_EQ(a.diffuse, b.diffuse);
+    EXPECT_TRUE(s.meshes.at(s.instances[0].mesh).colors.empty());
+    const Mesh& m = s.meshes.at(s.instances[1].mesh);
+    ASSERT_EQ(m.colors.size(), m.vertices.size());
+    // quadDoc's corners by position: (-1,-1) red, (1,-1) green, (1,1) blue, (-1,1) white.
+    for (size_t i = 0; i < m.vertices.size(); ++i) {
+        glm::vec3 p = m.vertices[i].position;
+        glm::vec4 want = p.x < 0 ? (p.y < 0 ? glm::vec4(1, 0, 0, 1) : glm::vec4(1)) : (p.y < 0 ? glm::vec4(0, 1, 0, 1) : glm::vec4(0, 0, 1, 1));
+        EXPECT_EQ(m.colors[i], want) << i;
+    }
+}
+
+TEST_F(GltfLoader, RefusesBadVertexColors) {
+    auto withColor = [&](const std::string& stem, int type, const char* vec, uint64_t count, bool normalized) {
+        Bin bin;
+        json d = triangleDoc(bin);
+        size_t off = bin.add(std::vector<float>(16, 0.5f));
+        int ca = addAccessor(d, addView(d, off, 64), type, count, vec, 0, normalized);
+        d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = ca;
+        return write(stem, d, bin);
+    };
+    expectError(withColor("vec2", kFloat, "VEC2", 3, false), "attribute COLOR_0 (accessor 1) has type VEC2; expected VEC3 or VEC4");
+    expectError(withColor("ubyte", kUByte, "VEC4", 3, false), "expected FLOAT or normalized UNSIGNED_BYTE or UNSIGNED_SHORT");
+    expectError(withColor("short", kShort, "VEC4", 3, true), "expected FLOAT or normalized UNSIGNED_BYTE or UNSIGNED_SHORT");
+    expectError(withColor("count", kFloat, "VEC4", 2, false), "attribute COLOR_0 has 2 elements but POSITION has 3");
+    Bin bin;
+    json d = triangleDoc(bin);
+    size_t off = bin.add(std::vector<float>{1, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0, 0, 1, 0, 0, 1, 1});
+    d["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = addAccessor(d, addView(d, off, 48), kFloat, 3, "VEC4");
+    expectError(write("nan", d, bin), "vertex 1 has a non-finite COLOR_0");
+}
+
+// Every attribute the loader does not read is named in a warning, once per
+// kind however many primitives carry it.
+TEST_F(GltfLoader, UnreadAttributesAreWarnedOnce) {
+    Bin bin;
+    json d = triangleDoc(bin);
+    size_t off = bin.add(std::vector<float>(12, 0.25f));
+    int v2 = addAccessor(d, addView(d, off, 24), kFloat, 3, "VEC2");
+    int v4 = addAccessor(d, addView(d, off, 48), kFloat, 3, "VEC4");
+    json& attrs = d["meshes"][0]["primitives"][0]["attributes"];
+    attrs["TEXCOORD_2"] = v2;
+    attrs["COLOR_1"] = v4;
+    attrs["JOINTS_0"] = v4;
+    attrs["WEIGHTS_0"] = v4;
+    attrs["_TEMPERATURE"] = v2;
+    d["meshes"][0]["primitives"].push_back(d["meshes"][0]["primitives"][0]);
+    Scene s = loadGltf(write("unread", d, bin).string());
+    ASSERT_EQ(s.instances.size(), 2u);
+    auto count = [&](const std::string& phrase) {
+        return std::count_if(s.loadWarnings.begin(), s.loadWarnings.end(),
+                             [&](const std::string& w) { return w.find(phrase) != std::string::npos; });
+    };
+    EXPECT_EQ(count("ignores TEXCOORD_2 and higher"), 1);
+    EXPECT_EQ(count("ignores COLOR_1 and higher"), 1);
+    EXPECT_EQ(count("JOINTS_n and WEIGHTS_n"), 1);
+    EXPECT_EQ(count("ignores vertex attribute _TEMPERATURE"), 1);
+    EXPECT_EQ(s.loadWarnings.size(), 4u) << fmt::format("{}", fmt::join(s.loadWarnings, " | "));
+    for (const std::string& w : s.loadWarnings) EXPECT_NE(w.find("unread.gltf"), std::string::npos) << w;
+}
+
+// What `visbuf render` and the other commands print: the distinct lines, or
+// past kListedLoadWarnings a count pointing at `visbuf scenes`.
+TEST(LoadWarningSummary, ListsFewAndCountsMany) {
+    Scene s;
+    s.loadWarnings = {"a.gltf: ignores skins", "a.gltf: ignores skins", "a.gltf: ignores animations"};
+    EXPECT_EQ(loadWarningSummary(s, "a.gltf"), (std::vector<std::string>{"a.gltf: ignores skins", "a.gltf: ignores animations"}));
+    s.loadWarnings.clear();
+    for (size_t i = 0; i <= kListedLoadWarnings; ++i) s.loadWarnings.push_back(fmt::format("a.gltf: loss {}", i));
+    EXPECT_EQ(loadWarningSummary(s, "a.gltf"),
+              (std::vector<std::string>{fmt::format("{} load warnings; `visbuf scenes a.gltf` lists them", kListedLoadWarnings + 1)}));
 }
 
 // ---- Debian's assimp-testmodels -------------------------------------------------------

@@ -163,6 +163,33 @@ TEST(MeshProcessing, ExtrasWeldWithTheirVerticesAndStayParallel) {
     EXPECT_EQ(corners(m), corners(before));
 }
 
+// The color stream (COLOR_0) welds the same way: equal vertices of
+// different colors stay apart, and every corner keeps its color.
+TEST(MeshProcessing, ColorsWeldWithTheirVerticesAndStayParallel) {
+    Mesh m;
+    m.vertices = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{0, 1, 0}, {0, 0, 1}, {0, 1}},
+                  {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}}};
+    // Vertices 1, 3 and 4 are equal; 1 and 3 share their color, 4 is blue.
+    m.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}, {1, 1, 1, 0.5f}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0.2f, 0.3f, 0.4f, 1}};
+    m.indices = {0, 1, 2, 3, 5, 2, 4, 5, 2};
+    const Mesh before = m;
+    processMesh(m);
+    EXPECT_EQ(m.vertices.size(), 5u);
+    ASSERT_EQ(m.colors.size(), m.vertices.size());
+    auto corners = [](const Mesh& x) {
+        std::vector<std::array<float, 12>> out;
+        for (uint32_t i : x.indices) {
+            std::array<float, 12> c;
+            std::memcpy(c.data(), &x.vertices[i], sizeof(Vertex));
+            std::memcpy(c.data() + 8, &x.colors[i], sizeof(glm::vec4));
+            out.push_back(c);
+        }
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    EXPECT_EQ(corners(m), corners(before));
+}
+
 // The procedural paper scenes are never processed (their Table 1 counts and
 // benchmark numbers stay), whatever the option says.
 TEST(MeshProcessing, ProceduralScenesUntouched) {

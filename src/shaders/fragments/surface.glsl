@@ -78,8 +78,10 @@ vec2 materialUv(GpuMaterial m, vec2 uv) {
 vec2 materialUvDelta(GpuMaterial m, vec2 d) { return vec2(dot(m.uvRow0.xy, d), dot(m.uvRow1.xy, d)) * m.params.xy; }
 
 // The material's alpha: opacity times the base texture's alpha (also the
-// coverage of a transparent, alphaMode BLEND, material). `uv` is the base
-// texture's own coordinates (baseTexCoord's set).
+// coverage of a transparent, alphaMode BLEND, material), and for
+// surfaceAlpha times the vertex color's alpha. `uv` is the base texture's
+// own coordinates (baseTexCoord's set); surfaceAlphaAt's callers multiply
+// in the vertex alpha themselves.
 float surfaceAlphaAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     float a = m.opacity;
     if (m.textured != 0u)
@@ -87,12 +89,14 @@ float surfaceAlphaAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
     return a;
 }
 float surfaceAlpha(GpuMaterial m, ShadedVertex v, Footprint f) {
-    return surfaceAlphaAt(m, texCoordOf(m.baseTexCoord, v), texCoordDx(m.baseTexCoord, f), texCoordDy(m.baseTexCoord, f));
+    float a = surfaceAlphaAt(m, texCoordOf(m.baseTexCoord, v), texCoordDx(m.baseTexCoord, f), texCoordDy(m.baseTexCoord, f));
+    if ((MATERIAL_MAPS & kMapVertexColors) != 0u) a *= v.color.a;
+    return a;
 }
 // Alpha testing (glTF alphaMode MASK), the same test in every raster pass
 // that decides visibility: the visibility and depth passes and the G-buffer.
-bool alphaDiscardedAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy) {
-    return m.alphaCutoff >= 0.0 && surfaceAlphaAt(m, uv, dUVdx, dUVdy) < m.alphaCutoff;
+bool alphaDiscardedAt(GpuMaterial m, vec2 uv, vec2 dUVdx, vec2 dUVdy, float vertexAlpha) {
+    return m.alphaCutoff >= 0.0 && surfaceAlphaAt(m, uv, dUVdx, dUVdy) * vertexAlpha < m.alphaCutoff;
 }
 bool alphaDiscarded(GpuMaterial m, ShadedVertex v, Footprint f) {
     return m.alphaCutoff >= 0.0 && surfaceAlpha(m, v, f) < m.alphaCutoff;
@@ -149,6 +153,9 @@ vec3 tangentFrameNormal(vec3 n, vec4 tangent, vec3 tangentNormal) {
 }
 
 Surface ShadeSurface(uint shader, GpuMaterial m, ShadedVertex v, vec3 viewDir, Footprint f) {
+    // glTF COLOR_0 multiplies the base color: every surface shader reads it
+    // as m.diffuse (m is this call's copy).
+    if ((MATERIAL_MAPS & kMapVertexColors) != 0u) m.diffuse *= v.color.rgb;
     Surface s;
     s.position = v.position;
     vec3 n = normalize(v.normal);

@@ -11,6 +11,7 @@ struct ShadedVertex {
     vec2 uv;
     vec2 uv1;       // TEXCOORD_1 (kMapUv1 materials)
     vec4 tangent;   // world space, w = bitangent sign (kMapTangents materials)
+    vec4 color;     // linear RGBA, glTF COLOR_0 (kMapVertexColors materials), else white
 };
 
 // World-space position relative to the instance's origin (objectToWorld[3]):
@@ -31,6 +32,7 @@ ShadedVertex ShadeVertex(uint shader, GpuInstance inst, GpuMaterial mat, Vertex 
     o.uv = v.uv;
     o.uv1 = vec2(0.0);
     o.tangent = vec4(0.0);
+    o.color = vec4(1.0);
     return o;
 }
 

@@ -77,6 +77,9 @@ VB_CONST uint kMapTangents = 32u;   // the normal map uses the mesh's TANGENT (t
 // Not a map: the material's triangles are patches (paper §5.1), tessellated
 // in every raster pass and displaced by its height map (shared/patch.h).
 VB_CONST uint kMapPatches = 64u;
+// The base color and alpha times the mesh's glTF COLOR_0 (the vertex color
+// stream, FrameConstants.vertexColorAddress).
+VB_CONST uint kMapVertexColors = 128u;
 
 struct GpuMaterial {
     vec3 diffuse;
@@ -106,6 +109,9 @@ struct GpuMaterial {
     // along the normal, in object units, and the Phong-tessellation shape.
     float displacement;
     float phongShape;
+    // 1: kMapVertexColors, for the passes whose pipelines serve several
+    // materials (the alpha-tested and transparent visibility passes).
+    uint vertexColors;
 };
 
 // GpuLight.type (glTF KHR_lights_punctual).
@@ -158,6 +164,7 @@ struct FrameConstants {
     uvec2 indexAddress;
     uvec2 vertexExtraAddress;  // VertexExtra[], 0 when no mesh has one
     uvec2 positionAddress;     // vec3[], the vertices' positions (kBindPositions)
+    uvec2 vertexColorAddress;  // vec4[] linear RGBA (glTF COLOR_0), 0 when no mesh has colors
     float tessEdgePixels;  // patches: > 0, adaptive levels aiming at edges this many pixels long
     float tessMaxLevel;    // the device's maxTessellationGenerationLevel
 };
@@ -284,9 +291,9 @@ VB_NAMESPACE_END
 static_assert(sizeof(vbgl::Vertex) == 32);
 static_assert(sizeof(vbgl::VertexExtra) == 24);
 static_assert(sizeof(vbgl::GpuInstance) == 100);
-static_assert(sizeof(vbgl::GpuMaterial) == 248);
+static_assert(sizeof(vbgl::GpuMaterial) == 252);
 static_assert(sizeof(vbgl::GpuLight) == 64);
-static_assert(sizeof(vbgl::FrameConstants) == 360);
+static_assert(sizeof(vbgl::FrameConstants) == 368);
 static_assert(sizeof(vbgl::MaterialWork) == 16);
 static_assert(sizeof(vbgl::VisibilityDraw) == 84);
 static_assert(sizeof(vbgl::SurfaceDraw) == 120);
