@@ -461,8 +461,10 @@ TEST_F(GpuTest, VertexColorsMultiplyTheBaseColorInEveryPipeline) {
     const glm::ivec3 background = pixelAt(plain, -2.2, 1.1);
     auto expectColorsShow = [&](const Rgba8Image& img, const std::string& label) {
         glm::ivec3 bottom = pixelAt(img, -1.0, -0.3), top = pixelAt(img, -1.0, 0.3);
-        EXPECT_GT(bottom.r, 2 * bottom.g + 10) << label << ": the opaque quad's bottom is not red";
-        EXPECT_GT(top.g, 2 * top.r + 10) << label << ": the opaque quad's top is not green";
+        // At y = -0.3 COLOR_0 is 83% red and 17% green (sRGB-encoded: about 141 and 68 here).
+        EXPECT_GT(bottom.r, bottom.g + 50) << label << ": the opaque quad's bottom is not red";
+        EXPECT_GT(bottom.r, bottom.b + 50) << label << ": the opaque quad's bottom is not red";
+        EXPECT_GT(top.g, top.r + 50) << label << ": the opaque quad's top is not green";
         EXPECT_EQ(pixelAt(img, -0.3, 0.0), background) << label << ": the vertex alpha did not cut the masked quad";
         EXPECT_NE(pixelAt(img, 0.3, 0.0), background) << label << ": the masked quad's opaque half is missing";
         glm::ivec3 blue = pixelAt(img, 1.0, 0.0);
@@ -500,8 +502,8 @@ TEST_F(GpuTest, VertexColorsMultiplyTheBaseColorInEveryPipeline) {
         }
         {  // order-independent transparency reads the vertex alpha in its own visibility pass
             FrameSettings fset = s;
-            fs.transparency = TransparencyMethod::Oit;
-            Rgba8Image img = renderWith(PipelineKind::Visibility, gs, fs).image;
+            fset.transparency = TransparencyMethod::Oit;
+            Rgba8Image img = renderWith(PipelineKind::Visibility, gs, fset).image;
             const std::string label = fmt::format("colors {}spp visibility oit", samples);
             expectColorsShow(img, label);
             ImageDifference d = compareImages(img, paper, kChannelThreshold);
