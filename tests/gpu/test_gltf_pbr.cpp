@@ -120,18 +120,23 @@ std::string caseFile(const Case& c) {
     return embedded(d, bin);
 }
 
-Scene loadCase(const Case& c) {
-    fs::path p = fs::temp_directory_path() / fmt::format("visbuf_pbr_{}_{}.gltf", ::getpid(), c.name);
-    std::ofstream(p) << caseFile(c);
-    Scene s = loadGltf(p.string());
-    fs::remove(p);
-    s.lights = c.lights;
+// The camera of these tests: on +z, 2 units from the quads' plane, 60 degrees.
+void lookAtTheQuads(Scene& s) {
     s.camera.position = {0, 0, 2};
     s.camera.target = {0, 0, 0};
     s.camera.up = {0, 1, 0};
     s.camera.fovYDegrees = 60;
     s.camera.nearPlane = 0.1f;
     s.camera.farPlane = 10.0f;
+}
+
+Scene loadCase(const Case& c) {
+    fs::path p = fs::temp_directory_path() / fmt::format("visbuf_pbr_{}_{}.gltf", ::getpid(), c.name);
+    std::ofstream(p) << caseFile(c);
+    Scene s = loadGltf(p.string());
+    fs::remove(p);
+    s.lights = c.lights;
+    lookAtTheQuads(s);
     return s;
 }
 
@@ -424,12 +429,7 @@ Scene vertexColorScene(bool colors) {
     Scene s = loadGltf(p.string());
     fs::remove(p);
     s.lights = {frontLight({0, 0, 2}, 6.0f)};
-    s.camera.position = {0, 0, 2};
-    s.camera.target = {0, 0, 0};
-    s.camera.up = {0, 1, 0};
-    s.camera.fovYDegrees = 60;
-    s.camera.nearPlane = 0.1f;
-    s.camera.farPlane = 10.0f;
+    lookAtTheQuads(s);
     return s;
 }
 
