@@ -30,10 +30,12 @@ if [ -x "$BUILD_DIR/tests/visbuf_gpu_tests" ]; then
   tail -3 "$out/gpu_tests.log"
   echo "GPU tests: exit status $tests (log: gpu_tests.log)"
 fi
-"$BUILD_DIR/visbuf" bench --out "$out" --warmup 3 --frames 21 "$@"
+# Status 3: a configuration drew a wrong picture; it is in bench.json, untimed, and the results are kept.
+checks=0
+"$BUILD_DIR/visbuf" bench --out "$out" --warmup 3 --frames 21 "$@" || { checks=$?; [ "$checks" -eq 3 ] || exit "$checks"; }
 # Patches (paper §5.1): the tessellation-level sweep, beside the spheres' plain triangles.
 "$BUILD_DIR/visbuf" bench --out "$out/tessellation" --scenes tessellated,spheres --tess-levels 1,4,16,64 --tess-edge 4 \
-  --warmup 3 --frames 9
+  --warmup 3 --frames 9 || { checks=$?; [ "$checks" -eq 3 ] || exit "$checks"; }
 device=$(sed -n 's/.*"name": "\(.*\)",/\1/p' "$out/bench.json" | head -1 | tr -c 'A-Za-z0-9\n' '-' | sed 's/-\+/-/g; s/^-//; s/-$//')
 dest=docs/results/$device
 mkdir -p "$dest"
@@ -49,3 +51,5 @@ else
 fi
 echo "results in $dest"
 if [ -n "${OUT_COPY:-}" ]; then mkdir -p "$OUT_COPY" && cp -r "$dest" "$OUT_COPY"/; fi
+[ "$checks" -eq 0 ] || echo "bench: a configuration drew a wrong picture (see the report's 'Pictures checked')"
+exit "$checks"
