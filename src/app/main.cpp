@@ -175,10 +175,12 @@ int main(int argc, char** argv) {
     bench->add_option("--out", bo.out, "output folder")->capture_default_str();
 
     std::string exportScene, exportOut;
-    auto* exp = app.add_subcommand("export", "write a scene's world-space geometry as OBJ and its camera as JSON");
+    auto* exp = app.add_subcommand("export", "write a scene as glTF 2.0 (.gltf or .glb, textures and lights included) or its "
+                                             "world-space geometry as OBJ and its camera as JSON");
     addCommon(exp, false);
     exp->add_option("--scene", exportScene, "scene name")->required();
-    exp->add_option("--out", exportOut, "output .obj (camera goes to <name>.camera.json)")->required();
+    exp->add_option("--out", exportOut, "output .gltf (with <name>.bin), .glb, or .obj (camera goes to <name>.camera.json)")
+        ->required();
 
     vb::view::ViewerOptions vo;
     std::string reloadCommand;

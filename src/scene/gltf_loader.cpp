@@ -68,11 +68,11 @@ constexpr uint64_t kMaxDatalessElements = uint64_t(1) << 24;  // all-zero / spar
 // Extensions visbuf honours well enough that a file may require them.
 const std::set<std::string> kSupportedRequired = {"KHR_lights_punctual", "KHR_mesh_quantization",
                                                   "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
-                                                  "EXT_texture_webp", "KHR_draco_mesh_compression"};
+                                                  "EXT_texture_webp", "KHR_draco_mesh_compression", "KHR_materials_emissive_strength"};
 // Extensions that change what we read (the rest of extensionsUsed draw a warning).
 const std::set<std::string> kUnderstood = {"KHR_lights_punctual", "KHR_mesh_quantization",
                                            "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
-                                           "EXT_texture_webp", "KHR_draco_mesh_compression"};
+                                           "EXT_texture_webp", "KHR_draco_mesh_compression", "KHR_materials_emissive_strength"};
 // Decoded images larger than this are refused (a hostile header must not
 // allocate gigabytes): 16384^2 texels, as Vulkan's largest common 2D image.
 constexpr uint64_t kMaxImageTexels = uint64_t(16384) * 16384;
