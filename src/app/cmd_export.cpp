@@ -10,9 +10,11 @@
 namespace vb::app {
 
 int runExport(const CommonOptions& common, const std::string& sceneName, const std::string& out) {
+    const std::string ext = std::filesystem::path(out).extension().string();
+    if (ext != ".gltf" && ext != ".glb" && ext != ".obj")
+        throw Error(fmt::format("{}: export writes .gltf, .glb or .obj files", out));
     Scene scene = loadScene(common, sceneName);
     validateScene(scene);
-    const std::string ext = std::filesystem::path(out).extension().string();
     if (ext == ".gltf" || ext == ".glb") {
         // What glTF cannot say is written as the nearest it can, and said.
         for (const std::string& loss : exportGltf(scene, out)) fmt::print(stderr, "note: {}: {}\n", out, loss);

@@ -149,11 +149,29 @@ TEST(Cli, ExportWritesObjAndCamera) {
     EXPECT_EQ(faces, 92720u);
 }
 
+
 // Bad requests: one line on stderr naming the problem, non-zero status.
 void expectCleanError(const CliRun& r, int status, const std::string& needle) {
     EXPECT_EQ(r.status, status) << r.err;
     EXPECT_EQ(lines(r.err), 1u) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+// glTF export from the command line: the file renders, and what glTF cannot
+// hold of a paper scene (its procedural surfaces) is said on stderr.
+TEST(Cli, ExportWritesGltfThatRenders) {
+    for (const char* ext : {".gltf", ".glb"}) {
+        const std::string out = tmp(std::string("export") + ext);
+        CliRun r = visbuf("export --scene spheres --out " + out);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.err.find("note: " + out + ": procedural surface shaders"), std::string::npos) << r.err;
+        EXPECT_NE(r.out.find("4 materials"), std::string::npos) << r.out;
+        CliRun again = visbuf("render --validate --scene " + out + " --width 64 --height 36 --out " + tmp("export.png"));
+        EXPECT_EQ(again.status, 0) << again.err;
+        std::filesystem::remove(out);
+        std::filesystem::remove(std::filesystem::path(out).replace_extension(".bin"));
+    }
+    expectCleanError(visbuf("export --scene spheres --out " + tmp("export.fbx")), 2, "export writes .gltf, .glb or .obj");
 }
 
 TEST(Cli, UnsupportedSampleCountNamesSupportedOnes) {
