@@ -38,7 +38,7 @@ uint32_t sweepMaterials(const std::string& name) {
 bool isProceduralScene(const std::string& name) {
     for (const std::string& n : proceduralSceneNames())
         if (n == name) return true;
-    if (name == "glass" || name == "tessellated") return true;
+    if (name == "glass" || name == "tessellated" || name == "atrium" || name == "props") return true;
     try {
         return sweepMaterials(name) != 0;
     } catch (const Error&) {
@@ -54,12 +54,14 @@ Scene generate(const std::string& name) {
     if (name == "spheres") return procgen::makeSpheres();
     if (name == "glass") return procgen::makeGlass();
     if (name == "tessellated") return procgen::makeTessellated();
+    if (name == "atrium") return procgen::makeAtrium();
+    if (name == "props") return procgen::makeProps();
     if (uint32_t n = sweepMaterials(name)) {
         Scene s = procgen::makeSpheres(n);
         s.name = name;
         return s;
     }
-    throw Error(fmt::format("unknown scene '{}' (known: {}, glass, tessellated, spheres-<N>m with N materials)", name,
+    throw Error(fmt::format("unknown scene '{}' (known: {}, glass, tessellated, atrium, props, spheres-<N>m with N materials)", name,
                             fmt::join(proceduralSceneNames(), ", ")));
 }
 

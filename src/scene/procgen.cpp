@@ -9,6 +9,8 @@
 #include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "shared/pbr.h"
+
 namespace vb::procgen {
 
 glm::vec3 Rng::unitVector() {
@@ -256,6 +258,61 @@ void MeshBuilder::rock(const glm::mat4& frame, const glm::vec3& radii, int subdi
     for (auto [a, b, c] : ico.faces) triangle(p[a], p[b], p[c], (p[a] + p[b] + p[c]) / 3.0f - center, uvScale);
 }
 
+void MeshBuilder::surface(int nu, int nv, const std::function<glm::vec3(float, float)>& position, glm::vec2 uvSize,
+                          bool wrapS) {
+    const uint32_t base = uint32_t(mesh_.vertices.size());
+    const int row = nu + 1;
+    mesh_.vertices.reserve(mesh_.vertices.size() + size_t(row) * (nv + 1));
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) {
+            float s = float(i) / float(nu), t = float(j) / float(nv);
+            mesh_.vertices.push_back({position(s, t), glm::vec3(0.0f), glm::vec2(s, t) * uvSize});
+        }
+    auto at = [&](int i, int j) { return base + uint32_t(j * row + i); };
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const uint32_t q[4] = {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
+            for (auto [a, b, c] : {std::array<uint32_t, 3>{q[0], q[1], q[2]}, std::array<uint32_t, 3>{q[0], q[2], q[3]}}) {
+                glm::vec3 n = glm::cross(mesh_.vertices[b].position - mesh_.vertices[a].position,
+                                         mesh_.vertices[c].position - mesh_.vertices[a].position);
+                if (glm::dot(n, n) < 1e-16f) continue;  // a pole's collapsed edge
+                for (uint32_t v : {a, b, c}) mesh_.vertices[v].normal += n;
+                mesh_.indices.insert(mesh_.indices.end(), {a, b, c});
+            }
+        }
+    if (wrapS)
+        for (int j = 0; j <= nv; ++j) {
+            glm::vec3 n = mesh_.vertices[at(0, j)].normal + mesh_.vertices[at(nu, j)].normal;
+            mesh_.vertices[at(0, j)].normal = mesh_.vertices[at(nu, j)].normal = n;
+        }
+    // A pole's vertices (one point) share the normal of all their faces.
+    for (int j : {0, nv}) {
+        glm::vec3 p0 = mesh_.vertices[at(0, j)].position, sum(0.0f);
+        bool pole = true;
+        for (int i = 0; i <= nu && pole; ++i) pole = glm::length(mesh_.vertices[at(i, j)].position - p0) < 1e-6f;
+        if (!pole) continue;
+        for (int i = 0; i <= nu; ++i) sum += mesh_.vertices[at(i, j)].normal;
+        for (int i = 0; i <= nu; ++i) mesh_.vertices[at(i, j)].normal = sum;
+    }
+    for (size_t v = base; v < mesh_.vertices.size(); ++v) {
+        glm::vec3& n = mesh_.vertices[v].normal;
+        float len = glm::length(n);
+        n = len > 1e-20f ? n / len : glm::vec3(0, 1, 0);  // a vertex of left-out triangles only
+    }
+}
+
+void MeshBuilder::lathe(const glm::mat4& frame, int sides, int rows, const std::function<glm::vec2(float)>& profile,
+                        glm::vec2 uvSize) {
+    surface(
+        sides, rows,
+        [&](float s, float t) {
+            glm::vec2 p = profile(t);
+            float a = glm::two_pi<float>() * s;
+            return glm::vec3(frame * glm::vec4(p.x * std::cos(a), p.y, -p.x * std::sin(a), 1.0f));
+        },
+        uvSize, true);
+}
+
 glm::mat4 frame(const glm::vec3& position, float yaw, float tilt) {
     glm::mat4 m = glm::translate(glm::mat4(1.0f), position);
     if (yaw != 0.0f) m = glm::rotate(m, yaw, glm::vec3(0, 1, 0));
@@ -403,6 +460,70 @@ Texture heightNormalTexture(const Texture& height, float rise) {
     tex.mips.push_back(std::move(level));
     generateMips(tex);
     return tex;
+}
+
+// ---------------------------------------------------------------- PBR maps
+
+PbrMaps addPbrMaps(Scene& scene, const std::string& name, uint32_t size, float rise, uint32_t extra,
+                   const std::function<PbrTexel(float, float)>& texel) {
+    const size_t n = size_t(size) * size;
+    std::vector<PbrTexel> t(n);
+    for (uint32_t y = 0; y < size; ++y)
+        for (uint32_t x = 0; x < size; ++x) t[size_t(y) * size + x] = texel((float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size));
+    auto byte = [](float f) { return uint8_t(glm::clamp(f, 0.0f, 1.0f) * 255.0f + 0.5f); };
+    auto make = [&](const char* suffix, bool srgb, auto&& rgba) {
+        Texture tex;
+        tex.name = name + suffix;
+        tex.width = tex.height = size;
+        tex.srgb = srgb;
+        std::vector<uint8_t> level(n * 4);
+        for (size_t i = 0; i < n; ++i) {
+            glm::vec4 c = rgba(i);
+            for (int k = 0; k < 4; ++k) level[4 * i + size_t(k)] = byte(c[k]);
+        }
+        tex.mips.push_back(std::move(level));
+        generateMips(tex);
+        return int32_t(add(scene, std::move(tex)));
+    };
+    PbrMaps maps;
+    maps.baseColor = make("_basecolor", true, [&](size_t i) { return glm::vec4(t[i].color, t[i].alpha); });
+    maps.normal = make("_normal", false, [&](size_t i) {
+        // Central differences of the tiling height, per unit of texture coordinates.
+        const int x = int(i % size), y = int(i / size), s = int(size);
+        auto h = [&](int xx, int yy) { return t[size_t((yy + s) % s) * size + size_t((xx + s) % s)].height; };
+        float du = (h(x + 1, y) - h(x - 1, y)) * 0.5f * float(size) * rise;
+        float dv = (h(x, y + 1) - h(x, y - 1)) * 0.5f * float(size) * rise;
+        return glm::vec4(glm::normalize(glm::vec3(-du, -dv, 1.0f)) * 0.5f + 0.5f, 1.0f);
+    });
+    // glTF packs occlusion in R, roughness in G, metallic in B.
+    maps.metalRough = make("_metalrough", false, [&](size_t i) { return glm::vec4(1.0f, t[i].roughness, t[i].metallic, 1.0f); });
+    if (extra & PbrMaps::kOcclusion)
+        maps.occlusion = make("_occlusion", false, [&](size_t i) { return glm::vec4(glm::vec3(t[i].occlusion), 1.0f); });
+    if (extra & PbrMaps::kEmissive)
+        maps.emissive = make("_emissive", true, [&](size_t i) { return glm::vec4(t[i].emissive, 1.0f); });
+    return maps;
+}
+
+Material pbrMaterial(const std::string& name, const PbrMaps& maps, float alphaCutoff, glm::vec3 emissive) {
+    Material m;
+    m.name = name;
+    m.surface = SurfaceShader::Pbr;
+    m.diffuse = glm::vec3(1.0f);
+    m.specular = glm::vec3(vbgl::kDielectricF0);  // unused by Pbr, as the loader leaves it
+    m.metallic = 1.0f;
+    m.roughness = 1.0f;
+    m.exponent = vbgl::exponentFromRoughness(1.0f);
+    m.params = glm::vec4(1.0f);
+    m.texture = maps.baseColor;
+    m.metalRoughTexture = maps.metalRough;
+    m.normalTexture = maps.normal;
+    m.occlusionTexture = maps.occlusion;
+    if (maps.emissive >= 0) {
+        m.emissiveTexture = maps.emissive;
+        m.emissive = emissive;
+    }
+    m.alphaCutoff = alphaCutoff;
+    return m;
 }
 
 // ---------------------------------------------------------------- scene

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -66,6 +67,19 @@ public:
     // by `radii` and placed by `frame`. Always triangle soup.
     void rock(const glm::mat4& frame, const glm::vec3& radii, int subdivisions, float jitter, Rng& rng,
               float uvScale = 1.0f);
+    // Smooth-shaded parametric surface, the way curved real content is
+    // modelled: (nu + 1) x (nv + 1) shared vertices at position(s, t) for s, t
+    // in [0, 1], uv = (s, t) * uvSize, normals the area-weighted normals of
+    // the faces around each vertex (front: cross(dP/ds, dP/dt)). wrapS joins
+    // the normals of s = 0 and s = 1 (lathes, tubes). Triangles of no area
+    // (a pole) are left out.
+    void surface(int nu, int nv, const std::function<glm::vec3(float s, float t)>& position, glm::vec2 uvSize,
+                 bool wrapS = false);
+    // Surface of revolution about the frame's +y: profile(t) = (radius, height)
+    // for t in [0, 1], `sides` around; normals face away from the axis where
+    // the height rises with t.
+    void lathe(const glm::mat4& frame, int sides, int rows, const std::function<glm::vec2(float t)>& profile,
+               glm::vec2 uvSize);
 
     size_t vertexCount() const { return mesh_.vertices.size(); }
     size_t triangleCount() const { return mesh_.indices.size() / 3; }
@@ -96,6 +110,35 @@ Texture groundTexture();
 Texture heightTexture(const char* name, int period, int octaves, uint32_t seed);
 Texture heightNormalTexture(const Texture& height, float rise);
 
+// glTF metallic-roughness content made at load (the atrium, the props): one
+// pattern evaluated per texel gives every map of a material, so its colour,
+// relief and roughness agree. Maps are stored and filtered as file textures
+// are: base color (and emissive) sRGB, normal, metal-rough and occlusion
+// linear, each with generateMips' full chain.
+struct PbrTexel {
+    glm::vec3 color{0.5f};  // base color, sRGB-encoded [0, 1]
+    float alpha = 1.0f;     // base color alpha (alpha-masked materials)
+    float height = 0.5f;    // relief in [0, 1], turned into the normal map
+    float metallic = 0.0f, roughness = 0.8f;
+    float occlusion = 1.0f;   // only with PbrMaps::kOcclusion
+    glm::vec3 emissive{0.0f};  // sRGB-encoded, only with PbrMaps::kEmissive
+};
+struct PbrMaps {
+    enum Extra : uint32_t { kNone = 0, kOcclusion = 1, kEmissive = 2 };
+    int32_t baseColor = -1, normal = -1, metalRough = -1, occlusion = -1, emissive = -1;
+};
+// Adds the maps of `texel(u, v)` (u, v in [0, 1), tiling when the pattern
+// does) at size x size. `rise`: how far a height of 1 rises per unit of
+// texture coordinates, which sets the normal map's slopes.
+PbrMaps addPbrMaps(Scene& scene, const std::string& name, uint32_t size, float rise, uint32_t extra,
+                   const std::function<PbrTexel(float u, float v)>& texel);
+// The Material a glTF metallic-roughness material with these maps becomes
+// (gltf_loader.cpp): SurfaceShader::Pbr, factors 1 (the maps hold the
+// values), normal scale 1, emissive factor `emissive` where there is an
+// emissive map, alpha MASK at `alphaCutoff` (< 0: opaque).
+Material pbrMaterial(const std::string& name, const PbrMaps& maps, float alphaCutoff = -1.0f,
+                     glm::vec3 emissive = glm::vec3(0.0f));
+
 // Scene helpers: append and return the index.
 uint32_t add(Scene& scene, Material material);
 uint32_t add(Scene& scene, Mesh mesh);
@@ -113,6 +156,12 @@ Scene makeGlass();
 // Patches (paper §5.1): displaced terrain and rocks, and the spheres scene's
 // cloud as Phong-tessellated patch spheres, under the spheres' lights.
 Scene makeTessellated();
+// Real content the project owns: an architectural interior of 25 PBR
+// materials (stone, brick, plaster, fabric, wood, metal; alpha-masked
+// plants) under a few point and spot lights and the sun, and a few PBR
+// objects on an empty background.
+Scene makeAtrium();
+Scene makeProps();
 // The triangle-size sweep: a camera-facing grid of equal triangles of
 // `pixelArea` pixels each at a frame `frameHeight` pixels tall, clustered.
 Scene makeTriangleGrid(float pixelArea, uint32_t frameHeight);

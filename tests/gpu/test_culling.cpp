@@ -117,7 +117,8 @@ TEST_P(CullingTest, NeverRemovesAVisibleTriangle) {
 INSTANTIATE_TEST_SUITE_P(Scenes, CullingTest,
                          ::testing::Values(SceneCase{"warehouse", 1}, SceneCase{"warehouse", 4}, SceneCase{"ecosystem", 1},
                                            SceneCase{"ecosystem", 4}, SceneCase{"spheres", 1}, SceneCase{"spheres", 4},
-                                           SceneCase{"glass", 4}, SceneCase{"tessellated", 1}),
+                                           SceneCase{"glass", 4}, SceneCase{"tessellated", 1}, SceneCase{"atrium", 1},
+                                           SceneCase{"props", 4}),
                          caseName<SceneCase>);
 
 // A camera path through the scene: 30 frames from the scene's camera

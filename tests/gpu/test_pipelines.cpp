@@ -47,6 +47,11 @@ TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SamePicturesTest, ::testing::ValuesIn(paperSceneCases()),
                          caseName<Case>);
+// Real content the project owns: glTF PBR maps (normal, metal-rough,
+// occlusion, emissive), alpha-masked leaves, point, spot and directional lights.
+INSTANTIATE_TEST_SUITE_P(RealContent, SamePicturesTest,
+                         ::testing::Values(Case{"atrium", 1}, Case{"atrium", 4}, Case{"props", 1}, Case{"props", 4}),
+                         caseName<Case>);
 
 // At a second animation time: the ecosystem's foliage sways, and the
 // G-buffer and forward pipelines must move it as the visibility pipeline does.

@@ -144,6 +144,11 @@ TEST_P(ReferenceImageTest, EveryPipelineMatchesTheReference) {
 INSTANTIATE_TEST_SUITE_P(Reference, ReferenceImageTest,
                          ::testing::ValuesIn(paperSceneCases()),
                          caseName<SceneCase>);
+// Real content the project owns (scene_atrium.cpp, scene_props.cpp).
+INSTANTIATE_TEST_SUITE_P(RealContent, ReferenceImageTest,
+                         ::testing::Values(SceneCase{"atrium", 1}, SceneCase{"atrium", 4}, SceneCase{"props", 1},
+                                           SceneCase{"props", 4}),
+                         caseName<SceneCase>);
 
 // A floor plane under one broad light (uv metres, repeating), seen at a low
 // angle so the texture's footprint grows from under a texel to the whole

@@ -168,7 +168,7 @@ TEST_F(GpuTest, MaterialSweepScenesDrawTheSpheresPicture) {
 
 std::vector<SceneCase> cases() {
     std::vector<SceneCase> out;
-    for (const char* scene : {"warehouse", "ecosystem", "spheres", "tessellated"})
+    for (const char* scene : {"warehouse", "ecosystem", "spheres", "tessellated", "atrium", "props"})
         for (uint32_t spp : {1u, 4u}) out.push_back({scene, spp});
     return out;
 }

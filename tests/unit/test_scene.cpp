@@ -171,7 +171,7 @@ TEST(Procedural, NamesAndUnknownScene) {
     EXPECT_TRUE(isProceduralScene("spheres"));
     EXPECT_FALSE(isProceduralScene("Spheres"));
     EXPECT_EQ(errorOf([] { makeProceduralScene("x"); }),
-              "unknown scene 'x' (known: warehouse, ecosystem, spheres, glass, tessellated, spheres-<N>m with N materials)");
+              "unknown scene 'x' (known: warehouse, ecosystem, spheres, glass, tessellated, atrium, props, spheres-<N>m with N materials)");
     EXPECT_FALSE(paperStats("x").has_value());
 }
 
@@ -321,6 +321,106 @@ Scene smallScene() {
     Scene s = makeProceduralScene("spheres");
     s.instances.resize(2);
     return s;
+}
+
+// ------------------------------------------------------------ real content
+
+// The atrium and the props: glTF metallic-roughness content the project owns.
+class RealContentScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RealContentScene, ValidatesAndIsDeterministic) {
+    const Generated& g = generated(GetParam());
+    std::printf("%s generated in %.0f ms\n", GetParam().c_str(), g.milliseconds);
+    EXPECT_NO_THROW(validateScene(g.scene));
+    EXPECT_NO_THROW(validateCamera(g.scene.camera));
+    EXPECT_EQ(sceneHash(makeProceduralScene(GetParam())), sceneHash(g.scene));
+    EXPECT_TRUE(isProceduralScene(GetParam()));
+}
+
+// Every material is what the glTF loader makes of a metallic-roughness
+// material with base color, normal and metal-rough maps: the Pbr surface
+// shader, factors 1, each map a full mip chain, color sRGB and data linear.
+TEST_P(RealContentScene, EveryMaterialHasItsPbrMaps) {
+    const Scene& s = cached(GetParam());
+    auto fullChain = [&](int32_t t, bool srgb) {
+        if (t < 0 || size_t(t) >= s.textures.size()) return false;
+        const Texture& tex = s.textures[size_t(t)];
+        return tex.srgb == srgb && tex.useMips && tex.width >= 256 && tex.mips.size() == mipLevelCount(tex.width, tex.height) &&
+               tex.mips.back().size() == 4;
+    };
+    for (const Material& m : s.materials) {
+        EXPECT_EQ(m.surface, SurfaceShader::Pbr) << m.name;
+        EXPECT_TRUE(fullChain(m.texture, true)) << m.name << " base color";
+        EXPECT_TRUE(fullChain(m.normalTexture, false)) << m.name << " normal";
+        EXPECT_TRUE(fullChain(m.metalRoughTexture, false)) << m.name << " metal-rough";
+        if (m.occlusionTexture >= 0) EXPECT_TRUE(fullChain(m.occlusionTexture, false)) << m.name << " occlusion";
+        if (m.emissiveTexture >= 0) EXPECT_TRUE(fullChain(m.emissiveTexture, true)) << m.name << " emissive";
+        EXPECT_EQ(m.metallic, 1.0f) << m.name;
+        EXPECT_EQ(m.roughness, 1.0f) << m.name;
+        EXPECT_FALSE(m.blend) << m.name;
+    }
+    // Ordered point, spot, directional, and the sun among them.
+    ASSERT_FALSE(s.lights.empty());
+    EXPECT_EQ(s.lights.back().type, LightType::Directional);
+    EXPECT_GE(s.lights.size(), 4u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Owned, RealContentScene, ::testing::Values("atrium", "props"),
+                         [](const auto& info) { return info.param; });
+
+// An interior like a real architectural glTF file: ~250k triangles, 25
+// materials, alpha-masked leaves whose texture holds both cut-out and solid
+// texels, point and spot lights and one directional.
+TEST(Procedural, AtriumIsAnInteriorOf25PbrMaterials) {
+    const Scene& s = cached("atrium");
+    SceneStats st = computeStats(s);
+    std::printf("atrium: %lu triangles, %lu vertices, %lu materials, %lu textures, %lu lights\n",
+                (unsigned long)st.uniqueTriangles, (unsigned long)st.uniqueVertices, (unsigned long)st.materials,
+                (unsigned long)st.textures, (unsigned long)st.lights);
+    EXPECT_GE(st.uniqueTriangles, 230'000u);
+    EXPECT_LE(st.uniqueTriangles, 270'000u);
+    EXPECT_EQ(st.materials, 25u);
+    EXPECT_EQ(st.textures, 75u);
+    std::set<uint32_t> used;
+    for (const Instance& i : s.instances) used.insert(i.material);
+    EXPECT_EQ(used.size(), 25u) << "every material drawn";
+    int masked = 0;
+    for (const Material& m : s.materials) {
+        if (!m.alphaMasked()) continue;
+        ++masked;
+        const std::vector<uint8_t>& texels = s.textures[size_t(m.texture)].mips[0];
+        size_t cut = 0, solid = 0;
+        for (size_t i = 3; i < texels.size(); i += 4) cut += texels[i] < m.alphaCutoff * 255.0f, solid += texels[i] == 255;
+        EXPECT_GT(cut, texels.size() / 40) << m.name;
+        EXPECT_GT(solid, texels.size() / 40) << m.name;
+    }
+    EXPECT_GE(masked, 1);
+    int points = 0, spots = 0, directional = 0;
+    for (const Light& l : s.lights)
+        (l.type == LightType::Point ? points : l.type == LightType::Spot ? spots : directional)++;
+    EXPECT_GT(points, 0);
+    EXPECT_GT(spots, 0);
+    EXPECT_EQ(directional, 1);
+}
+
+// A few objects of tens of thousands of triangles, each with three to five maps.
+TEST(Procedural, PropsAreAFewDetailedPbrObjects) {
+    const Scene& s = cached("props");
+    ASSERT_GE(s.instances.size(), 3u);
+    EXPECT_LE(s.instances.size(), 6u);
+    int occlusion = 0, emissive = 0;
+    for (const Instance& i : s.instances) {
+        const Mesh& mesh = s.meshes[i.mesh];
+        const Material& m = s.materials[i.material];
+        EXPECT_GE(mesh.triangleCount(), 10'000u) << mesh.name;
+        EXPECT_LT(mesh.triangleCount(), 100'000u) << mesh.name;
+        int maps = 3 + (m.occlusionTexture >= 0) + (m.emissiveTexture >= 0);
+        EXPECT_GE(maps, 3) << m.name;
+        EXPECT_LE(maps, 5) << m.name;
+        occlusion += m.occlusionTexture >= 0, emissive += m.emissiveTexture >= 0;
+    }
+    EXPECT_GT(occlusion, 0);
+    EXPECT_GT(emissive, 0);
 }
 
 TEST(Validate, RejectsBrokenScenes) {
