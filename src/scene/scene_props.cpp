@@ -30,11 +30,15 @@ PbrTexel orbTexel(float u, float v) {
     float rivet = std::exp(-glm::dot(r, r) * 30.0f) * (std::min(fy, 1.0f - fy) < 0.09f ? 1.0f : 0.0f);
     float wear = tiled(u, v, 8, 4, 501);
     float panel = valueNoise(std::floor(x) + 0.5f, std::floor(y) + 0.5f, 64, 502);
+    // Painted panels worn through to bare steel where `wear` is high: without
+    // an environment bare metal renders near black, paint does not.
+    float bare = glm::smoothstep(0.62f, 0.68f, wear);
     PbrTexel t;
-    t.color = glm::mix(glm::vec3(0.56f, 0.58f, 0.62f), glm::vec3(0.70f, 0.66f, 0.58f), panel) * (0.85f + 0.2f * wear);
-    t.metallic = 1.0f;
-    t.roughness = 0.25f + 0.3f * wear;
-    t.height = 0.6f + 0.4f * rivet;
+    glm::vec3 paint = glm::mix(glm::vec3(0.55f, 0.16f, 0.10f), glm::vec3(0.62f, 0.52f, 0.30f), panel);
+    t.color = glm::mix(paint * (0.9f + 0.15f * wear), glm::vec3(0.62f, 0.63f, 0.66f), bare);
+    t.metallic = bare;
+    t.roughness = glm::mix(0.45f, 0.3f, bare);
+    t.height = 0.6f + 0.4f * rivet - 0.05f * bare;
     t.occlusion = 1.0f;
     if (seam < 0.02f) {
         t.color = glm::vec3(0.08f), t.metallic = 0.0f, t.roughness = 0.9f, t.height = 0.1f;
@@ -66,16 +70,16 @@ PbrTexel vaseTexel(float u, float v) {
 // A knot of dark stone carved with glowing runes along the tube.
 PbrTexel knotTexel(float u, float v) {
     float stone = tiled(u, v, 16, 4, 521);
-    float cellU = u * 48.0f, cellV = v * 4.0f;
+    float cellU = u * 24.0f, cellV = v * 4.0f;
     int cu = int(std::floor(cellU)), cv = int(std::floor(cellV));
     float fu = cellU - float(cu), fv = cellV - float(cv);
     // A rune: a few strokes chosen per cell, in the band around the tube's side.
     uint32_t bits = uint32_t(valueNoise(float(cu) + 0.5f, 0.5f, 1 << 16, 522) * 255.0f);
     bool rune = false;
-    if (cv == 1 && fu > 0.2f && fu < 0.8f && fv > 0.15f && fv < 0.85f) {
-        rune = ((bits & 1) && std::abs(fu - 0.5f) < 0.06f) || ((bits & 2) && std::abs(fv - 0.3f) < 0.05f) ||
-               ((bits & 4) && std::abs(fv - 0.7f) < 0.05f) || ((bits & 8) && std::abs(fu - fv + 0.0f) < 0.06f) ||
-               ((bits & 16) && std::abs(fu + fv - 1.0f) < 0.06f);
+    if ((cv == 1 || cv == 3) && fu > 0.2f && fu < 0.8f && fv > 0.15f && fv < 0.85f) {
+        rune = ((bits & 1) && std::abs(fu - 0.5f) < 0.09f) || ((bits & 2) && std::abs(fv - 0.3f) < 0.08f) ||
+               ((bits & 4) && std::abs(fv - 0.7f) < 0.08f) || ((bits & 8) && std::abs(fu - fv) < 0.09f) ||
+               ((bits & 16) && std::abs(fu + fv - 1.0f) < 0.09f);
     }
     PbrTexel t;
     t.color = glm::vec3(0.10f, 0.09f, 0.11f) * (0.7f + 0.6f * stone);
@@ -199,7 +203,7 @@ Scene makeProps() {
                             .type = LightType::Directional,
                             .direction = glm::normalize(glm::vec3(0.3f, -0.7f, -0.6f))});
 
-    scene.camera = {.position = {0.0f, 1.6f, 6.0f}, .target = {0.0f, 0.7f, 0.0f}, .up = {0, 1, 0},
+    scene.camera = {.position = {0.0f, 1.45f, 5.3f}, .target = {0.0f, 0.7f, 0.0f}, .up = {0, 1, 0},
                     .fovYDegrees = 40.0f, .nearPlane = 0.1f, .farPlane = 50.0f};
     return scene;
 }
