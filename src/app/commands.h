@@ -48,7 +48,8 @@ struct RenderOptions {
 };
 
 struct BenchOptions {
-    std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres", "glass"};  // the paper's three, transparency
+    // The paper's three, transparency, and real content (PBR maps, 4-5 lights a pixel).
+    std::vector<std::string> scenes = {"warehouse", "ecosystem", "spheres", "glass", "atrium", "props"};
     std::vector<std::string> pipelines = pipelineNames();
     std::vector<uint32_t> samples = {1, 2, 4, 8};
     std::vector<std::string> shading = shadingNames();  // the visibility pipeline runs once per strategy

@@ -38,10 +38,21 @@ class SamePicturesTest : public GpuTest, public ::testing::WithParamInterface<Ca
 // to 0.0191%, within the general bound.
 constexpr PictureBound kSpheres1spp{kMinPsnr, 0.0005};
 
+// Atrium, 1 and 4 spp: the nave floor's grout lines (2 texels of its 256
+// wide tiles) seen at a grazing angle, where the floor's triangle edges lie
+// on them: in row 121 (at 320x180), about 7 m away, where adjacent mips of
+// the thin dark lines differ most, ray differentials and 2x2-quad
+// differences pick levels apart: 14 pixels (0.0243%) at their crossings
+// differ by 5-7/255 between visibility and the raster pipelines (G-buffer
+// and forward agree within the general bound), and one leaf-edge pixel.
+constexpr PictureBound kAtriumGrout{kMinPsnr, 0.0005};
+
 TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
     const Case c = GetParam();
     VB_REQUIRE_SAMPLES(c.samples);
-    PictureBound bound = c.scene == "spheres" && c.samples == 1 ? kSpheres1spp : PictureBound{};
+    PictureBound bound = c.scene == "spheres" && c.samples == 1 ? kSpheres1spp
+                         : c.scene == "atrium"                  ? kAtriumGrout
+                                                                : PictureBound{};
     expectSamePictures(paperScene(c.scene), c.samples, c.scene + " " + std::to_string(c.samples) + "spp", nullptr, bound);
 }
 
