@@ -559,11 +559,11 @@ Scene makeAtrium() {
     // Lights, ordered point, spot, directional (validateScene): a warm bulb
     // under each pendant, spots from the aisle ceilings onto the aisles and
     // one onto the tapestry, and the sun through the clerestory.
-    for (float z : lampZ) scene.lights.push_back({{0.0f, 6.0f, z}, 11.0f, glm::vec3(1.0f, 0.82f, 0.62f) * 40.0f});
+    for (float z : lampZ) scene.lights.push_back({{0.0f, 6.0f, z}, 15.0f, glm::vec3(1.0f, 0.82f, 0.62f) * 32.0f});
     for (float sx : {-1.0f, 1.0f})
         for (float z : {8.0f, -6.0f})
             scene.lights.push_back({.position = {sx * 7.5f, kSpandrelTop - 0.3f, z},
-                                    .radius = 12.0f,
+                                    .radius = 15.0f,
                                     .color = glm::vec3(0.85f, 0.9f, 1.0f) * 45.0f,
                                     .type = LightType::Spot,
                                     .direction = glm::normalize(glm::vec3(-sx * 0.3f, -1.0f, 0.0f)),
