@@ -42,9 +42,9 @@ constexpr PictureBound kSpheres1spp{kMinPsnr, 0.0005};
 // wide tiles) seen at a grazing angle, where the floor's triangle edges lie
 // on them: in row 121 (at 320x180), about 7 m away, where adjacent mips of
 // the thin dark lines differ most, ray differentials and 2x2-quad
-// differences pick levels apart: 14 pixels (0.0243%) at their crossings
-// differ by 5-7/255 between visibility and the raster pipelines (G-buffer
-// and forward agree within the general bound), and one leaf-edge pixel.
+// differences pick levels apart: 14-18 pixels (0.0243-0.0312%) at their
+// crossings differ by 5-9/255 between visibility and the raster pipelines
+// (G-buffer and forward agree within the general bound), and one leaf edge.
 constexpr PictureBound kAtriumGrout{kMinPsnr, 0.0005};
 
 TEST_P(SamePicturesTest, VisibilityGBufferForwardAgree) {
