@@ -52,11 +52,11 @@ public:
         }
         for (const Light& l : scene_.lights) nodes.push_back(addNode(light(l)));
         nodes.push_back(addNode(camera(scene_.camera)));
-        doc["scenes"] = json::array({{{"name", scene_.name}, {"nodes", nodes}}});
+        // The background as the project's own extra (glTF has none; the loader reads it back, others ignore it).
+        const glm::vec3 bg = scene_.clearColor;
+        doc["scenes"] = json::array({{{"name", scene_.name}, {"nodes", nodes}, {"extras", {{"background", {bg.r, bg.g, bg.b}}}}}});
         doc["scene"] = 0;
         if (!used_.empty()) doc["extensionsUsed"] = json(std::vector<std::string>(used_.begin(), used_.end()));
-        if (scene_.clearColor != Scene{}.clearColor)
-            losses.insert("the background color (glTF has none: the file is drawn over the default)");
     }
 
 private:

@@ -1511,6 +1511,14 @@ private:
             }
             std::set<int> unique(roots.begin(), roots.end());
             if (unique.size() != roots.size()) fail(fmt::format("scene {} lists a node twice", s));
+            // The background `visbuf export` records (glTF has none): scene.extras.background, linear RGB.
+            const tinygltf::Value& extras = model_.scenes[size_t(s)].extras;
+            if (extras.IsObject() && extras.Has("background") && extras.Get("background").IsArray() &&
+                extras.Get("background").ArrayLen() == 3) {
+                glm::vec3 bg;
+                for (int c = 0; c < 3; ++c) bg[c] = float(extras.Get("background").Get(c).GetNumberAsDouble());
+                if (finite3(bg) && glm::all(glm::greaterThanEqual(bg, glm::vec3(0.0f)))) scene_.clearColor = bg;
+            }
         } else {
             for (size_t i = 0; i < model_.nodes.size(); ++i)
                 if (parent[i] < 0) roots.push_back(int(i));

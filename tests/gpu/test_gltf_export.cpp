@@ -2,7 +2,7 @@
 // loaded back draws the same picture in the visibility and G-buffer
 // pipelines, with nothing reported lost, for Debian's assimp-testmodels
 // files and for a scene made here with every material input, sampler and
-// light type the loader reads. A paper scene's procedural surfaces are
+// light type the loader reads, and for the atrium and props scenes. A paper scene's procedural surfaces are
 // reported as written by their base color, and the file still loads.
 #include <cctype>
 #include <cstring>
@@ -175,6 +175,11 @@ TEST_F(GpuTest, ExportOfEveryInputLoadsBackToTheSamePicture) {
     validateScene(s);
     expectSameAfterRoundTrip(s, "inputs", ".gltf");
     expectSameAfterRoundTrip(s, "inputs", ".glb");
+}
+
+// The real-content scenes are exportable whole: other renderers can draw them.
+TEST_F(GpuTest, ExportOfTheRealContentScenesLoadsBackToTheSamePicture) {
+    for (const char* name : {"atrium", "props"}) expectSameAfterRoundTrip(paperScene(name), name, ".glb");
 }
 
 TEST_F(GpuTest, ExportOfAPaperSceneSaysWhatGltfCannotHold) {
