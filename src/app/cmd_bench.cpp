@@ -218,6 +218,9 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
     Progress progress(uint64_t(o.scenes.size()) * samples.size() * (o.warmup + o.frames) * kinds.size());
     nlohmann::json scenes = nlohmann::json::array();
     std::vector<std::string> failures;  // configurations whose pictures are wrong
+    // Test hook (tests/bench_quick.sh): the visibility pipeline with this
+    // strategy draws corrupted IDs, a wrong picture the check must catch.
+    const char* corrupt = std::getenv("VISBUF_BENCH_CORRUPT_IDS");
     for (size_t si = 0; si < o.scenes.size(); ++si) {
         Scene scene = sweep ? procgen::makeTriangleGrid(o.triangleSweep[si], o.height) : loadScene(common, o.scenes[si]);
         Camera camera = cameraFor(scene, o.camera);
@@ -270,19 +273,18 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 fs.tessEdgePixels = tess.edgePixels;
                 std::vector<std::unique_ptr<Renderer>> renderers;
                 std::vector<TransparencyMethod> methods;
+                std::vector<PipelineKind> pipelineOf;  // each renderer's pipeline
                 for (size_t k = 0; k < kinds.size(); ++k) {
                     fs.shading = strategies[k];
                     fs.culling = cullings[k];
                     fs.raster = rasters[k];
                     fs.computeRasterArea = o.computeRasterArea;
                     fs.triangleCulling = triangleCullings[k];
-                    // Test hook (tests/bench_quick.sh): the visibility pipeline with
-                    // this strategy draws corrupted IDs, a wrong picture the check must catch.
-                    const char* corrupt = std::getenv("VISBUF_BENCH_CORRUPT_IDS");
                     fs.corruptIds = corrupt && kinds[k] == PipelineKind::Visibility && shadingName(strategies[k]) == corrupt;
                     renderers.push_back(makeRenderer(kinds[k], ctx, gpuScene, fs));
                     fs.corruptIds = false;
                     methods.push_back(TransparencyMethod::Sorted);
+                    pipelineOf.push_back(kinds[k]);
                 }
                 fs.culling = cullings.front();  // the other transparency methods run at the first mode
                 fs.triangleCulling = triangleCullings.front();
@@ -294,6 +296,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                             fs.transparency = m;
                             renderers.push_back(makeRenderer(k, ctx, gpuScene, fs));
                             methods.push_back(m);
+                            pipelineOf.push_back(k);
                             progress.add(o.warmup + o.frames);
                             fs.transparency = TransparencyMethod::Sorted;
                         }
@@ -305,7 +308,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                     return Rgba8Image{o.width, o.height, readColorRGBA8(ctx, renderers[k]->color())};
                 };
                 auto firstFrame = [&](size_t k, uint32_t frame) {
-                    if (frame == 0 && !(k < kinds.size() && kinds[k] == PipelineKind::Depth)) first[k] = picture(k);
+                    if (frame == 0 && pipelineOf[k] != PipelineKind::Depth) first[k] = picture(k);
                 };
                 for (uint32_t i = 0; i < o.warmup; ++i)
                     for (size_t k = 0; k < renderers.size(); ++k)
@@ -334,11 +337,15 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 for (size_t k = 0; k < renderers.size(); ++k) {
                     if (first[k].pixels.empty()) continue;  // the depth pipeline draws no picture
                     last[k] = picture(k);
-                    for (int gb = 1; gb >= 0 && reference[k] < 0; --gb)
-                        for (size_t q = 0; q < renderers.size() && reference[k] < 0; ++q)
+                    auto firstOf = [&](bool gbufferOnly) {
+                        for (size_t q = 0; q < renderers.size(); ++q)
                             if (!first[q].pixels.empty() && methods[q] == methods[k] &&
-                                (!gb || renderers[q]->name().rfind("gbuffer", 0) == 0))
-                                reference[k] = int(q);
+                                (!gbufferOnly || pipelineOf[q] == PipelineKind::GBuffer))
+                                return int(q);
+                        return -1;
+                    };
+                    const int gbuffer = firstOf(true);
+                    reference[k] = gbuffer >= 0 ? gbuffer : firstOf(false);
                 }
                 int sortedReference = -1;
                 for (size_t k = 0; k < renderers.size() && sortedReference < 0; ++k)
@@ -346,7 +353,7 @@ int runBench(const CommonOptions& common, const BenchOptions& in) {
                 nlohmann::json pj = nlohmann::json::array();
                 for (size_t k = 0; k < renderers.size(); ++k) {
                     Renderer& r = *renderers[k];
-                    const bool depthOnly = k < kinds.size() && kinds[k] == PipelineKind::Depth;  // no image
+                    const bool depthOnly = pipelineOf[k] == PipelineKind::Depth;  // no image
                     nlohmann::json p;
                     p["pipeline"] = r.name();
                     if (!depthOnly) {
