@@ -17,7 +17,6 @@
 #include <set>
 
 #include <fmt/format.h>
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 #include <stb/stb_image_write.h>
@@ -172,8 +171,8 @@ private:
         const bool pbr = m.surface == SurfaceShader::Pbr;
         if (!pbr) metalRough(m, base, metallic, roughness, who);
         if (m.surface != SurfaceShader::Pbr && m.surface != SurfaceShader::Textured && m.surface != SurfaceShader::Constant)
-            losses.insert(fmt::format("procedural surface shaders (the paper scenes' checker, brick, ...: glTF has none), "
-                                      "written as their base color"));
+            losses.insert("procedural surface shaders (the paper scenes' checker, brick, ...: glTF has none), "
+                          "written as their base color");
         json& p = out["pbrMetallicRoughness"];
         p["baseColorFactor"] = {base.r, base.g, base.b, m.opacity};
         p["metallicFactor"] = metallic;
