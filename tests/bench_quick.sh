@@ -22,7 +22,7 @@ bad=$(mktemp -d)
 trap 'rm -rf "$out" "$bad"' EXIT
 status=0
 VISBUF_BENCH_CORRUPT_IDS=paper "$exe" bench --quick --scenes spheres --samples 1 --pipelines visibility,gbuffer \
-  --shading bins,paper --out "$bad" 2>"$bad/stderr" || status=$?
+  --shading pixel,paper --out "$bad" 2>"$bad/stderr" || status=$?
 test "$status" -eq 3 || { echo "bench with a wrong picture exited $status, not 3"; cat "$bad/stderr"; exit 1; }
 grep -q "visibility:paper: wrong picture" "$bad/stderr" || { echo "no error line for the wrong picture"; cat "$bad/stderr"; exit 1; }
 /usr/bin/python3 "$src/bench/validate.py" "$bad/bench.json"

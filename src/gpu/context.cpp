@@ -111,6 +111,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.driverInfo = driver.driverInfo;
     d.timestampPeriodNs = lim.timestampPeriod;
     d.maxStorageBufferRange = lim.maxStorageBufferRange;
+    d.minUniformBufferOffsetAlignment = lim.minUniformBufferOffsetAlignment;
     d.maxBufferSize = std::min<uint64_t>(m4.maxBufferSize, m3.maxMemoryAllocationSize);
     d.maxAllocationBytes = m3.maxMemoryAllocationSize;
     VkPhysicalDeviceMemoryProperties mem;

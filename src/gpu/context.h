@@ -36,6 +36,7 @@ struct DeviceInfo {
     float timestampPeriodNs = 0;
     uint32_t maxComputeWorkGroupCountX = 0;
     uint64_t maxStorageBufferRange = 0;
+    uint64_t minUniformBufferOffsetAlignment = 0;  // (each material's parameters, a range of one buffer)
     uint64_t maxBufferSize = 0;  // maintenance4's maxBufferSize and maxMemoryAllocationSize, the smaller
     uint64_t maxAllocationBytes = 0;  // maxMemoryAllocationSize (images are one allocation each too)
     uint64_t deviceMemoryBytes = 0;   // the largest device-local heap: what a frame's resources must fit

@@ -219,8 +219,9 @@ DescriptorWriter& DescriptorWriter::storage(uint32_t binding, const Buffer& b) {
     pending_.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffers_.size() - 1});
     return *this;
 }
-DescriptorWriter& DescriptorWriter::uniform(uint32_t binding, const Buffer& b) {
-    buffers_.push_back({b.handle(), 0, VK_WHOLE_SIZE});
+DescriptorWriter& DescriptorWriter::uniform(uint32_t binding, const Buffer& b) { return uniform(binding, b, 0, VK_WHOLE_SIZE); }
+DescriptorWriter& DescriptorWriter::uniform(uint32_t binding, const Buffer& b, VkDeviceSize offset, VkDeviceSize range) {
+    buffers_.push_back({b.handle(), offset, range});
     pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, buffers_.size() - 1});
     return *this;
 }

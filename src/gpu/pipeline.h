@@ -106,6 +106,7 @@ public:
     explicit DescriptorWriter(VkDescriptorSet set) : set_(set) {}
     DescriptorWriter& storage(uint32_t binding, const Buffer& buffer);
     DescriptorWriter& uniform(uint32_t binding, const Buffer& buffer);
+    DescriptorWriter& uniform(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range);
     DescriptorWriter& sampled(uint32_t binding, VkImageView view, VkImageLayout layout, VkSampler sampler);
     DescriptorWriter& storageImage(uint32_t binding, VkImageView view);
     void update(VkDevice device);

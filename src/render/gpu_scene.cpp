@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 #include <set>
 
@@ -25,7 +26,8 @@ std::vector<BindingDesc> materialSetBindings() {
             {vbgl::kBindMetalRoughTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
             {vbgl::kBindOcclusionTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
             {vbgl::kBindNormalTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-            {vbgl::kBindHeightTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}};
+            {vbgl::kBindHeightTexture, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+            {vbgl::kBindMaterialParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
 }
 
 uint32_t materialMaps(const Material& m) {
@@ -293,6 +295,12 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         materials.push_back(g);
     }
     materials_ = uploadVector(ctx, materials, storage, "materials");
+    // The same parameters once more, each at an offset a uniform binding may start at.
+    const size_t align = std::max<size_t>(ctx.info().minUniformBufferOffsetAlignment, 4);
+    materialStride_ = (sizeof(GpuMaterial) + align - 1) / align * align;
+    std::vector<uint8_t> params(std::max<size_t>(materials.size(), 1) * materialStride_);
+    for (size_t i = 0; i < materials.size(); ++i) std::memcpy(params.data() + i * materialStride_, &materials[i], sizeof(GpuMaterial));
+    materialParams_ = uploadVector(ctx, params, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "material parameters");
 
     std::vector<GpuLight> lights;
     for (auto& l : scene.lights) {
@@ -334,7 +342,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         .storage(vbgl::kBindIndices, geometryByAddress_ ? geometryPlaceholder_ : indices_).storage(vbgl::kBindLights, lights_)
         .storage(vbgl::kBindPositions, geometryByAddress_ ? geometryPlaceholder_ : positions_)
         .update(ctx.device());
-    for (auto& m : scene.materials) {
+    for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
+        const Material& m = scene.materials[mi];
         VkDescriptorSet set = pool_.allocate(materialLayout_);
         auto image = [&](int32_t t) -> const Image& { return t >= 0 ? textures_[size_t(t)] : white_; };
         auto sampler = [&](int32_t t) { return samplerFor(t >= 0 ? scene.textures[size_t(t)] : Texture{}); };
@@ -345,6 +354,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
             .sampled(vbgl::kBindOcclusionTexture, image(m.occlusionTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.occlusionTexture))
             .sampled(vbgl::kBindNormalTexture, image(m.normalTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.normalTexture))
             .sampled(vbgl::kBindHeightTexture, image(m.heightTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.heightTexture))
+            .uniform(vbgl::kBindMaterialParams, materialParams_, mi * materialStride_, sizeof(GpuMaterial))
             .update(ctx.device());
         materialSets_.push_back(set);
     }

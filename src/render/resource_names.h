@@ -44,6 +44,9 @@ inline constexpr const char* kCullStats = "cull stats";        // CullStats
 // where the scene has transparent surfaces, every tile's list for them follows.
 inline constexpr const char* kTileLights = "tile light lists";
 inline constexpr const char* kLightStats = "light list stats";   // uint: lights dropped by full lists
+// uint per tile, from the light lists' depth read: 1 where an opaque sample
+// covers the tile, 0 where it is background only, so the worklist skips it.
+inline constexpr const char* kTileCoverage = "tile coverage";
 inline constexpr const char* kWorklistCounters = "worklist counters";  // WorklistHeader + MaterialWork[materials]
 inline constexpr const char* kWorklistRecords = "worklist records";    // (tile, material) pairs
 inline constexpr const char* kTileList = "tile list";                  // tiles packed by material

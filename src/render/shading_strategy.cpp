@@ -60,6 +60,7 @@ bool binsFit(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_
 }
 
 ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_t height) {
+    if (samples == 1) return ShadingStrategy::Pixel;
     return binsFit(device, samples, width, height) ? ShadingStrategy::Bins : ShadingStrategy::Paper;
 }
 

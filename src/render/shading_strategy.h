@@ -21,9 +21,11 @@ std::string shadingName(ShadingStrategy s);
 ShadingStrategy parseShading(const std::string& name);  // throws vb::Error listing the names
 struct DeviceInfo;
 // The default of the CLI, the bench and the viewer, as measured on lavapipe
-// (docs/results/llvmpipe-2core/strategies/README.md): bins, the fastest at 4
-// samples and within the noise of the others at 1, where its buffers fit the
-// device's maxStorageBufferRange; paper where they do not.
+// (docs/results/llvmpipe-2core/strategies/README.md): at 1 sample pixel (every
+// pixel is one record, so bins have no idle invocations to save, and their
+// indirection and scatter cost 15-20% on the real-content scenes, the paper
+// scenes within 4%); above, bins, the fastest at 4 samples, where its buffers
+// fit the device's maxStorageBufferRange, and paper where they do not.
 ShadingStrategy defaultShading(const DeviceInfo& device, uint32_t samples, uint32_t width, uint32_t height);
 // The bins strategy's largest buffer (its records, and as much staging) for
 // a frame, and whether the device can bind it.

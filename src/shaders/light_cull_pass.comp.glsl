@@ -16,6 +16,7 @@ layout(local_size_x = kCullTilesPerGroup) in;
 layout(set = kSetPass, binding = kBindCullDepth) uniform VB_SAMPLER depthTex;
 layout(set = kSetPass, binding = kBindCullStats, scalar) buffer LightStats { uint droppedLights; };
 layout(set = kSetPass, binding = kBindCullTileLights, scalar) writeonly buffer TileLights { uint tileLights[]; };
+layout(set = kSetPass, binding = kBindCullTileCoverage, scalar) writeonly buffer TileCoverage { uint tileCoverage[]; };
 // The scene has transparent surfaces: each tile has a second list for them.
 layout(constant_id = kSpecTransparentLists) const bool TRANSPARENT_LISTS = false;
 
@@ -120,6 +121,7 @@ void main() {
                 if (d < 1.0) { dMin = min(dMin, d); dMax = max(dMax, d); }
                 else background = true;
             }
+    tileCoverage[tile] = dMin < 1.0 ? 1u : 0u;  // the worklist skips background tiles by it
     // Transparent surfaces lie anywhere between the near plane and the
     // opaque depth behind them (the far plane over background): their lists
     // follow the opaque ones in the same buffer.

@@ -70,7 +70,7 @@ void main() {
             OitNode node = nodes[sRecord[t].x];
             uvec2 at = tileOrigin + uvec2(sRecord[t].y % kTileWidth, sRecord[t].y / kTileWidth);
             float weight = float(node.cover >> 16) / 65535.0;
-            sColor[t] = weight * shadeRecord(decodeSample(uvec2(node.id, kBackgroundId)), 0u, ivec2(at), pc.material);
+            sColor[t] = weight * shadeRecord(decodeSample(uvec2(node.id, kBackgroundId)), 0u, ivec2(at));
         }
         barrier();
         if (slot != kOitEnd) sum += sColor[slot];

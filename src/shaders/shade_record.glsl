@@ -162,13 +162,13 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
     return shadeTriangleAt(inst, mat, v0, v1, v2, b, bx, by);
 }
 
-// `material` is the instance's material, passed by the caller as the
-// dispatch's or draw's own (push constant): a uniform load of the material's
-// parameters, as in the raster pipelines, not a gather through the instance.
+// The record's material is the dispatch's or draw's own, whose set 2 is
+// bound (boundMaterial): a uniform load of its parameters, as in the raster
+// pipelines, not a load per invocation through the instance.
 // `uvWord` is the sample's second word: a patch's UV (id_encoding.h).
-vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel, uint material) {
+vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel) {
     GpuInstance inst = instances[id.x];
-    GpuMaterial mat = materials[material];
+    GpuMaterial mat = boundMaterial;
     if ((MATERIAL_MAPS & kMapPatches) != 0u) return shadePatchRecord(inst, mat, id.y, uvWord, pixel);
     // Reload the triangle and rerun the vertex shader on its corners, so the
     // intersection sees the triangle the rasterizer saw (animated foliage too).

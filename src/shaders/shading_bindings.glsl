@@ -20,4 +20,15 @@ layout(set = kSetPass, binding = kBindShadingColor, rgba16f) uniform image2D col
 layout(set = kSetPass, binding = kBindShadingCounts, scalar) buffer ShadingCounts { uint shadingCounts[]; };
 layout(set = kSetPass, binding = kBindShadingBarycentrics, scalar) writeonly buffer Barycentrics { vec2 barycentrics[]; };
 layout(push_constant, scalar) uniform Push { ShadingPush pc; };
+
+// Adds `share` (this dispatch's records' part of the pixel) to the target,
+// which starts as the clear color. Where `whole`, the records hold every
+// sample of the pixel, so no other dispatch adds to it and the target need
+// not be read back (at 1 sample, every pixel). A loop of at most one trip,
+// which lock-step devices (llvmpipe) skip where no lane enters.
+void addToPixel(ivec2 pixel, vec3 share, bool whole) {
+    vec4 acc = frame.clearColor;
+    for (bool load = !whole; load; load = false) acc = imageLoad(colorImage, pixel);
+    imageStore(colorImage, pixel, vec4(acc.rgb + share, acc.a));
+}
 #endif

@@ -33,14 +33,13 @@ void main() {
         uvec2 raw = VB_FETCH(visIds, pixel, first).xy;
         uint weight = 0u;
         for (uint s = 0; s < SAMPLES; ++s) weight += sameVisId(VB_FETCH(visIds, pixel, s).xy, raw) ? 1u : 0u;
-        vec3 c = shadeRecord(decodeSample(raw), raw.y, pixel, pc.material);
+        vec3 c = shadeRecord(decodeSample(raw), raw.y, pixel);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
         // The target starts as the clear color (every sample background);
         // the record replaces its share of it, as in the other strategies.
         vec3 share = float(weight) * (c - frame.clearColor.rgb) / float(SAMPLES);
-        vec4 acc = imageLoad(colorImage, pixel);
-        imageStore(colorImage, pixel, vec4(acc.rgb + share, acc.a));
+        addToPixel(pixel, share, weight == SAMPLES);
         if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += 1u;
     }
 }

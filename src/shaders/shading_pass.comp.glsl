@@ -39,7 +39,7 @@ void main() {
     uint weight[kMaxSamples], slot[kMaxSamples];
     for (uint s = 0; s < SAMPLES; ++s) raw[s] = inside ? VB_FETCH(visIds, pixel, s).xy : uvec2(kBackgroundId);
     uniqueSamples(raw, weight);
-    uint recordCount = 0u;
+    uint recordCount = 0u, covered = 0u;
     for (uint s = 0; s < SAMPLES; ++s) {
         slot[s] = kBackgroundId;
         if (weight[s] == 0u) continue;
@@ -48,6 +48,7 @@ void main() {
         slot[s] = atomicAdd(sRecordCount, 1u);
         sRecordData[slot[s]] = raw[s];
         sRecordPixel[slot[s]] = local | (weight[s] << 8u);
+        covered += weight[s];
         recordCount++;
     }
     barrier();
@@ -58,7 +59,7 @@ void main() {
         uint lp = sRecordPixel[r] & 0xFFu;
         ivec2 p = ivec2(tileOrigin + uvec2(lp % kTileWidth, lp / kTileWidth));
         uvec2 rec = sRecordData[r];  // checked by decodeSample above
-        vec3 c = shadeRecord(decodeVisId(rec, frame.triBits, frame.wideIds), rec.y, p, pc.material);
+        vec3 c = shadeRecord(decodeVisId(rec, frame.triBits, frame.wideIds), rec.y, p);
         sRecordData[r] = uvec2(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, 0.0)));
     }
     barrier();
@@ -73,9 +74,7 @@ void main() {
             vec3 c = vec3(unpackHalf2x16(packed.x), unpackHalf2x16(packed.y).x);
             sum += float(weight[s]) * (c - frame.clearColor.rgb);
         }
-        vec4 acc = imageLoad(colorImage, pixel);
-        acc.rgb += sum / float(SAMPLES);
-        imageStore(colorImage, pixel, acc);
+        addToPixel(pixel, sum / float(SAMPLES), covered == SAMPLES);
         if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += recordCount;
     }
 }

@@ -27,21 +27,20 @@ void main() {
     for (uint s = 0; s < SAMPLES; ++s) raw[s] = VB_FETCH(visIds, pixel, s).xy;
     uniqueSamples(raw, weight);
     vec3 sum = vec3(0.0);
-    uint recordCount = 0u;
+    uint recordCount = 0u, covered = 0u;
     for (uint s = 0; s < SAMPLES; ++s) {
         if (weight[s] == 0u) continue;
         uvec2 id = decodeSample(raw[s]);
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
-        vec3 c = shadeRecord(id, raw[s].y, pixel, pc.material);
+        vec3 c = shadeRecord(id, raw[s].y, pixel);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree exactly.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
         sum += float(weight[s]) * (c - frame.clearColor.rgb);
+        covered += weight[s];
         recordCount++;
     }
     if (recordCount == 0u) return;
     // The target starts as the clear color; each record replaces its share of background samples.
-    vec4 acc = imageLoad(colorImage, pixel);
-    acc.rgb += sum / float(SAMPLES);
-    imageStore(colorImage, pixel, acc);
+    addToPixel(pixel, sum / float(SAMPLES), covered == SAMPLES);
     if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += recordCount;
 }

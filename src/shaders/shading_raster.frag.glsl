@@ -54,7 +54,7 @@ void main() {
         if (mine == 0u) continue;
         uvec2 id = decodeSample(raw[s]);
         if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another draw's samples
-        vec3 c = shadeRecord(id, raw[s].y, pixel, pc.material);
+        vec3 c = shadeRecord(id, raw[s].y, pixel);
         // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree.
         c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
         sum += float(mine) * c;

@@ -2,7 +2,8 @@
 // Worklist pass, phase 1 (paper §3.2): each 16x8 tile of the visibility
 // buffer emits one (tile, material) record, eight bytes, for every material
 // with at least one sample in the tile, in ascending material order.
-// One invocation per tile (kCullTilesPerGroup tiles a workgroup), each with
+// One invocation per tile (kCullTilesPerGroup tiles a workgroup; background
+// tiles, by the light lists' tile coverage, stop at once), each with
 // its own material bitmask in group-shared memory: no barriers, and one
 // global atomic per tile, so the fixed cost of a workgroup is paid once for
 // many tiles and a tile costs what its samples cost.
@@ -22,6 +23,7 @@ layout(set = kSetPass, binding = kBindWorklistOitHeads, scalar) readonly buffer 
 layout(set = kSetPass, binding = kBindWorklistOitNodes, scalar) readonly buffer Nodes { OitNode nodes[]; };
 #else
 layout(set = kSetPass, binding = kBindWorklistIds) uniform VB_USAMPLER visIds;
+layout(set = kSetPass, binding = kBindWorklistTileCoverage, scalar) readonly buffer TileCoverage { uint tileCoverage[]; };
 #endif
 #if BINS
 layout(constant_id = kSpecSamples) const uint SAMPLES = 1;
@@ -49,6 +51,16 @@ void stageRun(uint slot, uint bin, uint first, uint s, uint n) {
 void main() {
     uint tile = gl_GlobalInvocationID.x;
     if (tile >= frame.tilesX * frame.tilesY) return;
+#if !OIT
+    // A background tile (the light lists read its depths) has no records:
+    // the build costs what the covered tiles hold, not the screen.
+    if (tileCoverage[tile] == 0u) {
+#if BINS
+        binTileRecords[tile] = 0u;
+#endif
+        return;
+    }
+#endif
     uint mask0 = gl_LocalInvocationIndex * kMaskWords;
     uint words = (frame.materialCount + 31u) / 32u;
     for (uint w = 0u; w < words; ++w) sMask[mask0 + w] = 0u;

@@ -354,7 +354,7 @@ TEST(Cli, CullingModes) {
     for (const char* key : {"\"mode\": \"frustum\"", "\"clusters\": 46449", "\"triangles\": 559604", "\"drawn_triangles\"",
                             "\"frustum_culled_triangles\"", "\"cone_culled_clusters\"", "\"visibility@frustum\""})
         EXPECT_NE(json.find(key), std::string::npos) << key;
-    r = visbuf("bench --scenes spheres --pipelines visibility,depth --shading bins --samples 1 --culling off,frustum --quick --out " +
+    r = visbuf("bench --scenes spheres --pipelines visibility,depth --shading pixel --samples 1 --culling off,frustum --quick --out " +
                tmp("cull_bench"));
     ASSERT_EQ(r.status, 0) << r.err;
     std::ifstream b(tmp("cull_bench") + "/bench.json");

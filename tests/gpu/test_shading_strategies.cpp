@@ -125,17 +125,19 @@ TEST_P(ShadingStrategyTest, BinsHoldEveryRecordOnce) {
                 (unsigned long long)records, expected.size(), d.psnr);
 }
 
-// Bins past the device's maxStorageBufferRange: the default falls back to
-// the paper strategy, and asking for bins is one error naming the limit
-// (before anything is allocated).
+// The default: pixel at 1 sample, bins above. Bins past the device's
+// maxStorageBufferRange: the default falls back to the paper strategy, and
+// asking for bins is one error naming the limit (before anything is allocated).
 TEST_F(GpuTest, BinsPastTheStorageBufferRangeFallBackOrAreRefused) {
     const DeviceInfo& info = gpu().info();
-    EXPECT_EQ(defaultShading(info, 1, 320, 180), ShadingStrategy::Bins);
+    EXPECT_EQ(defaultShading(info, 1, 320, 180), ShadingStrategy::Pixel);
+    for (uint32_t n : {2u, 4u, 8u})
+        if (supports(n)) EXPECT_EQ(defaultShading(info, n, 320, 180), ShadingStrategy::Bins) << n;
     uint32_t samples = 0;
     for (uint32_t n : {1u, 2u, 4u, 8u})
         if (supports(n) && !binsFit(info, n, 16384, 16384)) samples = n;
     if (samples == 0) GTEST_SKIP() << "the bins of a 16384x16384 frame fit this device at every sample count";
-    EXPECT_EQ(defaultShading(info, samples, 16384, 16384), ShadingStrategy::Paper);
+    EXPECT_EQ(defaultShading(info, samples, 16384, 16384), samples == 1 ? ShadingStrategy::Pixel : ShadingStrategy::Paper);
     const Scene& scene = paperScene("spheres");
     GpuScene gs(gpu(), scene);
     FrameSettings s = smallFrame(scene, samples, 16384, 16384);

@@ -69,7 +69,7 @@ void WorklistPass::declare(FrameGraph& g) {
                    vkCmdFillBuffer(cmd, g.buffer(names_.counters).handle(), 0, VK_WHOLE_SIZE, 0);
                    if (bins_) vkCmdFillBuffer(cmd, g.buffer(res::kBinWork).handle(), 0, VK_WHOLE_SIZE, 0);
                }});
-    std::vector<Access> source = {{res::kVisibilityIds, Use::Sampled}};
+    std::vector<Access> source = {{res::kVisibilityIds, Use::Sampled}, {res::kTileCoverage, Use::StorageRead}};
     if (oit) source = {{res::kOitHeads, Use::StorageRead}, {res::kOitNodes, Use::StorageRead}};
     source.push_back({n.counters, Use::StorageReadWrite});
     source.push_back({n.records, Use::StorageWrite});
@@ -118,6 +118,7 @@ void WorklistPass::build(const FrameGraph& g) {
         buildBindings.push_back({kBindWorklistOitNodes, storage});
     } else {
         buildBindings.push_back({kBindWorklistIds, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER});
+        buildBindings.push_back({kBindWorklistTileCoverage, storage});
     }
     if (bins_)
         buildBindings.insert(buildBindings.end(), {{kBindWorklistBinWork, storage}, {kBindWorklistBinStaging, storage},
@@ -147,7 +148,8 @@ void WorklistPass::build(const FrameGraph& g) {
         w.storage(kBindWorklistOitHeads, g.buffer(res::kOitHeads)).storage(kBindWorklistOitNodes, g.buffer(res::kOitNodes));
     else
         w.sampled(kBindWorklistIds, g.image(res::kVisibilityIds).view(), FrameGraph::layout(Use::Sampled),
-                  scene_.nearestSampler());
+                  scene_.nearestSampler())
+            .storage(kBindWorklistTileCoverage, g.buffer(res::kTileCoverage));
     if (bins_)
         w.storage(kBindWorklistBinWork, g.buffer(res::kBinWork))
             .storage(kBindWorklistBinStaging, g.buffer(res::kBinStaging))

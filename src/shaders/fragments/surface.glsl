@@ -43,6 +43,13 @@ layout(set = kSetMaterial, binding = kBindEmissiveTexture) uniform sampler2D emi
 layout(set = kSetMaterial, binding = kBindMetalRoughTexture) uniform sampler2D metalRoughTexture;
 layout(set = kSetMaterial, binding = kBindOcclusionTexture) uniform sampler2D occlusionTexture;
 layout(set = kSetMaterial, binding = kBindNormalTexture) uniform sampler2D normalTexture;
+// The same material's parameters as materials[draw.material] (every pass binds
+// set 2 per material), as a uniform block: the deferred shading passes
+// (shade_record.glsl) read it, one load for all invocations where a storage
+// buffer costs one per invocation on some devices (atrium on lavapipe, 1080p:
+// bins 7%, material-depth 12% faster). The raster surface passes keep
+// materials[]: there the block measured 10-40% slower on lavapipe.
+layout(set = kSetMaterial, binding = kBindMaterialParams, scalar) uniform MaterialParams { GpuMaterial boundMaterial; };
 
 float hash12(vec2 p) {
     vec3 p3 = fract(vec3(p.xyx) * 0.1031);

@@ -32,11 +32,15 @@ VB_CONST uint kBindMetalRoughTexture = 2u;
 VB_CONST uint kBindOcclusionTexture = 3u;
 VB_CONST uint kBindNormalTexture = 4u;
 VB_CONST uint kBindHeightTexture = 5u;  // patches: displacement (fragments/patch.glsl), linear
+// The material's own GpuMaterial, a uniform block (fragments/surface.glsl):
+// every pass binds set 2 per material.
+VB_CONST uint kBindMaterialParams = 6u;
 
 // Set 1 of light_cull_pass.comp.glsl.
 VB_CONST uint kBindCullDepth = 0u;
 VB_CONST uint kBindCullStats = 1u;
 VB_CONST uint kBindCullTileLights = 2u;
+VB_CONST uint kBindCullTileCoverage = 3u;  // uint per tile: an opaque sample covers it
 
 // Set 1 of cluster_cull.comp.glsl and cluster_runs.comp.glsl.
 VB_CONST uint kBindClusterClusters = 0u;   // the scene's Cluster[]
@@ -82,6 +86,7 @@ VB_CONST uint kBindWorklistBinRecords = 9u;   // its records, packed by bin (the
 VB_CONST uint kBindWorklistBinDispatch = 10u; // DispatchArgs per bin
 VB_CONST uint kBindWorklistBinStaging = 11u;  // per tile, its records in scan order (build to scatter)
 VB_CONST uint kBindWorklistBinTileRecords = 12u;  // per tile, how many it staged
+VB_CONST uint kBindWorklistTileCoverage = 13u;  // the light lists' tile coverage (not the OIT variant)
 
 // Set 1 of the compute shading strategies (shading_pass, shading_pixel, shading_bins).
 VB_CONST uint kBindShadingIds = 0u;
