@@ -55,9 +55,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(renderPipelines))
         ->capture_default_str();
     render->add_option("--shading", ro.shading,
-                       fmt::format("the visibility pipeline's shading strategy: {} (default: bins, the fastest "
-                                   "measured at 4 samples and level with the others at 1; paper where the bins "
-                                   "exceed the device's storage-buffer range)",
+                       fmt::format("the visibility pipeline's shading strategy: {} (default: pixel at 1 sample, "
+                                   "where the bins save nothing; above, bins, the fastest measured at 4 samples, or "
+                                   "paper where the bins exceed the device's storage-buffer range)",
                                    fmt::join(vb::shadingNames(), "|")))
         ->check(CLI::IsMember(vb::shadingNames()));
     render->add_option("--transparency", ro.transparency,
