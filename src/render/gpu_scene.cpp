@@ -297,9 +297,9 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
     materials_ = uploadVector(ctx, materials, storage, "materials");
     // The same parameters once more, each at an offset a uniform binding may start at.
     const size_t align = std::max<size_t>(ctx.info().minUniformBufferOffsetAlignment, 4);
-    materialStride_ = (sizeof(GpuMaterial) + align - 1) / align * align;
-    std::vector<uint8_t> params(std::max<size_t>(materials.size(), 1) * materialStride_);
-    for (size_t i = 0; i < materials.size(); ++i) std::memcpy(params.data() + i * materialStride_, &materials[i], sizeof(GpuMaterial));
+    const size_t materialStride = (sizeof(GpuMaterial) + align - 1) / align * align;
+    std::vector<uint8_t> params(std::max<size_t>(materials.size(), 1) * materialStride);
+    for (size_t i = 0; i < materials.size(); ++i) std::memcpy(params.data() + i * materialStride, &materials[i], sizeof(GpuMaterial));
     materialParams_ = uploadVector(ctx, params, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "material parameters");
 
     std::vector<GpuLight> lights;
@@ -354,7 +354,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
             .sampled(vbgl::kBindOcclusionTexture, image(m.occlusionTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.occlusionTexture))
             .sampled(vbgl::kBindNormalTexture, image(m.normalTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.normalTexture))
             .sampled(vbgl::kBindHeightTexture, image(m.heightTexture).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, sampler(m.heightTexture))
-            .uniform(vbgl::kBindMaterialParams, materialParams_, mi * materialStride_, sizeof(GpuMaterial))
+            .uniform(vbgl::kBindMaterialParams, materialParams_, mi * materialStride, sizeof(GpuMaterial))
             .update(ctx.device());
         materialSets_.push_back(set);
     }

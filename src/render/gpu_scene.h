@@ -176,8 +176,7 @@ private:
     FrameConstants lastFrame_{};
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
-    Buffer materialParams_;  // each material's GpuMaterial at a multiple of materialStride_ (set 2's uniform block)
-    size_t materialStride_ = 0;
+    Buffer materialParams_;  // each material's GpuMaterial at an aligned offset (set 2's uniform block)
     Buffer positions_;  // the vertices' positions alone (kBindPositions)
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras
     Buffer vertexColors_;  // vec4[] (glTF COLOR_0), only where a mesh has colors

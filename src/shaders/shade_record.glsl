@@ -163,8 +163,8 @@ vec3 shadePatchRecord(GpuInstance inst, GpuMaterial mat, uint patchId, uint uvWo
 }
 
 // The record's material is the dispatch's or draw's own, whose set 2 is
-// bound (boundMaterial): a uniform load of its parameters, as in the raster
-// pipelines, not a load per invocation through the instance.
+// bound (boundMaterial): its parameters are one uniform-block load for the
+// whole dispatch, not a load per invocation through the instance.
 // `uvWord` is the sample's second word: a patch's UV (id_encoding.h).
 vec3 shadeRecord(uvec2 id, uint uvWord, ivec2 pixel) {
     GpuInstance inst = instances[id.x];
