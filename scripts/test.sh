@@ -18,7 +18,12 @@ fi
 source scripts/env.sh
 build_visbuf
 
-bash scripts/fuzz.sh
+# The fuzzer runs beside the sanitizer build: it fuzzes on one core, the
+# build's links leave one idle.
+mkdir -p out
+bash scripts/fuzz.sh > out/fuzz.out 2>&1 &
+fuzz=$!
+trap 'kill "$fuzz" 2>/dev/null || true' EXIT
 
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVB_SANITIZE=ON >/dev/null
 cmake --build build-asan --target visbuf_unit_tests visbuf_gpu_tests -j"$(nproc)"
@@ -29,6 +34,9 @@ cmake --build build-asan --target visbuf_unit_tests visbuf_gpu_tests -j"$(nproc)
 ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   build-asan/tests/visbuf_gpu_tests --gtest_brief=1 \
   --gtest_filter='FrameGraphTest.*:Scenes/WorklistTest.MatchesCpuRecomputation/spheres_4spp:GltfRenderTest.SingleSidedBoxFromOutsideMatchesTwoSided'
+
+if ! wait "$fuzz"; then cat out/fuzz.out; exit 1; fi
+cat out/fuzz.out
 
 cd "$BUILD_DIR"
 ctest --output-on-failure -j2 --timeout 900 "$@" 2>&1 | tee ctest.log

@@ -17,6 +17,11 @@ gtest_discover_tests(visbuf_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS un
 
 # GPU tests: lavapipe or a GPU, always under the Khronos validation layer.
 file(GLOB VB_GPU_TESTS CONFIGURE_DEPENDS gpu/*.cpp)
+if(VB_SANITIZE)
+    # The sanitizer tree runs a GPU subset (scripts/test.sh): the frame graph with a
+    # frame of every pipeline, scene upload and readback, a glTF file. It builds only those.
+    set(VB_GPU_TESTS gpu/test_frame_graph.cpp gpu/test_worklist.cpp gpu/test_gltf_render.cpp)
+endif()
 if(VB_GPU_TESTS)
     add_executable(visbuf_gpu_tests ${VB_GPU_TESTS})
     target_link_libraries(visbuf_gpu_tests PRIVATE visbuf_gpu visbuf_test_support GTest::gtest_main)

@@ -7,6 +7,8 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include "gpu/pipeline.h"
+
 namespace vb {
 
 const char* vkResultName(VkResult r) {
@@ -112,6 +114,7 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
     d.timestampPeriodNs = lim.timestampPeriod;
     d.maxStorageBufferRange = lim.maxStorageBufferRange;
     d.minUniformBufferOffsetAlignment = lim.minUniformBufferOffsetAlignment;
+    d.maxUniformBufferRange = lim.maxUniformBufferRange;
     d.maxBufferSize = std::min<uint64_t>(m4.maxBufferSize, m3.maxMemoryAllocationSize);
     d.maxAllocationBytes = m3.maxMemoryAllocationSize;
     VkPhysicalDeviceMemoryProperties mem;
@@ -380,6 +383,7 @@ void Context::destroy() {
     if (device_) {
         vkDeviceWaitIdle(device_);
         vkDestroyCommandPool(device_, pool_, nullptr);
+        releasePipelines(device_);
         vkDestroyDevice(device_, nullptr);
     }
     if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);

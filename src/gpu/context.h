@@ -36,6 +36,7 @@ struct DeviceInfo {
     float timestampPeriodNs = 0;
     uint32_t maxComputeWorkGroupCountX = 0;
     uint64_t maxStorageBufferRange = 0;
+    uint32_t maxUniformBufferRange = 0;            // (the lights as a uniform block where they fit)
     uint64_t minUniformBufferOffsetAlignment = 0;  // (each material's parameters, a range of one buffer)
     uint64_t maxBufferSize = 0;  // maintenance4's maxBufferSize and maxMemoryAllocationSize, the smaller
     uint64_t maxAllocationBytes = 0;  // maxMemoryAllocationSize (images are one allocation each too)

@@ -2,6 +2,9 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <string_view>
 #include <utility>
 
 #include <fmt/format.h>
@@ -47,53 +50,174 @@ VkDescriptorSetLayout makeSetLayout(VkDevice device, const std::vector<BindingDe
     return layout;
 }
 
+namespace {
+
+// Every input of a layout or pipeline, as bytes: equal keys make equal objects.
+class Key {
+public:
+    Key& word(uint64_t v) {
+        bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+        return *this;
+    }
+    Key& text(std::string_view t) {
+        word(t.size());
+        bytes_.append(t);
+        return *this;
+    }
+    template <class T>
+    Key& array(const std::vector<T>& v) {  // T: Vulkan structs of 32- and 64-bit fields, no padding
+        word(v.size());
+        bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+        return *this;
+    }
+    const std::string& str() const { return bytes_; }
+
+private:
+    std::string bytes_;
+};
+
+std::string layoutKey(const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes) {
+    Key k;
+    k.word(pushBytes);
+    for (const auto& set : sets) k.array(set);
+    return k.str();
+}
+
+}  // namespace
+
+struct Pipeline::Layout {
+    VkDevice device = VK_NULL_HANDLE;
+    std::vector<VkDescriptorSetLayout> sets;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    Layout() = default;
+    Layout(const Layout&) = delete;  // owns its handles
+    ~Layout() {
+        if (layout) vkDestroyPipelineLayout(device, layout, nullptr);
+        for (auto l : sets) vkDestroyDescriptorSetLayout(device, l, nullptr);
+    }
+};
+
+struct Pipeline::Compiled {
+    VkDevice device = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    std::shared_ptr<const Layout> layout;  // the one it was made with
+    Compiled() = default;
+    Compiled(const Compiled&) = delete;  // owns its handle
+    ~Compiled() { vkDestroyPipeline(device, pipeline, nullptr); }
+};
+
+namespace {
+struct DeviceCache {
+    std::map<std::string, std::shared_ptr<const Pipeline::Layout>> layouts;
+    std::map<std::string, std::shared_ptr<const Pipeline::Compiled>> pipelines;
+};
+std::mutex gCacheMutex;
+// Never destroyed: a context released at exit may still reach it.
+std::map<VkDevice, DeviceCache>& caches() {
+    static auto* c = new std::map<VkDevice, DeviceCache>;
+    return *c;
+}
+}  // namespace
+
+void releasePipelines(VkDevice device) {
+    DeviceCache gone;
+    {
+        std::lock_guard lock(gCacheMutex);
+        auto it = caches().find(device);
+        if (it == caches().end()) return;
+        gone = std::move(it->second);
+        caches().erase(it);
+    }
+    gone.pipelines.clear();  // before the layouts they were made with
+}
+
+size_t pipelineCount(VkDevice device) {
+    std::lock_guard lock(gCacheMutex);
+    auto it = caches().find(device);
+    return it == caches().end() ? 0 : it->second.pipelines.size();
+}
+
 Pipeline::Pipeline(VkDevice device, const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes)
     : device_(device), sets_(sets), pushBytes_(pushBytes) {
-    for (auto& set : sets) setLayouts_.push_back(makeSetLayout(device, set));
+    const std::string key = layoutKey(sets, pushBytes);
+    std::lock_guard lock(gCacheMutex);
+    auto& slot = caches()[device].layouts[key];
+    if (slot) {
+        layout_ = slot;
+        return;
+    }
+    auto l = std::make_shared<Layout>();
+    l->device = device;
+    for (auto& set : sets) l->sets.push_back(makeSetLayout(device, set));
     VkPushConstantRange range{VK_SHADER_STAGE_ALL, 0, pushBytes};
     VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    ci.setLayoutCount = uint32_t(setLayouts_.size());
-    ci.pSetLayouts = setLayouts_.data();
+    ci.setLayoutCount = uint32_t(l->sets.size());
+    ci.pSetLayouts = l->sets.data();
     ci.pushConstantRangeCount = pushBytes ? 1 : 0;
     ci.pPushConstantRanges = &range;
-    VK_CHECK(vkCreatePipelineLayout(device, &ci, nullptr, &layout_));
+    VK_CHECK(vkCreatePipelineLayout(device, &ci, nullptr, &l->layout));
+    slot = layout_ = std::move(l);
 }
 
-Pipeline::~Pipeline() {
-    if (!device_) return;
-    if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-    if (layout_) vkDestroyPipelineLayout(device_, layout_, nullptr);
-    for (auto l : setLayouts_) vkDestroyDescriptorSetLayout(device_, l, nullptr);
-}
+VkPipeline Pipeline::handle() const { return pipeline_ ? pipeline_->pipeline : VK_NULL_HANDLE; }
+VkPipelineLayout Pipeline::layout() const { return layout_ ? layout_->layout : VK_NULL_HANDLE; }
+VkDescriptorSetLayout Pipeline::setLayout(uint32_t i) const { return layout_->sets.at(i); }
 
-Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
-    std::swap(device_, o.device_);
-    std::swap(sets_, o.sets_);
-    std::swap(pushBytes_, o.pushBytes_);
-    std::swap(setLayouts_, o.setLayouts_);
-    std::swap(layout_, o.layout_);
-    std::swap(pipeline_, o.pipeline_);
-    std::swap(bindPoint_, o.bindPoint_);
-    return *this;
+// The device's pipeline for `key`, made by `make` (with this pipeline's layout) the first time.
+template <class Make>
+static std::shared_ptr<const Pipeline::Compiled> sharedPipeline(VkDevice device, const std::string& key,
+                                                                const std::shared_ptr<const Pipeline::Layout>& layout,
+                                                                Make&& make) {
+    std::lock_guard lock(gCacheMutex);
+    auto& pipelines = caches()[device].pipelines;
+    if (auto it = pipelines.find(key); it != pipelines.end()) return it->second;
+    auto c = std::make_shared<Pipeline::Compiled>();
+    c->device = device;
+    c->layout = layout;
+    c->pipeline = make();
+    return pipelines[key] = std::move(c);
 }
 
 void Pipeline::createCompute(ShaderName shader, const SpecConstants& spec) {
-    VkShaderModule module = this->module(shader, nullptr);
-    VkSpecializationInfo si = spec.info();
-    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    ci.stage.module = module;
-    ci.stage.pName = "main";
-    ci.stage.pSpecializationInfo = spec.entries.empty() ? nullptr : &si;
-    ci.layout = layout_;
-    VkResult r = vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_);
-    vkDestroyShaderModule(device_, module, nullptr);
-    VK_CHECK(r);
+    const std::string key = Key()
+                                .text("compute")
+                                .text(layoutKey(sets_, pushBytes_))
+                                .text(shaderDir())
+                                .text(shader.file)
+                                .array(spec.entries)
+                                .array(spec.data)
+                                .str();
+    pipeline_ = sharedPipeline(device_, key, layout_, [&] {
+        VkShaderModule module = this->module(shader, nullptr);
+        VkSpecializationInfo si = spec.info();
+        VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+        ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+        ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        ci.stage.module = module;
+        ci.stage.pName = "main";
+        ci.stage.pSpecializationInfo = spec.entries.empty() ? nullptr : &si;
+        ci.layout = layout();
+        VkPipeline pipeline;
+        VkResult r = vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline);
+        vkDestroyShaderModule(device_, module, nullptr);
+        VK_CHECK(r);
+        return pipeline;
+    });
     bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
 }
 
 void Pipeline::createGraphics(const GraphicsDesc& d) {
+    Key key;
+    key.text("graphics").text(layoutKey(sets_, pushBytes_)).text(shaderDir());
+    for (ShaderName s : {d.vertex, d.tessControl, d.tessEval, d.fragment}) key.text(s.file ? s.file : "");
+    key.array(d.colorFormats).word(d.depthFormat).word(d.samples).word(d.depthCompare).word(d.depthWrite);
+    key.array(d.blend ? std::vector{*d.blend} : std::vector<VkPipelineColorBlendAttachmentState>{});
+    key.array(d.vertexBindings).array(d.vertexAttributes).array(d.spec.entries).array(d.spec.data);
+    pipeline_ = sharedPipeline(device_, key.str(), layout_, [&] { return makeGraphics(d); });
+    bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
+}
+
+VkPipeline Pipeline::makeGraphics(const GraphicsDesc& d) const {
     VkSpecializationInfo si = d.spec.info();
     std::vector<VkPipelineShaderStageCreateInfo> stages;
     auto destroyModules = [&] {
@@ -173,11 +297,12 @@ void Pipeline::createGraphics(const GraphicsDesc& d) {
     ci.pDepthStencilState = &ds;
     ci.pColorBlendState = &cb;
     ci.pDynamicState = &dy;
-    ci.layout = layout_;
-    VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_);
+    ci.layout = layout();
+    VkPipeline pipeline;
+    VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline);
     for (auto& s : stages) vkDestroyShaderModule(device_, s.module, nullptr);
     VK_CHECK(r);
-    bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    return pipeline;
 }
 
 DescriptorPool::DescriptorPool(VkDevice device, uint32_t maxSets) : device_(device) {

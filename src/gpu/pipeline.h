@@ -2,8 +2,9 @@
 // time into VB_SHADER_DIR (override with $VISBUF_SHADER_DIR).
 #pragma once
 
-#include <string>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "gpu/resources.h"
@@ -38,13 +39,19 @@ VkDescriptorSetLayout makeSetLayout(VkDevice device, const std::vector<BindingDe
 // A pipeline with its layout: set layouts (one per entry of `sets`) and one
 // push-constant range visible to every stage. Each shader's SPIR-V is checked
 // against this layout when the pipeline is made (gpu/shader_reflection.h).
+//
+// Layouts and pipelines are shared per device: one made again with the same
+// bindings, shaders, specialization and state is the one made before, so a
+// renderer built beside another (the viewer switching strategies, the bench
+// sweeping configurations) compiles only what is new. They live until
+// releasePipelines(device), which the context calls before the device goes.
 class Pipeline {
 public:
+    struct Layout;
+    struct Compiled;
+
     Pipeline() = default;
     Pipeline(VkDevice device, const std::vector<std::vector<BindingDesc>>& sets, uint32_t pushBytes);
-    ~Pipeline();
-    Pipeline(Pipeline&& o) noexcept { *this = std::move(o); }
-    Pipeline& operator=(Pipeline&& o) noexcept;
 
     void createCompute(ShaderName shader, const SpecConstants& spec = {});
     struct GraphicsDesc {
@@ -68,22 +75,27 @@ public:
     };
     void createGraphics(const GraphicsDesc& desc);
 
-    VkPipeline handle() const { return pipeline_; }
-    VkPipelineLayout layout() const { return layout_; }
-    VkDescriptorSetLayout setLayout(uint32_t i) const { return setLayouts_[i]; }
+    VkPipeline handle() const;
+    VkPipelineLayout layout() const;
+    VkDescriptorSetLayout setLayout(uint32_t i) const;
     VkPipelineBindPoint bindPoint() const { return bindPoint_; }
 
 private:
     VkShaderModule module(ShaderName shader, const std::vector<VkVertexInputAttributeDescription>* attributes) const;
+    VkPipeline makeGraphics(const GraphicsDesc& desc) const;
 
     VkDevice device_ = VK_NULL_HANDLE;
     std::vector<std::vector<BindingDesc>> sets_;
     uint32_t pushBytes_ = 0;
-    std::vector<VkDescriptorSetLayout> setLayouts_;
-    VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    std::shared_ptr<const Layout> layout_;
+    std::shared_ptr<const Compiled> pipeline_;
     VkPipelineBindPoint bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
 };
+
+// Destroys the device's shared layouts and pipelines (none may be in use).
+void releasePipelines(VkDevice device);
+// How many pipelines the device holds.
+size_t pipelineCount(VkDevice device);
 
 // Descriptor pool with room for everything a renderer allocates once.
 class DescriptorPool {

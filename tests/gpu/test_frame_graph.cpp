@@ -349,5 +349,40 @@ TEST_F(FrameGraphTest, ShaderInterfaceMismatchesFailAtPipelineCreation) {
               "");
 }
 
+// A layout or pipeline made again with the same inputs is the one made
+// before (a renderer built beside another compiles only what is new); any
+// input that differs makes a new one.
+TEST_F(FrameGraphTest, PipelinesMadeAgainAreShared) {
+    const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    const std::vector<std::vector<BindingDesc>> sets = {sceneSetBindings(),
+                                                        {{vbgl::kBindTestInput, storage}, {vbgl::kBindTestOutput, storage}}};
+    auto make = [&](const std::vector<std::vector<BindingDesc>>& s, uint32_t push, uint32_t spec) {
+        Pipeline p(gpu().device(), s, push);
+        p.createCompute(spv::sum_tile_lights_comp, SpecConstants().set(900, spec));  // an ID the shader lacks: no effect
+        return p;
+    };
+    const Pipeline a = make(sets, 0, 1), same = make(sets, 0, 1), otherSpec = make(sets, 0, 2);
+    EXPECT_EQ(a.handle(), same.handle());
+    EXPECT_EQ(a.layout(), same.layout());
+    EXPECT_NE(a.handle(), otherSpec.handle());
+    EXPECT_EQ(a.layout(), otherSpec.layout());
+    std::vector<std::vector<BindingDesc>> more = sets;
+    more[1].push_back({vbgl::kBindTestOutput + 1, storage});
+    const Pipeline otherLayout = make(more, 0, 1);
+    EXPECT_NE(a.layout(), otherLayout.layout());
+    EXPECT_NE(a.handle(), otherLayout.handle());
+    // Two renderers of one configuration: the second makes no pipeline of its own.
+    const Scene& scene = paperScene("spheres");
+    GpuScene gs(gpu(), scene);
+    const FrameSettings s = smallFrame(scene, 1);
+    auto first = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    const size_t made = pipelineCount(gpu().device());
+    auto second = makeRenderer(PipelineKind::Visibility, gpu(), gs, s);
+    EXPECT_EQ(pipelineCount(gpu().device()), made);
+    first->render();
+    second->render();
+    EXPECT_EQ(readColorRGBA8(gpu(), first->color()), readColorRGBA8(gpu(), second->color()));
+}
+
 }  // namespace
 }  // namespace vb::test
