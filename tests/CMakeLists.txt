@@ -8,10 +8,15 @@ add_library(visbuf_test_support STATIC ${VB_TEST_SUPPORT})
 target_include_directories(visbuf_test_support PUBLIC support)
 target_link_libraries(visbuf_test_support PUBLIC visbuf_scene embree GTest::gtest)
 
+# Test bodies build at -O1 with line tables, half the compile time of -O2 -g;
+# the code they test and the oracles in support/ keep the build's flags.
+set(VB_TEST_BODY_FLAGS "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
+
 # Unit tests: no GPU.
 file(GLOB VB_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(visbuf_unit_tests ${VB_UNIT_TESTS})
 target_link_libraries(visbuf_unit_tests PRIVATE visbuf_gpu visbuf_view_core visbuf_test_support GTest::gtest_main)
+target_compile_options(visbuf_unit_tests PRIVATE ${VB_TEST_BODY_FLAGS})
 target_compile_definitions(visbuf_unit_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(visbuf_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -25,6 +30,7 @@ endif()
 if(VB_GPU_TESTS)
     add_executable(visbuf_gpu_tests ${VB_GPU_TESTS})
     target_link_libraries(visbuf_gpu_tests PRIVATE visbuf_gpu visbuf_test_support GTest::gtest_main)
+    target_compile_options(visbuf_gpu_tests PRIVATE ${VB_TEST_BODY_FLAGS})
     target_compile_definitions(visbuf_gpu_tests PRIVATE VB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         VB_VISBUF_EXE="$<TARGET_FILE:visbuf>")
     # The CLI tests run the program; the sanitizer tree runs a GPU subset without them.

@@ -17,7 +17,7 @@ std::vector<BindingDesc> sceneSetBindings() {
     return {{kBindFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {kBindInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
             {kBindMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
             {kBindIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
-            {kBindPositions, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+            {kBindPositions, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {kBindLightBlock, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}};
 }
 
 std::vector<BindingDesc> materialSetBindings() {
@@ -42,6 +42,7 @@ MaterialKernel materialKernel(const Material& m) { return {uint32_t(m.surface), 
 SpecConstants GpuScene::specConstants() const {
     return SpecConstants()
         .set(vbgl::kSpecLightTypes, lightTypes_)
+        .set(vbgl::kSpecLightBlock, lightBlock_ ? 1u : 0u)
         .set(vbgl::kSpecGeometryByAddress, geometryByAddress_ ? 1u : 0u);
 }
 
@@ -320,7 +321,8 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         g.sinOuter = std::sin(l.outerCone);
         lights.push_back(g);
     }
-    lights_ = uploadVector(ctx, lights, storage, "lights");
+    lights_ = uploadVector(ctx, lights, storage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, "lights");
+    lightBlock_ = lights_.size() <= ctx.info().maxUniformBufferRange;
     frame_ = Buffer(ctx, sizeof(FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Memory::Host, "frame constants");
 
     for (auto& t : scene.textures) textures_.push_back(uploadTexture(ctx, t));
@@ -340,6 +342,7 @@ GpuScene::GpuScene(const Context& ctx, const Scene& scene) : ctx_(ctx), scene_(s
         .uniform(vbgl::kBindFrame, frame_).storage(vbgl::kBindInstances, instances_).storage(vbgl::kBindMaterials, materials_)
         .storage(vbgl::kBindVertices, geometryByAddress_ ? geometryPlaceholder_ : vertices_)
         .storage(vbgl::kBindIndices, geometryByAddress_ ? geometryPlaceholder_ : indices_).storage(vbgl::kBindLights, lights_)
+        .uniform(vbgl::kBindLightBlock, lights_, 0, std::min<VkDeviceSize>(lights_.size(), ctx.info().maxUniformBufferRange))
         .storage(vbgl::kBindPositions, geometryByAddress_ ? geometryPlaceholder_ : positions_)
         .update(ctx.device());
     for (size_t mi = 0; mi < scene.materials.size(); ++mi) {

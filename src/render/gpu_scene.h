@@ -115,6 +115,11 @@ public:
     // or one wraps another the order is wrong for part of them.
     std::vector<uint32_t> backToFront(glm::vec3 eye) const;
     bool hasEmissiveTextures() const { return hasEmissiveTextures_; }  // the G-buffer then adds a target
+    // The light loops read the lights from a uniform block where
+    // maxUniformBufferRange holds them, else from the storage buffer; renderers
+    // made after readLightsFromStorage() use the storage buffer.
+    bool lightBlock() const { return lightBlock_; }
+    void readLightsFromStorage() { lightBlock_ = false; }
 
     // Fills and uploads the frame constants for `settings`.
     FrameConstants frameConstants(const FrameSettings& settings) const;
@@ -176,6 +181,7 @@ private:
     FrameConstants lastFrame_{};
     bool hasEmissiveTextures_ = false;
     Buffer vertices_, indices_, instances_, materials_, lights_, frame_;
+    bool lightBlock_ = false;  // the lights fit one uniform block (kSpecLightBlock)
     Buffer materialParams_;  // each material's GpuMaterial at an aligned offset (set 2's uniform block)
     Buffer positions_;  // the vertices' positions alone (kBindPositions)
     Buffer vertexExtras_;  // VertexExtra[], only where a mesh has extras

@@ -35,6 +35,13 @@ VertexExtra loadVertexExtra(uint vertex) { return VertexExtraArray(frame.vertexE
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexColorArray { vec4 c[]; };
 vec4 loadVertexColor(uint vertex) { return VertexColorArray(frame.vertexColorAddress).c[vertex]; }
 layout(set = kSetScene, binding = kBindLights, scalar) readonly buffer Lights { GpuLight lights[]; };
+layout(set = kSetScene, binding = kBindLightBlock, scalar) uniform LightBlock { GpuLight lightBlock[kMaxLights]; };
+layout(constant_id = kSpecLightBlock) const bool kLightBlock = false;
+// Light `i` of the scene, for the light loops.
+GpuLight sceneLight(uint i) {
+    if (kLightBlock) return lightBlock[i];
+    return lights[i];
+}
 
 // Storage buffers, or device addresses for geometry past
 // maxStorageBufferRange (slower loads on some devices, llvmpipe among them,

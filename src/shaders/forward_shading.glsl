@@ -15,7 +15,7 @@ uint fragmentTileList(uint first) {
 vec3 shadeWithTileList(Surface s, vec3 viewDir, uint base) {
     uint count = min(tileLights[base], kMaxTileLights);
     vec3 color = ShadeAmbient(s);
-#define TILE_LIGHT(i) lights[tileLights[base + kTileLightHeader + (i)]]
+#define TILE_LIGHT(i) sceneLight(tileLights[base + kTileLightHeader + (i)])
     VB_ADD_TILE_LIGHTS(color, s, viewDir, count, tileLights[base + 1u], tileLights[base + 2u], TILE_LIGHT)
 #undef TILE_LIGHT
     return color;

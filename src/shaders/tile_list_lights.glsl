@@ -8,7 +8,7 @@
 
 uint gLightBase, gLightCount;
 #define TILE_LIGHT_COUNT gLightCount
-#define TILE_LIGHT(i) lights[tileLights[gLightBase + kTileLightHeader + (i)]]
+#define TILE_LIGHT(i) sceneLight(tileLights[gLightBase + kTileLightHeader + (i)])
 #define TILE_POINT_LIGHTS tileLights[gLightBase + 1u]
 #define TILE_SPOT_LIGHTS tileLights[gLightBase + 2u]
 

@@ -16,9 +16,11 @@
 #include <cctype>
 #include <filesystem>
 
+#include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/image_compare.h"
+
 #include "gpu_test.h"
 #include "scene/load.h"
 
@@ -92,6 +94,35 @@ TEST_F(GpuTest, ReverseViewAgrees) {
     Camera c = scene.camera;
     c.target = c.position + (c.position - c.target);
     expectSamePictures(scene, 1, "warehouse reverse view 1spp", &c);
+}
+
+// The light loops read the lights from a uniform block where the device's
+// maxUniformBufferRange holds them, else from the storage buffer: both give
+// every light-shading pass the same picture, to the bit.
+TEST_F(GpuTest, LightsFromTheUniformBlockAndTheStorageBufferAgree) {
+    struct Case { const char* scene; PipelineKind kind; ShadingStrategy shading; TransparencyMethod method; };
+    const Case cases[] = {
+        {"warehouse", PipelineKind::Forward, ShadingStrategy::Paper, TransparencyMethod::Sorted},
+        {"warehouse", PipelineKind::Visibility, ShadingStrategy::Pixel, TransparencyMethod::Sorted},
+        {"warehouse", PipelineKind::Visibility, ShadingStrategy::Bins, TransparencyMethod::Sorted},
+        {"warehouse", PipelineKind::Visibility, ShadingStrategy::MaterialDepth, TransparencyMethod::Sorted},
+        {"glass", PipelineKind::GBuffer, ShadingStrategy::Paper, TransparencyMethod::Sorted},  // transparent pass
+        {"glass", PipelineKind::Visibility, ShadingStrategy::Pixel, TransparencyMethod::Oit},
+    };
+    for (const Case& c : cases) {
+        const Scene& scene = paperScene(c.scene);
+        FrameSettings s = smallFrame(scene, 1, 160, 90);
+        s.shading = c.shading;
+        s.transparency = c.method;
+        GpuScene block(gpu(), scene), storage(gpu(), scene);
+        if (!block.lightBlock()) GTEST_SKIP() << "maxUniformBufferRange does not hold the " << c.scene << "'s lights";
+        storage.readLightsFromStorage();
+        auto a = makeRenderer(c.kind, gpu(), block, s), b = makeRenderer(c.kind, gpu(), storage, s);
+        a->render();
+        b->render();
+        const std::string label = fmt::format("{} {}", c.scene, a->name());
+        EXPECT_EQ(readColorRGBA8(gpu(), a->color()), readColorRGBA8(gpu(), b->color())) << label;
+    }
 }
 
 // Alpha testing (glTF MASK): a quad whose texture alpha is a checker of 0 and

@@ -24,6 +24,11 @@ VB_CONST uint kBindLights = 5u;     // GpuLight[]
 // address past the range): the culling and compute-raster steps read a
 // vertex's position only, and a third of the bytes is what their loads cost.
 VB_CONST uint kBindPositions = 6u;
+// The lights again, as a uniform block (GpuLight[kMaxLights]) read where
+// maxUniformBufferRange holds the scene's lights (kSpecLightBlock): a
+// uniform-block read costs less than a storage-buffer read on drivers that
+// load a storage buffer one invocation at a time (lavapipe).
+VB_CONST uint kBindLightBlock = 7u;
 
 // Set 2 (fragments/surface.glsl): a 1x1 white texture where a material has none.
 VB_CONST uint kBindMaterialTexture = 0u;
@@ -149,6 +154,7 @@ VB_CONST uint kSpecVertexShader = 1u;   // shading pass, surface passes: VertexS
 VB_CONST uint kSpecMaterialMaps = 4u;   // shading pass, surface passes: the kMap* bits of the material's textures
 VB_CONST uint kSpecGeometryByAddress = 5u;  // shading passes: vertices and indices by device address (GpuScene::geometryByAddress)
 VB_CONST uint kSpecLightTypes = 6u;      // passes that shade lights: bit 1 << kLight* per light type the scene has
+VB_CONST uint kSpecLightBlock = 7u;      // passes that shade lights: the lights from kBindLightBlock, not kBindLights
 VB_CONST uint kSpecSamples = 2u;        // shading and lighting passes, depth pyramid: samples per pixel
 VB_CONST uint kSpecAlphaTest = 3u;      // surface passes: alpha-masked materials discard
 VB_CONST uint kSpecEmissiveTarget = 3u; // lighting pass: the G-buffer has the emissive texel target
