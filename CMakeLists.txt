@@ -15,8 +15,9 @@ if(VB_SANITIZE OR VB_FUZZ)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     add_link_options(-fsanitize=address,undefined)
 endif()
-if(VB_SANITIZE)
-    # -O1 with line tables: ASan's usual flags, half the compile time of -O2 -g, stacks still symbolized.
+if(VB_SANITIZE OR VB_FUZZ)
+    # -O1 with line tables: ASan's and libFuzzer's usual flags, half the compile
+    # time of -O2 -g, stacks still symbolized.
     set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
 endif()
 if(VB_FUZZ)

@@ -41,12 +41,13 @@ if(VB_GPU_TESTS)
     # The same passes again under synchronization validation (hazards are errors).
     add_test(NAME gpu_sync_validation
              COMMAND visbuf_gpu_tests --gtest_filter=*WorklistTest*spheres*:*WideIds*:*SamePictures*spheres*:*Grazing*:*ShadingStrategy*spheres*:*Transparen*:*OitOverflow*:*OitOrders*:*StochasticTransparencyCovers*:*NeverRemoves*spheres*:*DepthPyramid*:*ComputeRasterTest*spheres*)
-    set_tests_properties(gpu_sync_validation PROPERTIES ENVIRONMENT VISBUF_SYNC_VALIDATION=1 LABELS gpu TIMEOUT 600)
+    set_tests_properties(gpu_sync_validation PROPERTIES ENVIRONMENT VISBUF_SYNC_VALIDATION=1 LABELS gpu TIMEOUT 600 COST 1000)
 endif()
 
 # The benchmark's quick sweep, its JSON schema and its report.
 add_test(NAME bench_quick COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bench_quick.sh $<TARGET_FILE:visbuf> ${CMAKE_SOURCE_DIR})
-set_tests_properties(bench_quick PROPERTIES LABELS gpu TIMEOUT 600)
+# The two longest tests start first, so neither is left running alone at the end.
+set_tests_properties(bench_quick PROPERTIES LABELS gpu TIMEOUT 600 COST 1000)
 
 # The frame graph makes every barrier: no pass records one itself.
 add_test(NAME passes_record_no_barriers
