@@ -37,7 +37,7 @@ enum class Raster {
 // Raster::Hybrid's default threshold, chosen by the bench's triangle-size sweep (docs/bench.md).
 inline constexpr float kDefaultComputeRasterArea = 4.0f;
 // FrameSettings::triangleCulling's default, chosen by measurement
-// (docs/results/llvmpipe-2core/culling/README.md: faster frames on 16 of
+// (docs/results/llvmpipe-2core/culling/README.md, its earlier run 03e9129: faster frames on 16 of
 // the 32 paper-scene frames, slower on 8).
 inline constexpr bool kDefaultTriangleCulling = true;
 const std::vector<std::string>& rasterNames();

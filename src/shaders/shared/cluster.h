@@ -9,7 +9,8 @@
 
 VB_NAMESPACE_BEGIN
 
-// Chosen by measurement (docs/results/llvmpipe-2core/culling/README.md):
+// Chosen by measurement (docs/results/llvmpipe-2core/culling/README.md, its
+// earlier run 52e3034):
 // 32 vertices and 32 triangles, half meshoptimizer's 64 and 124 for mesh
 // shaders. The culling is finer (a drawn cluster's hidden triangles are
 // what the raster passes pay for), which saved more than the culling pass's
