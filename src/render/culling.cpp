@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "core/name_table.h"
 #include "render/resource_names.h"
 
 namespace vb {
@@ -15,32 +16,25 @@ std::pair<const char*, const char*> clusterDrawNames(Culling c, ClusterPhase pha
 }
 
 namespace {
-// The enum value whose name (at its index in `names`) is `name`; throws naming `what` and the names.
-template <class E>
-E parseName(const std::vector<std::string>& names, const std::string& name, const char* what) {
-    for (size_t i = 0; i < names.size(); ++i)
-        if (names[i] == name) return E(i);
-    throw Error(fmt::format("unknown {} '{}' (known: {})", what, name, fmt::join(names, ", ")));
+const NameTable<Culling>& cullings() {
+    static const NameTable<Culling> table({{Culling::Off, "off"}, {Culling::Frustum, "frustum"}, {Culling::Occlusion, "occlusion"}},
+                                          "culling", "known");
+    return table;
+}
+const NameTable<Raster>& rasters() {
+    static const NameTable<Raster> table({{Raster::Hardware, "hardware"}, {Raster::Compute, "compute"}, {Raster::Hybrid, "hybrid"}},
+                                         "raster mode", "known");
+    return table;
 }
 }  // namespace
 
-const std::vector<std::string>& cullingNames() {
-    static const std::vector<std::string> names{"off", "frustum", "occlusion"};
-    return names;
-}
+const std::vector<std::string>& cullingNames() { return cullings().names(); }
+std::string cullingName(Culling c) { return cullings().name(c); }
+Culling parseCulling(const std::string& name) { return cullings().parse(name); }
 
-std::string cullingName(Culling c) { return cullingNames()[size_t(c)]; }
-
-Culling parseCulling(const std::string& name) { return parseName<Culling>(cullingNames(), name, "culling"); }
-
-const std::vector<std::string>& rasterNames() {
-    static const std::vector<std::string> names{"hardware", "compute", "hybrid"};
-    return names;
-}
-
-std::string rasterName(Raster r) { return rasterNames()[size_t(r)]; }
-
-Raster parseRaster(const std::string& name) { return parseName<Raster>(rasterNames(), name, "raster mode"); }
+const std::vector<std::string>& rasterNames() { return rasters().names(); }
+std::string rasterName(Raster r) { return rasters().name(r); }
+Raster parseRaster(const std::string& name) { return rasters().parse(name); }
 
 void checkRaster(const DeviceInfo& device, Raster r, Culling c, uint32_t samples, bool narrowIds) {
     if (r == Raster::Hardware) return;

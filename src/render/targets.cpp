@@ -4,48 +4,26 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "core/name_table.h"
 
 namespace vb {
 
 namespace {
 // Every pipeline and its command-line name, listed once.
-const std::pair<PipelineKind, const char*> kPipelines[] = {
-    {PipelineKind::Visibility, "visibility"},
-    {PipelineKind::GBuffer, "gbuffer"},
-    {PipelineKind::Forward, "forward"},
-    {PipelineKind::Depth, "depth"},
-};
+const NameTable<PipelineKind>& pipelines() {
+    static const NameTable<PipelineKind> table({{PipelineKind::Visibility, "visibility"},
+                                                {PipelineKind::GBuffer, "gbuffer"},
+                                                {PipelineKind::Forward, "forward"},
+                                                {PipelineKind::Depth, "depth"}},
+                                               "pipeline", "pipelines");
+    return table;
+}
 }  // namespace
 
-const std::vector<PipelineKind>& allPipelines() {
-    static const std::vector<PipelineKind> all = [] {
-        std::vector<PipelineKind> v;
-        for (auto& [k, n] : kPipelines) v.push_back(k);
-        return v;
-    }();
-    return all;
-}
-
-const std::vector<std::string>& pipelineNames() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> v;
-        for (auto& [k, n] : kPipelines) v.push_back(n);
-        return v;
-    }();
-    return names;
-}
-
-std::string pipelineName(PipelineKind kind) {
-    for (auto& [k, n] : kPipelines)
-        if (k == kind) return n;
-    return "?";
-}
-
-PipelineKind parsePipeline(const std::string& name) {
-    for (auto& [k, n] : kPipelines)
-        if (n == name) return k;
-    throw Error(fmt::format("unknown pipeline '{}' (pipelines: {})", name, fmt::join(pipelineNames(), ", ")));
-}
+const std::vector<PipelineKind>& allPipelines() { return pipelines().values(); }
+const std::vector<std::string>& pipelineNames() { return pipelines().names(); }
+std::string pipelineName(PipelineKind kind) { return pipelines().name(kind); }
+PipelineKind parsePipeline(const std::string& name) { return pipelines().parse(name); }
 
 std::vector<TargetDesc> pipelineTargets(PipelineKind kind, uint32_t s, bool wideIds, bool emissiveTarget) {
     const TargetDesc ids{"", wideIds ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT, s, wideIds ? 8u : 4u};

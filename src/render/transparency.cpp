@@ -4,37 +4,23 @@
 #include <fmt/ranges.h>
 
 #include "core/error.h"
+#include "core/name_table.h"
 
 namespace vb {
 
 namespace {
-const std::pair<TransparencyMethod, const char*> kMethods[] = {
-    {TransparencyMethod::Sorted, "sorted"},
-    {TransparencyMethod::Oit, "oit"},
-    {TransparencyMethod::Stochastic, "stochastic"},
-};
+const NameTable<TransparencyMethod>& methods() {
+    static const NameTable<TransparencyMethod> table({{TransparencyMethod::Sorted, "sorted"},
+                                                      {TransparencyMethod::Oit, "oit"},
+                                                      {TransparencyMethod::Stochastic, "stochastic"}},
+                                                     "transparency method", "methods");
+    return table;
+}
 }  // namespace
 
-const std::vector<std::string>& transparencyNames() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> v;
-        for (auto& [m, n] : kMethods) v.push_back(n);
-        return v;
-    }();
-    return names;
-}
-
-std::string transparencyName(TransparencyMethod method) {
-    for (auto& [m, n] : kMethods)
-        if (m == method) return n;
-    return "?";
-}
-
-TransparencyMethod parseTransparency(const std::string& name) {
-    for (auto& [m, n] : kMethods)
-        if (n == name) return m;
-    throw Error(fmt::format("unknown transparency method '{}' (methods: {})", name, fmt::join(transparencyNames(), ", ")));
-}
+const std::vector<std::string>& transparencyNames() { return methods().names(); }
+std::string transparencyName(TransparencyMethod method) { return methods().name(method); }
+TransparencyMethod parseTransparency(const std::string& name) { return methods().parse(name); }
 
 bool pipelineHasTransparency(PipelineKind kind, TransparencyMethod m) {
     switch (m) {

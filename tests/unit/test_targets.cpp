@@ -4,7 +4,11 @@
 // i.e. 63.3 MiB, which the paper rounds to 64 MB; 1920*1080*8*24 = 398.1e6).
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+#include "render/culling.h"
+#include "render/shading_strategy.h"
 #include "render/targets.h"
+#include "render/transparency.h"
 
 namespace vb {
 namespace {
@@ -57,6 +61,39 @@ TEST(Targets, ForwardAndDepth) {
     EXPECT_EQ(pipelineTargets(PipelineKind::Forward, 1, false).size(), 2u);  // no resolve target at 1 sample
     EXPECT_EQ(parsePipeline("gbuffer"), PipelineKind::GBuffer);
     EXPECT_THROW(parsePipeline("deferred"), std::exception);
+}
+
+// Every option's names round-trip, in the order they are listed, and an
+// unknown name is one line naming the option and the known names, status 2.
+TEST(NameTables, NamesRoundTripAndUnknownNamesAreOneLine) {
+    auto check = [](const auto& values, const std::vector<std::string>& names, auto name, auto parse) {
+        ASSERT_EQ(values.size(), names.size());
+        for (size_t i = 0; i < values.size(); ++i) {
+            EXPECT_EQ(name(values[i]), names[i]);
+            EXPECT_EQ(parse(names[i]), values[i]);
+        }
+    };
+    check(allPipelines(), pipelineNames(), pipelineName, parsePipeline);
+    check(allShadingStrategies(), shadingNames(), shadingName, parseShading);
+    check(std::vector{Culling::Off, Culling::Frustum, Culling::Occlusion}, cullingNames(), cullingName, parseCulling);
+    check(std::vector{Raster::Hardware, Raster::Compute, Raster::Hybrid}, rasterNames(), rasterName, parseRaster);
+    check(std::vector{TransparencyMethod::Sorted, TransparencyMethod::Oit, TransparencyMethod::Stochastic},
+          transparencyNames(), transparencyName, parseTransparency);
+    EXPECT_EQ(shadingNames(), (std::vector<std::string>{"paper", "pixel", "material-depth", "bins"}));
+    auto message = [](auto parse) {
+        try {
+            parse("nope");
+        } catch (const Error& e) {
+            EXPECT_EQ(e.exitCode, 2);
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(message(parseShading), "unknown shading strategy 'nope' (strategies: paper, pixel, material-depth, bins)");
+    EXPECT_EQ(message(parsePipeline), "unknown pipeline 'nope' (pipelines: visibility, gbuffer, forward, depth)");
+    EXPECT_EQ(message(parseTransparency), "unknown transparency method 'nope' (methods: sorted, oit, stochastic)");
+    EXPECT_EQ(message(parseCulling), "unknown culling 'nope' (known: off, frustum, occlusion)");
+    EXPECT_EQ(message(parseRaster), "unknown raster mode 'nope' (known: hardware, compute, hybrid)");
 }
 
 }  // namespace
