@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "render/resource_names.h"
+#include "render/visibility/visibility_pass.h"
 
 namespace vb {
 
@@ -82,21 +83,11 @@ void OitVisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {
     VkBuffer vb = scene_.vertexBuffer().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
-    const Scene& scene = scene_.scene();
     // Any order: the lists are sorted by depth later.
-    CullState cull;
-    uint32_t bound = UINT32_MAX;
+    VisibilityDrawState state;
     for (uint32_t i : scene_.transparentInstances()) {
-        const Instance& inst = scene.instances[i];
-        const Material& mat = scene.materials[inst.material];
-        if (inst.material != bound) {
-            bindSets(cmd, pipeline_, {scene_.sceneSet(), set_, scene_.materialSet(inst.material)});
-            bound = inst.material;
-        }
+        state.prepare(cmd, scene_, i, pipeline_, true, set_);
         const GpuScene::Draw& d = scene_.draws()[i];
-        cull.apply(cmd, d.cull, d.frontFace);
-        vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
-        pushConstants(cmd, pipeline_, push);
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }
     vkCmdEndRendering(cmd);

@@ -103,39 +103,43 @@ void VisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g, ClusterPha
     const Scene& scene = scene_.scene();
     // The scene's draw order (opaque, then alpha-tested, by material), the
     // same in every pipeline's raster passes.
-    CullState cull;
-    uint32_t bound = UINT32_MAX;
-    const Pipeline* boundPipeline = &pipeline_;
+    VisibilityDrawState state;
+    state.pipeline = &pipeline_;
     const uint32_t perDraw = patchesPerDraw(scene_.frame());
     const ClusterDraws draws = clusterDraws(g, phase);
-    // Stochastic transparency: then the transparent instances, in any order.
-    std::vector<uint32_t> order = scene_.drawOrder();
-    if (stochasticIds())
-        order.insert(order.end(), scene_.transparentInstances().begin(), scene_.transparentInstances().end());
-    for (uint32_t i : order) {
+    auto draw = [&](uint32_t i) {
         // Drawn whole in the early phase: patches, transparent and unclustered instances.
-        if (draws.late && (scene_.draws()[i].slotCount == 0 || scene.materials[scene.instances[i].material].patches))
-            continue;
-        const Instance& inst = scene.instances[i];
-        const Material& mat = scene.materials[inst.material];
+        const Material& mat = scene.materials[scene.instances[i].material];
+        if (draws.late && (scene_.draws()[i].slotCount == 0 || mat.patches)) return;
         // blend: only drawn here when stochastic; patches read the height map
         const bool textured = mat.alphaMasked() || mat.blend || mat.patches;
         const Pipeline& p = mat.blend ? stochastic_ : mat.alphaMasked() ? masked_ : mat.patches ? patches_ : pipeline_;
-        if (&p != boundPipeline || (textured && inst.material != bound)) {
-            if (textured)
-                bindSets(cmd, p, {scene_.sceneSet(), emptySet_, scene_.materialSet(inst.material)});
-            else
-                bindSets(cmd, p, {scene_.sceneSet()});
-            bound = textured ? inst.material : UINT32_MAX;
-            boundPipeline = &p;
-        }
-        const GpuScene::Draw& d = scene_.draws()[i];
-        cull.apply(cmd, d.cull, d.frontFace);
-        vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
-        pushConstants(cmd, p, push);
-        drawInstance(cmd, d, mat.patches, perDraw, draws, indices);
-    }
+        state.prepare(cmd, scene_, i, p, textured, emptySet_);
+        drawInstance(cmd, scene_.draws()[i], mat.patches, perDraw, draws, indices);
+    };
+    for (uint32_t i : scene_.drawOrder()) draw(i);
+    // Stochastic transparency: then the transparent instances, in any order.
+    if (stochasticIds())
+        for (uint32_t i : scene_.transparentInstances()) draw(i);
     vkCmdEndRendering(cmd);
+}
+
+void VisibilityDrawState::prepare(VkCommandBuffer cmd, const GpuScene& scene, uint32_t i, const Pipeline& p,
+                                  bool textured, VkDescriptorSet passSet) {
+    const Instance& inst = scene.scene().instances[i];
+    const Material& mat = scene.scene().materials[inst.material];
+    if (&p != pipeline || (textured && inst.material != material)) {
+        if (textured)
+            bindSets(cmd, p, {scene.sceneSet(), passSet, scene.materialSet(inst.material)});
+        else
+            bindSets(cmd, p, {scene.sceneSet()});
+        material = textured ? inst.material : UINT32_MAX;
+        pipeline = &p;
+    }
+    const GpuScene::Draw& d = scene.draws()[i];
+    cull.apply(cmd, d.cull, d.frontFace);
+    vbgl::VisibilityDraw push{inst.transform, i, uint32_t(mat.vertex), mat.vertexParams, inst.material};
+    pushConstants(cmd, p, push);
 }
 
 }  // namespace vb

@@ -10,6 +10,20 @@ namespace vb {
 
 enum class VisibilityOutput { Ids, DepthOnly };
 
+// What a visibility-ID pass's draws have bound, so each instance binds only
+// what changed: the pipeline, the material's set (textured pipelines), the
+// cull state. Shared by VisibilityPass and OitVisibilityPass.
+struct VisibilityDrawState {
+    const Pipeline* pipeline = nullptr;
+    uint32_t material = UINT32_MAX;
+    CullState cull;
+    // Instance `i` with pipeline `p`: binds the scene set, and for a textured
+    // pipeline `passSet` and the material's set, where they are not bound
+    // yet; then the instance's cull state and push constants. The draw is the caller's.
+    void prepare(VkCommandBuffer cmd, const GpuScene& scene, uint32_t i, const Pipeline& p, bool textured,
+                 VkDescriptorSet passSet);
+};
+
 class VisibilityPass : public RasterScenePass {
 public:
     VisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings, VisibilityOutput output);
