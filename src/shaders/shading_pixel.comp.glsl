@@ -11,6 +11,7 @@ layout(local_size_x = kTileWidth, local_size_y = kTileHeight) in;  // one tile
 
 #include "tile_list_lights.glsl"
 #include "shade_record.glsl"
+#include "pixel_records.glsl"
 
 void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
@@ -22,25 +23,9 @@ void main() {
     useTileLights(tile);
 
     // §3.3: one record per unique ID among the pixel's samples, weighted by its sample count.
-    uvec2 raw[kMaxSamples];
-    uint weight[kMaxSamples];
-    for (uint s = 0; s < SAMPLES; ++s) raw[s] = VB_FETCH(visIds, pixel, s).xy;
-    uniqueSamples(raw, weight);
-    vec3 sum = vec3(0.0);
-    uint recordCount = 0u, covered = 0u;
-    for (uint s = 0; s < SAMPLES; ++s) {
-        if (weight[s] == 0u) continue;
-        uvec2 id = decodeSample(raw[s]);
-        if (id.x == kBackgroundId || instances[id.x].material != pc.material) continue;  // another dispatch shades it
-        vec3 c = shadeRecord(id, raw[s].y, pixel);
-        // Rounded as the paper strategy's group-shared half4 rounds it, so the strategies agree exactly.
-        c = vec3(unpackHalf2x16(packHalf2x16(c.rg)), unpackHalf2x16(packHalf2x16(vec2(c.b, 0.0))).x);
-        sum += float(weight[s]) * (c - frame.clearColor.rgb);
-        covered += weight[s];
-        recordCount++;
-    }
-    if (recordCount == 0u) return;
     // The target starts as the clear color; each record replaces its share of background samples.
-    addToPixel(pixel, sum / float(SAMPLES), covered == SAMPLES);
-    if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += recordCount;
+    PixelRecords r = shadePixelRecords(pixel, (1u << SAMPLES) - 1u, frame.clearColor.rgb);
+    if (r.records == 0u) return;
+    addToPixel(pixel, r.sum / float(SAMPLES), r.samples == SAMPLES);
+    if ((frame.flags & kFlagShadingStats) != 0u) shadingCounts[pixel.y * frame.width + pixel.x] += r.records;
 }
