@@ -3,6 +3,7 @@
 #include "render/visibility/oit_shading_pass.h"
 
 #include "render/resource_names.h"
+#include "render/visibility/oit_visibility_pass.h"
 
 namespace vb {
 
@@ -22,22 +23,17 @@ void OitResolvePass::declare(FrameGraph& g) {
 
 void OitResolvePass::build(const FrameGraph& g) {
     using namespace vbgl;
-    const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    pipeline_ = Pipeline(ctx_.device(),
-                         {sceneSetBindings(),
-                          {{kBindOitHeads, storage}, {kBindOitNodes, storage}, {kBindOitCounters, storage},
-                           {kBindOitDepth, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
-                           {kBindOitColor, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}}},
-                         0);
+    std::vector<BindingDesc> lists = oitListBindings();
+    lists.insert(lists.end(), {{kBindOitDepth, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+                               {kBindOitColor, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE}});
+    pipeline_ = Pipeline(ctx_.device(), {sceneSetBindings(), lists}, 0);
     SpecConstants spec;
     spec.set(kSpecSamples, settings_.samples);
     pipeline_.createCompute(settings_.samples > 1 ? spv::oit_resolve_comp_ms1 : spv::oit_resolve_comp_ms0, spec);
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(kSetPass));
-    DescriptorWriter(set_)
-        .storage(kBindOitHeads, g.buffer(res::kOitHeads))
-        .storage(kBindOitNodes, g.buffer(res::kOitNodes))
-        .storage(kBindOitCounters, g.buffer(res::kOitCounters))
+    DescriptorWriter w(set_);
+    writeOitLists(w, g)
         .sampled(kBindOitDepth, g.image(res::kDepth).view(), FrameGraph::layout(Use::Sampled), scene_.nearestSampler())
         .storageImage(kBindOitColor, g.image(res::kColor).view())
         .update(ctx_.device());

@@ -48,10 +48,9 @@ void OitVisibilityPass::declare(FrameGraph& g) {
 
 void OitVisibilityPass::build(const FrameGraph& g) {
     using namespace vbgl;
-    const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     pipeline_ = Pipeline(ctx_.device(),
                          {sceneSetBindings(),
-                          {{kBindOitHeads, storage}, {kBindOitNodes, storage}, {kBindOitCounters, storage}},
+                          oitListBindings(),
                           materialSetBindings()},
                          sizeof(VisibilityDraw));
     Pipeline::GraphicsDesc d;
@@ -68,11 +67,19 @@ void OitVisibilityPass::build(const FrameGraph& g) {
     pipeline_.createGraphics(d);
     pool_ = DescriptorPool(ctx_.device(), 1);
     set_ = pool_.allocate(pipeline_.setLayout(kSetPass));
-    DescriptorWriter(set_)
-        .storage(kBindOitHeads, g.buffer(res::kOitHeads))
-        .storage(kBindOitNodes, g.buffer(res::kOitNodes))
-        .storage(kBindOitCounters, g.buffer(res::kOitCounters))
-        .update(ctx_.device());
+    DescriptorWriter w(set_);
+    writeOitLists(w, g).update(ctx_.device());
+}
+
+std::vector<BindingDesc> oitListBindings() {
+    const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    return {{vbgl::kBindOitHeads, storage}, {vbgl::kBindOitNodes, storage}, {vbgl::kBindOitCounters, storage}};
+}
+
+DescriptorWriter& writeOitLists(DescriptorWriter& w, const FrameGraph& g) {
+    return w.storage(vbgl::kBindOitHeads, g.buffer(res::kOitHeads))
+        .storage(vbgl::kBindOitNodes, g.buffer(res::kOitNodes))
+        .storage(vbgl::kBindOitCounters, g.buffer(res::kOitCounters));
 }
 
 void OitVisibilityPass::record(VkCommandBuffer cmd, const FrameGraph& g) const {

@@ -11,6 +11,11 @@
 
 namespace vb {
 
+// The per-pixel lists (heads, node pool, counters) in set 1 of the passes
+// that build them (OitVisibilityPass) and resolve them (OitResolvePass).
+std::vector<BindingDesc> oitListBindings();
+DescriptorWriter& writeOitLists(DescriptorWriter& writer, const FrameGraph& graph);
+
 class OitVisibilityPass : public ScenePass {
 public:
     OitVisibilityPass(const Context& ctx, const GpuScene& scene, const FrameSettings& settings);
