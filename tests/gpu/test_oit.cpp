@@ -75,10 +75,7 @@ Scene paneFile(int layers) {
     Scene s = loadGltf(p.string());
     std::filesystem::remove(p);
     s.name = fmt::format("{} panes", layers);
-    s.camera.position = {0, 0, 6};
-    s.camera.target = {0, 0, 0};
-    s.camera.nearPlane = 0.5f;
-    s.camera.farPlane = 40.0f;
+    s.camera = cameraOnZ(6.0f, 40.0f);
     s.clearColor = {0.0f, 0.0f, 0.0f};
     return s;
 }
@@ -131,10 +128,7 @@ Scene crossedPanes() {
     addInstance(s, 1, 1, {0, 0, 0}, glm::rotate(glm::mat4(1.0f), glm::radians(35.0f), glm::vec3(0, 1, 0)));
     addInstance(s, 1, 2, {0, 0, 0}, glm::rotate(glm::mat4(1.0f), glm::radians(-35.0f), glm::vec3(0, 1, 0)));
     addInstance(s, 1, 3, {0, 0.3f, 0}, glm::rotate(glm::mat4(1.0f), glm::radians(60.0f), glm::vec3(1, 0, 0)));
-    s.camera.position = {0, 0, 6};
-    s.camera.target = {0, 0, 0};
-    s.camera.nearPlane = 0.5f;
-    s.camera.farPlane = 30.0f;
+    s.camera = cameraOnZ(6.0f, 30.0f);
     s.clearColor = {0.0f, 0.0f, 0.0f};
     return s;
 }
@@ -255,10 +249,7 @@ TEST_F(GpuTest, OitOverflowKeepsTheNearestLayersCountsThePixelsAndBoundsThePool)
         addInstance(scene, 1, i + 1, {0.01f * float(i), 0.0f, 2.0f - 0.08f * float(i)});
     }
     addInstance(scene, 0, 0, {0, 0, -6});
-    scene.camera.position = {0, 0, 6};
-    scene.camera.target = {0, 0, 0};
-    scene.camera.nearPlane = 0.5f;
-    scene.camera.farPlane = 30.0f;
+    scene.camera = cameraOnZ(6.0f, 30.0f);
     validateScene(scene);
     FrameSettings f = oitFrame(scene, 1);
     uint32_t maxLayers = 0;

@@ -43,10 +43,7 @@ Scene paneStack() {
         addInstance(s, 1, uint32_t(i + 1), at[i]);
     }
     s.materials.back().texture = 0;
-    s.camera.position = {0, 0, 6};
-    s.camera.target = {0, 0, 0};
-    s.camera.nearPlane = 0.5f;
-    s.camera.farPlane = 30.0f;
+    s.camera = cameraOnZ(6.0f, 30.0f);
     s.clearColor = {0.0f, 0.0f, 0.0f};
     return s;
 }
@@ -103,10 +100,7 @@ Scene litPane(bool blend, bool withPane, bool wallBehind) {
     far.radius = 12.0f;
     far.color = glm::vec3(4.0f);
     s.lights = {near, far};
-    s.camera.position = {0, 0, 6};
-    s.camera.target = {0, 0, 0};
-    s.camera.nearPlane = 0.5f;
-    s.camera.farPlane = 30.0f;
+    s.camera = cameraOnZ(6.0f, 30.0f);
     return s;
 }
 
@@ -180,10 +174,7 @@ TEST_F(GpuTest, GltfBlendMaterialsAreTransparentInEveryPipeline) {
     EXPECT_FALSE(glass.alphaMasked());
     EXPECT_FLOAT_EQ(glass.opacity, 0.5f);
     for (auto& w : scene.loadWarnings) EXPECT_EQ(w.find("BLEND"), std::string::npos) << w;
-    scene.camera.position = {0, 0, 4};
-    scene.camera.target = {0, 0, 0};
-    scene.camera.nearPlane = 0.5f;
-    scene.camera.farPlane = 20.0f;
+    scene.camera = cameraOnZ(4.0f, 20.0f);
     for (uint32_t samples : {1u, 4u}) {
         if (!supports(samples)) continue;
         FrameSettings f = smallFrame(scene, samples);

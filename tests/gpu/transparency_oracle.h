@@ -28,6 +28,16 @@ inline Material unlit(const std::string& name, glm::vec3 emissive, float opacity
     return m;
 }
 
+// The transparency tests' camera: on +z at `distance`, looking at the origin.
+inline Camera cameraOnZ(float distance, float farPlane) {
+    Camera c;
+    c.position = {0, 0, distance};
+    c.target = {0, 0, 0};
+    c.nearPlane = 0.5f;
+    c.farPlane = farPlane;
+    return c;
+}
+
 inline void addInstance(Scene& s, uint32_t mesh, uint32_t material, glm::vec3 at, glm::mat4 rotation = glm::mat4(1.0f)) {
     Instance in;
     in.transform = glm::translate(glm::mat4(1.0f), at) * rotation;
