@@ -100,9 +100,10 @@ TEST_P(ComputeRasterTest, IdsEqualTheHardwareRasterizers) {
                         (unsigned long long)d.otherSurface, (unsigned long long)d.depthTie);
             EXPECT_GT(d.covered, d.samples / 4) << what;
             EXPECT_LE(double(d.differ), 0.001 * double(d.samples)) << what;
-            if (c.samples == 1)
+            if (c.samples == 1) {
                 EXPECT_LE(double(d.differ - d.depthTie), 1e-4 * double(d.samples)) << what << ": differences away from depth ties";
-            if (raster == Raster::Compute) EXPECT_GT(st.computeClusters, st.drawnClusters / 2) << what;
+            }
+            if (raster == Raster::Compute) { EXPECT_GT(st.computeClusters, st.drawnClusters / 2) << what; }
             EXPECT_GT(st.computeClusters, 0u) << what;
             EXPECT_LE(st.computeClusters, st.drawnClusters) << what;
         }

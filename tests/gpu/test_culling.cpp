@@ -99,17 +99,17 @@ TEST_P(CullingTest, NeverRemovesAVisibleTriangle) {
                     c.scene.c_str(), c.samples, m.c_str(), st.clusters, st.triangles, st.frustumClusters,
                     st.frustumTriangles, st.coneClusters, st.coneTriangles, st.occlusionClusters, st.occlusionTriangles,
                     st.drawnClusters, st.drawnTriangles, st.lateClusters, st.hiddenTriangles);
-        if (mode == Culling::Frustum) EXPECT_EQ(st.occlusionClusters + st.lateClusters + st.hiddenTriangles, 0u);
-        if (!triangles) EXPECT_EQ(st.hiddenTriangles, 0u) << m;
+        if (mode == Culling::Frustum) { EXPECT_EQ(st.occlusionClusters + st.lateClusters + st.hiddenTriangles, 0u); }
+        if (!triangles) { EXPECT_EQ(st.hiddenTriangles, 0u) << m; }
         if (mode == Culling::Occlusion && !triangles) clusterDrawn = st.drawnTriangles;
         // The procedural scenes' materials are double-sided: no cone test there.
         if (c.scene == "warehouse" || c.scene == "ecosystem") {
             EXPECT_GT(st.frustumClusters, 0u) << c.scene;
             // The third frame's early phase drew what the second saw: the rest is hidden (the camera stands still).
-            if (mode == Culling::Occlusion) EXPECT_GT(st.occlusionClusters, st.clusters / 20) << c.scene;
+            if (mode == Culling::Occlusion) { EXPECT_GT(st.occlusionClusters, st.clusters / 20) << c.scene; }
             // The triangle steps leave out hidden triangles of the clusters they draw.
-            if (triangles) EXPECT_LT(st.drawnTriangles, clusterDrawn * 9 / 10) << c.scene;
-            if (triangles) EXPECT_GT(st.hiddenTriangles, 0u) << c.scene;
+            if (triangles) { EXPECT_LT(st.drawnTriangles, clusterDrawn * 9 / 10) << c.scene; }
+            if (triangles) { EXPECT_GT(st.hiddenTriangles, 0u) << c.scene; }
         }
     }
 }

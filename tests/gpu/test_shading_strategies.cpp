@@ -132,7 +132,7 @@ TEST_F(GpuTest, BinsPastTheStorageBufferRangeFallBackOrAreRefused) {
     const DeviceInfo& info = gpu().info();
     EXPECT_EQ(defaultShading(info, 1, 320, 180), ShadingStrategy::Pixel);
     for (uint32_t n : {2u, 4u, 8u})
-        if (supports(n)) EXPECT_EQ(defaultShading(info, n, 320, 180), ShadingStrategy::Bins) << n;
+        if (supports(n)) { EXPECT_EQ(defaultShading(info, n, 320, 180), ShadingStrategy::Bins) << n; }
     uint32_t samples = 0;
     for (uint32_t n : {1u, 2u, 4u, 8u})
         if (supports(n) && !binsFit(info, n, 16384, 16384)) samples = n;

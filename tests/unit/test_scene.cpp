@@ -353,8 +353,8 @@ TEST_P(RealContentScene, EveryMaterialHasItsPbrMaps) {
         EXPECT_TRUE(fullChain(m.texture, true)) << m.name << " base color";
         EXPECT_TRUE(fullChain(m.normalTexture, false)) << m.name << " normal";
         EXPECT_TRUE(fullChain(m.metalRoughTexture, false)) << m.name << " metal-rough";
-        if (m.occlusionTexture >= 0) EXPECT_TRUE(fullChain(m.occlusionTexture, false)) << m.name << " occlusion";
-        if (m.emissiveTexture >= 0) EXPECT_TRUE(fullChain(m.emissiveTexture, true)) << m.name << " emissive";
+        if (m.occlusionTexture >= 0) { EXPECT_TRUE(fullChain(m.occlusionTexture, false)) << m.name << " occlusion"; }
+        if (m.emissiveTexture >= 0) { EXPECT_TRUE(fullChain(m.emissiveTexture, true)) << m.name << " emissive"; }
         EXPECT_EQ(m.metallic, 1.0f) << m.name;
         EXPECT_EQ(m.roughness, 1.0f) << m.name;
         EXPECT_FALSE(m.blend) << m.name;
