@@ -39,7 +39,15 @@ include(cmake/shaders.cmake)
 include(src/shaders/shaders.cmake)
 include(tests/gpu/shaders/shaders.cmake)
 vb_write_shader_names()
-add_custom_target(visbuf_shaders ALL DEPENDS ${VB_SHADER_OUTPUTS})
+# A tree may run another tree's SPIR-V instead of compiling its own: the
+# sanitizer tree of scripts/test.sh checks host code, and the shaders are the same.
+set(VB_PREBUILT_SHADERS "" CACHE PATH "the shaders/ folder of another build tree of this source, used instead of compiling")
+if(VB_PREBUILT_SHADERS)
+    set(VB_SHADER_OUT ${VB_PREBUILT_SHADERS})
+    add_custom_target(visbuf_shaders)
+else()
+    add_custom_target(visbuf_shaders ALL DEPENDS ${VB_SHADER_OUTPUTS})
+endif()
 
 # Core + scene model: no Vulkan.
 file(GLOB VB_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/scene/*.cpp)

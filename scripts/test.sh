@@ -25,7 +25,8 @@ bash scripts/fuzz.sh > out/fuzz.out 2>&1 &
 fuzz=$!
 trap 'kill "$fuzz" 2>/dev/null || true' EXIT
 
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVB_SANITIZE=ON >/dev/null
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVB_SANITIZE=ON \
+  -DVB_PREBUILT_SHADERS="$(cd "$BUILD_DIR" && pwd)/shaders" >/dev/null
 cmake --build build-asan --target visbuf_unit_tests visbuf_gpu_tests -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest -L unit --output-on-failure -j2)
@@ -39,6 +40,8 @@ if ! wait "$fuzz"; then cat out/fuzz.out; exit 1; fi
 cat out/fuzz.out
 
 cd "$BUILD_DIR"
-ctest --output-on-failure -j2 --timeout 900 "$@" 2>&1 | tee ctest.log
+# Two tests at a time on two cores: one lavapipe rasterizer thread each is what
+# the cores hold (5% less time than two each; GPU drivers ignore it).
+LP_NUM_THREADS=${LP_NUM_THREADS:-1} ctest --output-on-failure -j2 --timeout 900 "$@" 2>&1 | tee ctest.log
 skipped=$(grep -c '(Skipped)$' ctest.log || true)
 echo "test.sh: all tests passed; ${skipped} skipped (listed above: sample counts or tools this machine lacks)"
