@@ -159,6 +159,9 @@ private:
     static UvTransform uvTransform(const tinygltf::ExtensionMap& extensions, int& texCoord);
     // A texture reference's coordinates: TEXCOORD_0 or TEXCOORD_1.
     uint32_t texCoordSet(int texCoord);
+    // A map's texture (textureFor) and its coordinates: the transform, the set it reads.
+    template <class Info>  // tinygltf's TextureInfo, NormalTextureInfo, OcclusionTextureInfo
+    int32_t textureRef(const Info& info, const std::string& who, bool srgb, UvTransform& uv);
     static glm::vec4 vec4Or(const std::vector<double>& v, glm::vec4 fallback);
     // `tangents`: the primitive has TANGENT, which a normal-mapped material then uses.
     // `colors`: the primitive has COLOR_0, which multiplies the base color.

@@ -45,6 +45,14 @@ uint32_t GltfLoader::texCoordSet(int texCoord) {
     return 0;
 }
 
+template <class Info>
+int32_t GltfLoader::textureRef(const Info& info, const std::string& who, bool srgb, UvTransform& uv) {
+    int texCoord = info.texCoord;
+    uv = uvTransform(info.extensions, texCoord);
+    uv.texCoord = texCoordSet(texCoord);
+    return textureFor(info.index, who, srgb);
+}
+
 glm::vec4 GltfLoader::vec4Or(const std::vector<double>& v, glm::vec4 fallback) {
     if (v.size() != 4) return fallback;
     return glm::vec4(float(v[0]), float(v[1]), float(v[2]), float(v[3]));
@@ -138,10 +146,7 @@ int32_t GltfLoader::materialFor(int index, bool tangents, bool colors) {
     }
     bool hasMetalRough = pbr.metallicRoughnessTexture.index >= 0 && sg == gm.extensions.end();
     if (hasMetalRough) {
-        int texCoord = pbr.metallicRoughnessTexture.texCoord;
-        m.metalRoughUv = uvTransform(pbr.metallicRoughnessTexture.extensions, texCoord);
-        m.metalRoughUv.texCoord = texCoordSet(texCoord);
-        m.metalRoughTexture = textureFor(pbr.metallicRoughnessTexture.index, who, false);
+        m.metalRoughTexture = textureRef(pbr.metallicRoughnessTexture, who, false, m.metalRoughUv);
     }
     if (baseTexture >= 0) {
         int32_t tex = textureFor(baseTexture, who, true);
@@ -162,18 +167,12 @@ int32_t GltfLoader::materialFor(int index, bool tangents, bool colors) {
         m.params = glm::vec4(1.0f);
     }
     if (gm.occlusionTexture.index >= 0) {
-        int texCoord = gm.occlusionTexture.texCoord;
-        m.occlusionUv = uvTransform(gm.occlusionTexture.extensions, texCoord);
-        m.occlusionUv.texCoord = texCoordSet(texCoord);
-        m.occlusionTexture = textureFor(gm.occlusionTexture.index, who, false);
+        m.occlusionTexture = textureRef(gm.occlusionTexture, who, false, m.occlusionUv);
         m.occlusionStrength = finiteOr(float(gm.occlusionTexture.strength), 1.0f);
         m.occlusionStrength = std::clamp(m.occlusionStrength, 0.0f, 1.0f);
     }
     if (gm.normalTexture.index >= 0) {
-        int texCoord = gm.normalTexture.texCoord;
-        m.normalUv = uvTransform(gm.normalTexture.extensions, texCoord);
-        m.normalUv.texCoord = texCoordSet(texCoord);
-        m.normalTexture = textureFor(gm.normalTexture.index, who, false);
+        m.normalTexture = textureRef(gm.normalTexture, who, false, m.normalUv);
         m.normalScale = finiteOr(float(gm.normalTexture.scale), 1.0f);
     }
     if (gm.emissiveFactor.size() == 3) {
@@ -189,10 +188,7 @@ int32_t GltfLoader::materialFor(int index, bool tangents, bool colors) {
     }
     // emissive = emissiveFactor x emissiveTexture (sRGB); a zero factor emits nothing.
     if (gm.emissiveTexture.index >= 0 && m.emissive != glm::vec3(0.0f)) {
-        int texCoord = gm.emissiveTexture.texCoord;
-        m.emissiveUv = uvTransform(gm.emissiveTexture.extensions, texCoord);
-        m.emissiveUv.texCoord = texCoordSet(texCoord);
-        m.emissiveTexture = textureFor(gm.emissiveTexture.index, who, true);
+        m.emissiveTexture = textureRef(gm.emissiveTexture, who, true, m.emissiveUv);
     }
     if (gm.alphaMode == "MASK") {
         m.alphaCutoff = std::isfinite(gm.alphaCutoff) ? std::clamp(float(gm.alphaCutoff), 0.0f, 1.0f) : 0.5f;
